@@ -1,0 +1,281 @@
+// The mcswift command line (INTERFACES.md). Links the libraries as an outside
+// user would; all physics and fitting live in them.
+#include <CLI/CLI.hpp>
+#include <glog/logging.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "data/campaign.h"
+#include "data/error.h"
+#include "fit/measurements.h"
+#include "fit/static_fit.h"
+#include "model/extensions.h"
+#include "reports/results.h"
+#include "synth/synth.h"
+
+namespace fs = std::filesystem;
+using namespace mcswift;
+
+// The demo campaign, embedded at build time (demo_files.cc, generated).
+struct EmbeddedFile {
+  const char* path;
+  const char* content;
+};
+extern const EmbeddedFile kDemoFiles[];
+extern const std::size_t kNumDemoFiles;
+
+namespace {
+
+struct UserError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Writes every file or none: all go to temporaries first, then are renamed.
+void WriteAll(const fs::path& dir, const std::map<std::string, std::string>& files) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw UserError("cannot create output directory '" + dir.string() + "': " + ec.message());
+  std::vector<std::pair<fs::path, fs::path>> staged;
+  const auto cleanup = [&] {
+    for (auto& [tmp, dst] : staged) fs::remove(tmp, ec);
+  };
+  for (const auto& [rel, content] : files) {
+    const fs::path dst = dir / rel;
+    fs::create_directories(dst.parent_path(), ec);
+    const fs::path tmp = dst.string() + ".mcswift-tmp";
+    std::ofstream out(tmp, std::ios::binary);
+    out << content;
+    out.close();
+    if (!out) {
+      cleanup();
+      throw UserError("cannot write '" + dst.string() + "'");
+    }
+    staged.emplace_back(tmp, dst);
+  }
+  for (auto& [tmp, dst] : staged) fs::rename(tmp, dst);
+}
+
+struct Common {
+  bool verbose = false;
+  bool drop_bad_rows = false;
+  int threads = 1;
+};
+
+data::ReadOptions ReadOpts(const Common& c) {
+  data::ReadOptions r;
+  r.drop_bad_rows = c.drop_bad_rows;
+  r.warn = [](const std::string& m) { std::cerr << m << "\n"; };
+  return r;
+}
+
+std::vector<model::P> ParamList(const std::string& text) {
+  std::vector<model::P> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    const auto p = model::ParamByName(item);
+    if (!p) throw UserError("unknown parameter '" + item + "' (see fit.json names)");
+    out.push_back(*p);
+  }
+  return out;
+}
+
+struct FitRun {
+  fit::FitResult result;
+  reports::RunInfo info;
+};
+
+FitRun RunFit(const data::Campaign& campaign, const fit::FitOptions& options) {
+  const fit::Measurements m = fit::FromCampaign(campaign);
+  FitRun run;
+  run.info.campaign_file = campaign.file;
+  run.info.tire_name = campaign.tire.name;
+  run.info.nominal_load = campaign.tire.nominal_load;
+  run.info.width = campaign.tire.width.value_or(0.0);
+  for (const auto& e : m.experiments)
+    if (!e.supported)
+      std::cerr << "note: experiment '" << e.id << "' (" << data::TypeName(e.type)
+                << ") is not used: no model for this type in this version\n";
+  run.result = fit::FitStatic(m, options);
+  return run;
+}
+
+std::string DefaultOut(const std::string& name) {
+  std::string s;
+  for (char c : name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return "reports/" + (s.empty() ? std::string("campaign") : s);
+}
+
+double FyNrmse(const fit::FitResult& r) {
+  double acc = 0;
+  int n = 0;
+  for (const auto& e : r.experiments)
+    for (const auto& c : e.channels)
+      if (c.channel == "fy" && e.fitted && std::isfinite(c.nrmse)) acc += c.rms * c.rms, ++n;
+  return n ? std::sqrt(acc / n) : NAN;
+}
+
+int CmdFit(const std::string& campaign_path, const std::string& model_text, std::string out,
+           const std::string& free_text, const std::string& fixed_text, const std::string& loss,
+           const Common& c) {
+  fit::FitOptions o;
+  o.model = model::ExtensionSet::Parse(model_text);
+  o.also_free = ParamList(free_text);
+  o.fixed = ParamList(fixed_text);
+  o.loss = loss == "huber" ? fit::Loss::huber : loss == "cauchy" ? fit::Loss::cauchy : fit::Loss::none;
+  o.threads = c.threads;
+  o.verbose = c.verbose;
+  o.progress = [](const std::string& m) { std::cerr << m << "\n"; };
+  const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
+  const FitRun run = RunFit(campaign, o);
+  if (out.empty()) out = DefaultOut(campaign.tire.name);
+  WriteAll(out, {{"fit.json", reports::FitJson(run.result, run.info)},
+                 {"tire.tir", reports::TirFile(run.result, run.info)}});
+  std::cout << reports::Summary(run.result, run.info) << "results written to " << out << "/\n";
+  return 0;
+}
+
+int CmdDemo(std::string out, const Common& c) {
+  // Unpack the embedded campaign into a scratch folder and fit it twice: the
+  // baseline and the full MC-Swift model, so the gain is visible at once.
+  const fs::path scratch = fs::temp_directory_path() /
+                           ("mcswift-demo-" + std::to_string(std::random_device{}()));
+  std::map<std::string, std::string> files;
+  for (std::size_t i = 0; i < kNumDemoFiles; ++i) files[kDemoFiles[i].path] = kDemoFiles[i].content;
+  WriteAll(scratch, files);
+  const data::Campaign campaign = data::LoadCampaign((scratch / "campaign.yaml").string(), ReadOpts(c));
+  fit::FitOptions o;
+  o.threads = c.threads;
+  o.verbose = c.verbose;
+  o.model = model::ExtensionSet::Baseline();
+  const FitRun base = RunFit(campaign, o);
+  o.model = model::ExtensionSet::All();
+  o.progress = [](const std::string& m) { std::cerr << m << "\n"; };
+  const FitRun full = RunFit(campaign, o);
+  std::error_code ec;
+  fs::remove_all(scratch, ec);
+  if (out.empty()) out = "reports/demo";
+  reports::RunInfo info = full.info;
+  info.campaign_file = "embedded demo campaign (data/demo/campaign.yaml)";
+  WriteAll(out, {{"fit.json", reports::FitJson(full.result, info)},
+                 {"fit_baseline.json", reports::FitJson(base.result, info)},
+                 {"tire.tir", reports::TirFile(full.result, info)}});
+  std::cout << reports::Summary(full.result, info) << "\n";
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "baseline (MF-Swift 6.0-like) vs mcswift: mean nrmse %.4f -> %.4f, "
+                "lateral force rms %.1f N -> %.1f N\n",
+                base.result.nrmse, full.result.nrmse, FyNrmse(base.result), FyNrmse(full.result));
+  std::cout << line << "results written to " << out << "/\n";
+  return 0;
+}
+
+int CmdSynth(const std::string& effects, const std::string& experiments, unsigned seed,
+             double noise, const std::vector<std::string>& sets, const std::string& holdout,
+             const std::string& format, const std::string& out) {
+  if (format != "csv")
+    throw UserError("--format " + format + ": only csv is written in this version");
+  synth::Options o;
+  o.effects = effects.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(effects);
+  o.seed = seed;
+  o.noise_level = noise;
+  if (!(noise >= 0)) throw UserError("--noise must be >= 0");
+  std::stringstream ss(experiments);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) o.experiments.push_back(item);
+  std::stringstream hs(holdout);
+  while (std::getline(hs, item, ','))
+    if (!item.empty()) o.holdout.push_back(item);
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    const auto p = eq == std::string::npos ? std::nullopt : model::ParamByName(s.substr(0, eq));
+    if (!p) throw UserError("--set " + s + ": expected NAME=VALUE with a fit.json parameter name");
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str() + eq + 1, &end);
+    if (*end != '\0' || !std::isfinite(v)) throw UserError("--set " + s + ": value is not a number");
+    o.truth[model::Idx(*p)] = v;
+  }
+  try {
+    WriteAll(out, synth::MakeCampaign(o));
+  } catch (const std::invalid_argument& e) {
+    throw UserError(e.what());
+  }
+  std::cerr << "synthetic campaign written to " << out << "/campaign.yaml (truth in truth.json)\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mcswift: identify MC-Swift motorcycle tyre parameters from rig measurements"};
+  app.require_subcommand(1);
+  Common common;
+  app.add_flag("-v,--verbose", common.verbose, "solver progress on stderr");
+  app.add_flag("--drop-bad-rows", common.drop_bad_rows, "drop NaN/out-of-range rows with a warning");
+  app.add_option("--threads", common.threads, "threads for the solver")->check(CLI::PositiveNumber);
+
+  std::string out, model_text = "mcswift", campaign, free_text, fixed_text, loss = "none";
+  auto* demo = app.add_subcommand("demo", "fit the embedded default campaign (baseline and mcswift)");
+  demo->add_option("--out", out, "output directory (default reports/demo)");
+
+  auto* fitc = app.add_subcommand("fit", "fit a campaign");
+  fitc->add_option("campaign", campaign, "campaign YAML")->required();
+  fitc->add_option("--model", model_text, "baseline, mcswift or NAME,NAME... (default mcswift)");
+  fitc->add_option("--out", out, "output directory (default reports/<tire name>)");
+  fitc->add_option("--free", free_text, "also free these parameters (e.g. R0)");
+  fitc->add_option("--fix", fixed_text, "hold these parameters at their defaults");
+  fitc->add_option("--loss", loss, "robust loss: none, huber, cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}));
+
+  std::string effects, experiments, format = "csv", holdout;
+  unsigned seed = 1;
+  double noise = 1.0;
+  std::vector<std::string> sets;
+  auto* syn = app.add_subcommand("synth", "write a synthetic campaign from known parameters");
+  syn->add_option("--effect", effects, "planted extensions NAME[,NAME] (default none)");
+  syn->add_option("--experiments", experiments, "experiment types TYPE,... (default all supported)");
+  syn->add_option("--seed", seed, "random seed");
+  syn->add_option("--noise", noise, "noise level, 1 = default rig noise");
+  syn->add_option("--set", sets, "true value NAME=VALUE in SI (repeatable)");
+  syn->add_option("--holdout", holdout, "experiment ids to mark holdout: true");
+  syn->add_option("--format", format, "csv (tdx comes with the property-file issue)");
+  syn->add_option("--out", out, "output directory")->required();
+
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = 2;  // Ceres' own messages only as errors; fits report through results
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;
+  }
+  try {
+    if (*demo) return CmdDemo(out, common);
+    if (*fitc) return CmdFit(campaign, model_text, out, free_text, fixed_text, loss, common);
+    if (*syn) return CmdSynth(effects, experiments, seed, noise, sets, holdout, format, out);
+  } catch (const data::InputError& e) {
+    std::cerr << "mcswift: error: " << e.what() << "\n";
+    return 1;
+  } catch (const UserError& e) {
+    std::cerr << "mcswift: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "mcswift: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "mcswift: internal error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

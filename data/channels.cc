@@ -1,0 +1,165 @@
+#include "data/channels.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "data/error.h"
+
+namespace mcswift::data {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+constexpr std::array<ChannelSpec, 15> kChannels{{
+    {"t", Dimension::time, 0.0, 1e6},
+    {"x", Dimension::length, -100.0, 100.0},
+    {"fx", Dimension::force, -1e5, 1e5},
+    {"fy", Dimension::force, -1e5, 1e5},
+    {"fz", Dimension::force, -200.0, 1e5},
+    {"mx", Dimension::moment, -1e4, 1e4},
+    {"my", Dimension::moment, -1e4, 1e4},
+    {"mz", Dimension::moment, -1e4, 1e4},
+    {"axle_height", Dimension::length, 1e-3, 2.0},
+    {"deflection", Dimension::length, -0.05, 0.5},
+    {"position", Dimension::dimensionless, 0.0, 1e3},
+    {"camber", Dimension::angle, -90.0 * kDeg, 90.0 * kDeg},
+    {"re", Dimension::length, 1e-3, 2.0},
+    {"speed", Dimension::speed, 0.0, 200.0},
+    {"slip_angle", Dimension::angle, -90.0 * kDeg, 90.0 * kDeg},
+}};
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> SplitComma(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(Trim(item));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+}  // namespace
+
+const ChannelSpec* LookUpChannel(std::string_view name) {
+  for (const auto& c : kChannels)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+const std::vector<double>& ChannelTable::Get(const std::string& name) const {
+  auto it = values.find(name);
+  if (it == values.end()) Fail(file, 0, name, "", "channel missing");
+  return it->second;
+}
+
+ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options) {
+  std::ifstream in(path);
+  if (!in) Fail(path, 0, "", "", "cannot open channel file");
+  ChannelTable table;
+  table.file = path;
+
+  std::string line;
+  int line_no = 0;
+  // Header: the first non-empty line.
+  std::vector<double> scale;
+  std::vector<const ChannelSpec*> specs;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!Trim(line).empty()) break;
+  }
+  if (Trim(line).empty()) Fail(path, 0, "", "", "empty channel file (no header row)");
+  for (const std::string& col : SplitComma(line)) {
+    const auto open = col.find('[');
+    const auto close = col.rfind(']');
+    if (open == std::string::npos || close == std::string::npos || close < open ||
+        close + 1 != col.size())
+      Fail(path, line_no, col, "", "column header must be name[unit]");
+    const std::string name = Trim(col.substr(0, open));
+    const std::string unit = Trim(col.substr(open + 1, close - open - 1));
+    if (name.empty()) Fail(path, line_no, col, "", "column header has no name");
+    if (table.values.count(name)) Fail(path, line_no, name, "", "duplicated column");
+    const std::optional<Unit> u = LookUpUnit(unit);
+    if (!u) Fail(path, line_no, name, unit, "unknown unit");
+    const ChannelSpec* spec = LookUpChannel(name);
+    if (spec && spec->dimension != u->dimension)
+      Fail(path, line_no, name, unit,
+           "unit is a " + std::string(DimensionName(u->dimension)) + ", channel '" + name +
+               "' needs a " + std::string(DimensionName(spec->dimension)));
+    table.names.push_back(name);
+    table.values[name];
+    scale.push_back(u->to_si);
+    specs.push_back(spec);
+  }
+
+  std::vector<double> row(table.names.size());
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (Trim(line).empty()) continue;
+    const std::vector<std::string> cells = SplitComma(line);
+    if (cells.size() != table.names.size())
+      Fail(path, line_no, "", "",
+           "row has " + std::to_string(cells.size()) + " values, header has " +
+               std::to_string(table.names.size()));
+    std::string bad;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::optional<double> v = ParseNumber(cells[c]);
+      const bool nan_text = cells[c] == "nan" || cells[c] == "NaN" || cells[c] == "NAN";
+      if (!v && !nan_text) Fail(path, line_no, table.names[c], cells[c], "not a number");
+      row[c] = v ? *v * scale[c] : std::nan("");
+      if (!bad.empty()) continue;
+      if (!std::isfinite(row[c])) {
+        bad = Where(path, line_no, table.names[c], cells[c], "not a finite number");
+      } else if (specs[c] && (row[c] < specs[c]->lo || row[c] > specs[c]->hi)) {
+        bad = Where(path, line_no, table.names[c], cells[c], "outside the physical range");
+      }
+    }
+    if (!bad.empty()) {
+      if (!options.drop_bad_rows) throw InputError(bad + " (use --drop-bad-rows to drop such rows)");
+      if (options.warn) options.warn("warning: dropped row: " + bad);
+      continue;
+    }
+    for (std::size_t c = 0; c < cells.size(); ++c) table.values[table.names[c]].push_back(row[c]);
+    table.lines.push_back(line_no);
+  }
+  if (table.rows() == 0) Fail(path, 0, "", "", "channel file has no data rows");
+  return table;
+}
+
+std::string FormatChannelCsv(const std::vector<std::string>& names,
+                             const std::vector<std::string>& units,
+                             const std::vector<std::vector<double>>& columns_si) {
+  std::string out;
+  std::vector<double> factor;
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    const std::optional<Unit> u = LookUpUnit(units[c]);
+    if (!u) throw std::logic_error("FormatChannelCsv: unknown unit " + units[c]);
+    factor.push_back(1.0 / u->to_si);
+    out += (c ? "," : "") + names[c] + "[" + units[c] + "]";
+  }
+  out += "\n";
+  const std::size_t n = columns_si.empty() ? 0 : columns_si[0].size();
+  char buf[64];
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      // Shortest text that parses back to the same double.
+      const auto res = std::to_chars(buf, buf + sizeof buf, columns_si[c][r] * factor[c]);
+      if (c) out += ',';
+      out.append(buf, res.ptr);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace mcswift::data

@@ -1,0 +1,49 @@
+// Channel files: CSV with one header row of `name[unit]` columns (INTERFACES.md).
+// Values are converted to SI on read. Rows with NaN or an out-of-range value are
+// rejected with file, row and channel named, or dropped with a warning when the
+// caller asks for it; never silently used.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "data/units.h"
+
+namespace mcswift::data {
+
+struct ChannelTable {
+  std::string file;
+  std::vector<std::string> names;                     // column order as in the file
+  std::map<std::string, std::vector<double>> values;  // SI
+  std::vector<int> lines;                             // file line of every kept row
+
+  std::size_t rows() const { return lines.size(); }
+  bool Has(const std::string& name) const { return values.count(name) != 0; }
+  const std::vector<double>& Get(const std::string& name) const;  // throws if absent
+};
+
+struct ReadOptions {
+  bool drop_bad_rows = false;
+  std::function<void(const std::string&)> warn;  // receives one line per dropped row
+};
+
+// The dimension and plausible physical range of each known channel name.
+struct ChannelSpec {
+  std::string_view name;
+  Dimension dimension;
+  double lo, hi;  // SI
+};
+const ChannelSpec* LookUpChannel(std::string_view name);
+
+ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options);
+
+// Writes SI values with the given units per column (one header row). Used by
+// `mcswift synth`. Units must be known symbols of the channel's dimension.
+std::string FormatChannelCsv(const std::vector<std::string>& names,
+                             const std::vector<std::string>& units,
+                             const std::vector<std::vector<double>>& columns_si);
+
+}  // namespace mcswift::data

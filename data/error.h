@@ -1,0 +1,23 @@
+// The one exception type for bad user input. Its message names the file, the
+// line (when known), the key or column and the offending value, so that the
+// command line can print it as is and exit with status 1.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace mcswift::data {
+
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// "FILE:LINE: key 'KEY': value 'VALUE': REASON" with the empty parts left out.
+std::string Where(const std::string& file, int line, const std::string& key,
+                  const std::string& value, const std::string& reason);
+
+[[noreturn]] void Fail(const std::string& file, int line, const std::string& key,
+                       const std::string& value, const std::string& reason);
+
+}  // namespace mcswift::data

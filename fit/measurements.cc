@@ -1,0 +1,79 @@
+#include "fit/measurements.h"
+
+#include <algorithm>
+
+#include "data/error.h"
+
+namespace mcswift::fit {
+
+namespace {
+model::LoadCase ToModel(data::LoadCaseTag t) {
+  switch (t) {
+    case data::LoadCaseTag::Z: return model::LoadCase::Z;
+    case data::LoadCaseTag::R: return model::LoadCase::R;
+    case data::LoadCaseTag::C: return model::LoadCase::C;
+  }
+  return model::LoadCase::Z;
+}
+}  // namespace
+
+Measurements FromCampaign(const data::Campaign& campaign) {
+  Measurements m;
+  m.tire_name = campaign.tire.name;
+  m.nominal_load = campaign.tire.nominal_load;
+  m.unloaded_radius = campaign.tire.unloaded_radius;
+  m.width = campaign.tire.width;
+  for (const data::Experiment& ex : campaign.experiments) {
+    ExperimentData e;
+    e.id = ex.id;
+    e.type = ex.type;
+    e.holdout = ex.holdout;
+    e.camber = ex.GetOr("camber", 0.0);
+    const data::ChannelTable& ch = ex.channels;
+    if (ex.type == data::ExperimentType::static_load) {
+      const bool from_height = ch.Has("axle_height");
+      const auto& v = ch.Get(from_height ? "axle_height" : "deflection");
+      const auto& fz = ch.Get("fz");
+      const auto& fy = ch.Get("fy");
+      const bool has_mx = ch.Has("mx");
+      for (std::size_t i = 0; i < ch.rows(); ++i) {
+        StaticSample s;
+        s.load_case = ToModel(*ex.load_case);
+        s.camber = e.camber;
+        s.hub_height = ex.GetOr("hub_rotation_height", 0.0);
+        s.from_axle_height = from_height;
+        s.axle_height_or_deflection = v[i];
+        s.fz = fz[i];
+        s.fy = fy[i];
+        s.has_mx = has_mx;
+        s.mx = has_mx ? ch.Get("mx")[i] : 0.0;
+        if (ch.Has("position")) {
+          const double pv = ch.Get("position")[i];
+          auto it = std::find(m.position_values.begin(), m.position_values.end(), pv);
+          if (it == m.position_values.end()) {
+            if (static_cast<int>(m.position_values.size()) == kMaxPositions)
+              data::Fail(ch.file, ch.lines[i], "position", std::to_string(pv),
+                         "more than " + std::to_string(kMaxPositions) +
+                             " circumferential positions in the campaign");
+            m.position_values.push_back(pv);
+            it = m.position_values.end() - 1;
+          }
+          s.position = static_cast<int>(it - m.position_values.begin());
+        }
+        e.static_samples.push_back(s);
+      }
+    } else if (ex.type == data::ExperimentType::rolling_radius) {
+      const auto& fz = ch.Get("fz");
+      const auto& camber = ch.Get("camber");
+      const auto& re = ch.Get("re");
+      for (std::size_t i = 0; i < ch.rows(); ++i) e.rolling_samples.push_back({fz[i], camber[i], re[i]});
+    } else {
+      e.supported = false;
+    }
+    m.experiments.push_back(std::move(e));
+  }
+  m.num_positions = std::max<int>(1, static_cast<int>(m.position_values.size()));
+  return m;
+}
+
+}  // namespace mcswift::fit

@@ -1,0 +1,93 @@
+// Measurements as the fits see them: one struct per sample and experiment type,
+// extracted from a loaded campaign. fit/ knows nothing of files; this is the
+// only place that reads data::Campaign.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "data/campaign.h"
+#include "model/static_contact.h"
+
+namespace mcswift::fit {
+
+// One row of a static_load experiment (Flatplank at standstill).
+struct StaticSample {
+  model::LoadCase load_case = model::LoadCase::Z;
+  double camber = 0;      // rad
+  double hub_height = 0;  // m, case C only
+  bool from_axle_height = true;
+  double axle_height_or_deflection = 0;  // m
+  double fz = 0, fy = 0;                 // N
+  bool has_mx = false;
+  double mx = 0;     // Nm
+  int position = 0;  // index of the circumferential position (0 when not recorded)
+};
+
+// Circumferential positions: the rig loads the tyre at a few positions on its
+// circumference, whose carcass stiffness differs by a few percent (seed
+// section 3.2). The fit carries one stiffness factor per position as a nuisance
+// parameter, constrained to a mean of one; kMaxPositions bounds their number.
+inline constexpr int kMaxPositions = 6;
+inline constexpr int kPositionBlock = kMaxPositions - 1;
+
+// Factor of position p out of n: 1 + e[p] for p < n - 1, and the last one
+// closes the mean, 1 - sum(e).
+template <class T>
+T PositionFactor(const T* e, int p, int n) {
+  if (n <= 1) return T(1);
+  if (p < n - 1) return T(1) + e[p];
+  T sum(0);
+  for (int q = 0; q < n - 1; ++q) sum += e[q];
+  return T(1) - sum;
+}
+
+// One row of a rolling_radius experiment.
+struct RollingSample {
+  double fz = 0, camber = 0, re = 0;
+};
+
+struct ExperimentData {
+  std::string id;
+  data::ExperimentType type{};
+  bool holdout = false;
+  double camber = 0;  // rad, for reports and trend analysis
+  std::vector<StaticSample> static_samples;
+  std::vector<RollingSample> rolling_samples;
+  bool supported = true;  // false: no model for this experiment type yet
+};
+
+struct Measurements {
+  std::string tire_name;
+  double nominal_load = 0;                // N
+  std::optional<double> unloaded_radius;  // m
+  std::optional<double> width;            // m
+  std::vector<ExperimentData> experiments;
+  int num_positions = 1;               // distinct circumferential positions
+  std::vector<double> position_values;  // the recorded value of each index
+};
+
+Measurements FromCampaign(const data::Campaign& campaign);
+
+// The static response predicted for a sample: the one code path shared by the
+// residual functor (any scalar) and the scoring of a finished fit (double).
+template <class T>
+model::StaticResponse<T> Predict(model::TireParams<T> p, const model::Switches& sw,
+                                 const StaticSample& s, const T& position_factor) {
+  p.c_z0 *= position_factor;
+  p.c_z1 *= position_factor;
+  p.c_y *= position_factor;
+  const T camber(s.camber), h(s.hub_height), v(s.axle_height_or_deflection);
+  const T delta = s.from_axle_height
+                      ? model::DeflectionFromAxleHeight(p, sw, s.load_case, camber, h, v)
+                      : v;
+  return model::StaticLoad(p, sw, s.load_case, camber, h, delta);
+}
+
+template <class T>
+T Predict(const model::TireParams<T>& p, const model::Switches& sw, const RollingSample& s,
+          double fz0) {
+  return model::EffectiveRollingRadius(p, sw, T(s.camber), T(s.fz), fz0);
+}
+
+}  // namespace mcswift::fit

@@ -1,0 +1,347 @@
+#include "fit/static_fit.h"
+
+#include "fit/manifold.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+
+namespace mcswift::fit {
+
+namespace {
+
+using model::Idx;
+using model::kNumParams;
+using model::P;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool Fitted(const ExperimentData& e) {
+  return e.supported && !e.holdout &&
+         (!e.static_samples.empty() || !e.rolling_samples.empty());
+}
+
+ceres::LossFunction* MakeLoss(Loss loss) {
+  switch (loss) {
+    case Loss::huber: return new ceres::HuberLoss(1.0);
+    case Loss::cauchy: return new ceres::CauchyLoss(1.0);
+    case Loss::none: break;
+  }
+  return nullptr;
+}
+
+// Adds every fitted sample to the problem; returns the number of residuals
+// that carry a measurement (mx residuals count only when mx was measured).
+int AddResiduals(ceres::Problem& problem, double* x, double* e_pos, const Measurements& m,
+                 const model::Switches& sw, const ChannelScales& w, Loss loss) {
+  int n = 0;
+  for (const ExperimentData& e : m.experiments) {
+    if (!Fitted(e)) continue;
+    for (const StaticSample& s : e.static_samples) {
+      problem.AddResidualBlock(StaticLoadResidual::Create(s, sw, w, m.num_positions),
+                               MakeLoss(loss), x, e_pos);
+      n += s.has_mx ? 3 : 2;
+    }
+    for (const RollingSample& s : e.rolling_samples) {
+      problem.AddResidualBlock(RollingRadiusResidual::Create(s, sw, w, m.nominal_load),
+                               MakeLoss(loss), x);
+      n += 1;
+    }
+  }
+  return n;
+}
+
+// Columns of the Jacobian at x that are identically zero: no fitted
+// experiment depends on that parameter under this model.
+std::array<bool, kNumParams> Influential(ceres::Problem& problem) {
+  std::array<bool, kNumParams> used{};
+  ceres::CRSMatrix jac;
+  double cost = 0;
+  if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &jac))
+    return used;
+  std::array<double, kNumParams> norm{};
+  for (std::size_t k = 0; k < jac.values.size(); ++k)
+    if (jac.cols[k] < static_cast<int>(kNumParams))
+      norm[static_cast<std::size_t>(jac.cols[k])] += jac.values[k] * jac.values[k];
+  const double top = *std::max_element(norm.begin(), norm.end());
+  for (std::size_t i = 0; i < kNumParams; ++i) used[i] = norm[i] > 1e-20 * top && norm[i] > 0;
+  return used;
+}
+
+struct Solved {
+  ceres::Solver::Summary summary;
+  int n = 0;
+};
+
+Solved SolveOnce(const Measurements& m, const FitOptions& o, const model::Switches& sw,
+                 const ChannelScales& w, const std::array<bool, kNumParams>& free, double* x,
+                 double* e_pos, ceres::Problem* problem) {
+  Solved out;
+  out.n = AddResiduals(*problem, x, e_pos, m, sw, w, o.loss);
+  if (problem->HasParameterBlock(e_pos)) {
+    // Offsets beyond the campaign's positions do not exist: hold them.
+    if (m.num_positions <= 1) {
+      problem->SetParameterBlockConstant(e_pos);
+    } else {
+      std::vector<int> unused;
+      for (int q = m.num_positions - 1; q < kPositionBlock; ++q) unused.push_back(q);
+      if (!unused.empty()) problem->SetManifold(e_pos, new ceres::SubsetManifold(kPositionBlock, unused));
+      for (int q = 0; q < m.num_positions - 1; ++q) {
+        problem->SetParameterLowerBound(e_pos, q, -0.3);
+        problem->SetParameterUpperBound(e_pos, q, 0.3);
+      }
+    }
+  }
+  if (std::none_of(free.begin(), free.end(), [](bool f) { return f; })) {
+    problem->SetParameterBlockConstant(x);
+  } else {
+    problem->SetManifold(x, new ScaledSubsetManifold(free, ParamScales()));
+    for (std::size_t i = 0; i < kNumParams; ++i) {
+      if (!free[i]) continue;
+      problem->SetParameterLowerBound(x, static_cast<int>(i), model::kParamSpecs[i].lower);
+      problem->SetParameterUpperBound(x, static_cast<int>(i), model::kParamSpecs[i].upper);
+    }
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.num_threads = std::max(1, o.threads);
+  so.function_tolerance = 1e-10;
+  so.parameter_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-12;
+  so.minimizer_progress_to_stdout = false;
+  so.logging_type = o.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+  if (o.verbose) so.minimizer_progress_to_stdout = true;
+  ceres::Solve(so, problem, &out.summary);
+  return out;
+}
+
+double Rms(const std::vector<double>& r) {
+  if (r.empty()) return 0;
+  double s = 0;
+  for (double v : r) s += v * v;
+  return std::sqrt(s / static_cast<double>(r.size()));
+}
+
+double Range(const std::vector<double>& v) {
+  if (v.empty()) return 0;
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return *hi - *lo;
+}
+
+ChannelScore MakeChannel(const std::string& name, const std::vector<double>& residual,
+                         const std::vector<double>& measured) {
+  ChannelScore c;
+  c.channel = name;
+  c.n = static_cast<int>(residual.size());
+  c.rms = Rms(residual);
+  const double range = Range(measured);
+  c.nrmse = range > 0 ? c.rms / range : kNaN;
+  return c;
+}
+
+}  // namespace
+
+std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVector& x,
+                                   const model::ExtensionSet& ext,
+                                   const std::vector<double>& position_factors) {
+  const model::Switches sw = model::Switches::From(ext);
+  const model::TireParams<double> p = model::Unpack(x.data());
+  std::vector<ExperimentScore> out;
+  for (const ExperimentData& e : m.experiments) {
+    ExperimentScore s;
+    s.id = e.id;
+    s.type = std::string(data::TypeName(e.type));
+    s.holdout = e.holdout;
+    s.fitted = Fitted(e);
+    s.camber = e.camber;
+    if (!e.supported) {
+      s.note = "not used: no model for this experiment type in this version";
+      out.push_back(s);
+      continue;
+    }
+    if (e.holdout) s.note = "held out: scored, never fitted";
+    std::vector<double> rz, ry, rmx, mz, my, mmx, forces;
+    for (const StaticSample& ss : e.static_samples) {
+      const double k = ss.position < static_cast<int>(position_factors.size())
+                           ? position_factors[static_cast<std::size_t>(ss.position)]
+                           : 1.0;
+      const model::StaticResponse<double> y = Predict(p, sw, ss, k);
+      rz.push_back(y.fz - ss.fz);
+      ry.push_back(y.fy - ss.fy);
+      mz.push_back(ss.fz);
+      my.push_back(ss.fy);
+      if (ss.has_mx) {
+        rmx.push_back(y.mx - ss.mx);
+        mmx.push_back(ss.mx);
+      }
+    }
+    if (!e.static_samples.empty()) {
+      s.channels.push_back(MakeChannel("fz", rz, mz));
+      s.channels.push_back(MakeChannel("fy", ry, my));
+      if (!rmx.empty()) s.channels.push_back(MakeChannel("mx", rmx, mmx));
+      forces = rz;
+      forces.insert(forces.end(), ry.begin(), ry.end());
+      s.rms = Rms(forces);
+      s.rms_unit = "N";
+      s.n = static_cast<int>(e.static_samples.size());
+    }
+    if (!e.rolling_samples.empty()) {
+      std::vector<double> r, meas;
+      for (const RollingSample& rs : e.rolling_samples) {
+        r.push_back(Predict(p, sw, rs, m.nominal_load) - rs.re);
+        meas.push_back(rs.re);
+      }
+      s.channels.push_back(MakeChannel("re", r, meas));
+      s.rms = Rms(r);
+      s.rms_unit = "m";
+      s.n = static_cast<int>(e.rolling_samples.size());
+    }
+    double acc = 0;
+    int k = 0;
+    for (const ChannelScore& c : s.channels)
+      if (std::isfinite(c.nrmse)) acc += c.nrmse * c.nrmse, ++k;
+    s.nrmse = k ? std::sqrt(acc / k) : kNaN;
+    out.push_back(s);
+  }
+  return out;
+}
+
+FitResult FitStatic(const Measurements& m, const FitOptions& o) {
+  FitResult res;
+  res.model = o.model;
+  res.std.fill(kNaN);
+  res.correlation = Eigen::MatrixXd::Constant(kNumParams, kNumParams, kNaN);
+  const model::Switches sw = model::Switches::From(o.model);
+
+  model::ParamVector x = o.start ? *o.start : model::DefaultParams();
+  if (!o.start && m.unloaded_radius) x[Idx(P::R0)] = *m.unloaded_radius;
+
+  // Requested free set: everything but R0, adjusted by the options.
+  std::array<bool, kNumParams> requested{};
+  requested.fill(true);
+  requested[Idx(P::R0)] = false;
+  for (P p : o.also_free) requested[Idx(p)] = true;
+  for (P p : o.fixed) requested[Idx(p)] = false;
+
+  // Which parameters the data can see at all under this model.
+  std::array<bool, kNumParams> used{};
+  {
+    ceres::Problem probe;
+    model::ParamVector xp = x;
+    std::array<double, kPositionBlock> ep{};
+    if (AddResiduals(probe, xp.data(), ep.data(), m, sw, ChannelScales{}, Loss::none) == 0) {
+      res.message = "no experiment in the campaign can be fitted by the static model";
+      res.experiments = Score(m, x, o.model, {});
+      res.value = x;
+      return res;
+    }
+    used = Influential(probe);
+  }
+  for (std::size_t i = 0; i < kNumParams; ++i) res.free[i] = requested[i] && used[i];
+
+  // Pass 1 with nominal channel scales, pass 2 with the scales estimated
+  // from the pass-1 residuals, so channels weigh by their real noise.
+  ChannelScales w;
+  std::array<double, kPositionBlock> e_pos{};
+  const auto factors = [&] {
+    std::vector<double> f;
+    for (int q = 0; q < m.num_positions; ++q) f.push_back(PositionFactor(e_pos.data(), q, m.num_positions));
+    return f;
+  };
+  Solved solved;
+  std::unique_ptr<ceres::Problem> problem;
+  for (int pass = 0; pass < 2; ++pass) {
+    problem = std::make_unique<ceres::Problem>();
+    solved = SolveOnce(m, o, sw, w, res.free, x.data(), e_pos.data(), problem.get());
+    if (pass == 0) res.initial_cost = solved.summary.initial_cost;
+    if (!solved.summary.IsSolutionUsable()) break;
+    if (pass == 0) {
+      const std::vector<ExperimentScore> sc = Score(m, x, o.model, factors());
+      std::vector<double> sz, sy, smx, sre;
+      for (const ExperimentScore& e : sc) {
+        if (!e.fitted) continue;
+        for (const ChannelScore& c : e.channels) {
+          const double v = c.rms * c.rms * c.n;
+          if (c.channel == "fz") sz.push_back(v), sz.push_back(c.n);
+          if (c.channel == "fy") sy.push_back(v), sy.push_back(c.n);
+          if (c.channel == "mx") smx.push_back(v), smx.push_back(c.n);
+          if (c.channel == "re") sre.push_back(v), sre.push_back(c.n);
+        }
+      }
+      auto pooled = [](const std::vector<double>& a, double fallback, double floor) {
+        double ss = 0, n = 0;
+        for (std::size_t i = 0; i + 1 < a.size(); i += 2) ss += a[i], n += a[i + 1];
+        return n > 0 ? std::max(std::sqrt(ss / n), floor) : fallback;
+      };
+      w.fz = pooled(sz, w.fz, 1e-3);
+      w.fy = pooled(sy, w.fy, 1e-3);
+      w.mx = pooled(smx, w.mx, 1e-5);
+      w.re = pooled(sre, w.re, 1e-8);
+    }
+  }
+  const ceres::Solver::Summary& sum = solved.summary;
+  res.scales = w;
+  res.value = x;
+  res.final_cost = sum.final_cost;
+  res.iterations = static_cast<int>(sum.iterations.size());
+  res.num_residuals = solved.n;
+  res.converged = sum.termination_type == ceres::CONVERGENCE;
+  res.usable = sum.IsSolutionUsable();
+  res.message = sum.message;
+
+  res.position_factors = factors();
+  res.position_values = m.position_values;
+  const int p_free = static_cast<int>(std::count(res.free.begin(), res.free.end(), true)) +
+                     std::max(0, m.num_positions - 1);
+  const int dof = solved.n - p_free;
+  res.sigma_scale = dof > 0 ? std::sqrt(2.0 * sum.final_cost / dof) : kNaN;
+
+  if (res.usable && p_free > 0 && dof > 0) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = 0;
+    co.min_reciprocal_condition_number = 1e-14;
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double*, const double*>> blocks{{x.data(), x.data()}};
+    // Covariance is evaluated at the final point held in x.
+    if (cov.Compute(blocks, problem.get())) {
+      Eigen::Matrix<double, kNumParams, kNumParams, Eigen::RowMajor> c;
+      cov.GetCovarianceBlock(x.data(), x.data(), c.data());
+      c *= res.sigma_scale * res.sigma_scale;
+      for (std::size_t i = 0; i < kNumParams; ++i) {
+        if (!res.free[i] || !(c(i, i) > 0)) continue;
+        res.std[i] = std::sqrt(c(i, i));
+        res.identified[i] = true;
+      }
+      for (std::size_t i = 0; i < kNumParams; ++i)
+        for (std::size_t j = 0; j < kNumParams; ++j)
+          if (res.identified[i] && res.identified[j])
+            res.correlation(i, j) = c(i, j) / (res.std[i] * res.std[j]);
+    } else {
+      res.message += "; covariance rank-deficient: the free parameters are not separately "
+                     "identifiable from these experiments";
+    }
+  }
+
+  res.experiments = Score(m, x, o.model, res.position_factors);
+  double acc = 0;
+  int k = 0;
+  for (const ExperimentScore& e : res.experiments) {
+    if (!e.fitted || !std::isfinite(e.nrmse)) continue;
+    acc += e.nrmse;
+    ++k;
+    if (o.progress)
+      o.progress("fitted " + e.id + " (" + e.type + "): rms " + std::to_string(e.rms) + " " +
+                 e.rms_unit + ", nrmse " + std::to_string(e.nrmse));
+  }
+  res.nrmse = k ? acc / k : kNaN;
+  return res;
+}
+
+}  // namespace mcswift::fit

@@ -1,0 +1,85 @@
+// The static identification: c_z0, c_z1, c_y, b_s, c_s (R0 when asked) from
+// static_load experiments and BREFF/DREFF/FREFF from rolling_radius, jointly,
+// for any chosen model. Returns a report; never throws for non-convergence.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fit/measurements.h"
+#include "fit/residuals.h"
+#include "model/extensions.h"
+#include "model/params.h"
+
+namespace mcswift::fit {
+
+enum class Loss { none, huber, cauchy };
+
+struct FitOptions {
+  model::ExtensionSet model = model::ExtensionSet::All();
+  std::vector<model::P> fixed;      // held at their start value
+  std::vector<model::P> also_free;  // free although fixed by default (R0)
+  std::optional<model::ParamVector> start;
+  Loss loss = Loss::none;
+  int max_iterations = 200;
+  int threads = 1;
+  std::function<void(const std::string&)> progress;  // one line per step, may be empty
+  bool verbose = false;                              // Ceres iteration log to stderr
+};
+
+struct ChannelScore {
+  std::string channel;
+  int n = 0;
+  double rms = 0;    // SI units of the channel
+  double nrmse = 0;  // rms / range of the measured channel
+};
+
+struct ExperimentScore {
+  std::string id;
+  std::string type;
+  bool holdout = false;
+  bool fitted = false;  // part of the fit (false for holdouts and unsupported types)
+  std::string note;     // why it was not fitted
+  double camber = 0;    // rad
+  int n = 0;
+  double rms = 0;  // over the force channels (N) or re (m): see rms_unit
+  std::string rms_unit;
+  double nrmse = 0;  // root mean square of the channel nrmse values
+  std::vector<ChannelScore> channels;
+};
+
+struct FitResult {
+  model::ExtensionSet model;
+  model::ParamVector value{};
+  model::ParamVector std{};  // NaN where not identified
+  std::array<bool, model::kNumParams> free{};
+  std::array<bool, model::kNumParams> identified{};
+  Eigen::MatrixXd correlation;  // kNumParams square, NaN where not identified
+  bool converged = false;
+  bool usable = false;
+  std::string message;
+  double initial_cost = 0, final_cost = 0;
+  int iterations = 0;
+  int num_residuals = 0;
+  double sigma_scale = 1;  // sqrt(2 cost / (n - p)) applied to the covariance
+  ChannelScales scales;
+  std::vector<double> position_values;   // recorded value of each circumferential position
+  std::vector<double> position_factors;  // fitted stiffness factor per position (mean 1)
+  std::vector<ExperimentScore> experiments;
+  double nrmse = 0;  // mean experiment nrmse over the fitted experiments
+};
+
+FitResult FitStatic(const Measurements& m, const FitOptions& options);
+
+// Scores every experiment of m with the given parameters and model, and the
+// circumferential position factors of a fit (empty: all positions alike).
+std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVector& x,
+                                   const model::ExtensionSet& ext,
+                                   const std::vector<double>& position_factors);
+
+}  // namespace mcswift::fit

@@ -1,0 +1,72 @@
+#include "model/extensions.h"
+
+#include <stdexcept>
+
+namespace mcswift::model {
+
+const std::array<ExtensionSpec, kNumExtensions>& Catalogue() {
+  static const std::array<ExtensionSpec, kNumExtensions> catalogue{{
+      {"elliptic_contour",
+       "The tyre cross-section is an ellipse (semi-axes b_s, c_s): the contact point "
+       "moves across the crown with camber, changing axle height, Mx and rolling radius.",
+       {P::b_s, P::c_s},
+       {"static_load", "rolling_radius"}},
+      {"cambered_carcass",
+       "The axial carcass spring rotates with the wheel and the contact point sticks to "
+       "the road at standstill: a cambered tyre loaded vertically produces a non-lagging "
+       "lateral force set by c_y, and its vertical stiffness falls with camber.",
+       {},
+       {"static_load", "rolling_radius"}},
+  }};
+  return catalogue;
+}
+
+const ExtensionSpec& Spec(Extension e) { return Catalogue()[static_cast<std::size_t>(e)]; }
+
+ExtensionSet ExtensionSet::All() {
+  ExtensionSet s;
+  s.bits_.set();
+  return s;
+}
+
+ExtensionSet ExtensionSet::With(Extension e) const {
+  ExtensionSet s = *this;
+  s.bits_.set(static_cast<std::size_t>(e));
+  return s;
+}
+
+ExtensionSet ExtensionSet::Parse(std::string_view text) {
+  if (text == "baseline") return Baseline();
+  if (text == "mcswift") return All();
+  ExtensionSet s;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view item = text.substr(start, end - start);
+    bool found = false;
+    for (std::size_t i = 0; i < kNumExtensions; ++i) {
+      if (Catalogue()[i].name == item) {
+        s.bits_.set(i);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string known;
+      for (const auto& spec : Catalogue()) known += " " + std::string(spec.name);
+      throw std::invalid_argument("unknown model extension '" + std::string(item) +
+                                  "' (known: baseline, mcswift," + known + ")");
+    }
+    start = end + 1;
+  }
+  return s;
+}
+
+std::vector<std::string> ExtensionSet::Names() const {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < kNumExtensions; ++i)
+    if (bits_[i]) names.emplace_back(Catalogue()[i].name);
+  return names;
+}
+
+}  // namespace mcswift::model

@@ -1,0 +1,79 @@
+// The parameter declarations of the forward model: every fitted quantity is
+// declared exactly once here (name, property-file key, unit, default, bounds).
+// Packing into optimiser vectors, bounds, fit.json and the .tir writer all read
+// this one table (STYLE.md item 2).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string_view>
+
+namespace mcswift::model {
+
+// Index of each parameter in the model's parameter vector. The order matches
+// kParamSpecs below; a test checks the names line up.
+enum class P : std::size_t {
+  R0,     // unloaded radius [m]
+  c_z0,   // radial carcass law, linear term [N/m]            (MODEL.md eq. 1, seed eq. 3.1)
+  c_z1,   // radial carcass law, quadratic term [N/m^2]
+  c_y,    // axial carcass stiffness [N/m]
+  b_s,    // contour ellipse semi-axis, axial [m]              (elliptic_contour)
+  c_s,    // contour ellipse semi-axis, radial [m]             (elliptic_contour)
+  BREFF,  // effective rolling radius law                      (MODEL.md section 4)
+  DREFF,
+  FREFF,
+  kCount
+};
+
+inline constexpr std::size_t kNumParams = static_cast<std::size_t>(P::kCount);
+
+constexpr std::size_t Idx(P p) { return static_cast<std::size_t>(p); }
+
+struct ParamSpec {
+  std::string_view name;         // name in fit.json (INTERFACES.md)
+  std::string_view key;          // property-file key, empty when it has none
+  std::string_view section;      // property-file section, e.g. "VERTICAL"
+  std::string_view unit;         // SI unit of the value
+  double default_value;          // seed values (seed-figures.yaml) or MF-typical
+  double lower;                  // bounds used by every fit
+  double upper;
+  std::string_view description;  // one line, for reports and .tir comments
+};
+
+// Defaults: the seed tire (Bridgestone 120/70ZR17 front, 250 kPa): radial law of
+// seed eq. 3.1 (1.5 N/mm^2, 163 N/mm), c_y = 140 N/mm (seed section 6.3),
+// R0 = 299 mm, and a plausible 120/70 crown ellipse. BREFF/DREFF/FREFF are
+// MF-Tyre 6.1 typical values.
+inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
+    {"R0", "UNLOADED_RADIUS", "DIMENSION", "m", 0.299, 0.10, 1.00,
+     "Free tyre radius"},
+    {"c_z0", "VERTICAL_STIFFNESS", "VERTICAL", "N/m", 163.0e3, 1.0e3, 2.0e6,
+     "Radial carcass stiffness, linear term"},
+    {"c_z1", "Q_FZ2", "VERTICAL", "N/m^2", 1.5e6, -5.0e6, 5.0e8,
+     "Radial carcass stiffness, quadratic term"},
+    {"c_y", "LATERAL_STIFFNESS", "STRUCTURAL", "N/m", 140.0e3, 1.0e3, 2.0e6,
+     "Axial carcass stiffness"},
+    {"b_s", "MC_CONTOUR_A", "VERTICAL", "m", 0.070, 0.005, 0.50,
+     "Cross-section ellipse semi-axis, axial"},
+    {"c_s", "MC_CONTOUR_B", "VERTICAL", "m", 0.060, 0.005, 0.50,
+     "Cross-section ellipse semi-axis, radial"},
+    {"BREFF", "BREFF", "VERTICAL", "-", 8.4, 0.0, 50.0,
+     "Low load stiffness of effective rolling radius"},
+    {"DREFF", "DREFF", "VERTICAL", "-", 0.27, 0.0, 5.0,
+     "Peak value of effective rolling radius"},
+    {"FREFF", "FREFF", "VERTICAL", "-", 0.07, -1.0, 5.0,
+     "High load stiffness of effective rolling radius"},
+}};
+
+constexpr const ParamSpec& Spec(P p) { return kParamSpecs[Idx(p)]; }
+
+// Lookup by fit.json name; nullopt when unknown.
+std::optional<P> ParamByName(std::string_view name);
+
+using ParamVector = std::array<double, kNumParams>;
+
+// The defaults of every parameter, in vector order.
+ParamVector DefaultParams();
+
+}  // namespace mcswift::model

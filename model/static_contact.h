@@ -1,0 +1,205 @@
+// The static contact model of MODEL.md sections 1-4: radial/axial carcass
+// springs, the cross-section contour, Flatplank load cases Z, R and C, and the
+// effective rolling radius. Pure functions templated on the scalar so that the
+// same code serves double evaluation, Ceres autodiff (ceres::Jet) and the
+// diagnosis. No files, no optimiser, no state.
+#pragma once
+
+#include <cmath>
+
+#include "model/extensions.h"
+#include "model/params.h"
+
+namespace mcswift::model {
+
+// The parameters the static model reads, unpacked from the model vector.
+template <class T>
+struct TireParams {
+  T R0, c_z0, c_z1, c_y, b_s, c_s, BREFF, DREFF, FREFF;
+};
+
+template <class T>
+TireParams<T> Unpack(const T* x) {
+  return {x[Idx(P::R0)],    x[Idx(P::c_z0)],  x[Idx(P::c_z1)],
+          x[Idx(P::c_y)],   x[Idx(P::b_s)],   x[Idx(P::c_s)],
+          x[Idx(P::BREFF)], x[Idx(P::DREFF)], x[Idx(P::FREFF)]};
+}
+
+// Which mechanisms are on, as plain flags for the inner loops.
+struct Switches {
+  bool elliptic_contour = false;
+  bool cambered_carcass = false;
+  static Switches From(const ExtensionSet& s) {
+    return {s.Has(Extension::elliptic_contour), s.Has(Extension::cambered_carcass)};
+  }
+};
+
+enum class LoadCase { Z, R, C };
+
+// MODEL.md section 1, seed eq. 3.1: F_r = c_z1*rho^2 + c_z0*rho for rho > 0.
+// The branch is on the deflection (state), not on a fitted value: a tyre
+// carries no tension when it lifts off.
+template <class T>
+T RadialForce(const TireParams<T>& p, const T& rho_r) {
+  if (rho_r > T(0)) return (p.c_z1 * rho_r + p.c_z0) * rho_r;
+  return T(0);
+}
+
+// The unloaded tyre at camber: where the first-touch point sits in the wheel
+// frame and how high the axle is above the road.
+template <class T>
+struct FreeContour {
+  T h0;   // unloaded axle height [m]
+  T r0y;  // axial offset of the contact point, R0y (along e_a) [m]
+  T r0z;  // radial distance of the contact point, R0z (along e_r) [m]
+};
+
+// MODEL.md section 2. With elliptic_contour the contact point is at parameter
+// t* with tan(t*) = -(b_s/c_s)*tan(g); cos t* and sin t* are written through
+// S = sqrt((c_s cos g)^2 + (b_s sin g)^2) so that no atan/tan singularity
+// appears anywhere in |g| < 90 deg:
+//   cos t* = c_s cos g / S,  sin t* = -b_s sin g / S,  h0 = (R0 - c_s) cos g + S.
+// Baseline: flat contour, contact on the centre plane at R0, h0 = R0 cos g.
+template <class T>
+FreeContour<T> Contour(const TireParams<T>& p, const Switches& sw, const T& camber) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T cg = cos(camber), sg = sin(camber);
+  if (!sw.elliptic_contour) return {p.R0 * cg, T(0), p.R0};
+  const T a = p.c_s * cg, b = p.b_s * sg;
+  const T S = sqrt(a * a + b * b);
+  const T cos_t = a / S, sin_t = -b / S;
+  return {(p.R0 - p.c_s) * cg + S, p.b_s * sin_t, p.R0 - p.c_s + p.c_s * cos_t};
+}
+
+// Forces of the road on the tyre at the hub, and the geometry of the loaded
+// tyre, in the road frame (y lateral, z up).
+template <class T>
+struct StaticResponse {
+  T fy, fz;         // [N]
+  T mx;             // moment about the axle of F applied at the contact point [Nm]
+  T axle_height;    // above the road [m]
+  T rho_r, rho_a;   // radial and axial carcass deflections [m]
+  T contact_y;      // lateral position of the contact point relative to the axle [m]
+};
+
+// Carcass forces for an axle displacement d = (d_y, d_z) relative to the stuck
+// contact point (MODEL.md section 3). e_r = (sin g, -cos g), e_a = (cos g, sin g).
+//   cambered_carcass: F = -F_r(d.e_r) e_r - c_y (d.e_a) e_a
+//   baseline:         F = -F_r(d.e_r) e_r - c_y d_y (1, 0)
+template <class T>
+void CarcassForce(const TireParams<T>& p, const Switches& sw, const T& cg, const T& sg,
+                  const T& d_y, const T& d_z, StaticResponse<T>& out) {
+  out.rho_r = d_y * sg - d_z * cg;
+  out.rho_a = d_y * cg + d_z * sg;
+  const T f_r = RadialForce(p, out.rho_r);
+  if (sw.cambered_carcass) {
+    const T f_a = p.c_y * out.rho_a;
+    out.fy = -f_r * sg - f_a * cg;
+    out.fz = f_r * cg - f_a * sg;
+  } else {
+    out.fy = -f_r * sg - p.c_y * d_y;
+    out.fz = f_r * cg;
+  }
+}
+
+// Static Flatplank loading (MODEL.md section 3). `delta` is the loading
+// coordinate of the case:
+//   Z: vertical axle travel after first touch at camber g;
+//   R: axle travel along the wheel's radial line at camber g;
+//   C: vertical axle travel at camber 0, after which the hub is cambered by g
+//      about the rig's hub rotation point at height hub_height above the road.
+// hub_height is used by case C only.
+template <class T>
+StaticResponse<T> StaticLoad(const TireParams<T>& p, const Switches& sw, LoadCase load_case,
+                             const T& camber, const T& hub_height, const T& delta) {
+  using std::cos;
+  using std::sin;
+  StaticResponse<T> out{};
+  const T cg = cos(camber), sg = sin(camber);
+  T d_y, d_z;  // axle relative to the stuck point, from first touch
+  T r_y, r_z;  // contact point relative to the axle
+  if (load_case == LoadCase::C) {
+    // First touch at g = 0 (contact on the centre plane at R0z(0)), loaded by
+    // delta, then the rigid rotation about H = (0, hub_height) carries the
+    // first-touch material point to Q = H + Rot(g)((0, -delta) - H) while the
+    // contact point stays at the origin: d = Q.
+    const FreeContour<T> c0 = Contour(p, sw, T(0));
+    const T arm = delta + hub_height;
+    d_y = arm * sg;
+    d_z = hub_height - arm * cg;
+    // Axle: A = H + Rot(g)((0, h0(0) - delta) - H).
+    const T up = c0.h0 - delta - hub_height;
+    r_y = up * sg;  // contact (origin) minus axle
+    r_z = -(hub_height + up * cg);
+  } else {
+    const FreeContour<T> c = Contour(p, sw, camber);
+    if (load_case == LoadCase::Z) {
+      d_y = T(0);
+      d_z = -delta;
+    } else {
+      d_y = delta * sg;
+      d_z = -delta * cg;
+    }
+    // r = R0y e_a + R0z e_r - d
+    r_y = c.r0y * cg + c.r0z * sg - d_y;
+    r_z = c.r0y * sg - c.r0z * cg - d_z;
+  }
+  CarcassForce(p, sw, cg, sg, d_y, d_z, out);
+  out.axle_height = -r_z;
+  out.contact_y = r_y;
+  out.mx = r_y * out.fz - r_z * out.fy;
+  return out;
+}
+
+// Inverse of the axle-height relation of StaticLoad: the loading coordinate
+// delta that puts the axle at `axle_height` (MODEL.md section 3).
+template <class T>
+T DeflectionFromAxleHeight(const TireParams<T>& p, const Switches& sw, LoadCase load_case,
+                           const T& camber, const T& hub_height, const T& axle_height) {
+  using std::cos;
+  const T cg = cos(camber);
+  switch (load_case) {
+    case LoadCase::Z:
+      return Contour(p, sw, camber).h0 - axle_height;
+    case LoadCase::R:
+      return (Contour(p, sw, camber).h0 - axle_height) / cg;
+    case LoadCase::C:
+    default:
+      return Contour(p, sw, T(0)).h0 - hub_height - (axle_height - hub_height) / cg;
+  }
+}
+
+// Vertical deflection of the free-rolling tyre under a vertical load fz at
+// camber g (case-Z kinematics, no lateral constraint other than the carcass):
+// fz = c_z1 cos^3 g * d^2 + (c_z0 cos^2 g [+ c_y sin^2 g]) * d, solved in the
+// cancellation-free form d = 2 fz / (B + sqrt(B^2 + 4 A fz)).
+template <class T>
+T VerticalDeflection(const TireParams<T>& p, const Switches& sw, const T& camber, const T& fz) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T cg = cos(camber), sg = sin(camber);
+  const T A = p.c_z1 * cg * cg * cg;
+  T B = p.c_z0 * cg * cg;
+  if (sw.cambered_carcass) B += p.c_y * sg * sg;
+  return T(2) * fz / (B + sqrt(B * B + T(4) * A * fz));
+}
+
+// MODEL.md section 4 (MF 6.1/6.2 form):
+//   r_e = R_omega - (Fz0/Cz)(DREFF atan(BREFF rho_Fz) + FREFF rho_Fz),
+//   rho_Fz = rho_z Cz / Fz0, Cz = c_z0 (VERTICAL_STIFFNESS),
+// R_omega = R0 (baseline) or R0z(g) (elliptic_contour).
+template <class T>
+T EffectiveRollingRadius(const TireParams<T>& p, const Switches& sw, const T& camber,
+                         const T& fz, double fz0) {
+  using std::atan;
+  const T rho_z = VerticalDeflection(p, sw, camber, fz);
+  const T cz = p.c_z0;
+  const T rho_fz = rho_z * cz / T(fz0);
+  const T r_omega = Contour(p, sw, camber).r0z;
+  return r_omega - (T(fz0) / cz) * (p.DREFF * atan(p.BREFF * rho_fz) + p.FREFF * rho_fz);
+}
+
+}  // namespace mcswift::model

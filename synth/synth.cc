@@ -1,0 +1,185 @@
+#include "synth/synth.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "data/channels.h"
+#include "model/static_contact.h"
+
+namespace mcswift::synth {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kFzTop = 3000.0;   // loading loops 0..3000 N (issue: rig behaviour)
+constexpr double kFzLow = 50.0;     // the rig keeps a small preload
+constexpr int kLoops = 3;
+constexpr int kStepsPerRamp = 24;
+constexpr int kPositions = 3;
+
+std::string Num(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+model::LoadCase Case(char c) {
+  return c == 'R' ? model::LoadCase::R : (c == 'C' ? model::LoadCase::C : model::LoadCase::Z);
+}
+
+// Loading coordinate at which the truth gives fz = target (bisection: the
+// static response is monotonic in delta for positive stiffnesses).
+double DeltaForLoad(const model::TireParams<double>& p, const model::Switches& sw,
+                    model::LoadCase lc, double camber, double target) {
+  double lo = 0.0, hi = 0.2;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const double fz = model::StaticLoad(p, sw, lc, camber, 0.0, mid).fz;
+    (fz < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::string StaticCsv(const Options& o, const Noise& noise, char load_case, double camber,
+                      std::mt19937& rng) {
+  const model::Switches sw = model::Switches::From(o.effects);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<std::vector<double>> cols(6);
+  double t = 0;
+  const model::LoadCase lc = Case(load_case);
+  for (int pos = 0; pos < kPositions; ++pos) {
+    model::ParamVector xp = o.truth;
+    const double k = 1.0 + noise.position_spread * (pos - 1);
+    xp[model::Idx(model::P::c_z0)] *= k;
+    xp[model::Idx(model::P::c_z1)] *= k;
+    xp[model::Idx(model::P::c_y)] *= k;
+    const model::TireParams<double> p = model::Unpack(xp.data());
+    const double d_lo = DeltaForLoad(p, sw, lc, camber, kFzLow);
+    const double d_hi = DeltaForLoad(p, sw, lc, camber, kFzTop);
+    for (int loop = 0; loop < kLoops; ++loop) {
+      for (int i = 0; i < 2 * kStepsPerRamp; ++i) {
+        const bool loading = i < kStepsPerRamp;
+        const double s = loading ? double(i) / kStepsPerRamp
+                                 : double(2 * kStepsPerRamp - i) / kStepsPerRamp;
+        const double delta = d_lo + s * (d_hi - d_lo);
+        const model::StaticResponse<double> y = model::StaticLoad(p, sw, lc, camber, 0.0, delta);
+        // Hysteresis: forces run higher while loading, lower while unloading;
+        // the loop closes at both ends.
+        const double h = (loading ? 1.0 : -1.0) * noise.hysteresis * std::sin(3.14159265 * s);
+        cols[0].push_back(t);
+        cols[1].push_back(pos);
+        cols[2].push_back(y.fz * (1 + h) + noise.fz * g(rng));
+        cols[3].push_back(y.fy * (1 + h) + noise.fy * g(rng));
+        cols[4].push_back(y.mx * (1 + h) + noise.mx * g(rng));
+        cols[5].push_back(y.axle_height + noise.axle_height * g(rng));
+        t += 0.5;
+      }
+    }
+  }
+  return data::FormatChannelCsv({"t", "position", "fz", "fy", "mx", "axle_height"},
+                                {"s", "-", "N", "N", "Nm", "mm"}, cols);
+}
+
+std::string RollingCsv(const Options& o, const Noise& noise, std::mt19937& rng) {
+  const model::Switches sw = model::Switches::From(o.effects);
+  const model::TireParams<double> p = model::Unpack(o.truth.data());
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<std::vector<double>> cols(4);
+  for (double camber_deg = 0; camber_deg <= 45.0; camber_deg += 5.0) {
+    for (double fz = 300; fz <= 3000.0; fz += 300.0) {
+      const double camber = camber_deg * kDeg;
+      cols[0].push_back(fz);
+      cols[1].push_back(camber);
+      cols[2].push_back(model::EffectiveRollingRadius(p, sw, camber, fz, o.nominal_load) +
+                        noise.re * g(rng));
+      cols[3].push_back(10.0);
+    }
+  }
+  return data::FormatChannelCsv({"fz", "camber", "re", "speed"}, {"N", "deg", "mm", "m/s"}, cols);
+}
+
+}  // namespace
+
+Noise Noise::Scaled(double level) const {
+  Noise n = *this;
+  n.fz *= level;
+  n.fy *= level;
+  n.mx *= level;
+  n.axle_height *= level;
+  n.re *= level;
+  n.hysteresis *= level;
+  n.position_spread *= level;
+  return n;
+}
+
+const std::vector<std::string>& SupportedTypes() {
+  static const std::vector<std::string> types{"static_load", "rolling_radius"};
+  return types;
+}
+
+FileSet MakeCampaign(const Options& o) {
+  std::vector<std::string> types = o.experiments.empty() ? SupportedTypes() : o.experiments;
+  for (const std::string& t : types)
+    if (std::find(SupportedTypes().begin(), SupportedTypes().end(), t) == SupportedTypes().end())
+      throw std::invalid_argument("synth cannot write experiment type '" + t +
+                                  "' in this version (supported: static_load, rolling_radius)");
+  const auto want = [&](const std::string& t) {
+    return std::find(types.begin(), types.end(), t) != types.end();
+  };
+  const auto held = [&](const std::string& id) {
+    return std::find(o.holdout.begin(), o.holdout.end(), id) != o.holdout.end();
+  };
+  const Noise noise = Noise().Scaled(o.noise_level);
+  std::mt19937 rng(o.seed);
+  FileSet files;
+  std::ostringstream y;
+  y << "# Synthetic campaign written by mcswift synth (seed " << o.seed << ", noise level "
+    << Num(o.noise_level) << ").\n# The planted truth is in truth.json.\n";
+  y << "tire:\n  name: synthetic 120/70ZR17 front (seed " << o.seed << ")\n";
+  y << "  unloaded_radius: " << Num(o.truth[model::Idx(model::P::R0)]) << " m\n";
+  y << "  width: " << Num(o.width) << " m\n  pressure: 250 kPa\n";
+  y << "  nominal_load: " << Num(o.nominal_load) << " N\n";
+  y << "experiments:\n";
+  if (want("static_load")) {
+    for (char lc : o.load_cases) {
+      for (double c : o.cambers_deg) {
+        const std::string id = std::string("static_") + char(std::tolower(lc)) + "_" + Num(c);
+        const std::string path = "static/" + id + ".csv";
+        files[path] = StaticCsv(o, noise, lc, c * kDeg, rng);
+        y << "  - id: " << id << "\n    type: static_load\n    load_case: " << lc
+          << "\n    camber: " << Num(c) << " deg\n    data: " << path << "\n";
+        if (held(id)) y << "    holdout: true\n";
+      }
+    }
+  }
+  if (want("rolling_radius")) {
+    files["rolling/re.csv"] = RollingCsv(o, noise, rng);
+    y << "  - id: re_sweep\n    type: rolling_radius\n    data: rolling/re.csv\n";
+    if (held("re_sweep")) y << "    holdout: true\n";
+  }
+  files["campaign.yaml"] = y.str();
+
+  nlohmann::ordered_json truth;
+  truth["seed"] = o.seed;
+  truth["extensions"] = o.effects.Names();
+  nlohmann::ordered_json params;
+  for (std::size_t i = 0; i < model::kNumParams; ++i) {
+    const model::ParamSpec& s = model::kParamSpecs[i];
+    params[std::string(s.name)] = {{"value", o.truth[i]}, {"unit", std::string(s.unit)}};
+  }
+  truth["parameters"] = params;
+  truth["noise"] = {{"level", o.noise_level},       {"fz_N", noise.fz},
+                    {"fy_N", noise.fy},             {"mx_Nm", noise.mx},
+                    {"axle_height_m", noise.axle_height}, {"re_m", noise.re},
+                    {"hysteresis", noise.hysteresis}, {"position_spread", noise.position_spread}};
+  files["truth.json"] = truth.dump(2) + "\n";
+  return files;
+}
+
+}  // namespace mcswift::synth

@@ -1,0 +1,54 @@
+// Synthetic campaigns from known parameters (`mcswift synth`): the ground
+// truth every recovery test and the diagnosis are scored against. Seeded and
+// deterministic; realistic rig behaviour (loading loops with hysteresis,
+// three circumferential positions of slightly different stiffness, sensor
+// noise on forces and axle height).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "model/extensions.h"
+#include "model/params.h"
+
+namespace mcswift::synth {
+
+struct Noise {
+  double fz = 5.0;               // N (1 sigma)
+  double fy = 3.0;               // N
+  double mx = 0.3;               // Nm
+  double axle_height = 0.02e-3;  // m
+  double re = 0.1e-3;            // m
+  double hysteresis = 0.02;      // fraction of the force, +loading / -unloading
+  double position_spread = 0.015;  // relative stiffness difference between positions
+
+  Noise Scaled(double level) const;
+};
+
+struct Options {
+  model::ParamVector truth = model::DefaultParams();
+  model::ExtensionSet effects;           // planted mechanisms (default: none)
+  std::vector<std::string> experiments;  // types to write; empty = every supported type
+  std::uint32_t seed = 1;
+  double noise_level = 1.0;  // multiplies every entry of Noise
+  double nominal_load = 1300.0;
+  double width = 0.120;
+  std::vector<double> cambers_deg{0, 5, 10, 15, 30, 45};
+  std::vector<char> load_cases{'Z', 'R'};
+  // Experiments whose id is listed here get `holdout: true`.
+  std::vector<std::string> holdout;
+};
+
+// The experiment types synth can write in this version.
+const std::vector<std::string>& SupportedTypes();
+
+// Relative path -> file content. Nothing touches the disk here, so the caller
+// can write all of it or nothing.
+using FileSet = std::map<std::string, std::string>;
+
+// Throws std::invalid_argument for an unknown experiment type.
+FileSet MakeCampaign(const Options& options);
+
+}  // namespace mcswift::synth

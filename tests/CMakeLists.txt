@@ -1,0 +1,16 @@
+include(GoogleTest)
+
+function(mcswift_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main mcswift_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+mcswift_test(test_model mcswift::model Ceres::ceres)
+mcswift_test(test_data mcswift::data mcswift::synth)
+mcswift_test(test_fit mcswift::fit mcswift::synth)
+mcswift_test(test_reports mcswift::reports nlohmann_json::nlohmann_json)
+mcswift_test(test_cli mcswift::synth nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE MCSWIFT_BIN="$<TARGET_FILE:mcswift>")
+add_dependencies(test_cli mcswift)

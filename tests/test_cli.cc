@@ -1,0 +1,128 @@
+// The mcswift executable end to end, as a user runs it: exit statuses, the
+// files it writes (or does not write on bad input), and the issue's
+// acceptance run synth -> fit (mcswift and baseline).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace mcswift {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ScratchDir;
+using testing::WriteFile;
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+CliRun Mcswift(const std::string& args, const fs::path& dir) {
+  const std::string cmd = std::string(MCSWIFT_BIN) + " " + args + " >" + (dir / "stdout").string() +
+                          " 2>" + (dir / "stderr").string();
+  const int raw = std::system(cmd.c_str());
+  CliRun r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::stringstream o, e;
+  o << std::ifstream(dir / "stdout").rdbuf();
+  e << std::ifstream(dir / "stderr").rdbuf();
+  r.out = o.str();
+  r.err = e.str();
+  return r;
+}
+
+nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+double FyRms(const nlohmann::json& fit) {
+  double acc = 0;
+  int n = 0;
+  for (const auto& e : fit["experiments"])
+    for (const auto& c : e["channels"])
+      if (c["channel"] == "fy") acc += c["rms"].get<double>() * c["rms"].get<double>(), ++n;
+  return std::sqrt(acc / n);
+}
+
+TEST(Cli, SynthThenFitRecoversAndBaselineIsWorse) {
+  const fs::path d = ScratchDir("acc");
+  ASSERT_EQ(Mcswift("synth --effect cambered_carcass,elliptic_contour --seed 4 --out " +
+                        (d / "camp").string(), d).status, 0);
+  ASSERT_TRUE(fs::exists(d / "camp" / "truth.json"));
+  const CliRun fit = Mcswift("fit " + (d / "camp" / "campaign.yaml").string() +
+                              " --model mcswift --out " + (d / "full").string(), d);
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  EXPECT_NE(fit.out.find("c_y"), std::string::npos);
+  const CliRun base = Mcswift("fit " + (d / "camp" / "campaign.yaml").string() +
+                               " --model baseline --out " + (d / "base").string(), d);
+  ASSERT_EQ(base.status, 0) << base.err;
+  const nlohmann::json truth = ReadJson(d / "camp" / "truth.json");
+  const nlohmann::json full = ReadJson(d / "full" / "fit.json");
+  const nlohmann::json bl = ReadJson(d / "base" / "fit.json");
+  for (const char* name : {"c_y", "b_s", "c_s"}) {
+    const double v = full["parameters"][name]["value"], s = full["parameters"][name]["std"];
+    const double t = truth["parameters"][name]["value"];
+    EXPECT_LT(std::abs(v / t - 1), std::string(name) == "c_y" ? 0.03 : 0.10) << name;
+    EXPECT_LT(std::abs(v - t), 3 * s) << name;
+    EXPECT_TRUE(full["parameters"][name]["identified"].get<bool>());
+  }
+  EXPECT_FALSE(bl["parameters"]["b_s"]["identified"].get<bool>());
+  EXPECT_GT(FyRms(bl), 10 * FyRms(full));
+  EXPECT_EQ(full["model"].size(), 2u);
+  EXPECT_EQ(bl["model"].size(), 0u);
+  // The property file carries the fitted contour as fractions of WIDTH.
+  std::stringstream tir;
+  tir << std::ifstream(d / "full" / "tire.tir").rdbuf();
+  EXPECT_NE(tir.str().find("MC_CONTOUR_A"), std::string::npos);
+  EXPECT_NE(tir.str().find("[VERTICAL]"), std::string::npos);
+}
+
+TEST(Cli, BadInputExitsOneAndWritesNothing) {
+  const fs::path d = ScratchDir("bad");
+  const CliRun r = Mcswift("fit " + (d / "nope.yaml").string() + " --out " + (d / "out").string(), d);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("nope.yaml: campaign file not found"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "out"));
+
+  WriteFile(d / "c" / "campaign.yaml",
+            "tire:\n  name: t\n  nominal_load: 1300 N\nexperiments:\n"
+            "  - id: a\n    type: static_load\n    load_case: Z\n    camber: 5 deg\n    data: a.csv\n");
+  WriteFile(d / "c" / "a.csv", "fz[N],fy[N],axle_height[mm]\n100,-1,298\n200,nan,297\n300,-3,296\n");
+  const CliRun nan = Mcswift("fit " + (d / "c" / "campaign.yaml").string() + " --out " + (d / "o2").string(), d);
+  EXPECT_EQ(nan.status, 1);
+  EXPECT_NE(nan.err.find("a.csv:3: key 'fy': value 'nan'"), std::string::npos) << nan.err;
+  EXPECT_FALSE(fs::exists(d / "o2"));
+  const CliRun drop = Mcswift("--drop-bad-rows fit " + (d / "c" / "campaign.yaml").string() +
+                               " --out " + (d / "o3").string(), d);
+  EXPECT_EQ(drop.status, 0) << drop.err;
+  EXPECT_NE(drop.err.find("warning: dropped row"), std::string::npos);
+  EXPECT_TRUE(fs::exists(d / "o3" / "fit.json"));
+
+  const CliRun model = Mcswift("fit " + (d / "c" / "campaign.yaml").string() +
+                                " --model nonsense --out " + (d / "o4").string(), d);
+  EXPECT_EQ(model.status, 1);
+  EXPECT_NE(model.err.find("unknown model extension 'nonsense'"), std::string::npos);
+  EXPECT_FALSE(fs::exists(d / "o4"));
+}
+
+TEST(Cli, DemoRunsOnTheEmbeddedCampaign) {
+  const fs::path d = ScratchDir("demo");
+  const CliRun r = Mcswift("demo --out " + (d / "out").string(), d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("baseline (MF-Swift 6.0-like) vs mcswift"), std::string::npos);
+  for (const char* f : {"fit.json", "fit_baseline.json", "tire.tir"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  const nlohmann::json fit = ReadJson(d / "out" / "fit.json");
+  EXPECT_TRUE(fit["converged"].get<bool>());
+  EXPECT_LT(std::abs(fit["parameters"]["c_y"]["value"].get<double>() / 140e3 - 1), 0.03);
+}
+
+}  // namespace
+}  // namespace mcswift

@@ -1,0 +1,186 @@
+// Campaign and channel files: unit conversion, strictness, and messages that
+// name the file, line, key or column and the value.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "data/campaign.h"
+#include "data/channels.h"
+#include "data/error.h"
+#include "data/units.h"
+#include "test_util.h"
+
+namespace mcswift::data {
+namespace {
+
+using mcswift::testing::ScratchDir;
+using mcswift::testing::WriteFile;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+const char* kGoodCsv = "fz[kN],fy[N],axle_height[mm]\n1.0,-20,290.5\n2.0,-45,285.25\n";
+
+std::string Campaign(const std::string& experiment) {
+  return "tire:\n  name: t\n  unloaded_radius: 299 mm\n  width: 0.12 m\n  nominal_load: 1.3 kN\n"
+         "experiments:\n" + experiment;
+}
+
+const char* kStatic =
+    "  - id: z15\n    type: static_load\n    load_case: Z\n    camber: 15 deg\n    data: z.csv\n";
+
+// Loads a campaign with the given experiment text and CSV; returns the
+// InputError message, or "" on success.
+std::string Error(const std::string& yaml, const std::string& csv = kGoodCsv,
+                  ReadOptions opts = {}) {
+  const auto dir = ScratchDir("c");
+  WriteFile(dir / "campaign.yaml", yaml);
+  WriteFile(dir / "z.csv", csv);
+  try {
+    LoadCampaign((dir / "campaign.yaml").string(), opts);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void ExpectContains(const std::string& message, const std::string& part) {
+  EXPECT_NE(message.find(part), std::string::npos) << "message: " << message << "\nexpected: " << part;
+}
+
+TEST(Units, Quantities) {
+  EXPECT_DOUBLE_EQ(ParseQuantity("299 mm", Dimension::length), 0.299);
+  EXPECT_DOUBLE_EQ(ParseQuantity("1.3 kN", Dimension::force), 1300);
+  EXPECT_DOUBLE_EQ(ParseQuantity("15 deg", Dimension::angle), 15 * kDeg);
+  EXPECT_DOUBLE_EQ(ParseQuantity("250 kPa", Dimension::pressure), 250e3);
+  EXPECT_NEAR(ParseQuantity("50 km/h", Dimension::speed), 13.888888888888889, 1e-12);
+  EXPECT_DOUBLE_EQ(ParseQuantity("0.42", Dimension::length), 0.42);  // bare SI
+  EXPECT_THROW(ParseQuantity("3 furlong", Dimension::length), std::invalid_argument);
+  EXPECT_THROW(ParseQuantity("3 N", Dimension::length), std::invalid_argument);
+  EXPECT_THROW(ParseQuantity("abc", Dimension::length), std::invalid_argument);
+}
+
+TEST(Campaign, LoadsAndConverts) {
+  const auto dir = ScratchDir("ok");
+  WriteFile(dir / "campaign.yaml",
+            Campaign(std::string(kStatic) +
+                     "  - id: c10\n    type: static_load\n    load_case: C\n    camber: 10 deg\n"
+                     "    hub_rotation_height: 50 mm\n    data: z.csv\n    holdout: true\n"));
+  WriteFile(dir / "z.csv", kGoodCsv);
+  const data::Campaign c = LoadCampaign((dir / "campaign.yaml").string(), {});
+  EXPECT_DOUBLE_EQ(*c.tire.unloaded_radius, 0.299);
+  EXPECT_DOUBLE_EQ(c.tire.nominal_load, 1300);
+  ASSERT_EQ(c.experiments.size(), 2u);
+  const Experiment& e = c.experiments[0];
+  EXPECT_EQ(e.type, ExperimentType::static_load);
+  EXPECT_DOUBLE_EQ(e.Get("camber"), 15 * kDeg);
+  EXPECT_FALSE(e.holdout);
+  EXPECT_DOUBLE_EQ(e.channels.Get("fz")[1], 2000.0);
+  EXPECT_DOUBLE_EQ(e.channels.Get("axle_height")[0], 0.2905);
+  EXPECT_EQ(e.channels.lines[1], 3);
+  EXPECT_TRUE(c.experiments[1].holdout);
+  EXPECT_DOUBLE_EQ(c.experiments[1].Get("hub_rotation_height"), 0.05);
+}
+
+TEST(Campaign, MissingFile) {
+  try {
+    LoadCampaign("/nonexistent/campaign.yaml", {});
+    FAIL();
+  } catch (const InputError& e) {
+    ExpectContains(e.what(), "/nonexistent/campaign.yaml: campaign file not found");
+  }
+  ExpectContains(Error(Campaign("  - id: a\n    type: static_load\n    load_case: Z\n"
+                                "    camber: 0 deg\n    data: missing.csv\n")),
+                 "campaign.yaml:11: key 'data': value 'missing.csv': file not found");
+}
+
+TEST(Campaign, UnknownKeyNamesLine) {
+  ExpectContains(Error(Campaign(std::string(kStatic) + "    speeed: 3 m/s\n")),
+                 "campaign.yaml:12: key 'speeed': unknown key for a static_load experiment");
+  ExpectContains(Error("tire:\n  name: t\n  nominal_load: 1 kN\n  colour: red\nexperiments:\n" +
+                       std::string(kStatic)),
+                 "campaign.yaml:4: key 'tire.colour': unknown key");
+}
+
+TEST(Campaign, MissingRequiredKey) {
+  ExpectContains(Error(Campaign("  - id: a\n    type: static_load\n    camber: 0 deg\n"
+                                "    data: z.csv\n")),
+                 "key 'load_case': required key missing in experiment 'a'");
+  ExpectContains(Error(Campaign("  - id: c\n    type: static_load\n    load_case: C\n"
+                                "    camber: 5 deg\n    data: z.csv\n")),
+                 "key 'hub_rotation_height': load case C needs");
+}
+
+TEST(Campaign, UnknownUnitAndWrongDimension) {
+  ExpectContains(Error(Campaign("  - id: a\n    type: static_load\n    load_case: Z\n"
+                                "    camber: 15 grad\n    data: z.csv\n")),
+                 "campaign.yaml:10: key 'camber': value '15 grad': unknown unit 'grad'");
+  ExpectContains(Error(Campaign("  - id: a\n    type: static_load\n    load_case: Z\n"
+                                "    camber: 15 mm\n    data: z.csv\n")),
+                 "value '15 mm': unit 'mm' is a length, expected a angle");
+}
+
+TEST(Campaign, ImpossibleValues) {
+  ExpectContains(Error(Campaign("  - id: a\n    type: static_load\n    load_case: Z\n"
+                                "    camber: 95 deg\n    data: z.csv\n")),
+                 "key 'camber': value '95 deg': value out of the physical range");
+  ExpectContains(Error(Campaign("  - id: a\n    type: static_load\n    load_case: Q\n"
+                                "    camber: 5 deg\n    data: z.csv\n")),
+                 "campaign.yaml:9: key 'load_case': value 'Q': load case must be Z, R or C");
+  ExpectContains(Error("tire:\n  name: t\n  nominal_load: -5 N\nexperiments:\n" + std::string(kStatic)),
+                 "key 'tire.nominal_load': value '-5 N': value out of the physical range");
+}
+
+TEST(Campaign, DuplicatedIdAndUnknownType) {
+  ExpectContains(Error(Campaign(std::string(kStatic) + kStatic)),
+                 "key 'id': value 'z15': duplicated experiment id");
+  ExpectContains(Error(Campaign("  - id: a\n    type: flatplank\n")),
+                 "key 'type': value 'flatplank': unknown experiment type");
+}
+
+TEST(Channels, WrongDimensionInHeader) {
+  ExpectContains(Error(Campaign(kStatic), "fz[mm],fy[N],axle_height[mm]\n1,2,290\n"),
+                 "z.csv:1: key 'fz': value 'mm': unit is a length, channel 'fz' needs a force");
+}
+
+TEST(Channels, EmptyAndMalformed) {
+  ExpectContains(Error(Campaign(kStatic), ""), "z.csv: empty channel file");
+  ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N],axle_height[mm]\n"),
+                 "z.csv: channel file has no data rows");
+  ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N],axle_height[mm]\n1,2\n"),
+                 "z.csv:2: row has 2 values, header has 3");
+  ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N],axle_height[mm]\n1,x,290\n"),
+                 "z.csv:2: key 'fy': value 'x': not a number");
+  ExpectContains(Error(Campaign(kStatic), "fz,fy[N],axle_height[mm]\n1,2,290\n"),
+                 "key 'fz': column header must be name[unit]");
+  ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N]\n1,2\n"),
+                 "key 'axle_height|deflection': required channel missing");
+}
+
+TEST(Channels, BadRowsRejectedOrDropped) {
+  const std::string csv = "fz[N],fy[N],axle_height[mm]\n100,-2,290\n200,NaN,289\n300,-6,-5\n400,-8,287\n";
+  ExpectContains(Error(Campaign(kStatic), csv),
+                 "z.csv:3: key 'fy': value 'NaN': not a finite number (use --drop-bad-rows");
+  std::vector<std::string> warnings;
+  ReadOptions drop;
+  drop.drop_bad_rows = true;
+  drop.warn = [&](const std::string& w) { warnings.push_back(w); };
+  EXPECT_EQ(Error(Campaign(kStatic), csv, drop), "");
+  ASSERT_EQ(warnings.size(), 2u);
+  ExpectContains(warnings[0], "z.csv:3: key 'fy'");
+  ExpectContains(warnings[1], "z.csv:4: key 'axle_height': value '-5': outside the physical range");
+}
+
+TEST(Channels, FormatRoundTrips) {
+  const std::vector<double> v{0.1234567890123456, 0.2990000000000001, 1.299};
+  const std::string text = FormatChannelCsv({"axle_height", "fz"}, {"mm", "kN"}, {v, v});
+  const auto dir = ScratchDir("rt");
+  WriteFile(dir / "x.csv", text);
+  const ChannelTable t = ReadChannelCsv((dir / "x.csv").string(), {});
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    EXPECT_NEAR(t.Get("axle_height")[i], v[i], 1e-15 * std::abs(v[i]));
+    EXPECT_NEAR(t.Get("fz")[i], v[i], 1e-15 * std::abs(v[i]));
+  }
+}
+
+}  // namespace
+}  // namespace mcswift::data

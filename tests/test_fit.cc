@@ -1,0 +1,267 @@
+// The static identification: gradient checks of every residual functor,
+// recovery of planted parameters from synthetic campaigns, honest
+// uncertainties, identifiability and non-convergence as a result.
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "data/campaign.h"
+#include "fit/measurements.h"
+#include "fit/residuals.h"
+#include "fit/static_fit.h"
+#include "test_util.h"
+
+namespace mcswift::fit {
+namespace {
+
+using model::Idx;
+using model::P;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Measurements Load(const std::string& path) {
+  return FromCampaign(data::LoadCampaign(path, {}));
+}
+
+model::ParamVector Perturbed(std::uint32_t seed, double fraction) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-fraction, fraction);
+  model::ParamVector x = model::DefaultParams();
+  for (std::size_t i = 0; i < model::kNumParams; ++i)
+    if (i != Idx(P::R0)) x[i] *= 1.0 + u(rng);
+  return x;
+}
+
+double ChannelRms(const FitResult& r, const std::string& channel) {
+  double acc = 0;
+  int n = 0;
+  for (const ExperimentScore& e : r.experiments)
+    for (const ChannelScore& c : e.channels)
+      if (c.channel == channel && e.fitted) acc += c.rms * c.rms * c.n, n += c.n;
+  return std::sqrt(acc / n);
+}
+
+TEST(GradientChecker, EveryResidualFunctor) {
+  const model::ParamVector x = Perturbed(3, 0.1);
+  std::array<double, kPositionBlock> e{0.01, -0.02, 0, 0, 0};
+  // GradientChecker differentiates by Ridders' extrapolation; its default
+  // initial step (1e-2 relative) straddles the no-tension kink of the radial
+  // law for small deflections, so start it at 1e-4.
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 1e-4;
+  // Its own verdict divides by the larger entry, which flags round-off on
+  // entries that are zero by construction; compare each column scaled by its
+  // parameter's magnitude instead (residuals are normalised, so an entry is
+  // the residual change per relative parameter change).
+  const auto check = [&](const ceres::CostFunction& cf, std::vector<const double*> params) {
+    ceres::GradientChecker checker(&cf, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+    ceres::GradientChecker::ProbeResults results;
+    checker.Probe(params.data(), 1e-6, &results);
+    ASSERT_TRUE(results.return_value);
+    for (std::size_t b = 0; b < params.size(); ++b) {
+      const Eigen::MatrixXd& ja = results.jacobians[b];
+      const Eigen::MatrixXd& jn = results.numeric_jacobians[b];
+      for (Eigen::Index i = 0; i < ja.rows(); ++i)
+        for (Eigen::Index j = 0; j < ja.cols(); ++j) {
+          const double scale = std::max(std::abs(params[b][j]), 1e-2);
+          EXPECT_NEAR(ja(i, j) * scale, jn(i, j) * scale, 1e-7 + 1e-6 * std::abs(jn(i, j) * scale))
+              << "block " << b << " residual " << i << " parameter " << j;
+        }
+    }
+  };
+  for (const model::ExtensionSet& ext :
+       {model::ExtensionSet::Baseline(), model::ExtensionSet::All()}) {
+    const model::Switches sw = model::Switches::From(ext);
+    for (model::LoadCase lc : {model::LoadCase::Z, model::LoadCase::R, model::LoadCase::C}) {
+      for (double camber_deg : {0.0, 17.0, 44.0}) {
+        StaticSample s;
+        s.load_case = lc;
+        s.camber = camber_deg * kDeg;
+        s.hub_height = 0.05;
+        s.axle_height_or_deflection = lc == model::LoadCase::C ? 0.24 : 0.2 + 0.06 * std::cos(s.camber);
+        s.fz = 1500;
+        s.fy = -80;
+        s.has_mx = true;
+        s.mx = 5;
+        s.position = 1;
+        std::unique_ptr<ceres::CostFunction> cf(StaticLoadResidual::Create(s, sw, {}, 3));
+        check(*cf, {x.data(), e.data()});
+      }
+    }
+    RollingSample rs{1700.0, 33 * kDeg, 0.29};
+    std::unique_ptr<ceres::CostFunction> cf(RollingRadiusResidual::Create(rs, sw, {}, 1300.0));
+    check(*cf, {x.data()});
+  }
+}
+
+TEST(Residuals, NonFiniteIsRejected) {
+  model::ParamVector x = model::DefaultParams();
+  x[Idx(P::c_s)] = std::nan("");
+  StaticSample s;
+  s.camber = 10 * kDeg;
+  s.axle_height_or_deflection = 0.28;
+  StaticLoadResidual f(s, model::Switches::From(model::ExtensionSet::All()), {}, 1);
+  std::array<double, kPositionBlock> e{};
+  double r[3];
+  EXPECT_FALSE(f(x.data(), e.data(), r));
+}
+
+// The issue's acceptance case: both mechanisms planted at the default noise,
+// fitted from a perturbed start with the full model. The tolerance that
+// matters is the one derived from the noise: every identified parameter lies
+// within 3 of its own standard deviations of the truth (the stds come from the
+// covariance scaled by the residual variance). The 3 % / 10 % bounds of the
+// issue are checked as well.
+TEST(Recovery, FullModelRecoversPlantedParameters) {
+  for (std::uint32_t seed : {11u, 12u, 13u}) {
+    synth::Options o;
+    o.effects = model::ExtensionSet::All();
+    o.seed = seed;
+    const Measurements m = Load(testing::WriteSynth(o, "s" + std::to_string(seed)));
+    FitOptions f;
+    f.model = model::ExtensionSet::All();
+    f.start = Perturbed(seed, 0.25);
+    const FitResult r = FitStatic(m, f);
+    ASSERT_TRUE(r.usable) << r.message;
+    EXPECT_TRUE(r.converged) << r.message;
+    const auto rel = [&](P p) { return std::abs(r.value[Idx(p)] / o.truth[Idx(p)] - 1.0); };
+    EXPECT_LT(rel(P::c_y), 0.03);
+    EXPECT_LT(rel(P::b_s), 0.10);
+    EXPECT_LT(rel(P::c_s), 0.10);
+    for (std::size_t i = 0; i < model::kNumParams; ++i) {
+      if (i == Idx(P::R0)) {
+        EXPECT_FALSE(r.identified[i]);  // held at the campaign's unloaded radius
+        continue;
+      }
+      ASSERT_TRUE(r.identified[i]) << model::kParamSpecs[i].name;
+      EXPECT_LT(std::abs(r.value[i] - o.truth[i]), 3.0 * r.std[i])
+          << model::kParamSpecs[i].name << " seed " << seed << ": " << r.value[i] << " +- "
+          << r.std[i] << " truth " << o.truth[i];
+    }
+    // The planted circumferential spread (+-1.5 %) is recovered.
+    ASSERT_EQ(r.position_factors.size(), 3u);
+    EXPECT_NEAR(r.position_factors[0], 0.985, 0.002);
+    EXPECT_NEAR(r.position_factors[2], 1.015, 0.002);
+  }
+}
+
+// Fitting the same data with the baseline leaves the non-lagging lateral
+// force unexplained: its Fy residual is far above the full model's.
+TEST(Recovery, BaselineLeavesLargeFyResidual) {
+  synth::Options o;
+  o.effects = model::ExtensionSet::All();
+  o.seed = 21;
+  const Measurements m = Load(testing::WriteSynth(o, "c"));
+  FitOptions f;
+  f.model = model::ExtensionSet::All();
+  const FitResult full = FitStatic(m, f);
+  f.model = model::ExtensionSet::Baseline();
+  const FitResult base = FitStatic(m, f);
+  ASSERT_TRUE(full.usable && base.usable);
+  const double fy_full = ChannelRms(full, "fy"), fy_base = ChannelRms(base, "fy");
+  // Full model: Fy residual at the planted noise + hysteresis level (< 15 N).
+  EXPECT_LT(fy_full, 15.0);
+  EXPECT_GT(fy_base, 10.0 * fy_full);
+  EXPECT_GT(base.nrmse, 5.0 * full.nrmse);
+  // The baseline has no contour: b_s, c_s are not identified, not invented.
+  EXPECT_FALSE(base.identified[Idx(P::b_s)]);
+  EXPECT_FALSE(base.identified[Idx(P::c_s)]);
+  EXPECT_FALSE(base.free[Idx(P::b_s)]);
+}
+
+// Standard deviations are the noise's: doubling the noise doubles them.
+TEST(Uncertainty, StdScalesWithNoise) {
+  std::array<double, 2> sd{};
+  for (int k = 0; k < 2; ++k) {
+    synth::Options o;
+    o.effects = model::ExtensionSet::All();
+    o.seed = 31;
+    o.noise_level = 1.0 + k;
+    const FitResult r = FitStatic(Load(testing::WriteSynth(o, "n" + std::to_string(k))), {});
+    sd[k] = r.std[Idx(P::c_y)];
+  }
+  EXPECT_GT(sd[1] / sd[0], 1.6);
+  EXPECT_LT(sd[1] / sd[0], 2.5);
+}
+
+// Parameters no experiment can see are held and marked, never invented.
+TEST(Identifiability, WithoutRollingRadiusTheReffLawIsNotIdentified) {
+  synth::Options o;
+  o.effects = model::ExtensionSet::All();
+  o.experiments = {"static_load"};
+  const FitResult r = FitStatic(Load(testing::WriteSynth(o, "s")), {});
+  ASSERT_TRUE(r.usable);
+  for (P p : {P::BREFF, P::DREFF, P::FREFF}) {
+    EXPECT_FALSE(r.identified[Idx(p)]);
+    EXPECT_TRUE(std::isnan(r.std[Idx(p)]));
+    EXPECT_EQ(r.value[Idx(p)], model::Spec(p).default_value);
+  }
+  EXPECT_TRUE(r.identified[Idx(P::c_y)]);
+}
+
+TEST(Identifiability, R0WhenAsked) {
+  synth::Options o;
+  o.effects = model::ExtensionSet::All();
+  o.truth[Idx(P::R0)] = 0.301;
+  o.seed = 5;
+  Measurements m = Load(testing::WriteSynth(o, "r"));
+  m.unloaded_radius = 0.295;  // a poor tape measurement
+  FitOptions f;
+  f.also_free = {P::R0};
+  const FitResult r = FitStatic(m, f);
+  ASSERT_TRUE(r.identified[Idx(P::R0)]);
+  EXPECT_LT(std::abs(r.value[Idx(P::R0)] - 0.301), 3 * r.std[Idx(P::R0)]);
+  EXPECT_LT(r.std[Idx(P::R0)], 1e-4);
+}
+
+// Holdout experiments are scored but never fitted.
+TEST(Holdout, ScoredNotFitted) {
+  synth::Options o;
+  o.effects = model::ExtensionSet::All();
+  o.holdout = {"static_z_30"};
+  const FitResult r = FitStatic(Load(testing::WriteSynth(o, "h")), {});
+  bool seen = false;
+  for (const ExperimentScore& e : r.experiments)
+    if (e.id == "static_z_30") {
+      seen = true;
+      EXPECT_TRUE(e.holdout);
+      EXPECT_FALSE(e.fitted);
+      EXPECT_LT(e.nrmse, 0.05);  // predicts the unseen camber
+    }
+  EXPECT_TRUE(seen);
+}
+
+// A fit that runs out of iterations is a result, not an exception.
+TEST(NonConvergence, IsReportedNotThrown) {
+  synth::Options o;
+  o.effects = model::ExtensionSet::All();
+  const Measurements m = Load(testing::WriteSynth(o, "x"));
+  FitOptions f;
+  f.max_iterations = 1;
+  f.start = Perturbed(99, 0.6);
+  FitResult r;
+  EXPECT_NO_THROW(r = FitStatic(m, f));
+  EXPECT_FALSE(r.converged);
+  EXPECT_FALSE(r.message.empty());
+}
+
+TEST(Robust, HuberLossSurvivesOutliers) {
+  synth::Options o;
+  o.effects = model::ExtensionSet::All();
+  o.seed = 8;
+  Measurements m = Load(testing::WriteSynth(o, "o"));
+  // Spike 2 % of the lateral force samples by 300 N (a sensor glitch).
+  std::mt19937 rng(1);
+  for (ExperimentData& e : m.experiments)
+    for (StaticSample& s : e.static_samples)
+      if (rng() % 50 == 0) s.fy += 300.0;
+  FitOptions f;
+  f.loss = Loss::huber;
+  const FitResult r = FitStatic(m, f);
+  EXPECT_LT(std::abs(r.value[Idx(P::c_y)] / 140e3 - 1.0), 0.03);
+}
+
+}  // namespace
+}  // namespace mcswift::fit

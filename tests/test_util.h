@@ -1,0 +1,36 @@
+// Helpers shared by the tests: scratch folders and synthetic campaigns on disk.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "synth/synth.h"
+
+namespace mcswift::testing {
+
+inline std::filesystem::path ScratchDir(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::filesystem::path p = std::filesystem::temp_directory_path() / "mcswift-tests" /
+                            (std::string(info->test_suite_name()) + "." + info->name() + "." + name);
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+inline void WriteFile(const std::filesystem::path& p, const std::string& content) {
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << content;
+}
+
+// Writes a synthetic campaign and returns the path of its campaign.yaml.
+inline std::string WriteSynth(const synth::Options& o, const std::string& name) {
+  const std::filesystem::path dir = ScratchDir(name);
+  for (const auto& [rel, content] : synth::MakeCampaign(o)) WriteFile(dir / rel, content);
+  return (dir / "campaign.yaml").string();
+}
+
+}  // namespace mcswift::testing
