@@ -114,9 +114,20 @@ Solved SolveOnce(const Measurements& m, const FitOptions& o, const model::Switch
   so.function_tolerance = 1e-10;
   so.parameter_tolerance = 1e-10;
   so.gradient_tolerance = 1e-12;
-  so.minimizer_progress_to_stdout = false;
-  so.logging_type = o.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
-  if (o.verbose) so.minimizer_progress_to_stdout = true;
+  so.logging_type = ceres::SILENT;
+  // Solver progress goes through the caller's progress sink (stderr in the
+  // command line), never to stdout where the results are printed.
+  struct Progress final : ceres::IterationCallback {
+    const std::function<void(const std::string&)>* sink;
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+      (*sink)("  iteration " + std::to_string(it.iteration) + ": cost " + std::to_string(it.cost) +
+              ", |gradient| " + std::to_string(it.gradient_max_norm) + ", step " +
+              std::to_string(it.step_norm));
+      return ceres::SOLVER_CONTINUE;
+    }
+  } progress;
+  progress.sink = &o.progress;
+  if (o.verbose && o.progress) so.callbacks.push_back(&progress);
   ceres::Solve(so, problem, &out.summary);
   return out;
 }

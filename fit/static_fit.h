@@ -29,7 +29,7 @@ struct FitOptions {
   int max_iterations = 200;
   int threads = 1;
   std::function<void(const std::string&)> progress;  // one line per step, may be empty
-  bool verbose = false;                              // Ceres iteration log to stderr
+  bool verbose = false;  // also report every solver iteration through `progress`
 };
 
 struct ChannelScore {

@@ -1,0 +1,225 @@
+#include "reports/results.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace mcswift::reports {
+
+namespace {
+
+using model::Idx;
+using model::kNumParams;
+using model::P;
+
+nlohmann::ordered_json NumOrNull(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return v;
+}
+
+std::string Fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// How a parameter is shown to an engineer: scale and unit.
+struct Display {
+  double factor;
+  const char* unit;
+  int digits;
+};
+Display DisplayOf(P p) {
+  switch (p) {
+    case P::R0:
+    case P::b_s:
+    case P::c_s: return {1e3, "mm", 2};
+    case P::c_z0:
+    case P::c_y: return {1e-3, "N/mm", 2};
+    case P::c_z1: return {1e-6, "N/mm^2", 4};
+    default: return {1.0, "-", 4};
+  }
+}
+
+}  // namespace
+
+std::string ShortestNumber(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+double QFz2FromCz1(double c_z1, double r0, double fz0) { return c_z1 * r0 * r0 / fz0; }
+double Cz1FromQFz2(double q_fz2, double r0, double fz0) { return q_fz2 * fz0 / (r0 * r0); }
+double ContourFraction(double semi_axis, double width) { return semi_axis / width; }
+double SemiAxisFromFraction(double fraction, double width) { return fraction * width; }
+
+std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
+  nlohmann::ordered_json j;
+  j["campaign"] = info.campaign_file;
+  j["tire"] = info.tire_name;
+  j["model"] = r.model.Names();
+  j["converged"] = r.converged;
+  j["usable"] = r.usable;
+  j["message"] = r.message;
+  j["cost"] = {{"initial", r.initial_cost}, {"final", r.final_cost}};
+  j["iterations"] = r.iterations;
+  j["residuals"] = r.num_residuals;
+  j["sigma_scale"] = NumOrNull(r.sigma_scale);
+  j["channel_sigma"] = {{"fz_N", r.scales.fz}, {"fy_N", r.scales.fy}, {"mx_Nm", r.scales.mx},
+                        {"re_m", r.scales.re}};
+  nlohmann::ordered_json params;
+  for (std::size_t i = 0; i < kNumParams; ++i) {
+    const model::ParamSpec& s = model::kParamSpecs[i];
+    params[std::string(s.name)] = {{"value", r.value[i]},
+                                   {"std", NumOrNull(r.std[i])},
+                                   {"unit", std::string(s.unit)},
+                                   {"key", std::string(s.key)},
+                                   {"identified", r.identified[i]},
+                                   {"free", r.free[i]}};
+  }
+  j["parameters"] = params;
+  nlohmann::ordered_json pos = nlohmann::ordered_json::array();
+  for (std::size_t q = 0; q < r.position_factors.size(); ++q)
+    pos.push_back({{"position", q < r.position_values.size() ? r.position_values[q] : 0.0},
+                   {"stiffness_factor", r.position_factors[q]}});
+  j["circumferential_positions"] = pos;
+  struct Corr {
+    std::string a, b;
+    double rho;
+  };
+  std::vector<Corr> corr;
+  for (std::size_t a = 0; a < kNumParams; ++a)
+    for (std::size_t b = a + 1; b < kNumParams; ++b)
+      if (std::isfinite(r.correlation(a, b)))
+        corr.push_back({std::string(model::kParamSpecs[a].name),
+                        std::string(model::kParamSpecs[b].name), r.correlation(a, b)});
+  std::sort(corr.begin(), corr.end(),
+            [](const Corr& x, const Corr& y) { return std::abs(x.rho) > std::abs(y.rho); });
+  nlohmann::ordered_json cj = nlohmann::ordered_json::array();
+  for (const Corr& c : corr) cj.push_back({{"a", c.a}, {"b", c.b}, {"r", c.rho}});
+  j["correlations"] = cj;
+  nlohmann::ordered_json ex = nlohmann::ordered_json::array();
+  for (const fit::ExperimentScore& e : r.experiments) {
+    nlohmann::ordered_json o{{"id", e.id},         {"type", e.type},
+                             {"rms", NumOrNull(e.rms)}, {"rms_unit", e.rms_unit},
+                             {"nrmse", NumOrNull(e.nrmse)}, {"n", e.n},
+                             {"holdout", e.holdout}, {"fitted", e.fitted}};
+    if (!e.note.empty()) o["note"] = e.note;
+    nlohmann::ordered_json ch = nlohmann::ordered_json::array();
+    for (const fit::ChannelScore& c : e.channels)
+      ch.push_back({{"channel", c.channel}, {"rms", c.rms}, {"nrmse", NumOrNull(c.nrmse)}, {"n", c.n}});
+    o["channels"] = ch;
+    ex.push_back(o);
+  }
+  j["experiments"] = ex;
+  j["nrmse"] = NumOrNull(r.nrmse);
+  return j.dump(2) + "\n";
+}
+
+std::string TirFile(const fit::FitResult& r, const RunInfo& info) {
+  const auto v = [&](P p) { return r.value[Idx(p)]; };
+  const bool contour = r.model.Has(model::Extension::elliptic_contour);
+  const double width = info.width > 0 ? info.width : 0.0;
+  std::ostringstream o;
+  const auto key = [&](const std::string& k, const std::string& value, const std::string& what) {
+    std::string line = k;
+    line.resize(std::max<std::size_t>(line.size(), 25), ' ');
+    line += "= " + value;
+    line.resize(std::max<std::size_t>(line.size(), 50), ' ');
+    o << line << "$" << what << "\n";
+  };
+  const auto num = [](double x) { return ShortestNumber(x); };
+  o << "!:FILE_TYPE:          TIR_FILE\n";
+  o << "! Written by mcswift " MCSWIFT_VERSION " from campaign '" << info.campaign_file << "'\n";
+  o << "! Tire: " << info.tire_name << "\n";
+  std::string names;
+  for (const std::string& n : r.model.Names()) names += (names.empty() ? "" : ",") + n;
+  o << "! Model: " << (names.empty() ? "baseline (MF-Swift 6.0-like)" : names)
+    << (r.converged ? "" : "  [FIT DID NOT CONVERGE]") << "\n";
+  o << "! Fitted and identified here:";
+  for (std::size_t i = 0; i < kNumParams; ++i)
+    if (r.identified[i]) o << " " << model::kParamSpecs[i].name;
+  o << "\n$----------------------------------------------------------------units\n[MDI_HEADER]\n";
+  key("FILE_TYPE", "'tir'", "");
+  key("FILE_VERSION", "3.0", "");
+  key("FILE_FORMAT", "'ASCII'", "");
+  o << "[UNITS]\n";
+  key("LENGTH", "'meter'", "");
+  key("FORCE", "'newton'", "");
+  key("ANGLE", "'radians'", "");
+  key("MASS", "'kg'", "");
+  key("TIME", "'second'", "");
+  o << "[MODEL]\n";
+  key("FITTYP", "62", "Magic Formula 6.2 / MF-Swift 6.2");
+  o << "$-----------------------------------------------------------dimensions\n[DIMENSION]\n";
+  key("UNLOADED_RADIUS", num(v(P::R0)), "Free tyre radius");
+  if (width > 0) key("WIDTH", num(width), "Nominal section width of the tyre");
+  o << "$-------------------------------------------------------------vertical\n[VERTICAL]\n";
+  key("FNOMIN", num(info.nominal_load), "Nominal wheel load");
+  key("VERTICAL_STIFFNESS", num(v(P::c_z0)), "Tyre vertical stiffness (radial law, linear term)");
+  key("Q_FZ2", num(QFz2FromCz1(v(P::c_z1), v(P::R0), info.nominal_load)),
+      "Quadratic term in load vs. deflection");
+  key("BREFF", num(v(P::BREFF)), "Low load stiffness of effective rolling radius");
+  key("DREFF", num(v(P::DREFF)), "Peak value of effective rolling radius");
+  key("FREFF", num(v(P::FREFF)), "High load stiffness of effective rolling radius");
+  if (contour && width > 0) {
+    key("MC_CONTOUR_A", num(ContourFraction(v(P::b_s), width)),
+        "Motorcycle contour ellipse, axial semi-axis / WIDTH");
+    key("MC_CONTOUR_B", num(ContourFraction(v(P::c_s), width)),
+        "Motorcycle contour ellipse, radial semi-axis / WIDTH");
+  } else {
+    key("MC_CONTOUR_A", "0", "No contour (flat cross-section)");
+    key("MC_CONTOUR_B", "0", "No contour (flat cross-section)");
+  }
+  o << "$-----------------------------------------------------------structural\n[STRUCTURAL]\n";
+  key("LATERAL_STIFFNESS", num(v(P::c_y)), "Tyre (axial carcass) lateral stiffness");
+  if (contour && width <= 0) {
+    o << "[MC_EXTENSIONS]\n";
+    key("MC_B_S", num(v(P::b_s)), "Contour ellipse axial semi-axis [m] (no WIDTH given)");
+    key("MC_C_S", num(v(P::c_s)), "Contour ellipse radial semi-axis [m] (no WIDTH given)");
+  }
+  return o.str();
+}
+
+std::string Summary(const fit::FitResult& r, const RunInfo& info) {
+  std::ostringstream o;
+  std::string names;
+  for (const std::string& n : r.model.Names()) names += (names.empty() ? "" : ", ") + n;
+  o << "mcswift fit: " << info.tire_name << "\n";
+  o << "model: " << (names.empty() ? "baseline (MF-Swift 6.0-like)" : names) << "\n";
+  o << "solver: " << (r.converged ? "converged" : "NOT converged") << " after " << r.iterations
+    << " iterations (" << r.message << ")\n\n";
+  o << "parameter        value          std   unit     status\n";
+  for (std::size_t i = 0; i < kNumParams; ++i) {
+    const model::ParamSpec& s = model::kParamSpecs[i];
+    const Display d = DisplayOf(static_cast<P>(i));
+    char line[160];
+    std::snprintf(line, sizeof line, "%-10s %11s %12s   %-8s %s\n", std::string(s.name).c_str(),
+                  Fixed(r.value[i] * d.factor, d.digits).c_str(),
+                  r.identified[i] ? Fixed(r.std[i] * d.factor, d.digits + 1).c_str() : "-",
+                  d.unit,
+                  r.identified[i] ? "identified"
+                                  : (r.free[i] ? "free, not identifiable" : "held (not identifiable here)"));
+    o << line;
+  }
+  o << "\nexperiment            type            n      rms        nrmse\n";
+  for (const fit::ExperimentScore& e : r.experiments) {
+    char line[200];
+    std::snprintf(line, sizeof line, "%-20s %-15s %4d %10s %-2s %8s %s\n", e.id.c_str(),
+                  e.type.c_str(), e.n,
+                  e.rms_unit == "m" ? Fixed(e.rms * 1e3, 3).c_str() : Fixed(e.rms, 2).c_str(),
+                  e.rms_unit == "m" ? "mm" : e.rms_unit.c_str(), Fixed(e.nrmse, 4).c_str(),
+                  e.note.c_str());
+    o << line;
+  }
+  o << "\nmean nrmse over fitted experiments: " << Fixed(r.nrmse, 4) << "\n";
+  return o.str();
+}
+
+}  // namespace mcswift::reports
