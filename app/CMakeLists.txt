@@ -15,5 +15,5 @@ add_custom_command(OUTPUT ${DEMO_CC}
 
 add_executable(mcswift main.cc ${DEMO_CC})
 target_link_libraries(mcswift PRIVATE mcswift::fit mcswift::synth mcswift::reports mcswift::data
-  CLI11::CLI11)
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(mcswift PRIVATE -Wall -Wextra)

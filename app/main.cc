@@ -2,6 +2,7 @@
 // user would; all physics and fitting live in them.
 #include <CLI/CLI.hpp>
 #include <glog/logging.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -16,6 +17,7 @@
 
 #include "data/campaign.h"
 #include "data/error.h"
+#include "data/tir.h"
 #include "fit/measurements.h"
 #include "fit/static_fit.h"
 #include "model/extensions.h"
@@ -140,7 +142,7 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
   const FitRun run = RunFit(campaign, o);
   if (out.empty()) out = DefaultOut(campaign.tire.name);
   WriteAll(out, {{"fit.json", reports::FitJson(run.result, run.info)},
-                 {"tire.tir", reports::TirFile(run.result, run.info)}});
+                 {"tire.tir", reports::TirFile(run.result, run.info, campaign.tire.base_property_file)}});
   std::cout << reports::Summary(run.result, run.info) << "results written to " << out << "/\n";
   return 0;
 }
@@ -215,6 +217,83 @@ int CmdSynth(const std::string& effects, const std::string& experiments, unsigne
   return 0;
 }
 
+// `mcswift tir check FILE`: parse, validate, list unknown keys.
+int CmdTirCheck(const std::string& path) {
+  const data::TirFile tir = data::TirFile::Read(path);
+  const std::vector<std::string> problems = data::CheckTir(tir);
+  for (const std::string& p : problems) std::cerr << "mcswift: error: " << p << "\n";
+  const std::vector<std::string> unknown = tir.UnknownKeys();
+  std::cout << path << ": " << tir.lines().size() << " lines, "
+            << (problems.empty() ? "valid" : std::to_string(problems.size()) + " problem(s)") << "\n";
+  if (!unknown.empty()) {
+    std::cout << unknown.size() << " key(s) kept as text (no unit conversion known to mcswift):";
+    for (const std::string& k : unknown) std::cout << " " << k;
+    std::cout << "\n";
+  }
+  return problems.empty() ? 0 : 1;
+}
+
+// `mcswift tir merge BASE FIT --out FILE`: fitted keys replace, all else untouched.
+int CmdTirMerge(const std::string& base, const std::string& fit_path, const std::string& out) {
+  fit::FitResult r;
+  reports::RunInfo info;
+  const std::string ext = fs::path(fit_path).extension().string();
+  if (ext == ".json") {
+    std::ifstream in(fit_path);
+    if (!in) throw UserError(fit_path + ": cannot open fit result");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+      std::string names;
+      for (const auto& n : j.at("model")) names += (names.empty() ? "" : ",") + n.get<std::string>();
+      r.model = names.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(names);
+      r.converged = j.value("converged", false);
+      info.campaign_file = j.value("campaign", std::string());
+      info.tire_name = j.value("tire", std::string());
+      r.value = model::DefaultParams();
+      for (std::size_t i = 0; i < model::kNumParams; ++i) {
+        const std::string name(model::kParamSpecs[i].name);
+        if (!j.at("parameters").contains(name)) continue;
+        const auto& p = j["parameters"][name];
+        r.value[i] = p.at("value").get<double>();
+        r.identified[i] = p.value("identified", false);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw UserError(fit_path + ": not a fit.json: " + e.what());
+    }
+  } else {
+    // A property file as the fit: its values for the keys mcswift fits.
+    const data::TirFile src = data::TirFile::Read(fit_path);
+    r.model = model::ExtensionSet::All();
+    r.value = model::DefaultParams();
+    const auto take = [&](model::P p, const char* section, const char* key) {
+      if (const auto v = src.Si(section, key)) r.value[model::Idx(p)] = *v, r.identified[model::Idx(p)] = true;
+    };
+    take(model::P::R0, "DIMENSION", "UNLOADED_RADIUS");
+    take(model::P::c_z0, "VERTICAL", "VERTICAL_STIFFNESS");
+    take(model::P::c_y, "STRUCTURAL", "LATERAL_STIFFNESS");
+    take(model::P::BREFF, "VERTICAL", "BREFF");
+    take(model::P::DREFF, "VERTICAL", "DREFF");
+    take(model::P::FREFF, "VERTICAL", "FREFF");
+    const double fz0 = src.Si("VERTICAL", "FNOMIN").value_or(0), w = src.Si("DIMENSION", "WIDTH").value_or(0);
+    if (const auto q = src.Si("VERTICAL", "Q_FZ2"); q && fz0 > 0)
+      r.value[model::Idx(model::P::c_z1)] = reports::Cz1FromQFz2(*q, r.value[model::Idx(model::P::R0)], fz0),
+      r.identified[model::Idx(model::P::c_z1)] = true;
+    if (const auto a = src.Si("VERTICAL", "MC_CONTOUR_A"); a && w > 0)
+      r.value[model::Idx(model::P::b_s)] = reports::SemiAxisFromFraction(*a, w), r.identified[model::Idx(model::P::b_s)] = true;
+    if (const auto b = src.Si("VERTICAL", "MC_CONTOUR_B"); b && w > 0)
+      r.value[model::Idx(model::P::c_s)] = reports::SemiAxisFromFraction(*b, w), r.identified[model::Idx(model::P::c_s)] = true;
+    info.campaign_file = fit_path;
+    r.converged = true;
+  }
+  if (!fs::exists(base)) throw UserError(base + ": property file not found");
+  const std::string text = reports::TirFile(r, info, base);
+  const fs::path dst(out);
+  WriteAll(dst.parent_path().empty() ? fs::path(".") : dst.parent_path(), {{dst.filename().string(), text}});
+  std::cerr << "merged " << fit_path << " into " << base << " -> " << out << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -255,6 +334,16 @@ int main(int argc, char** argv) {
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = 2;  // Ceres' own messages only as errors; fits report through results
+  auto* tirc = app.add_subcommand("tir", "property-file tools");
+  tirc->require_subcommand(1);
+  std::string tir_file, tir_base, tir_fit, tir_out;
+  auto* check = tirc->add_subcommand("check", "parse, validate, report unknown keys");
+  check->add_option("file", tir_file, "property file")->required();
+  auto* merge = tirc->add_subcommand("merge", "fitted keys replace, all else untouched");
+  merge->add_option("base", tir_base, "base property file")->required();
+  merge->add_option("fit", tir_fit, "fit.json or a .tir with the fitted values")->required();
+  merge->add_option("--out", tir_out, "merged property file")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -263,6 +352,8 @@ int main(int argc, char** argv) {
   try {
     if (*demo) return CmdDemo(out, common);
     if (*fitc) return CmdFit(campaign, model_text, out, free_text, fixed_text, loss, common);
+    if (*check) return CmdTirCheck(tir_file);
+    if (*merge) return CmdTirMerge(tir_base, tir_fit, tir_out);
     if (*syn) return CmdSynth(effects, experiments, seed, noise, sets, holdout, format, out);
   } catch (const data::InputError& e) {
     std::cerr << "mcswift: error: " << e.what() << "\n";

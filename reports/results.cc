@@ -1,5 +1,7 @@
 #include "reports/results.h"
 
+#include "data/tir.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -122,69 +124,73 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
   return j.dump(2) + "\n";
 }
 
-std::string TirFile(const fit::FitResult& r, const RunInfo& info) {
+std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::string& base_path) {
   const auto v = [&](P p) { return r.value[Idx(p)]; };
   const bool contour = r.model.Has(model::Extension::elliptic_contour);
-  const double width = info.width > 0 ? info.width : 0.0;
-  std::ostringstream o;
-  const auto key = [&](const std::string& k, const std::string& value, const std::string& what) {
-    std::string line = k;
-    line.resize(std::max<std::size_t>(line.size(), 25), ' ');
-    line += "= " + value;
-    line.resize(std::max<std::size_t>(line.size(), 50), ' ');
-    o << line << "$" << what << "\n";
-  };
-  const auto num = [](double x) { return ShortestNumber(x); };
-  o << "!:FILE_TYPE:          TIR_FILE\n";
-  o << "! Written by mcswift " MCSWIFT_VERSION " from campaign '" << info.campaign_file << "'\n";
-  o << "! Tire: " << info.tire_name << "\n";
   std::string names;
   for (const std::string& n : r.model.Names()) names += (names.empty() ? "" : ",") + n;
-  o << "! Model: " << (names.empty() ? "baseline (MF-Swift 6.0-like)" : names)
-    << (r.converged ? "" : "  [FIT DID NOT CONVERGE]") << "\n";
-  o << "! Fitted and identified here:";
+  std::ostringstream prov;
+  prov << "! mcswift " MCSWIFT_VERSION ": campaign '" << info.campaign_file << "', tire '"
+       << info.tire_name << "', model " << (names.empty() ? "baseline (MF-Swift 6.0-like)" : names)
+       << (r.converged ? "" : " [FIT DID NOT CONVERGE]") << "; identified:";
   for (std::size_t i = 0; i < kNumParams; ++i)
-    if (r.identified[i]) o << " " << model::kParamSpecs[i].name;
-  o << "\n$----------------------------------------------------------------units\n[MDI_HEADER]\n";
-  key("FILE_TYPE", "'tir'", "");
-  key("FILE_VERSION", "3.0", "");
-  key("FILE_FORMAT", "'ASCII'", "");
-  o << "[UNITS]\n";
-  key("LENGTH", "'meter'", "");
-  key("FORCE", "'newton'", "");
-  key("ANGLE", "'radians'", "");
-  key("MASS", "'kg'", "");
-  key("TIME", "'second'", "");
-  o << "[MODEL]\n";
-  key("FITTYP", "62", "Magic Formula 6.2 / MF-Swift 6.2");
-  o << "$-----------------------------------------------------------dimensions\n[DIMENSION]\n";
-  key("UNLOADED_RADIUS", num(v(P::R0)), "Free tyre radius");
-  if (width > 0) key("WIDTH", num(width), "Nominal section width of the tyre");
-  o << "$-------------------------------------------------------------vertical\n[VERTICAL]\n";
-  key("FNOMIN", num(info.nominal_load), "Nominal wheel load");
-  key("VERTICAL_STIFFNESS", num(v(P::c_z0)), "Tyre vertical stiffness (radial law, linear term)");
-  key("Q_FZ2", num(QFz2FromCz1(v(P::c_z1), v(P::R0), info.nominal_load)),
-      "Quadratic term in load vs. deflection");
-  key("BREFF", num(v(P::BREFF)), "Low load stiffness of effective rolling radius");
-  key("DREFF", num(v(P::DREFF)), "Peak value of effective rolling radius");
-  key("FREFF", num(v(P::FREFF)), "High load stiffness of effective rolling radius");
-  if (contour && width > 0) {
-    key("MC_CONTOUR_A", num(ContourFraction(v(P::b_s), width)),
-        "Motorcycle contour ellipse, axial semi-axis / WIDTH");
-    key("MC_CONTOUR_B", num(ContourFraction(v(P::c_s), width)),
-        "Motorcycle contour ellipse, radial semi-axis / WIDTH");
+    if (r.identified[i]) prov << " " << model::kParamSpecs[i].name;
+
+  const bool merge = !base_path.empty();
+  data::TirFile tir = merge ? data::TirFile::Read(base_path)
+                            : data::TirFile::Parse(
+                                  "!:FILE_TYPE:          TIR_FILE\n" + prov.str() +
+                                      "\n$---------------------------------------------------------header\n"
+                                      "[MDI_HEADER]\nFILE_TYPE                = 'tir'\n"
+                                      "FILE_VERSION             = 3.0\nFILE_FORMAT              = 'ASCII'\n"
+                                      "$----------------------------------------------------------units\n"
+                                      "[UNITS]\nLENGTH                   = 'meter'\n"
+                                      "FORCE                    = 'newton'\nANGLE                    = 'radians'\n"
+                                      "MASS                     = 'kg'\nTIME                     = 'second'\n"
+                                      "$----------------------------------------------------------model\n"
+                                      "[MODEL]\nFITTYP                   = 62"
+                                      "                       $Magic Formula 6.2 / MF-Swift 6.2\n"
+                                      "$-----------------------------------------------------dimensions\n[DIMENSION]\n"
+                                      "$-------------------------------------------------------vertical\n[VERTICAL]\n"
+                                      "$-----------------------------------------------------structural\n[STRUCTURAL]\n",
+                                  "tire.tir");
+  // In a merge only what this fit identified replaces the base values;
+  // a fresh file carries every value the model uses.
+  const auto wanted = [&](P p) { return !merge || r.identified[Idx(p)]; };
+  double fz0 = info.nominal_load, width = info.width;
+  if (merge) {
+    fz0 = tir.Si("VERTICAL", "FNOMIN").value_or(fz0);
+    width = tir.Si("DIMENSION", "WIDTH").value_or(width);
   } else {
-    key("MC_CONTOUR_A", "0", "No contour (flat cross-section)");
-    key("MC_CONTOUR_B", "0", "No contour (flat cross-section)");
+    tir.SetSi("VERTICAL", "FNOMIN", fz0, "Nominal wheel load");
   }
-  o << "$-----------------------------------------------------------structural\n[STRUCTURAL]\n";
-  key("LATERAL_STIFFNESS", num(v(P::c_y)), "Tyre (axial carcass) lateral stiffness");
-  if (contour && width <= 0) {
-    o << "[MC_EXTENSIONS]\n";
-    key("MC_B_S", num(v(P::b_s)), "Contour ellipse axial semi-axis [m] (no WIDTH given)");
-    key("MC_C_S", num(v(P::c_s)), "Contour ellipse radial semi-axis [m] (no WIDTH given)");
+  if (wanted(P::R0)) tir.SetSi("DIMENSION", "UNLOADED_RADIUS", v(P::R0), "Free tyre radius");
+  if (!merge && width > 0) tir.SetSi("DIMENSION", "WIDTH", width, "Nominal section width of the tyre");
+  if (wanted(P::c_z0))
+    tir.SetSi("VERTICAL", "VERTICAL_STIFFNESS", v(P::c_z0), "Tyre vertical stiffness (radial law, linear term)");
+  if (wanted(P::c_z1))
+    tir.SetSi("VERTICAL", "Q_FZ2", QFz2FromCz1(v(P::c_z1), v(P::R0), fz0), "Quadratic term in load vs. deflection");
+  if (wanted(P::BREFF)) tir.SetSi("VERTICAL", "BREFF", v(P::BREFF), "Low load stiffness of effective rolling radius");
+  if (wanted(P::DREFF)) tir.SetSi("VERTICAL", "DREFF", v(P::DREFF), "Peak value of effective rolling radius");
+  if (wanted(P::FREFF)) tir.SetSi("VERTICAL", "FREFF", v(P::FREFF), "High load stiffness of effective rolling radius");
+  if (contour && width > 0) {
+    if (wanted(P::b_s))
+      tir.SetSi("VERTICAL", "MC_CONTOUR_A", ContourFraction(v(P::b_s), width),
+                "Motorcycle contour ellipse, axial semi-axis / WIDTH");
+    if (wanted(P::c_s))
+      tir.SetSi("VERTICAL", "MC_CONTOUR_B", ContourFraction(v(P::c_s), width),
+                "Motorcycle contour ellipse, radial semi-axis / WIDTH");
+  } else if (contour) {
+    if (wanted(P::b_s)) tir.SetSi("MC_EXTENSIONS", "MC_B_S", v(P::b_s), "Contour ellipse axial semi-axis [m] (no WIDTH)");
+    if (wanted(P::c_s)) tir.SetSi("MC_EXTENSIONS", "MC_C_S", v(P::c_s), "Contour ellipse radial semi-axis [m] (no WIDTH)");
+  } else if (!merge) {
+    tir.SetSi("VERTICAL", "MC_CONTOUR_A", 0.0, "No contour (flat cross-section)");
+    tir.SetSi("VERTICAL", "MC_CONTOUR_B", 0.0, "No contour (flat cross-section)");
   }
-  return o.str();
+  if (wanted(P::c_y))
+    tir.SetSi("STRUCTURAL", "LATERAL_STIFFNESS", v(P::c_y), "Tyre (axial carcass) lateral stiffness");
+  if (merge) tir.AppendComment(prov.str());
+  return tir.Serialize();
 }
 
 std::string Summary(const fit::FitResult& r, const RunInfo& info) {

@@ -17,7 +17,10 @@ struct RunInfo {
 };
 
 std::string FitJson(const fit::FitResult& r, const RunInfo& info);
-std::string TirFile(const fit::FitResult& r, const RunInfo& info);
+// A fresh property file, or, with base_path, the base file with the
+// identified values replaced in place and everything else byte for byte.
+std::string TirFile(const fit::FitResult& r, const RunInfo& info,
+                    const std::string& base_path = "");
 std::string Summary(const fit::FitResult& r, const RunInfo& info);
 
 // Shortest decimal text that parses back to the same double.

@@ -126,3 +126,50 @@ TEST(Cli, DemoRunsOnTheEmbeddedCampaign) {
 
 }  // namespace
 }  // namespace mcswift
+
+namespace mcswift {
+namespace {
+
+TEST(Cli, TirCheckAndMergeAndBaseFile) {
+  const fs::path d = ScratchDir("tir");
+  const std::string base =
+      "[UNITS]\nLENGTH='mm'\nFORCE='newton'\n[DIMENSION]\nUNLOADED_RADIUS=299 $radius\nWIDTH=120\n"
+      "[VERTICAL]\nFNOMIN=1300\nVERTICAL_STIFFNESS=150 $N/mm in this file\n[VENDOR]\nX='y'\n";
+  WriteFile(d / "base.tir", base);
+  WriteFile(d / "bad.tir", "[VERTICAL]\nFNOMIN=-1\n");
+  EXPECT_EQ(Mcswift("tir check " + (d / "base.tir").string(), d).status, 0);
+  const CliRun bad = Mcswift("tir check " + (d / "bad.tir").string(), d);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("bad.tir:2: key 'FNOMIN': value '-1': must be positive"), std::string::npos);
+
+  // A campaign with a base property file: tire.tir is the base with the
+  // identified keys replaced in the file's own units.
+  ASSERT_EQ(Mcswift("synth --effect mcswift --seed 9 --out " + (d / "c").string(), d).status, 0);
+  std::stringstream y;
+  y << std::ifstream(d / "c" / "campaign.yaml").rdbuf();
+  std::string yaml = y.str();
+  yaml.insert(yaml.find("experiments:"), "  base_property_file: ../base.tir\n");
+  WriteFile(d / "c" / "campaign.yaml", yaml);
+  const CliRun fit = Mcswift("fit " + (d / "c" / "campaign.yaml").string() + " --out " + (d / "o").string(), d);
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  std::stringstream t;
+  t << std::ifstream(d / "o" / "tire.tir").rdbuf();
+  const std::string tir = t.str();
+  EXPECT_EQ(tir.rfind("[UNITS]\nLENGTH='mm'\nFORCE='newton'\n[DIMENSION]\nUNLOADED_RADIUS=299 $radius\n", 0), 0u) << tir;
+  const auto at = tir.find("VERTICAL_STIFFNESS=");
+  ASSERT_NE(at, std::string::npos) << tir;
+  EXPECT_NEAR(std::stod(tir.substr(at + 19)), 163.0, 1.6) << tir;  // written in N/mm, as the file is
+  EXPECT_NE(tir.find("[VENDOR]\nX='y'\n"), std::string::npos);
+
+  // mcswift tir merge with the fit.json gives the same file.
+  const CliRun merge = Mcswift("tir merge " + (d / "base.tir").string() + " " + (d / "o" / "fit.json").string() +
+                                   " --out " + (d / "merged.tir").string(), d);
+  ASSERT_EQ(merge.status, 0) << merge.err;
+  std::stringstream m;
+  m << std::ifstream(d / "merged.tir").rdbuf();
+  const std::string merged = m.str();
+  EXPECT_EQ(merged.substr(0, merged.rfind("! mcswift")), tir.substr(0, tir.rfind("! mcswift")));
+}
+
+}  // namespace
+}  // namespace mcswift

@@ -1,0 +1,371 @@
+#include "data/tir.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "data/error.h"
+#include "data/units.h"
+
+namespace mcswift::data {
+
+namespace {
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+bool Space(char c) { return c == ' ' || c == '\t'; }
+
+std::string Unquote(std::string v) {
+  if (v.size() >= 2 && (v.front() == '\'' || v.front() == '"') && v.back() == v.front())
+    return v.substr(1, v.size() - 2);
+  return v;
+}
+
+// Dimension of a key as exponents of length, force, angle, mass, time,
+// pressure. Only keys whose numbers mcswift reads or writes are listed; the
+// rest are kept as text.
+struct Dim {
+  int L = 0, F = 0, A = 0, M = 0, T = 0, P = 0;
+};
+const std::map<std::string, Dim>& KeyDims() {
+  static const std::map<std::string, Dim> dims{
+      {"UNLOADED_RADIUS", {1}}, {"WIDTH", {1}}, {"ASPECT_RATIO", {}}, {"RIM_RADIUS", {1}},
+      {"RIM_WIDTH", {1}}, {"FNOMIN", {0, 1}}, {"FZMIN", {0, 1}}, {"FZMAX", {0, 1}},
+      {"VERTICAL_STIFFNESS", {-1, 1}}, {"VERTICAL_DAMPING", {-1, 1, 0, 0, 1}},
+      {"LATERAL_STIFFNESS", {-1, 1}}, {"LONGITUDINAL_STIFFNESS", {-1, 1}},
+      {"Q_FZ2", {}}, {"Q_FZ1", {}}, {"BREFF", {}}, {"DREFF", {}}, {"FREFF", {}},
+      {"Q_RE0", {}}, {"Q_V1", {}}, {"Q_V2", {}}, {"MC_CONTOUR_A", {}}, {"MC_CONTOUR_B", {}},
+      {"NOMPRES", {0, 0, 0, 0, 0, 1}}, {"INFLPRES", {0, 0, 0, 0, 0, 1}},
+      {"PRESMIN", {0, 0, 0, 0, 0, 1}}, {"PRESMAX", {0, 0, 0, 0, 0, 1}},
+      {"MASS", {0, 0, 0, 1}}, {"BELT_MASS", {0, 0, 0, 1}}, {"IXX", {2, 0, 0, 1}},
+      {"IYY", {2, 0, 0, 1}}, {"BELT_IXX", {2, 0, 0, 1}}, {"BELT_IYY", {2, 0, 0, 1}},
+      {"FREQ_LONG", {}}, {"FREQ_LAT", {}}, {"FREQ_YAW", {}}, {"FREQ_WINDUP", {}},
+      {"DAMP_LONG", {}}, {"DAMP_LAT", {}}, {"DAMP_YAW", {}}, {"DAMP_WINDUP", {}},
+      {"DAMP_RESIDUAL", {}}, {"DAMP_VLOW", {}}, {"Q_RA1", {}}, {"Q_RA2", {}}, {"Q_RB1", {}},
+      {"Q_RB2", {}}, {"ELLIPS_SHIFT", {}}, {"ELLIPS_LENGTH", {}}, {"ELLIPS_HEIGHT", {}},
+      {"ELLIPS_ORDER", {}}, {"ELLIPS_MAX_STEP", {1}}, {"ELLIPS_NWIDTH", {}},
+      {"ELLIPS_NLENGTH", {}}, {"PTY1", {}}, {"PTY2", {}}, {"FITTYP", {}},
+      {"KPUMIN", {}}, {"KPUMAX", {}}, {"ALPMIN", {0, 0, 1}}, {"ALPMAX", {0, 0, 1}},
+      {"CAMMIN", {0, 0, 1}}, {"CAMMAX", {0, 0, 1}}, {"VXLOW", {1, 0, 0, 0, -1}},
+      {"LONGVL", {1, 0, 0, 0, -1}}};
+  return dims;
+}
+
+std::optional<double> UnitFactor(const std::string& quantity, const std::string& unit_text) {
+  const std::string u = Lower(Unquote(unit_text));
+  static const std::map<std::string, std::map<std::string, double>> table{
+      {"LENGTH", {{"meter", 1}, {"metre", 1}, {"m", 1}, {"mm", 1e-3}, {"millimeter", 1e-3},
+                  {"millimetre", 1e-3}, {"cm", 1e-2}, {"centimeter", 1e-2}, {"km", 1e3},
+                  {"inch", 0.0254}, {"in", 0.0254}, {"foot", 0.3048}}},
+      {"FORCE", {{"newton", 1}, {"n", 1}, {"kn", 1e3}, {"kilonewton", 1e3}, {"lbf", 4.4482216152605},
+                 {"pound_force", 4.4482216152605}}},
+      {"ANGLE", {{"radians", 1}, {"radian", 1}, {"rad", 1}, {"degrees", 3.14159265358979323846 / 180},
+                 {"degree", 3.14159265358979323846 / 180}, {"deg", 3.14159265358979323846 / 180}}},
+      {"MASS", {{"kg", 1}, {"kilogram", 1}, {"gram", 1e-3}, {"g", 1e-3}, {"pound_mass", 0.45359237}}},
+      {"TIME", {{"second", 1}, {"sec", 1}, {"s", 1}, {"millisecond", 1e-3}, {"ms", 1e-3}}},
+      {"PRESSURE", {{"pascal", 1}, {"pa", 1}, {"kpa", 1e3}, {"bar", 1e5}, {"mpa", 1e6},
+                    {"psi", 6894.757293168}}},
+  };
+  auto q = table.find(quantity);
+  if (q == table.end()) return std::nullopt;
+  auto f = q->second.find(u);
+  if (f == q->second.end()) return std::nullopt;
+  return f->second;
+}
+
+std::string Shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// The shortest decimal text in the file's units that reads back to exactly
+// the SI value (e.g. 0.301 m in a millimetre file is "301", not
+// "300.99999999999994"); the shortest round-trip text of si/factor otherwise.
+std::string FileText(double si, double factor) {
+  if (factor == 1.0) return Shortest(si);
+  char buf[64];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, si / factor);
+    const std::optional<double> back = ParseNumber(buf);
+    if (back && *back * factor == si) return buf;
+  }
+  return Shortest(si / factor);
+}
+
+}  // namespace
+
+TirFile TirFile::Parse(const std::string& text, const std::string& path) {
+  TirFile f;
+  f.path_ = path;
+  std::string section;
+  std::set<std::string> seen;  // "SECTION/KEY"
+  std::size_t pos = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    TirLine l;
+    l.line_no = ++line_no;
+    if (nl == std::string::npos) {
+      l.raw = text.substr(pos);
+      pos = text.size();
+    } else {
+      l.raw = text.substr(pos, nl - pos);
+      l.eol = "\n";
+      pos = nl + 1;
+    }
+    if (!l.raw.empty() && l.raw.back() == '\r') {
+      l.raw.pop_back();
+      l.eol = "\r" + l.eol;
+    }
+    std::size_t b = 0;
+    while (b < l.raw.size() && Space(l.raw[b])) ++b;
+    if (b == l.raw.size()) {
+      l.kind = TirLine::Kind::blank;
+    } else if (l.raw[b] == '$' || l.raw[b] == '!' || l.raw[b] == '#') {
+      l.kind = TirLine::Kind::comment;
+    } else if (l.raw[b] == '[') {
+      const std::size_t close = l.raw.find(']', b);
+      if (close == std::string::npos)
+        Fail(path, l.line_no, "", l.raw, "unterminated section header");
+      section = Upper(l.raw.substr(b + 1, close - b - 1));
+      l.kind = TirLine::Kind::section;
+      l.section = section;
+    } else {
+      // KEY = value [$ comment]; '$' or '!' inside quotes is not a comment.
+      const std::size_t eq = l.raw.find('=', b);
+      if (eq == std::string::npos)
+        Fail(path, l.line_no, "", l.raw, "line without '=' outside a comment");
+      std::size_t ke = eq;
+      while (ke > b && Space(l.raw[ke - 1])) --ke;
+      l.key = Upper(l.raw.substr(b, ke - b));
+      if (l.key.empty()) Fail(path, l.line_no, "", l.raw, "entry without a key");
+      std::size_t vb = eq + 1;
+      while (vb < l.raw.size() && Space(l.raw[vb])) ++vb;
+      std::size_t ve = vb;
+      char quote = 0;
+      while (ve < l.raw.size()) {
+        const char c = l.raw[ve];
+        if (quote) {
+          if (c == quote) quote = 0;
+        } else if (c == '\'' || c == '"') {
+          quote = c;
+        } else if (c == '$' || c == '!') {
+          break;
+        }
+        ++ve;
+      }
+      while (ve > vb && Space(l.raw[ve - 1])) --ve;
+      l.kind = TirLine::Kind::entry;
+      l.section = section;
+      l.value_begin = vb;
+      l.value_end = ve;
+      if (!seen.insert(section + "/" + l.key).second)
+        Fail(path, l.line_no, l.key, "", "key appears twice in section [" + section + "]");
+      const std::string value = l.raw.substr(vb, ve - vb);
+      if (section != "UNITS" && section != "MDI_HEADER" && KeyDims().count(l.key) &&
+          !value.empty() && !ParseNumber(value))
+        Fail(path, l.line_no, l.key, value, "not a number");
+    }
+    f.lines_.push_back(std::move(l));
+  }
+  // Units must be known for the conversions to be right.
+  for (const TirLine& l : f.lines_)
+    if (l.kind == TirLine::Kind::entry && l.section == "UNITS" &&
+        !UnitFactor(l.key, l.raw.substr(l.value_begin, l.value_end - l.value_begin)) &&
+        (l.key == "LENGTH" || l.key == "FORCE" || l.key == "ANGLE" || l.key == "MASS" ||
+         l.key == "TIME" || l.key == "PRESSURE"))
+      Fail(path, l.line_no, l.key, l.raw.substr(l.value_begin, l.value_end - l.value_begin),
+           "unknown unit in [UNITS]");
+  return f;
+}
+
+TirFile TirFile::Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, 0, "", "", "cannot open property file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return Parse(ss.str(), path);
+}
+
+std::string TirFile::Serialize() const {
+  std::string out;
+  for (const TirLine& l : lines_) out += l.raw + l.eol;
+  return out;
+}
+
+int TirFile::Find(const std::string& section, const std::string& key) const {
+  const std::string s = Upper(section), k = Upper(key);
+  for (std::size_t i = 0; i < lines_.size(); ++i)
+    if (lines_[i].kind == TirLine::Kind::entry && lines_[i].section == s && lines_[i].key == k)
+      return static_cast<int>(i);
+  return -1;
+}
+
+bool TirFile::Has(const std::string& section, const std::string& key) const {
+  return Find(section, key) >= 0;
+}
+
+std::optional<std::string> TirFile::Text(const std::string& section, const std::string& key) const {
+  const int i = Find(section, key);
+  if (i < 0) return std::nullopt;
+  const TirLine& l = lines_[static_cast<std::size_t>(i)];
+  return l.raw.substr(l.value_begin, l.value_end - l.value_begin);
+}
+
+double TirFile::ToSiFactor(const std::string& key) const {
+  auto it = KeyDims().find(Upper(key));
+  if (it == KeyDims().end()) return 1.0;
+  const Dim d = it->second;
+  const auto unit = [&](const char* q) {
+    const std::optional<std::string> t = Text("UNITS", q);
+    if (!t) return 1.0;  // MF default: SI
+    return UnitFactor(q, *t).value_or(1.0);
+  };
+  return std::pow(unit("LENGTH"), d.L) * std::pow(unit("FORCE"), d.F) *
+         std::pow(unit("ANGLE"), d.A) * std::pow(unit("MASS"), d.M) *
+         std::pow(unit("TIME"), d.T) * std::pow(unit("PRESSURE"), d.P);
+}
+
+std::optional<double> TirFile::Si(const std::string& section, const std::string& key) const {
+  const std::optional<std::string> t = Text(section, key);
+  if (!t) return std::nullopt;
+  const std::optional<double> v = ParseNumber(*t);
+  if (!v) return std::nullopt;
+  return *v * ToSiFactor(key);
+}
+
+std::string TirFile::DefaultEol() const {
+  for (const TirLine& l : lines_)
+    if (!l.eol.empty()) return l.eol;
+  return "\n";
+}
+
+void TirFile::SetSi(const std::string& section, const std::string& key, double si,
+                    const std::string& comment) {
+  const double factor = ToSiFactor(key);
+  const double in_file = si / factor;
+  const int i = Find(section, key);
+  if (i >= 0) {
+    TirLine& l = lines_[static_cast<std::size_t>(i)];
+    const std::string old = l.raw.substr(l.value_begin, l.value_end - l.value_begin);
+    const std::optional<double> v = ParseNumber(old);
+    if (v && (*v == in_file || *v * factor == si)) return;  // unchanged: the line keeps its bytes
+    const std::string text = FileText(si, factor);
+    // Keep a trailing comment where it was when the new text fits in the
+    // value's field plus the blanks after it.
+    std::size_t field_end = l.value_end;
+    while (field_end < l.raw.size() && Space(l.raw[field_end])) ++field_end;
+    const bool has_tail = field_end < l.raw.size();
+    std::string replacement = text;
+    if (has_tail) {
+      const std::size_t width = field_end - l.value_begin;
+      if (replacement.size() + 1 <= width) replacement.resize(width, ' ');
+      else replacement += ' ';
+    }
+    l.raw = l.raw.substr(0, l.value_begin) + replacement + l.raw.substr(has_tail ? field_end : l.value_end);
+    l.value_end = l.value_begin + text.size();
+    return;
+  }
+  // Append after the last line of the section, creating it if needed.
+  const std::string s = Upper(section);
+  int last = -1;
+  bool in = false;
+  for (std::size_t k = 0; k < lines_.size(); ++k) {
+    if (lines_[k].kind == TirLine::Kind::section) in = lines_[k].section == s;
+    if (in && lines_[k].kind != TirLine::Kind::blank) last = static_cast<int>(k);
+  }
+  const std::string eol = DefaultEol();
+  if (last < 0) {
+    if (!lines_.empty() && lines_.back().eol.empty()) lines_.back().eol = eol;
+    TirLine h;
+    h.kind = TirLine::Kind::section;
+    h.raw = "[" + s + "]";
+    h.eol = eol;
+    h.section = s;
+    lines_.push_back(h);
+    last = static_cast<int>(lines_.size()) - 1;
+  }
+  TirLine e;
+  e.kind = TirLine::Kind::entry;
+  e.section = s;
+  e.key = Upper(key);
+  std::string head = Upper(key);
+  head.resize(std::max<std::size_t>(head.size(), 25), ' ');
+  head += "= ";
+  e.value_begin = head.size();
+  const std::string text = FileText(si, factor);
+  e.value_end = e.value_begin + text.size();
+  e.raw = head + text;
+  if (!comment.empty()) {
+    e.raw.resize(std::max<std::size_t>(e.raw.size() + 1, 50), ' ');
+    e.raw += "$" + comment;
+  }
+  e.eol = eol;
+  if (lines_[static_cast<std::size_t>(last)].eol.empty()) lines_[static_cast<std::size_t>(last)].eol = eol;
+  lines_.insert(lines_.begin() + last + 1, e);
+}
+
+void TirFile::AppendComment(const std::string& text) {
+  const std::string eol = DefaultEol();
+  if (!lines_.empty() && lines_.back().eol.empty()) lines_.back().eol = eol;
+  TirLine c;
+  c.kind = TirLine::Kind::comment;
+  c.raw = text;
+  c.eol = eol;
+  lines_.push_back(c);
+}
+
+std::vector<std::string> TirFile::UnknownKeys() const {
+  std::vector<std::string> out;
+  for (const TirLine& l : lines_)
+    if (l.kind == TirLine::Kind::entry && l.section != "UNITS" && l.section != "MDI_HEADER" &&
+        !KeyDims().count(l.key))
+      out.push_back("[" + l.section + "] " + l.key);
+  return out;
+}
+
+std::vector<std::string> CheckTir(const TirFile& tir) {
+  std::vector<std::string> problems;
+  const auto line_of = [&](const std::string& key) {
+    for (const TirLine& l : tir.lines())
+      if (l.kind == TirLine::Kind::entry && l.key == key) return l.line_no;
+    return 0;
+  };
+  for (const char* key : {"UNLOADED_RADIUS", "WIDTH", "FNOMIN", "VERTICAL_STIFFNESS",
+                          "LATERAL_STIFFNESS", "LONGITUDINAL_STIFFNESS", "BELT_MASS"}) {
+    for (const TirLine& l : tir.lines()) {
+      if (l.kind != TirLine::Kind::entry || l.key != key) continue;
+      const std::optional<double> v = tir.Si(l.section, l.key);
+      if (v && !(*v > 0))
+        problems.push_back(Where(tir.path(), l.line_no, key, *tir.Text(l.section, l.key),
+                                 "must be positive"));
+    }
+  }
+  const std::optional<double> lo = tir.Si("VERTICAL", "FZMIN"), hi = tir.Si("VERTICAL", "FZMAX");
+  if (lo && hi && !(*lo < *hi))
+    problems.push_back(Where(tir.path(), line_of("FZMAX"), "FZMAX", *tir.Text("VERTICAL", "FZMAX"),
+                             "FZMIN must be below FZMAX"));
+  for (const char* key : {"MC_CONTOUR_A", "MC_CONTOUR_B"}) {
+    const std::optional<double> v = tir.Si("VERTICAL", key);
+    if (v && (*v < 0 || *v > 5))
+      problems.push_back(Where(tir.path(), line_of(key), key, *tir.Text("VERTICAL", key),
+                               "contour semi-axis fraction of WIDTH outside 0..5"));
+  }
+  return problems;
+}
+
+}  // namespace mcswift::data
