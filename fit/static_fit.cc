@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 #include <numeric>
 
@@ -273,27 +274,24 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
     if (pass == 0) res.initial_cost = solved.summary.initial_cost;
     if (!solved.summary.IsSolutionUsable()) break;
     if (pass == 0) {
-      const std::vector<ExperimentScore> sc = Score(m, x, o.model, factors());
-      std::vector<double> sz, sy, smx, sre;
-      for (const ExperimentScore& e : sc) {
+      // Pooled residual RMS per channel over the fitted experiments.
+      std::map<std::string, std::pair<double, int>> sum;  // channel -> (sum of squares, n)
+      for (const ExperimentScore& e : Score(m, x, o.model, factors())) {
         if (!e.fitted) continue;
         for (const ChannelScore& c : e.channels) {
-          const double v = c.rms * c.rms * c.n;
-          if (c.channel == "fz") sz.push_back(v), sz.push_back(c.n);
-          if (c.channel == "fy") sy.push_back(v), sy.push_back(c.n);
-          if (c.channel == "mx") smx.push_back(v), smx.push_back(c.n);
-          if (c.channel == "re") sre.push_back(v), sre.push_back(c.n);
+          sum[c.channel].first += c.rms * c.rms * c.n;
+          sum[c.channel].second += c.n;
         }
       }
-      auto pooled = [](const std::vector<double>& a, double fallback, double floor) {
-        double ss = 0, n = 0;
-        for (std::size_t i = 0; i + 1 < a.size(); i += 2) ss += a[i], n += a[i + 1];
-        return n > 0 ? std::max(std::sqrt(ss / n), floor) : fallback;
+      const auto pooled = [&](const char* channel, double fallback, double floor) {
+        const auto it = sum.find(channel);
+        if (it == sum.end() || it->second.second == 0) return fallback;
+        return std::max(std::sqrt(it->second.first / it->second.second), floor);
       };
-      w.fz = pooled(sz, w.fz, 1e-3);
-      w.fy = pooled(sy, w.fy, 1e-3);
-      w.mx = pooled(smx, w.mx, 1e-5);
-      w.re = pooled(sre, w.re, 1e-8);
+      w.fz = pooled("fz", w.fz, 1e-3);
+      w.fy = pooled("fy", w.fy, 1e-3);
+      w.mx = pooled("mx", w.mx, 1e-5);
+      w.re = pooled("re", w.re, 1e-8);
     }
   }
   const ceres::Solver::Summary& sum = solved.summary;
