@@ -263,26 +263,10 @@ int CmdTirMerge(const std::string& base, const std::string& fit_path, const std:
     }
   } else {
     // A property file as the fit: its values for the keys mcswift fits.
-    const data::TirFile src = data::TirFile::Read(fit_path);
+    const reports::TirParams src = reports::ParamsFromTir(data::TirFile::Read(fit_path));
     r.model = model::ExtensionSet::All();
-    r.value = model::DefaultParams();
-    const auto take = [&](model::P p, const char* section, const char* key) {
-      if (const auto v = src.Si(section, key)) r.value[model::Idx(p)] = *v, r.identified[model::Idx(p)] = true;
-    };
-    take(model::P::R0, "DIMENSION", "UNLOADED_RADIUS");
-    take(model::P::c_z0, "VERTICAL", "VERTICAL_STIFFNESS");
-    take(model::P::c_y, "STRUCTURAL", "LATERAL_STIFFNESS");
-    take(model::P::BREFF, "VERTICAL", "BREFF");
-    take(model::P::DREFF, "VERTICAL", "DREFF");
-    take(model::P::FREFF, "VERTICAL", "FREFF");
-    const double fz0 = src.Si("VERTICAL", "FNOMIN").value_or(0), w = src.Si("DIMENSION", "WIDTH").value_or(0);
-    if (const auto q = src.Si("VERTICAL", "Q_FZ2"); q && fz0 > 0)
-      r.value[model::Idx(model::P::c_z1)] = reports::Cz1FromQFz2(*q, r.value[model::Idx(model::P::R0)], fz0),
-      r.identified[model::Idx(model::P::c_z1)] = true;
-    if (const auto a = src.Si("VERTICAL", "MC_CONTOUR_A"); a && w > 0)
-      r.value[model::Idx(model::P::b_s)] = reports::SemiAxisFromFraction(*a, w), r.identified[model::Idx(model::P::b_s)] = true;
-    if (const auto b = src.Si("VERTICAL", "MC_CONTOUR_B"); b && w > 0)
-      r.value[model::Idx(model::P::c_s)] = reports::SemiAxisFromFraction(*b, w), r.identified[model::Idx(model::P::c_s)] = true;
+    r.value = src.value;
+    r.identified = src.present;
     info.campaign_file = fit_path;
     r.converged = true;
   }

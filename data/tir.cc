@@ -286,7 +286,10 @@ void TirFile::SetSi(const std::string& section, const std::string& key, double s
   bool in = false;
   for (std::size_t k = 0; k < lines_.size(); ++k) {
     if (lines_[k].kind == TirLine::Kind::section) in = lines_[k].section == s;
-    if (in && lines_[k].kind != TirLine::Kind::blank) last = static_cast<int>(k);
+    // After the section's last entry (or its header): a comment line that
+    // follows it belongs to the next section's banner.
+    if (in && (lines_[k].kind == TirLine::Kind::entry || lines_[k].kind == TirLine::Kind::section))
+      last = static_cast<int>(k);
   }
   const std::string eol = DefaultEol();
   if (last < 0) {

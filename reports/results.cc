@@ -1,10 +1,9 @@
 #include "reports/results.h"
 
-#include "data/tir.h"
-
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +16,11 @@ namespace {
 using model::Idx;
 using model::kNumParams;
 using model::P;
+
+std::string Upper(std::string s) {
+  for (char& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  return s;
+}
 
 nlohmann::ordered_json NumOrNull(double v) {
   if (!std::isfinite(v)) return nullptr;
@@ -60,6 +64,43 @@ double QFz2FromCz1(double c_z1, double r0, double fz0) { return c_z1 * r0 * r0 /
 double Cz1FromQFz2(double q_fz2, double r0, double fz0) { return q_fz2 * fz0 / (r0 * r0); }
 double ContourFraction(double semi_axis, double width) { return semi_axis / width; }
 double SemiAxisFromFraction(double fraction, double width) { return fraction * width; }
+
+bool KeyUsable(P p, const TirContext& c) {
+  if (model::Spec(p).key.empty()) return false;
+  if (p == P::c_z1) return c.fz0 > 0 && c.r0 > 0;
+  if (p == P::b_s || p == P::c_s) return c.width > 0;
+  return true;
+}
+
+double KeyValue(P p, double v, const TirContext& c) {
+  if (p == P::c_z1) return QFz2FromCz1(v, c.r0, c.fz0);
+  if (p == P::b_s || p == P::c_s) return ContourFraction(v, c.width);
+  return v;
+}
+
+double ParamValue(P p, double k, const TirContext& c) {
+  if (p == P::c_z1) return Cz1FromQFz2(k, c.r0, c.fz0);
+  if (p == P::b_s || p == P::c_s) return SemiAxisFromFraction(k, c.width);
+  return k;
+}
+
+TirParams ParamsFromTir(const data::TirFile& tir) {
+  TirParams out;
+  TirContext c{model::Spec(P::R0).default_value, tir.Si("VERTICAL", "FNOMIN").value_or(0.0),
+               tir.Si("DIMENSION", "WIDTH").value_or(0.0)};
+  for (std::size_t i = 0; i < kNumParams; ++i) {
+    const P p = static_cast<P>(i);
+    const model::ParamSpec& s = model::Spec(p);
+    const std::optional<double> k = s.key.empty()
+                                        ? std::nullopt
+                                        : tir.Si(std::string(s.section), std::string(s.key));
+    if (!k || !KeyUsable(p, c)) continue;
+    out.value[i] = ParamValue(p, *k, c);
+    out.present[i] = true;
+    if (p == P::R0) c.r0 = out.value[i];
+  }
+  return out;
+}
 
 std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
   nlohmann::ordered_json j;
@@ -164,31 +205,24 @@ std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::str
   } else {
     tir.SetSi("VERTICAL", "FNOMIN", fz0, "Nominal wheel load");
   }
-  if (wanted(P::R0)) tir.SetSi("DIMENSION", "UNLOADED_RADIUS", v(P::R0), "Free tyre radius");
-  if (!merge && width > 0) tir.SetSi("DIMENSION", "WIDTH", width, "Nominal section width of the tyre");
-  if (wanted(P::c_z0))
-    tir.SetSi("VERTICAL", "VERTICAL_STIFFNESS", v(P::c_z0), "Tyre vertical stiffness (radial law, linear term)");
-  if (wanted(P::c_z1))
-    tir.SetSi("VERTICAL", "Q_FZ2", QFz2FromCz1(v(P::c_z1), v(P::R0), fz0), "Quadratic term in load vs. deflection");
-  if (wanted(P::BREFF)) tir.SetSi("VERTICAL", "BREFF", v(P::BREFF), "Low load stiffness of effective rolling radius");
-  if (wanted(P::DREFF)) tir.SetSi("VERTICAL", "DREFF", v(P::DREFF), "Peak value of effective rolling radius");
-  if (wanted(P::FREFF)) tir.SetSi("VERTICAL", "FREFF", v(P::FREFF), "High load stiffness of effective rolling radius");
-  if (contour && width > 0) {
-    if (wanted(P::b_s))
-      tir.SetSi("VERTICAL", "MC_CONTOUR_A", ContourFraction(v(P::b_s), width),
-                "Motorcycle contour ellipse, axial semi-axis / WIDTH");
-    if (wanted(P::c_s))
-      tir.SetSi("VERTICAL", "MC_CONTOUR_B", ContourFraction(v(P::c_s), width),
-                "Motorcycle contour ellipse, radial semi-axis / WIDTH");
-  } else if (contour) {
-    if (wanted(P::b_s)) tir.SetSi("MC_EXTENSIONS", "MC_B_S", v(P::b_s), "Contour ellipse axial semi-axis [m] (no WIDTH)");
-    if (wanted(P::c_s)) tir.SetSi("MC_EXTENSIONS", "MC_C_S", v(P::c_s), "Contour ellipse radial semi-axis [m] (no WIDTH)");
-  } else if (!merge) {
-    tir.SetSi("VERTICAL", "MC_CONTOUR_A", 0.0, "No contour (flat cross-section)");
-    tir.SetSi("VERTICAL", "MC_CONTOUR_B", 0.0, "No contour (flat cross-section)");
+  const TirContext ctx{v(P::R0), fz0, width};
+  for (std::size_t i = 0; i < kNumParams; ++i) {
+    const P p = static_cast<P>(i);
+    const model::ParamSpec& s = model::Spec(p);
+    if (s.key.empty() || !wanted(p)) continue;
+    const std::string section(s.section), key(s.key), what(s.description);
+    if ((p == P::b_s || p == P::c_s) && !contour) {
+      if (!merge) tir.SetSi(section, key, 0.0, "No contour (flat cross-section)");
+      continue;
+    }
+    if (!KeyUsable(p, ctx)) {
+      // No standard key can carry it here (a contour without WIDTH).
+      tir.SetSi("MC_EXTENSIONS", "MC_" + Upper(std::string(s.name)), v(p), what + " [" + std::string(s.unit) + "]");
+      continue;
+    }
+    tir.SetSi(section, key, KeyValue(p, v(p), ctx), what);
   }
-  if (wanted(P::c_y))
-    tir.SetSi("STRUCTURAL", "LATERAL_STIFFNESS", v(P::c_y), "Tyre (axial carcass) lateral stiffness");
+  if (!merge && width > 0) tir.SetSi("DIMENSION", "WIDTH", width, "Nominal section width of the tyre");
   if (merge) tir.AppendComment(prov.str());
   return tir.Serialize();
 }

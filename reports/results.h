@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "data/tir.h"
 #include "fit/static_fit.h"
 
 namespace mcswift::reports {
@@ -35,5 +36,25 @@ double Cz1FromQFz2(double q_fz2, double r0, double fz0);
 // c_s = MC_CONTOUR_B * WIDTH (radial).
 double ContourFraction(double semi_axis, double width);
 double SemiAxisFromFraction(double fraction, double width);
+
+// What a property-file value needs besides its own parameter.
+struct TirContext {
+  double r0 = 0, fz0 = 0, width = 0;  // m, N, m
+};
+// The one binding between a parameter and its key (section and key from
+// model::kParamSpecs): the value written under the key, and back. KeyUsable
+// says whether the context allows the conversion (Q_FZ2 needs FNOMIN > 0,
+// MC_CONTOUR_A/B need WIDTH > 0).
+bool KeyUsable(model::P p, const TirContext& c);
+double KeyValue(model::P p, double param_value, const TirContext& c);
+double ParamValue(model::P p, double key_value, const TirContext& c);
+
+// Reads the keys of a property file back into parameters: present[i] says
+// which parameters the file carries (R0 first, so Q_FZ2 converts with it).
+struct TirParams {
+  model::ParamVector value = model::DefaultParams();
+  std::array<bool, model::kNumParams> present{};
+};
+TirParams ParamsFromTir(const data::TirFile& tir);
 
 }  // namespace mcswift::reports

@@ -158,3 +158,34 @@ TEST(Tir, MergeChangesOnlyFittedKeys) {
 
 }  // namespace
 }  // namespace mcswift::data
+
+namespace mcswift::data {
+namespace {
+
+// A key appended to a section goes after its last entry, before the banner
+// comment of the next section.
+TEST(Tir, AppendGoesBeforeTheNextSectionsBanner) {
+  TirFile t = TirFile::Parse("[A]\nX=1\n$-------b\n[B]\nY=2\n", "x.tir");
+  t.SetSi("A", "Z", 3);
+  EXPECT_EQ(t.Serialize(), "[A]\nX=1\nZ                        = 3\n$-------b\n[B]\nY=2\n");
+}
+
+// The parameter <-> key binding both ways: a fresh file read back gives the
+// parameters that were written, including Q_FZ2 and the contour fractions.
+TEST(Tir, WrittenParametersReadBack) {
+  fit::FitResult r;
+  r.model = model::ExtensionSet::All();
+  r.value = model::DefaultParams();
+  r.value[model::Idx(model::P::c_z1)] = 1.234e6;
+  r.value[model::Idx(model::P::b_s)] = 0.0713;
+  r.value[model::Idx(model::P::R0)] = 0.301;
+  const TirFile t = TirFile::Parse(reports::TirFile(r, {"c.yaml", "t", 1300, 0.12}), "w.tir");
+  const reports::TirParams back = reports::ParamsFromTir(t);
+  for (std::size_t i = 0; i < model::kNumParams; ++i) {
+    EXPECT_TRUE(back.present[i]) << model::kParamSpecs[i].name;
+    EXPECT_NEAR(back.value[i], r.value[i], 1e-12 * std::abs(r.value[i])) << model::kParamSpecs[i].name;
+  }
+}
+
+}  // namespace
+}  // namespace mcswift::data
