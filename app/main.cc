@@ -118,7 +118,7 @@ std::string DefaultOut(const std::string& name) {
   return "reports/" + (s.empty() ? std::string("campaign") : s);
 }
 
-double FyNrmse(const fit::FitResult& r) {
+double FyRms(const fit::FitResult& r) {
   double acc = 0;
   int n = 0;
   for (const auto& e : r.experiments)
@@ -177,7 +177,7 @@ int CmdDemo(std::string out, const Common& c) {
   std::snprintf(line, sizeof line,
                 "baseline (MF-Swift 6.0-like) vs mcswift: mean nrmse %.4f -> %.4f, "
                 "lateral force rms %.1f N -> %.1f N\n",
-                base.result.nrmse, full.result.nrmse, FyNrmse(base.result), FyNrmse(full.result));
+                base.result.nrmse, full.result.nrmse, FyRms(base.result), FyRms(full.result));
   std::cout << line << "results written to " << out << "/\n";
   return 0;
 }

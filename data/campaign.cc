@@ -18,7 +18,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-enum class Kind { quantity, text, path, flag, load_case, dpi };
+enum class Kind { quantity, text, path, load_case, dpi };
 
 struct KeySpec {
   std::string_view key;
@@ -240,8 +240,6 @@ Experiment ParseExperiment(const std::string& file, const YAML::Node& node,
       }
       case Kind::text:
         Scalar(file, value, key);
-        break;
-      case Kind::flag:
         break;
     }
   }
