@@ -63,17 +63,75 @@ const std::vector<double>& ChannelTable::Get(const std::string& name) const {
   return it->second;
 }
 
+ChannelTableBuilder::ChannelTableBuilder(std::string file, ReadOptions options)
+    : options_(std::move(options)) {
+  table_.file = std::move(file);
+}
+
+void ChannelTableBuilder::AddColumn(const std::string& name, const std::string& unit, int line,
+                                    double factor, double offset) {
+  const std::string& path = table_.file;
+  if (name.empty()) Fail(path, line, "", unit, "channel has no name");
+  if (table_.values.count(name)) Fail(path, line, name, "", "duplicated channel");
+  const std::optional<Unit> u = LookUpUnit(unit);
+  if (!u) Fail(path, line, name, unit, "unknown unit");
+  const ChannelSpec* spec = LookUpChannel(name);
+  if (spec && spec->dimension != u->dimension)
+    Fail(path, line, name, unit,
+         "unit is a " + std::string(DimensionName(u->dimension)) + ", channel '" + name +
+             "' needs a " + std::string(DimensionName(spec->dimension)));
+  if (!std::isfinite(factor) || factor == 0.0 || !std::isfinite(offset))
+    Fail(path, line, name, std::to_string(factor), "conversion factor must be finite and non-zero");
+  table_.names.push_back(name);
+  table_.values[name];
+  columns_.push_back({factor * u->to_si, offset * u->to_si, spec});
+  row_.resize(columns_.size());
+}
+
+void ChannelTableBuilder::AddRow(const std::vector<std::string>& cells, int line,
+                                 std::string_view missing) {
+  const std::string& path = table_.file;
+  if (cells.size() != columns_.size())
+    Fail(path, line, "", "",
+         "row has " + std::to_string(cells.size()) + " values, the file declares " +
+             std::to_string(columns_.size()) + " channels");
+  std::string bad;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const std::optional<double> v = ParseNumber(cells[c]);
+    const bool nan_text = cells[c] == "nan" || cells[c] == "NaN" || cells[c] == "NAN" ||
+                          (!missing.empty() && cells[c] == missing);
+    if (!v && !nan_text) Fail(path, line, table_.names[c], cells[c], "not a number");
+    row_[c] = v ? *v * columns_[c].scale + columns_[c].offset : std::nan("");
+    if (!bad.empty()) continue;
+    const ChannelSpec* spec = columns_[c].spec;
+    if (!std::isfinite(row_[c])) {
+      bad = Where(path, line, table_.names[c], cells[c], "not a finite number");
+    } else if (spec && (row_[c] < spec->lo || row_[c] > spec->hi)) {
+      bad = Where(path, line, table_.names[c], cells[c], "outside the physical range");
+    }
+  }
+  if (!bad.empty()) {
+    if (!options_.drop_bad_rows) throw InputError(bad + " (use --drop-bad-rows to drop such rows)");
+    if (options_.warn) options_.warn("warning: dropped row: " + bad);
+    return;
+  }
+  for (std::size_t c = 0; c < cells.size(); ++c) table_.values[table_.names[c]].push_back(row_[c]);
+  table_.lines.push_back(line);
+}
+
+ChannelTable ChannelTableBuilder::Finish() {
+  if (table_.rows() == 0) Fail(table_.file, 0, "", "", "channel file has no data rows");
+  return std::move(table_);
+}
+
 ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options) {
   std::ifstream in(path);
   if (!in) Fail(path, 0, "", "", "cannot open channel file");
-  ChannelTable table;
-  table.file = path;
+  ChannelTableBuilder builder(path, options);
 
   std::string line;
   int line_no = 0;
   // Header: the first non-empty line.
-  std::vector<double> scale;
-  std::vector<const ChannelSpec*> specs;
   while (std::getline(in, line)) {
     ++line_no;
     if (!Trim(line).empty()) break;
@@ -85,55 +143,15 @@ ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options)
     if (open == std::string::npos || close == std::string::npos || close < open ||
         close + 1 != col.size())
       Fail(path, line_no, col, "", "column header must be name[unit]");
-    const std::string name = Trim(col.substr(0, open));
-    const std::string unit = Trim(col.substr(open + 1, close - open - 1));
-    if (name.empty()) Fail(path, line_no, col, "", "column header has no name");
-    if (table.values.count(name)) Fail(path, line_no, name, "", "duplicated column");
-    const std::optional<Unit> u = LookUpUnit(unit);
-    if (!u) Fail(path, line_no, name, unit, "unknown unit");
-    const ChannelSpec* spec = LookUpChannel(name);
-    if (spec && spec->dimension != u->dimension)
-      Fail(path, line_no, name, unit,
-           "unit is a " + std::string(DimensionName(u->dimension)) + ", channel '" + name +
-               "' needs a " + std::string(DimensionName(spec->dimension)));
-    table.names.push_back(name);
-    table.values[name];
-    scale.push_back(u->to_si);
-    specs.push_back(spec);
+    builder.AddColumn(Trim(col.substr(0, open)), Trim(col.substr(open + 1, close - open - 1)),
+                      line_no);
   }
-
-  std::vector<double> row(table.names.size());
   while (std::getline(in, line)) {
     ++line_no;
     if (Trim(line).empty()) continue;
-    const std::vector<std::string> cells = SplitComma(line);
-    if (cells.size() != table.names.size())
-      Fail(path, line_no, "", "",
-           "row has " + std::to_string(cells.size()) + " values, header has " +
-               std::to_string(table.names.size()));
-    std::string bad;
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      const std::optional<double> v = ParseNumber(cells[c]);
-      const bool nan_text = cells[c] == "nan" || cells[c] == "NaN" || cells[c] == "NAN";
-      if (!v && !nan_text) Fail(path, line_no, table.names[c], cells[c], "not a number");
-      row[c] = v ? *v * scale[c] : std::nan("");
-      if (!bad.empty()) continue;
-      if (!std::isfinite(row[c])) {
-        bad = Where(path, line_no, table.names[c], cells[c], "not a finite number");
-      } else if (specs[c] && (row[c] < specs[c]->lo || row[c] > specs[c]->hi)) {
-        bad = Where(path, line_no, table.names[c], cells[c], "outside the physical range");
-      }
-    }
-    if (!bad.empty()) {
-      if (!options.drop_bad_rows) throw InputError(bad + " (use --drop-bad-rows to drop such rows)");
-      if (options.warn) options.warn("warning: dropped row: " + bad);
-      continue;
-    }
-    for (std::size_t c = 0; c < cells.size(); ++c) table.values[table.names[c]].push_back(row[c]);
-    table.lines.push_back(line_no);
+    builder.AddRow(SplitComma(line), line_no);
   }
-  if (table.rows() == 0) Fail(path, 0, "", "", "channel file has no data rows");
-  return table;
+  return builder.Finish();
 }
 
 std::string FormatChannelCsv(const std::vector<std::string>& names,
@@ -149,13 +167,10 @@ std::string FormatChannelCsv(const std::vector<std::string>& names,
   }
   out += "\n";
   const std::size_t n = columns_si.empty() ? 0 : columns_si[0].size();
-  char buf[64];
   for (std::size_t r = 0; r < n; ++r) {
     for (std::size_t c = 0; c < names.size(); ++c) {
-      // Shortest text that parses back to the same double.
-      const auto res = std::to_chars(buf, buf + sizeof buf, columns_si[c][r] * factor[c]);
       if (c) out += ',';
-      out.append(buf, res.ptr);
+      out += ShortestNumber(columns_si[c][r] * factor[c]);
     }
     out += "\n";
   }

@@ -40,6 +40,32 @@ const ChannelSpec* LookUpChannel(std::string_view name);
 
 ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options);
 
+// The one place where a channel file's columns and rows are checked, shared
+// by the CSV and TYDEX readers: a column's unit must be known and of the
+// channel's dimension; a row must have one cell per column; a cell that is
+// not finite (NaN, TYDEX NOTAVAIL) or outside the channel's physical range
+// rejects the row, or drops it with a warning under --drop-bad-rows.
+class ChannelTableBuilder {
+ public:
+  ChannelTableBuilder(std::string file, ReadOptions options);
+  // SI value = (cell * factor + offset) * unit's SI factor.
+  void AddColumn(const std::string& name, const std::string& unit, int line,
+                 double factor = 1.0, double offset = 0.0);
+  // A cell equal to `missing` (besides nan/NaN/NAN) reads as not a number.
+  void AddRow(const std::vector<std::string>& cells, int line, std::string_view missing = "");
+  ChannelTable Finish();
+
+ private:
+  ChannelTable table_;
+  ReadOptions options_;
+  struct Column {
+    double scale, offset;
+    const ChannelSpec* spec;
+  };
+  std::vector<Column> columns_;
+  std::vector<double> row_;
+};
+
 // Writes SI values with the given units per column (one header row). Used by
 // `mcswift synth`. Units must be known symbols of the channel's dimension.
 std::string FormatChannelCsv(const std::vector<std::string>& names,

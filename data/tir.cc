@@ -86,24 +86,18 @@ std::optional<double> UnitFactor(const std::string& quantity, const std::string&
   return f->second;
 }
 
-std::string Shortest(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 // The shortest decimal text in the file's units that reads back to exactly
 // the SI value (e.g. 0.301 m in a millimetre file is "301", not
 // "300.99999999999994"); the shortest round-trip text of si/factor otherwise.
 std::string FileText(double si, double factor) {
-  if (factor == 1.0) return Shortest(si);
+  if (factor == 1.0) return ShortestNumber(si);
   char buf[64];
   for (int digits = 1; digits <= 17; ++digits) {
     std::snprintf(buf, sizeof buf, "%.*g", digits, si / factor);
     const std::optional<double> back = ParseNumber(buf);
     if (back && *back * factor == si) return buf;
   }
-  return Shortest(si / factor);
+  return ShortestNumber(si / factor);
 }
 
 }  // namespace

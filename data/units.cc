@@ -1,5 +1,7 @@
 #include "data/units.h"
 
+#include <charconv>
+
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -110,6 +112,12 @@ double ParseQuantity(std::string_view text, Dimension expected) {
                                 std::string(DimensionName(u->dimension)) + ", expected a " +
                                 std::string(DimensionName(expected)));
   return *v * u->to_si;
+}
+
+std::string ShortestNumber(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace mcswift::data

@@ -30,6 +30,9 @@ std::optional<Unit> LookUpUnit(std::string_view symbol);
 // not a number); callers add file, line and key.
 double ParseQuantity(std::string_view text, Dimension expected);
 
+// Shortest decimal text that parses back to exactly the same double.
+std::string ShortestNumber(double v);
+
 // Strict number parse: the whole text must be one finite or non-finite double.
 std::optional<double> ParseNumber(std::string_view text);
 

@@ -54,12 +54,6 @@ Display DisplayOf(P p) {
 
 }  // namespace
 
-std::string ShortestNumber(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 double QFz2FromCz1(double c_z1, double r0, double fz0) { return c_z1 * r0 * r0 / fz0; }
 double Cz1FromQFz2(double q_fz2, double r0, double fz0) { return q_fz2 * fz0 / (r0 * r0); }
 double ContourFraction(double semi_axis, double width) { return semi_axis / width; }

@@ -24,8 +24,7 @@ std::string TirFile(const fit::FitResult& r, const RunInfo& info,
                     const std::string& base_path = "");
 std::string Summary(const fit::FitResult& r, const RunInfo& info);
 
-// Shortest decimal text that parses back to the same double.
-std::string ShortestNumber(double v);
+using data::ShortestNumber;
 
 // Property-file conversions of MODEL.md sections 1-2 (both ways, tested).
 // MF 6.1/6.2 vertical law Fz = Fz0 (Q_FZ1 rho/R0 + Q_FZ2 (rho/R0)^2) with

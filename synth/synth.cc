@@ -3,7 +3,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -22,12 +21,6 @@ constexpr double kFzLow = 50.0;     // the rig keeps a small preload
 constexpr int kLoops = 3;
 constexpr int kStepsPerRamp = 24;
 constexpr int kPositions = 3;
-
-std::string Num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 model::LoadCase Case(char c) {
   return c == 'R' ? model::LoadCase::R : (c == 'C' ? model::LoadCase::C : model::LoadCase::Z);
@@ -140,20 +133,20 @@ FileSet MakeCampaign(const Options& o) {
   FileSet files;
   std::ostringstream y;
   y << "# Synthetic campaign written by mcswift synth (seed " << o.seed << ", noise level "
-    << Num(o.noise_level) << ").\n# The planted truth is in truth.json.\n";
+    << data::ShortestNumber(o.noise_level) << ").\n# The planted truth is in truth.json.\n";
   y << "tire:\n  name: synthetic 120/70ZR17 front (seed " << o.seed << ")\n";
-  y << "  unloaded_radius: " << Num(o.truth[model::Idx(model::P::R0)]) << " m\n";
-  y << "  width: " << Num(o.width) << " m\n  pressure: 250 kPa\n";
-  y << "  nominal_load: " << Num(o.nominal_load) << " N\n";
+  y << "  unloaded_radius: " << data::ShortestNumber(o.truth[model::Idx(model::P::R0)]) << " m\n";
+  y << "  width: " << data::ShortestNumber(o.width) << " m\n  pressure: 250 kPa\n";
+  y << "  nominal_load: " << data::ShortestNumber(o.nominal_load) << " N\n";
   y << "experiments:\n";
   if (want("static_load")) {
     for (char lc : o.load_cases) {
       for (double c : o.cambers_deg) {
-        const std::string id = std::string("static_") + char(std::tolower(lc)) + "_" + Num(c);
+        const std::string id = std::string("static_") + char(std::tolower(lc)) + "_" + data::ShortestNumber(c);
         const std::string path = "static/" + id + ".csv";
         files[path] = StaticCsv(o, noise, lc, c * kDeg, rng);
         y << "  - id: " << id << "\n    type: static_load\n    load_case: " << lc
-          << "\n    camber: " << Num(c) << " deg\n    data: " << path << "\n";
+          << "\n    camber: " << data::ShortestNumber(c) << " deg\n    data: " << path << "\n";
         if (held(id)) y << "    holdout: true\n";
       }
     }

@@ -147,7 +147,7 @@ TEST(Channels, EmptyAndMalformed) {
   ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N],axle_height[mm]\n"),
                  "z.csv: channel file has no data rows");
   ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N],axle_height[mm]\n1,2\n"),
-                 "z.csv:2: row has 2 values, header has 3");
+                 "z.csv:2: row has 2 values, the file declares 3 channels");
   ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N],axle_height[mm]\n1,x,290\n"),
                  "z.csv:2: key 'fy': value 'x': not a number");
   ExpectContains(Error(Campaign(kStatic), "fz,fy[N],axle_height[mm]\n1,2,290\n"),
