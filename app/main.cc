@@ -185,9 +185,9 @@ int CmdDemo(std::string out, const Common& c) {
 int CmdSynth(const std::string& effects, const std::string& experiments, unsigned seed,
              double noise, const std::vector<std::string>& sets, const std::string& holdout,
              const std::string& format, const std::string& out) {
-  if (format != "csv")
-    throw UserError("--format " + format + ": only csv is written in this version");
   synth::Options o;
+  if (format == "tdx") o.format = synth::Format::tdx;
+  else if (format != "csv") throw UserError("--format " + format + ": must be csv or tdx");
   o.effects = effects.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(effects);
   o.seed = seed;
   o.noise_level = noise;
@@ -312,7 +312,7 @@ int main(int argc, char** argv) {
   syn->add_option("--noise", noise, "noise level, 1 = default rig noise");
   syn->add_option("--set", sets, "true value NAME=VALUE in SI (repeatable)");
   syn->add_option("--holdout", holdout, "experiment ids to mark holdout: true");
-  syn->add_option("--format", format, "csv (tdx comes with the property-file issue)");
+  syn->add_option("--format", format, "channel files: csv (default) or tdx (TYDEX 1.3)");
   syn->add_option("--out", out, "output directory")->required();
 
   google::InitGoogleLogging(argv[0]);

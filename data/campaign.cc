@@ -8,6 +8,7 @@
 #include <set>
 
 #include "data/error.h"
+#include "data/tydex.h"
 #include "data/units.h"
 
 namespace mcswift::data {
@@ -253,7 +254,7 @@ Experiment ParseExperiment(const std::string& file, const YAML::Node& node,
          "load case C needs the rig's hub rotation height (experiment '" + ex.id + "')");
 
   if (!ex.data_file.empty()) {
-    ex.channels = ReadChannelCsv(ex.data_file, options);
+    ex.channels = ReadChannelFile(ex.data_file, options);
     for (std::string_view need : RequiredChannels(ex.type)) {
       const std::string n(need);
       const auto bar = n.find('|');

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "data/channels.h"
+#include "data/tydex.h"
 #include "model/static_contact.h"
 
 namespace mcswift::synth {
@@ -39,8 +40,14 @@ double DeltaForLoad(const model::TireParams<double>& p, const model::Switches& s
   return 0.5 * (lo + hi);
 }
 
-std::string StaticCsv(const Options& o, const Noise& noise, char load_case, double camber,
-                      std::mt19937& rng) {
+// One synthetic channel file before formatting.
+struct Table {
+  std::vector<std::string> names, units;
+  std::vector<std::vector<double>> cols;  // SI
+};
+
+Table StaticTable(const Options& o, const Noise& noise, char load_case, double camber,
+                  std::mt19937& rng) {
   const model::Switches sw = model::Switches::From(o.effects);
   std::normal_distribution<double> g(0.0, 1.0);
   std::vector<std::vector<double>> cols(6);
@@ -75,11 +82,10 @@ std::string StaticCsv(const Options& o, const Noise& noise, char load_case, doub
       }
     }
   }
-  return data::FormatChannelCsv({"t", "position", "fz", "fy", "mx", "axle_height"},
-                                {"s", "-", "N", "N", "Nm", "mm"}, cols);
+  return {{"t", "position", "fz", "fy", "mx", "axle_height"}, {"s", "-", "N", "N", "Nm", "mm"}, cols};
 }
 
-std::string RollingCsv(const Options& o, const Noise& noise, std::mt19937& rng) {
+Table RollingTable(const Options& o, const Noise& noise, std::mt19937& rng) {
   const model::Switches sw = model::Switches::From(o.effects);
   const model::TireParams<double> p = model::Unpack(o.truth.data());
   std::normal_distribution<double> g(0.0, 1.0);
@@ -94,7 +100,20 @@ std::string RollingCsv(const Options& o, const Noise& noise, std::mt19937& rng) 
       cols[3].push_back(10.0);
     }
   }
-  return data::FormatChannelCsv({"fz", "camber", "re", "speed"}, {"N", "deg", "mm", "m/s"}, cols);
+  return {{"fz", "camber", "re", "speed"}, {"N", "deg", "mm", "m/s"}, cols};
+}
+
+// The file name and text of a table in the campaign's channel format.
+std::pair<std::string, std::string> ChannelFile(const Options& o, const std::string& stem,
+                                                const std::string& id, const Table& t) {
+  if (o.format == Format::csv)
+    return {stem + ".csv", data::FormatChannelCsv(t.names, t.units, t.cols)};
+  data::TydexMeta meta;
+  meta.measid = id;
+  meta.supplier = "mcswift synth";
+  meta.comments = {"Synthetic measurement written by mcswift synth (seed " +
+                   std::to_string(o.seed) + "); the planted truth is in truth.json."};
+  return {stem + ".tdx", data::FormatTydex(meta, t.names, t.units, t.cols)};
 }
 
 }  // namespace
@@ -143,8 +162,9 @@ FileSet MakeCampaign(const Options& o) {
     for (char lc : o.load_cases) {
       for (double c : o.cambers_deg) {
         const std::string id = std::string("static_") + char(std::tolower(lc)) + "_" + data::ShortestNumber(c);
-        const std::string path = "static/" + id + ".csv";
-        files[path] = StaticCsv(o, noise, lc, c * kDeg, rng);
+        const auto [path, text] =
+            ChannelFile(o, "static/" + id, id, StaticTable(o, noise, lc, c * kDeg, rng));
+        files[path] = text;
         y << "  - id: " << id << "\n    type: static_load\n    load_case: " << lc
           << "\n    camber: " << data::ShortestNumber(c) << " deg\n    data: " << path << "\n";
         if (held(id)) y << "    holdout: true\n";
@@ -152,8 +172,9 @@ FileSet MakeCampaign(const Options& o) {
     }
   }
   if (want("rolling_radius")) {
-    files["rolling/re.csv"] = RollingCsv(o, noise, rng);
-    y << "  - id: re_sweep\n    type: rolling_radius\n    data: rolling/re.csv\n";
+    const auto [path, text] = ChannelFile(o, "rolling/re", "re_sweep", RollingTable(o, noise, rng));
+    files[path] = text;
+    y << "  - id: re_sweep\n    type: rolling_radius\n    data: " << path << "\n";
     if (held("re_sweep")) y << "    holdout: true\n";
   }
   files["campaign.yaml"] = y.str();

@@ -27,6 +27,8 @@ struct Noise {
   Noise Scaled(double level) const;
 };
 
+enum class Format { csv, tdx };  // channel files: CSV or TYDEX 1.3
+
 struct Options {
   model::ParamVector truth = model::DefaultParams();
   model::ExtensionSet effects;           // planted mechanisms (default: none)
@@ -39,6 +41,7 @@ struct Options {
   std::vector<char> load_cases{'Z', 'R'};
   // Experiments whose id is listed here get `holdout: true`.
   std::vector<std::string> holdout;
+  Format format = Format::csv;
 };
 
 // The experiment types synth can write in this version.

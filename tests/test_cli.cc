@@ -171,5 +171,22 @@ TEST(Cli, TirCheckAndMergeAndBaseFile) {
   EXPECT_EQ(merged.substr(0, merged.rfind("! mcswift")), tir.substr(0, tir.rfind("! mcswift")));
 }
 
+// The done-when: a .tdx campaign fits exactly like the same data as CSV.
+TEST(Cli, TydexCampaignFitsExactlyLikeCsv) {
+  const fs::path d = ScratchDir("tdx");
+  for (const char* f : {"csv", "tdx"}) {
+    ASSERT_EQ(Mcswift(std::string("synth --effect cambered_carcass --seed 9 --format ") + f +
+                          " --out " + (d / f).string(), d).status, 0);
+    ASSERT_EQ(Mcswift("fit " + (d / f / "campaign.yaml").string() + " --out " +
+                          (d / f / "fit").string(), d).status, 0);
+  }
+  ASSERT_TRUE(fs::exists(d / "tdx" / "static" / "static_z_15.tdx"));
+  const nlohmann::json a = ReadJson(d / "csv" / "fit" / "fit.json");
+  const nlohmann::json b = ReadJson(d / "tdx" / "fit" / "fit.json");
+  EXPECT_EQ(a["parameters"], b["parameters"]);  // every value and std, bit for bit
+  EXPECT_EQ(a["nrmse"], b["nrmse"]);
+  EXPECT_EQ(Mcswift("synth --format xlsx --out " + (d / "x").string(), d).status, 1);
+}
+
 }  // namespace
 }  // namespace mcswift
