@@ -52,7 +52,8 @@ const std::map<std::string, Dim>& KeyDims() {
       {"PRESMIN", {0, 0, 0, 0, 0, 1}}, {"PRESMAX", {0, 0, 0, 0, 0, 1}},
       {"MASS", {0, 0, 0, 1}}, {"BELT_MASS", {0, 0, 0, 1}}, {"IXX", {2, 0, 0, 1}},
       {"IYY", {2, 0, 0, 1}}, {"BELT_IXX", {2, 0, 0, 1}}, {"BELT_IYY", {2, 0, 0, 1}},
-      {"FREQ_LONG", {}}, {"FREQ_LAT", {}}, {"FREQ_YAW", {}}, {"FREQ_WINDUP", {}},
+      {"FREQ_LONG", {0, 0, 0, 0, -1}}, {"FREQ_LAT", {0, 0, 0, 0, -1}},
+      {"FREQ_YAW", {0, 0, 0, 0, -1}}, {"FREQ_WINDUP", {0, 0, 0, 0, -1}},
       {"DAMP_LONG", {}}, {"DAMP_LAT", {}}, {"DAMP_YAW", {}}, {"DAMP_WINDUP", {}},
       {"DAMP_RESIDUAL", {}}, {"DAMP_VLOW", {}}, {"Q_RA1", {}}, {"Q_RA2", {}}, {"Q_RB1", {}},
       {"Q_RB2", {}}, {"ELLIPS_SHIFT", {}}, {"ELLIPS_LENGTH", {}}, {"ELLIPS_HEIGHT", {}},
@@ -84,6 +85,21 @@ std::optional<double> UnitFactor(const std::string& quantity, const std::string&
   auto f = q->second.find(u);
   if (f == q->second.end()) return std::nullopt;
   return f->second;
+}
+
+// Position of a section in the MF-Swift 6.2 layout; sections it does not
+// have (MC_EXTENSIONS, a vendor's own) rank after all of them.
+int SectionRank(const std::string& section) {
+  static const std::array<const char*, 21> kLayout{
+      "MDI_HEADER", "UNITS", "MODEL", "DIMENSION", "OPERATING_CONDITIONS", "INERTIA",
+      "VERTICAL", "STRUCTURAL", "CONTACT_PATCH", "INFLATION_PRESSURE_RANGE",
+      "VERTICAL_FORCE_RANGE", "LONG_SLIP_RANGE", "SLIP_ANGLE_RANGE", "INCLINATION_ANGLE_RANGE",
+      "SCALING_COEFFICIENTS", "LONGITUDINAL_COEFFICIENTS", "OVERTURNING_COEFFICIENTS",
+      "LATERAL_COEFFICIENTS", "ROLLING_COEFFICIENTS", "ALIGNING_COEFFICIENTS",
+      "TURNSLIP_COEFFICIENTS"};
+  for (std::size_t i = 0; i < kLayout.size(); ++i)
+    if (section == kLayout[i]) return static_cast<int>(i);
+  return static_cast<int>(kLayout.size());
 }
 
 // The shortest decimal text in the file's units that reads back to exactly
@@ -173,6 +189,13 @@ TirFile TirFile::Parse(const std::string& text, const std::string& path) {
       if (section != "UNITS" && section != "MDI_HEADER" && KeyDims().count(l.key) &&
           !value.empty() && !ParseNumber(value))
         Fail(path, l.line_no, l.key, value, "not a number");
+      if (l.key == "FITTYP" && !value.empty()) {
+        const std::optional<double> v = ParseNumber(value);
+        const std::set<double> known{5, 6, 21, 52, 61, 62};
+        if (!v || !known.count(*v))
+          Fail(path, l.line_no, l.key, value,
+               "unknown Magic Formula version (FITTYP 5, 6, 21, 52, 61 or 62)");
+      }
     }
     f.lines_.push_back(std::move(l));
   }
@@ -287,14 +310,25 @@ void TirFile::SetSi(const std::string& section, const std::string& key, double s
   }
   const std::string eol = DefaultEol();
   if (last < 0) {
-    if (!lines_.empty() && lines_.back().eol.empty()) lines_.back().eol = eol;
+    // A new section goes where MF-Swift 6.2 puts it: before the first section
+    // of the file that comes later in that layout (and before that section's
+    // banner comments); sections outside the layout go at the end.
+    const int rank = SectionRank(s);
+    std::size_t at = lines_.size();
+    for (std::size_t k = 0; k < lines_.size(); ++k) {
+      if (lines_[k].kind != TirLine::Kind::section || SectionRank(lines_[k].section) <= rank) continue;
+      at = k;
+      while (at > 0 && lines_[at - 1].kind == TirLine::Kind::comment) --at;
+      break;
+    }
+    if (at == lines_.size() && !lines_.empty() && lines_.back().eol.empty()) lines_.back().eol = eol;
     TirLine h;
     h.kind = TirLine::Kind::section;
     h.raw = "[" + s + "]";
     h.eol = eol;
     h.section = s;
-    lines_.push_back(h);
-    last = static_cast<int>(lines_.size()) - 1;
+    lines_.insert(lines_.begin() + static_cast<std::ptrdiff_t>(at), h);
+    last = static_cast<int>(at);
   }
   TirLine e;
   e.kind = TirLine::Kind::entry;
@@ -337,30 +371,34 @@ std::vector<std::string> TirFile::UnknownKeys() const {
 
 std::vector<std::string> CheckTir(const TirFile& tir) {
   std::vector<std::string> problems;
-  const auto line_of = [&](const std::string& key) {
-    for (const TirLine& l : tir.lines())
-      if (l.kind == TirLine::Kind::entry && l.key == key) return l.line_no;
-    return 0;
-  };
-  for (const char* key : {"UNLOADED_RADIUS", "WIDTH", "FNOMIN", "VERTICAL_STIFFNESS",
-                          "LATERAL_STIFFNESS", "LONGITUDINAL_STIFFNESS", "BELT_MASS"}) {
-    for (const TirLine& l : tir.lines()) {
-      if (l.kind != TirLine::Kind::entry || l.key != key) continue;
-      const std::optional<double> v = tir.Si(l.section, l.key);
-      if (v && !(*v > 0))
-        problems.push_back(Where(tir.path(), l.line_no, key, *tir.Text(l.section, l.key),
-                                 "must be positive"));
+  static const std::set<std::string> kPositive{
+      "UNLOADED_RADIUS", "WIDTH", "RIM_RADIUS", "FNOMIN", "NOMPRES", "VERTICAL_STIFFNESS",
+      "LATERAL_STIFFNESS", "LONGITUDINAL_STIFFNESS", "BELT_MASS", "BELT_IXX", "BELT_IYY",
+      "FREQ_LONG", "FREQ_LAT", "FREQ_YAW", "FREQ_WINDUP", "ELLIPS_LENGTH", "ELLIPS_HEIGHT",
+      "ELLIPS_ORDER", "ELLIPS_SHIFT", "ELLIPS_NWIDTH", "ELLIPS_NLENGTH"};
+  static const std::set<std::string> kNonNegative{
+      "VERTICAL_DAMPING", "DAMP_LONG", "DAMP_LAT", "DAMP_YAW", "DAMP_WINDUP", "DAMP_RESIDUAL",
+      "DAMP_VLOW", "MC_CONTOUR_A", "MC_CONTOUR_B"};
+  // Range pairs: the lower bound must be below the upper one, in its section.
+  static const std::array<std::pair<const char*, const char*>, 5> kRanges{{
+      {"FZMIN", "FZMAX"}, {"PRESMIN", "PRESMAX"}, {"KPUMIN", "KPUMAX"}, {"ALPMIN", "ALPMAX"},
+      {"CAMMIN", "CAMMAX"}}};
+  for (const TirLine& l : tir.lines()) {
+    if (l.kind != TirLine::Kind::entry) continue;
+    const std::optional<double> v = tir.Si(l.section, l.key);
+    if (!v) continue;
+    const std::string text = *tir.Text(l.section, l.key);
+    if (kPositive.count(l.key) && !(*v > 0))
+      problems.push_back(Where(tir.path(), l.line_no, l.key, text, "must be positive"));
+    if (kNonNegative.count(l.key) && !(*v >= 0))
+      problems.push_back(Where(tir.path(), l.line_no, l.key, text, "must not be negative"));
+    for (const auto& [lo_key, hi_key] : kRanges) {
+      if (l.key != hi_key) continue;
+      const std::optional<double> lo = tir.Si(l.section, lo_key);
+      if (lo && !(*lo < *v))
+        problems.push_back(Where(tir.path(), l.line_no, l.key, text,
+                                 std::string(lo_key) + " must be below " + hi_key));
     }
-  }
-  const std::optional<double> lo = tir.Si("VERTICAL", "FZMIN"), hi = tir.Si("VERTICAL", "FZMAX");
-  if (lo && hi && !(*lo < *hi))
-    problems.push_back(Where(tir.path(), line_of("FZMAX"), "FZMAX", *tir.Text("VERTICAL", "FZMAX"),
-                             "FZMIN must be below FZMAX"));
-  for (const char* key : {"MC_CONTOUR_A", "MC_CONTOUR_B"}) {
-    const std::optional<double> v = tir.Si("VERTICAL", key);
-    if (v && (*v < 0 || *v > 5))
-      problems.push_back(Where(tir.path(), line_of(key), key, *tir.Text("VERTICAL", key),
-                               "contour semi-axis fraction of WIDTH outside 0..5"));
   }
   return problems;
 }

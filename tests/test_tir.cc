@@ -124,6 +124,44 @@ TEST(Tir, CheckFindsImpossibleValues) {
   EXPECT_EQ(p[1], "c.tir:4: key 'FZMAX': value '100': FZMIN must be below FZMAX");
 }
 
+TEST(Tir, FittypOfKnownVersionsOnly) {
+  for (const char* v : {"5", "6", "21", "52", "61", "62"})
+    EXPECT_EQ(ErrorOf(std::string("[MODEL]\nFITTYP = ") + v + " $version\n"), "") << v;
+  EXPECT_EQ(ErrorOf("[MODEL]\nFITTYP = 7\n"),
+            "bad.tir:2: key 'FITTYP': value '7': unknown Magic Formula version (FITTYP 5, 6, 21, 52, 61 or 62)");
+  EXPECT_NE(ErrorOf("[MODEL]\nFITTYP = 'MF62'\n").find("bad.tir:2: key 'FITTYP'"), std::string::npos);
+}
+
+// A section the base file lacks is created where MF-Swift 6.2 has it, before
+// the banner of the next section present; one outside the layout goes last.
+TEST(Tir, NewSectionsGoInTheMfSwiftLayout) {
+  TirFile t = TirFile::Parse(
+      "[MODEL]\nFITTYP=62\n$----vertical\n[VERTICAL]\nFNOMIN=1300\n"
+      "$----lateral\n[LATERAL_COEFFICIENTS]\nPCY1=1.3\n[VENDOR]\nX=1\n",
+      "x.tir");
+  t.SetSi("STRUCTURAL", "LATERAL_STIFFNESS", 140000);
+  t.SetSi("DIMENSION", "WIDTH", 0.12);
+  t.SetSi("MC_EXTENSIONS", "MC_Q_AG1", 0.5);
+  EXPECT_EQ(t.Serialize(),
+            "[MODEL]\nFITTYP=62\n[DIMENSION]\nWIDTH                    = 0.12\n"
+            "$----vertical\n[VERTICAL]\nFNOMIN=1300\n"
+            "[STRUCTURAL]\nLATERAL_STIFFNESS        = 140000\n"
+            "$----lateral\n[LATERAL_COEFFICIENTS]\nPCY1=1.3\n[VENDOR]\nX=1\n"
+            "[MC_EXTENSIONS]\nMC_Q_AG1                 = 0.5\n");
+}
+
+TEST(Tir, CheckFindsRingAndRangeProblems) {
+  const TirFile t = TirFile::Parse(
+      "[STRUCTURAL]\nFREQ_LAT=0\nDAMP_LAT=-0.1\n[INFLATION_PRESSURE_RANGE]\nPRESMIN=300000\n"
+      "PRESMAX=200000\n[VERTICAL_FORCE_RANGE]\nFZMIN=100\nFZMAX=5000\n",
+      "r.tir");
+  const std::vector<std::string> p = CheckTir(t);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0], "r.tir:2: key 'FREQ_LAT': value '0': must be positive");
+  EXPECT_EQ(p[1], "r.tir:3: key 'DAMP_LAT': value '-0.1': must not be negative");
+  EXPECT_EQ(p[2], "r.tir:6: key 'PRESMAX': value '200000': PRESMIN must be below PRESMAX");
+}
+
 // A fit merged into a base file changes only the identified keys.
 TEST(Tir, MergeChangesOnlyFittedKeys) {
   const auto dir = mcswift::testing::ScratchDir("m");
