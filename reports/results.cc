@@ -54,11 +54,6 @@ Display DisplayOf(P p) {
 
 }  // namespace
 
-double QFz2FromCz1(double c_z1, double r0, double fz0) { return c_z1 * r0 * r0 / fz0; }
-double Cz1FromQFz2(double q_fz2, double r0, double fz0) { return q_fz2 * fz0 / (r0 * r0); }
-double ContourFraction(double semi_axis, double width) { return semi_axis / width; }
-double SemiAxisFromFraction(double fraction, double width) { return fraction * width; }
-
 bool KeyUsable(P p, const TirContext& c) {
   if (model::Spec(p).key.empty()) return false;
   if (p == P::c_z1) return c.fz0 > 0 && c.r0 > 0;

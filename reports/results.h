@@ -6,6 +6,7 @@
 #include <string>
 
 #include "data/tir.h"
+#include "reports/conversions.h"
 #include "fit/static_fit.h"
 
 namespace mcswift::reports {
@@ -25,16 +26,6 @@ std::string TirFile(const fit::FitResult& r, const RunInfo& info,
 std::string Summary(const fit::FitResult& r, const RunInfo& info);
 
 using data::ShortestNumber;
-
-// Property-file conversions of MODEL.md sections 1-2 (both ways, tested).
-// MF 6.1/6.2 vertical law Fz = Fz0 (Q_FZ1 rho/R0 + Q_FZ2 (rho/R0)^2) with
-// Q_FZ1 = Cz R0 / Fz0, so c_z0 = VERTICAL_STIFFNESS, c_z1 = Q_FZ2 Fz0 / R0^2.
-double QFz2FromCz1(double c_z1, double r0, double fz0);
-double Cz1FromQFz2(double q_fz2, double r0, double fz0);
-// Contour semi-axes as fractions of WIDTH: b_s = MC_CONTOUR_A * WIDTH (axial),
-// c_s = MC_CONTOUR_B * WIDTH (radial).
-double ContourFraction(double semi_axis, double width);
-double SemiAxisFromFraction(double fraction, double width);
 
 // What a property-file value needs besides its own parameter.
 struct TirContext {

@@ -27,6 +27,48 @@ TEST(Conversions, ContourFractionsBothWays) {
   EXPECT_DOUBLE_EQ(SemiAxisFromFraction(ContourFraction(0.0713, 0.12), 0.12), 0.0713);
 }
 
+// MODEL.md section 5: a public MF-Swift 6.2 car file (R0 0.3135 m, Cz
+// 209651.5 N/m, WIDTH 0.205 m, Q_RA1 0.6715, Q_RA2 0.7308, Q_RB1 1.0588,
+// Q_RB2 -1.1863) gives 2a = 87.4 / 131.8 / 169.0 mm and 2b = 120.7 / 141.2 /
+// 151.1 mm at 2 / 4 / 6 kN. The golden numbers are given to 0.1 mm.
+TEST(Conversions, ContactPatchLawsMatchTheGoldenFileAndInvert) {
+  const double r0 = 0.3135, cz = 209651.5, width = 0.205;
+  const LengthLaw a = HalfLengthLaw({0.6715, 0.7308}, r0, cz);
+  const LengthLaw b = HalfWidthLaw({1.0588, -1.1863}, width, r0, cz);
+  const double fz[] = {2000, 4000, 6000};
+  const double two_a[] = {87.4, 131.8, 169.0}, two_b[] = {120.7, 141.2, 151.1};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(2e3 * HalfLength(a, fz[i]), two_a[i], 0.05) << fz[i];
+    EXPECT_NEAR(2e3 * HalfWidth(b, fz[i]), two_b[i], 0.05) << fz[i];
+    // The property-file form evaluated directly agrees to round-off.
+    const double x = fz[i] / (cz * r0);
+    EXPECT_NEAR(HalfLength(a, fz[i]), r0 * (0.7308 * x + 0.6715 * std::sqrt(x)), 1e-15);
+    EXPECT_NEAR(HalfWidth(b, fz[i]), width * (-1.1863 * x + 1.0588 * std::cbrt(x)), 1e-15);
+  }
+  // q_a1 = Q_RA2/Cz, q_a2 = Q_RA1 sqrt(R0/Cz): the root term is Q_RA1.
+  EXPECT_DOUBLE_EQ(a.q1, 0.7308 / cz);
+  EXPECT_DOUBLE_EQ(a.q2, 0.6715 * std::sqrt(r0 / cz));
+  const PatchKeys ra = QRaKeys(a, r0, cz), rb = QRbKeys(b, width, r0, cz);
+  EXPECT_NEAR(ra.k1, 0.6715, 1e-15);
+  EXPECT_NEAR(ra.k2, 0.7308, 1e-15);
+  EXPECT_NEAR(rb.k1, 1.0588, 1e-15);
+  EXPECT_NEAR(rb.k2, -1.1863, 1e-15);
+}
+
+// Seed table 6.3: m_b 3.50 kg, f_xz 185 Hz, zeta_xz 0.4542 -> c = 4.729e6 N/m,
+// k = 2 zeta sqrt(c m) = 3696 N s/m (by hand: 2*0.4542*sqrt(4.729e6*3.5)).
+TEST(Conversions, RingFrequencyAndDampingBothWays) {
+  const double c = RingStiffness(185.0, 3.5);
+  EXPECT_NEAR(c, 4.7290e6, 0.0002e6);
+  const double k = RingDamping(0.4542, c, 3.5);
+  EXPECT_NEAR(k, 2 * 0.4542 * std::sqrt(c * 3.5), 1e-9);
+  EXPECT_NEAR(k, 3695.7, 1.0);
+  EXPECT_NEAR(RingFrequency(c, 3.5), 185.0, 1e-12);
+  EXPECT_NEAR(RingDampingRatio(k, c, 3.5), 0.4542, 1e-15);
+  // Rotational modes: inertia in place of mass (I_by 0.20 kg m^2, f_theta 188 Hz).
+  EXPECT_NEAR(RingFrequency(RingStiffness(188.0, 0.20), 0.20), 188.0, 1e-12);
+}
+
 TEST(Numbers, ShortestRoundTrips) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1e6, 1e6);
