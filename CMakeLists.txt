@@ -10,6 +10,15 @@ endif()
 
 option(MCSWIFT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MCSWIFT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MCSWIFT_FUZZ "Build the libFuzzer targets (clang; instruments everything)" OFF)
+
+if(MCSWIFT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MCSWIFT_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Every dependency is a Debian 12 package; scripts/setup.sh installs them.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -31,6 +40,9 @@ add_subdirectory(fit)
 add_subdirectory(synth)
 add_subdirectory(reports)
 add_subdirectory(app)
+if(MCSWIFT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(MCSWIFT_BUILD_TESTS)
   enable_testing()

@@ -5,7 +5,9 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "data/error.h"
 #include "data/tydex.h"
@@ -289,14 +291,9 @@ double Experiment::GetOr(const std::string& key, double fallback) const {
   return it == q.end() ? fallback : it->second;
 }
 
-Campaign LoadCampaign(const std::string& path, const ReadOptions& options) {
-  if (!fs::exists(path)) Fail(path, 0, "", "", "campaign file not found");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    Fail(path, e.mark.line + 1, "", "", "YAML syntax error: " + e.msg);
-  }
+namespace {
+
+Campaign FromYaml(const YAML::Node& root, const std::string& path, const ReadOptions& options) {
   Campaign c;
   c.file = path;
   c.dir = fs::path(path).parent_path().string();
@@ -320,5 +317,33 @@ Campaign LoadCampaign(const std::string& path, const ReadOptions& options) {
   }
   return c;
 }
+
+}  // namespace
+
+Campaign LoadCampaign(const std::string& path, const ReadOptions& options) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) Fail(path, 0, "", "", "campaign file not found");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return ParseCampaign(text.str(), path, options);
+}
+
+Campaign ParseCampaign(const std::string& text, const std::string& path,
+                       const ReadOptions& options) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    Fail(path, e.mark.line + 1, "", "", "YAML syntax error: " + e.msg);
+  }
+  try {
+    return FromYaml(root, path, options);
+  } catch (const YAML::Exception& e) {
+    // A structure the checks above did not foresee (a map where a name
+    // belongs, ...): still the user's file, still file and line.
+    Fail(path, e.mark.is_null() ? 0 : e.mark.line + 1, "", "", "unexpected YAML structure: " + e.msg);
+  }
+}
+
 
 }  // namespace mcswift::data

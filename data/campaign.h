@@ -52,5 +52,9 @@ struct Campaign {
 
 // Parses the YAML, validates it and reads every channel file.
 Campaign LoadCampaign(const std::string& path, const ReadOptions& options);
+// The same from text in memory; `path` names it in messages and anchors the
+// relative paths of its data files.
+Campaign ParseCampaign(const std::string& text, const std::string& path,
+                       const ReadOptions& options);
 
 }  // namespace mcswift::data

@@ -125,8 +125,16 @@ ChannelTable ChannelTableBuilder::Finish() {
 }
 
 ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options) {
-  std::ifstream in(path);
-  if (!in) Fail(path, 0, "", "", "cannot open channel file");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) Fail(path, 0, "", "", "cannot open channel file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return ParseChannelCsv(text.str(), path, options);
+}
+
+ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
+                             const ReadOptions& options) {
+  std::istringstream in(text);
   ChannelTableBuilder builder(path, options);
 
   std::string line;

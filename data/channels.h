@@ -39,6 +39,9 @@ struct ChannelSpec {
 const ChannelSpec* LookUpChannel(std::string_view name);
 
 ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options);
+// The same from text in memory (`path` names it in messages).
+ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
+                             const ReadOptions& options);
 
 // The one place where a channel file's columns and rows are checked, shared
 // by the CSV and TYDEX readers: a column's unit must be known and of the

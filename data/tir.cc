@@ -87,6 +87,12 @@ std::optional<double> UnitFactor(const std::string& quantity, const std::string&
   return f->second;
 }
 
+// Gives a line that ends the file without a line break (or with a lone CR)
+// one, before a line is added after it.
+void Terminate(TirLine& l, const std::string& eol) {
+  if (l.eol.empty() || l.eol == "\r") l.eol = eol;
+}
+
 // Position of a section in the MF-Swift 6.2 layout; sections it does not
 // have (MC_EXTENSIONS, a vendor's own) rank after all of them.
 int SectionRank(const std::string& section) {
@@ -267,7 +273,9 @@ std::optional<double> TirFile::Si(const std::string& section, const std::string&
 
 std::string TirFile::DefaultEol() const {
   for (const TirLine& l : lines_)
-    if (!l.eol.empty()) return l.eol;
+    if (l.eol == "\n" || l.eol == "\r\n") return l.eol;
+  for (const TirLine& l : lines_)
+    if (l.eol == "\r") return "\r\n";  // a last line ending in a lone CR
   return "\n";
 }
 
@@ -321,7 +329,7 @@ void TirFile::SetSi(const std::string& section, const std::string& key, double s
       while (at > 0 && lines_[at - 1].kind == TirLine::Kind::comment) --at;
       break;
     }
-    if (at == lines_.size() && !lines_.empty() && lines_.back().eol.empty()) lines_.back().eol = eol;
+    if (at == lines_.size() && !lines_.empty()) Terminate(lines_.back(), eol);
     TirLine h;
     h.kind = TirLine::Kind::section;
     h.raw = "[" + s + "]";
@@ -346,13 +354,13 @@ void TirFile::SetSi(const std::string& section, const std::string& key, double s
     e.raw += "$" + comment;
   }
   e.eol = eol;
-  if (lines_[static_cast<std::size_t>(last)].eol.empty()) lines_[static_cast<std::size_t>(last)].eol = eol;
+  Terminate(lines_[static_cast<std::size_t>(last)], eol);
   lines_.insert(lines_.begin() + last + 1, e);
 }
 
 void TirFile::AppendComment(const std::string& text) {
   const std::string eol = DefaultEol();
-  if (!lines_.empty() && lines_.back().eol.empty()) lines_.back().eol = eol;
+  if (!lines_.empty()) Terminate(lines_.back(), eol);
   TirLine c;
   c.kind = TirLine::Kind::comment;
   c.raw = text;

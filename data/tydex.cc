@@ -57,10 +57,13 @@ std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
+// Blanks are what the >> of Tokens() skips, so that a line that trims to
+// something always has a token.
+constexpr const char* kBlanks = " \t\r\n\v\f";
 std::string Trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
+  const auto b = s.find_first_not_of(kBlanks);
   if (b == std::string_view::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
+  const auto e = s.find_last_not_of(kBlanks);
   return std::string(s.substr(b, e - b + 1));
 }
 std::vector<std::string> Tokens(const std::string& line) {
@@ -72,7 +75,7 @@ std::vector<std::string> Tokens(const std::string& line) {
 }
 std::string Join(const std::vector<std::string>& t, std::size_t b, std::size_t e) {
   std::string out;
-  for (std::size_t i = b; i < e; ++i) out += (i > b ? " " : "") + t[i];
+  for (std::size_t i = b; i < e && i < t.size(); ++i) out += (i > b ? " " : "") + t[i];
   return out;
 }
 std::string Field(const std::string& line, std::size_t b, std::size_t e) {

@@ -93,6 +93,12 @@ TEST(Campaign, MissingFile) {
                  "campaign.yaml:11: key 'data': value 'missing.csv': file not found");
 }
 
+// Found by fuzz_campaign: a map where a key name belongs is the user's
+// error with a line, not an internal error.
+TEST(Campaign, NonScalarKeyIsAnInputError) {
+  ExpectContains(Error("{a: 1}: 2\ntire:\n  name: t\n"), "campaign.yaml:1: unexpected YAML structure");
+}
+
 TEST(Campaign, UnknownKeyNamesLine) {
   ExpectContains(Error(Campaign(std::string(kStatic) + "    speeed: 3 m/s\n")),
                  "campaign.yaml:12: key 'speeed': unknown key for a static_load experiment");

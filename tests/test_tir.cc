@@ -162,6 +162,14 @@ TEST(Tir, CheckFindsRingAndRangeProblems) {
   EXPECT_EQ(p[2], "r.tir:6: key 'PRESMAX': value '200000': PRESMIN must be below PRESMAX");
 }
 
+// Found by fuzz_tir: a file ending in a lone CR, then a key appended.
+TEST(Tir, AppendAfterALastLineEndingInCr) {
+  TirFile t = TirFile::Parse("[units]\r", "cr.tir");
+  t.SetSi("VERTICAL", "VERTICAL_STIFFNESS", 163000.5);
+  EXPECT_EQ(t.Serialize(), "[units]\r\n[VERTICAL]\r\nVERTICAL_STIFFNESS       = 163000.5\r\n");
+  EXPECT_EQ(*TirFile::Parse(t.Serialize(), "cr2.tir").Si("VERTICAL", "VERTICAL_STIFFNESS"), 163000.5);
+}
+
 // A fit merged into a base file changes only the identified keys.
 TEST(Tir, MergeChangesOnlyFittedKeys) {
   const auto dir = mcswift::testing::ScratchDir("m");

@@ -129,6 +129,13 @@ TEST(Tydex, BadInputNamesFileLineAndKey) {
               "conversion factor must be finite and non-zero");
 }
 
+// Found by fuzz_tydex: control blanks (\v, \f) on a line of their own.
+TEST(Tydex, LinesOfControlBlanksAreBlank) {
+  const std::string text = "**HEADER\n\v\n**MEASURCHANNELS\n\f\nFZW Vertical force N 1 0 0\n"
+                           "**MEASURDATA\n\v\n500\n";
+  EXPECT_EQ(ParseTydex(text, "cb.tdx", {}).channels.Get("fz"), std::vector<double>{500});
+}
+
 TEST(Tydex, WriterRoundTripsExactlyTheCsvValues) {
   const std::vector<std::string> names{"t", "fz", "fy", "mx", "axle_height", "camber"};
   const std::vector<std::string> units{"s", "N", "N", "Nm", "mm", "deg"};

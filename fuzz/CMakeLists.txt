@@ -1,0 +1,9 @@
+# libFuzzer targets, one per parser (-DMCSWIFT_FUZZ=ON with clang; see
+# fuzz/README.md). Each target checks a property, not only the absence of a
+# crash: a parse either succeeds or raises InputError, and what it accepts
+# satisfies the parser's contract.
+foreach(target fuzz_tir fuzz_tydex fuzz_channels fuzz_campaign)
+  add_executable(${target} ${target}.cc)
+  target_link_libraries(${target} PRIVATE mcswift::data)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
