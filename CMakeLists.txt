@@ -26,6 +26,7 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 
 # Warnings for our own targets only.
 add_library(mcswift_warnings INTERFACE)
@@ -36,6 +37,7 @@ add_compile_definitions(MCSWIFT_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(model)
 add_subdirectory(data)
+add_subdirectory(footprints)
 add_subdirectory(fit)
 add_subdirectory(synth)
 add_subdirectory(reports)

@@ -1,0 +1,472 @@
+#include "footprints/footprint.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace mcswift::footprints {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const double kRootQuarterPi = std::sqrt(kPi / 4);
+
+std::string Mm(double m, int digits = 1) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(digits);
+  o << m * 1e3;
+  return o.str();
+}
+
+// Single-channel float image, 0..255 for 8-bit input (16-bit scaled down).
+cv::Mat Grey(const cv::Mat& image) {
+  cv::Mat g = image;
+  if (image.channels() == 3) cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4) cv::cvtColor(image, g, cv::COLOR_BGRA2GRAY);
+  else if (image.channels() != 1) throw FootprintError("unsupported number of image channels");
+  cv::Mat f;
+  g.convertTo(f, CV_32F, g.depth() == CV_16U ? 1.0 / 257 : 1.0);
+  return f;
+}
+
+float Median(std::vector<float> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// Median of the image's outer strip: the sheet.
+float BorderMedian(const cv::Mat& g) {
+  std::vector<float> v;
+  const int m = std::max(2, std::min(g.rows, g.cols) / 50);
+  for (int y = 0; y < g.rows; y += 2)
+    for (int x = 0; x < g.cols; x += 2)
+      if (y < m || x < m || y >= g.rows - m || x >= g.cols - m) v.push_back(g.at<float>(y, x));
+  return Median(std::move(v));
+}
+
+// Ink measure n = 1 - g / background: ~0 on paper, towards 1 in ink. The
+// background is a quadratic surface fitted to the paper of a reduced copy
+// (paper = above Otsu's threshold), so a lighting gradient does not move the
+// threshold across the sheet.
+cv::Mat FlattenedInk(const cv::Mat& grey) {
+  const double f = std::min(1.0, 400.0 / std::max(grey.rows, grey.cols));
+  cv::Mat small;
+  cv::resize(grey, small, cv::Size(), f, f, cv::INTER_AREA);
+  cv::Mat small8;
+  small.convertTo(small8, CV_8U);
+  cv::Mat paper;
+  cv::threshold(small8, paper, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  cv::Mat A = cv::Mat::zeros(6, 6, CV_64F), b = cv::Mat::zeros(6, 1, CV_64F);
+  const double sx = 1.0 / small.cols, sy = 1.0 / small.rows;
+  for (int y = 0; y < small.rows; ++y)
+    for (int x = 0; x < small.cols; ++x) {
+      if (!paper.at<uchar>(y, x)) continue;
+      const double X = x * sx, Y = y * sy;
+      const double t[6] = {1, X, Y, X * X, X * Y, Y * Y};
+      for (int i = 0; i < 6; ++i) {
+        for (int j = 0; j < 6; ++j) A.at<double>(i, j) += t[i] * t[j];
+        b.at<double>(i) += t[i] * small.at<float>(y, x);
+      }
+    }
+  cv::Mat c;
+  if (!cv::solve(A, b, c, cv::DECOMP_SVD)) throw FootprintError("no paper background found");
+  cv::Mat bg_small(small.size(), CV_32F);
+  for (int y = 0; y < small.rows; ++y)
+    for (int x = 0; x < small.cols; ++x) {
+      const double X = x * sx, Y = y * sy;
+      const double t[6] = {1, X, Y, X * X, X * Y, Y * Y};
+      double v = 0;
+      for (int i = 0; i < 6; ++i) v += c.at<double>(i) * t[i];
+      bg_small.at<float>(y, x) = static_cast<float>(std::max(v, 1.0));
+    }
+  cv::Mat bg;
+  cv::resize(bg_small, bg, grey.size(), 0, 0, cv::INTER_LINEAR);
+  cv::Mat n;
+  cv::divide(grey, bg, n);
+  n = 1.0 - n;
+  return n;
+}
+
+// Mean of img along a short segment across the edge, at offset t (px) from
+// p along d: the average of five parallel profiles one pixel apart.
+double Profile(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double t) {
+  const cv::Point2d q(-d.y, d.x);
+  double acc = 0;
+  int n = 0;
+  for (int k = -2; k <= 2; ++k) {
+    const cv::Point2d s = p + d * t + q * k;
+    const int x0 = static_cast<int>(std::floor(s.x)), y0 = static_cast<int>(std::floor(s.y));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) continue;
+    const double fx = s.x - x0, fy = s.y - y0;
+    acc += (1 - fy) * ((1 - fx) * img.at<float>(y0, x0) + fx * img.at<float>(y0, x0 + 1)) +
+           fy * ((1 - fx) * img.at<float>(y0 + 1, x0) + fx * img.at<float>(y0 + 1, x0 + 1));
+    ++n;
+  }
+  return n ? acc / n : -1;
+}
+
+// Sub-pixel edge: the outermost crossing of `level`, going outward from the
+// extreme pixel centre p along d, within 3 px; 0.5 (the pixel's own edge)
+// when the profile does not cross cleanly.
+double EdgeOffset(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double level) {
+  double prev = Profile(img, p, d, -1.0);
+  for (double t = -1.0 + 0.05; t <= 3.0; t += 0.05) {
+    const double v = Profile(img, p, d, t);
+    if (v < 0 || prev < 0) return 0.5;
+    if (prev >= level && v < level) {
+      const double frac = (prev - level) / (prev - v);
+      return t - 0.05 + 0.05 * frac;
+    }
+    prev = v;
+  }
+  return 0.5;
+}
+
+// Dimensions of the gross outline `hull` (px) measured on `img` (the ink
+// measure or the pressure) at threshold `level`.
+void Measure(const std::vector<cv::Point>& hull, const cv::Mat& img, double level,
+             const std::optional<double>& heading_deg, double scale, Footprint* out) {
+  const cv::Moments m = cv::moments(hull);
+  if (m.m00 <= 0) throw FootprintError("no print found (degenerate outline)");
+  double theta;
+  if (heading_deg) {
+    theta = *heading_deg * kPi / 180;
+  } else {
+    theta = 0.5 * std::atan2(2 * m.mu11, m.mu20 - m.mu02);  // principal (long) axis
+  }
+  // Fold to (-90, 90] degrees: a direction, not a sense.
+  while (theta <= -kPi / 2) theta += kPi;
+  while (theta > kPi / 2) theta -= kPi;
+  const cv::Point2d eu(std::cos(theta), std::sin(theta)), ev(-std::sin(theta), std::cos(theta));
+  const cv::Point2d c(m.m10 / m.m00, m.m01 / m.m00);
+  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+  cv::Point2d pumin, pumax, pvmin, pvmax;
+  for (const cv::Point& p : hull) {
+    const cv::Point2d d = cv::Point2d(p) - c;
+    const double u = d.dot(eu), v = d.dot(ev);
+    if (u < umin) umin = u, pumin = p;
+    if (u > umax) umax = u, pumax = p;
+    if (v < vmin) vmin = v, pvmin = p;
+    if (v > vmax) vmax = v, pvmax = p;
+  }
+  const double L = umax - umin + EdgeOffset(img, pumax, eu, level) + EdgeOffset(img, pumin, -eu, level);
+  const double W = vmax - vmin + EdgeOffset(img, pvmax, ev, level) + EdgeOffset(img, pvmin, -ev, level);
+  out->length_m = L * scale;
+  out->width_m = W * scale;
+  out->a_m = 0.5 * out->length_m * kRootQuarterPi;
+  out->b_m = 0.5 * out->width_m * kRootQuarterPi;
+  out->heading_deg = theta * 180 / kPi;
+  out->scale_m_per_px = scale;
+  // Hull through pixel centres, grown by half a pixel: A + P/2 + pi/4.
+  out->gross_area_m2 = (cv::contourArea(hull) + 0.5 * cv::arcLength(hull, true) + kPi / 4) * scale * scale;
+  const double two_a_mm = 2e3 * out->a_m;
+  if (two_a_mm < 20 || two_a_mm > 400)
+    throw FootprintError("2a = " + Mm(2 * out->a_m) +
+                         " mm is implausible (20-400 mm): check the scale (" +
+                         std::to_string(scale * 1e3) + " mm/px)");
+}
+
+// The patch as one component of `mask` (8-bit, 0/255): largest component,
+// refusing several prints of similar size and a print touching the border.
+cv::Mat LargestComponent(const cv::Mat& mask, double min_area_px) {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int best = 0;
+  for (int i = 1; i < n; ++i)
+    if (!best || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  if (!best || stats.at<int>(best, cv::CC_STAT_AREA) < min_area_px) throw FootprintError("no print found");
+  int others = 0;
+  for (int i = 1; i < n; ++i)
+    if (i != best && stats.at<int>(i, cv::CC_STAT_AREA) > 0.2 * stats.at<int>(best, cv::CC_STAT_AREA))
+      ++others;
+  if (others)
+    throw FootprintError(std::to_string(others + 1) + " separate prints found; one print per image");
+  const int x = stats.at<int>(best, cv::CC_STAT_LEFT), y = stats.at<int>(best, cv::CC_STAT_TOP);
+  const int w = stats.at<int>(best, cv::CC_STAT_WIDTH), h = stats.at<int>(best, cv::CC_STAT_HEIGHT);
+  if (x == 0 || y == 0 || x + w >= mask.cols || y + h >= mask.rows)
+    throw FootprintError("the print touches the image border");
+  cv::Mat out;
+  cv::compare(labels, best, out, cv::CMP_EQ);
+  return out;
+}
+
+std::vector<cv::Point> HullOf(const cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  std::vector<cv::Point> all;
+  for (const auto& c : contours) all.insert(all.end(), c.begin(), c.end());
+  std::vector<cv::Point> hull;
+  if (all.size() >= 3) cv::convexHull(all, hull);
+  if (hull.size() < 3) throw FootprintError("no print found");
+  return hull;
+}
+
+void CentroidOffset(const cv::Mat& weights, const Footprint& f, const std::vector<cv::Point>& hull,
+                    Footprint* out) {
+  const cv::Moments w = cv::moments(weights, false);
+  const cv::Moments g = cv::moments(hull);
+  if (w.m00 <= 0) return;
+  const double th = f.heading_deg * kPi / 180;
+  const cv::Point2d ev(-std::sin(th), std::cos(th));
+  // Middle of the width: the centre of the lateral extents.
+  double vmin = 1e300, vmax = -1e300;
+  const cv::Point2d gc(g.m10 / g.m00, g.m01 / g.m00);
+  for (const cv::Point& p : hull) {
+    const double v = (cv::Point2d(p) - gc).dot(ev);
+    vmin = std::min(vmin, v);
+    vmax = std::max(vmax, v);
+  }
+  const cv::Point2d wc(w.m10 / w.m00, w.m01 / w.m00);
+  out->centroid_offset_m = ((wc - gc).dot(ev) - 0.5 * (vmin + vmax)) * f.scale_m_per_px;
+}
+
+cv::Mat DebugImage(const cv::Mat& grey, const std::vector<cv::Point>& hull, const Footprint& f) {
+  cv::Mat g8, bgr;
+  grey.convertTo(g8, CV_8U);
+  cv::cvtColor(g8, bgr, cv::COLOR_GRAY2BGR);
+  const int t = std::max(1, std::max(bgr.cols, bgr.rows) / 600);
+  cv::polylines(bgr, hull, true, cv::Scalar(0, 180, 0), t, cv::LINE_AA);
+  const cv::Moments m = cv::moments(hull);
+  const cv::Point2d c(m.m10 / m.m00, m.m01 / m.m00);
+  const double th = f.heading_deg * kPi / 180, s = f.scale_m_per_px;
+  const cv::Point2d eu(std::cos(th), std::sin(th)), ev(-std::sin(th), std::cos(th));
+  cv::line(bgr, c - eu * (0.5 * f.length_m / s), c + eu * (0.5 * f.length_m / s), cv::Scalar(0, 0, 220), t, cv::LINE_AA);
+  cv::line(bgr, c - ev * (0.5 * f.width_m / s), c + ev * (0.5 * f.width_m / s), cv::Scalar(220, 0, 0), t, cv::LINE_AA);
+  const std::string text = "L " + Mm(f.length_m) + " mm  W " + Mm(f.width_m) + " mm  2a " +
+                           Mm(2 * f.a_m) + " mm  void " + std::to_string(int(std::lround(100 * f.void_ratio))) + "%";
+  cv::putText(bgr, text, cv::Point(10 * t, 30 * t), cv::FONT_HERSHEY_SIMPLEX, 0.8 * t, cv::Scalar(0, 0, 0), t, cv::LINE_AA);
+  const double k = std::min(1.0, 1200.0 / std::max(bgr.cols, bgr.rows));
+  if (k < 1) cv::resize(bgr, bgr, cv::Size(), k, k, cv::INTER_AREA);
+  return bgr;
+}
+
+struct Rectified {
+  cv::Mat grey;  // float, 0..255
+  double scale = 0;
+  double reprojection_m = -1;
+};
+
+// Photographed print: the checkerboard's corners give the homography from
+// the photo to the print plane; the photo is resampled at the requested
+// scale and the board is painted over with the sheet's grey.
+Rectified Rectify(const cv::Mat& grey, const Checkerboard& b, const AnalysisOptions& o) {
+  if (b.cols < 2 || b.rows < 2 || !(b.square_m > 0))
+    throw FootprintError("checkerboard needs inner corners (cols x rows >= 2 x 2) and a square size");
+  cv::Mat g8;
+  grey.convertTo(g8, CV_8U);
+  const cv::Size pattern(b.cols, b.rows);
+  const double f = std::min(1.0, 1600.0 / std::max(g8.rows, g8.cols));
+  cv::Mat small;
+  cv::resize(g8, small, cv::Size(), f, f, cv::INTER_AREA);
+  std::vector<cv::Point2f> corners;
+  if (!cv::findChessboardCorners(small, pattern, corners,
+                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+    throw FootprintError("no " + std::to_string(b.cols) + "x" + std::to_string(b.rows) +
+                         " checkerboard found (and no scale given)");
+  for (cv::Point2f& p : corners) p *= static_cast<float>(1 / f);
+  cv::cornerSubPix(g8, corners, cv::Size(5, 5), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.01));
+  std::vector<cv::Point2f> world;
+  for (int i = 0; i < b.rows; ++i)
+    for (int j = 0; j < b.cols; ++j)
+      world.emplace_back(static_cast<float>(j * b.square_m * 1e3), static_cast<float>(i * b.square_m * 1e3));
+  const cv::Mat H = cv::findHomography(corners, world, 0);
+  if (H.empty()) throw FootprintError("checkerboard homography failed");
+  std::vector<cv::Point2f> back;
+  cv::perspectiveTransform(corners, back, H);
+  double ss = 0;
+  for (std::size_t i = 0; i < back.size(); ++i) ss += std::pow(cv::norm(back[i] - world[i]), 2);
+  Rectified r;
+  r.reprojection_m = std::sqrt(ss / static_cast<double>(back.size())) * 1e-3;
+  if (r.reprojection_m > o.max_reprojection_m)
+    throw FootprintError("checkerboard reprojection error " + Mm(r.reprojection_m, 3) +
+                         " mm is above " + Mm(o.max_reprojection_m, 3) + " mm");
+  // Bounds of the photo in the print plane (mm), then pixels at the output scale.
+  std::vector<cv::Point2f> frame{{0, 0}, {float(g8.cols), 0}, {float(g8.cols), float(g8.rows)}, {0, float(g8.rows)}}, wf;
+  cv::perspectiveTransform(frame, wf, H);
+  const cv::Rect2f box = cv::boundingRect(wf);
+  const double px_mm = o.rectified_scale_m_per_px * 1e3;
+  const double w = box.width / px_mm, h = box.height / px_mm;
+  if (!(w > 10 && h > 10 && w < 12000 && h < 12000))
+    throw FootprintError("checkerboard gives an implausible view of the sheet");
+  cv::Mat T = (cv::Mat_<double>(3, 3) << 1 / px_mm, 0, -box.x / px_mm, 0, 1 / px_mm, -box.y / px_mm, 0, 0, 1);
+  const float paper = BorderMedian(grey);
+  cv::warpPerspective(grey, r.grey, T * H, cv::Size(static_cast<int>(w), static_cast<int>(h)),
+                      cv::INTER_LINEAR, cv::BORDER_CONSTANT, paper);
+  // Paint the board (and half a square around it) with the sheet's grey.
+  const double sq = b.square_m * 1e3;
+  std::vector<cv::Point2f> outer{{float(-1.5 * sq), float(-1.5 * sq)},
+                                 {float((b.cols + 0.5) * sq), float(-1.5 * sq)},
+                                 {float((b.cols + 0.5) * sq), float((b.rows + 0.5) * sq)},
+                                 {float(-1.5 * sq), float((b.rows + 0.5) * sq)}}, po;
+  cv::perspectiveTransform(outer, po, T);
+  std::vector<cv::Point> poly;
+  for (const auto& p : po) poly.emplace_back(cvRound(p.x), cvRound(p.y));
+  cv::fillConvexPoly(r.grey, poly, cv::Scalar(paper));
+  r.scale = o.rectified_scale_m_per_px;
+  return r;
+}
+
+}  // namespace
+
+Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
+  if (image.empty()) throw FootprintError("empty image");
+  cv::Mat grey = Grey(image);
+  Footprint out;
+  double scale = o.scale_m_per_px;
+  if (o.board) {
+    const Rectified r = Rectify(grey, *o.board, o);
+    grey = r.grey;
+    scale = r.scale;
+    out.reprojection_error_m = r.reprojection_m;
+  }
+  if (!(scale > 0)) throw FootprintError("no scale given and no checkerboard to find it");
+  // Polarity: the sheet is the border; a dark sheet means a light print.
+  if (BorderMedian(grey) < 128) grey = 255.0 - grey;
+  const cv::Mat ink_measure = FlattenedInk(grey);
+  cv::Mat n8;
+  ink_measure.convertTo(n8, CV_8U, 255.0);
+  cv::Mat ink;
+  const double level8 = cv::threshold(n8, ink, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  const double level = level8 / 255.0;
+  // Contrast between the classes: a blank sheet has none worth the name.
+  const cv::Scalar ink_mean = cv::mean(ink_measure, ink);
+  cv::Mat not_ink;
+  cv::bitwise_not(ink, not_ink);
+  const cv::Scalar paper_mean = cv::mean(ink_measure, not_ink);
+  if (ink_mean[0] - paper_mean[0] < 0.2) throw FootprintError("no print found (no contrast)");
+
+  // The patch as one component: close the grooves on a reduced mask.
+  const double groove_px = o.groove_m / scale;
+  const int r = std::max(1, static_cast<int>(groove_px / 8));
+  cv::Mat coarse;
+  cv::resize(ink, coarse, cv::Size((ink.cols + r - 1) / r, (ink.rows + r - 1) / r), 0, 0, cv::INTER_AREA);
+  cv::threshold(coarse, coarse, 0.3 * 255, 255, cv::THRESH_BINARY);
+  const int k = std::max(3, static_cast<int>(std::lround(groove_px / r)) | 1);
+  cv::morphologyEx(coarse, coarse, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+  const double min_area_px = std::pow(10e-3 / (scale * r), 2);  // a patch under 10 x 10 mm is no print
+  cv::Mat patch = LargestComponent(coarse, min_area_px);
+  cv::dilate(patch, patch, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+  cv::Mat region;
+  cv::resize(patch, region, ink.size(), 0, 0, cv::INTER_NEAREST);
+  cv::Mat patch_ink;
+  cv::bitwise_and(ink, region, patch_ink);
+  // Paint speckle next to the print is not print: keep the pieces of ink
+  // larger than a square millimetre (tread blocks are far larger).
+  {
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(patch_ink, labels, stats, centroids, 8, CV_32S);
+    const double min_piece = 1e-6 / (scale * scale);
+    std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
+    for (int i = 1; i < n; ++i) keep[i] = stats.at<int>(i, cv::CC_STAT_AREA) >= min_piece ? 255 : 0;
+    for (int y = 0; y < labels.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      uchar* m = patch_ink.ptr<uchar>(y);
+      for (int x = 0; x < labels.cols; ++x) m[x] = keep[static_cast<std::size_t>(l[x])];
+    }
+  }
+  const std::vector<cv::Point> hull = HullOf(patch_ink);
+
+  cv::Mat smooth;
+  cv::GaussianBlur(ink_measure, smooth, cv::Size(), 1.0);
+  Measure(hull, smooth, level, o.heading_deg, scale, &out);
+  cv::Mat inside = cv::Mat::zeros(ink.size(), CV_8U);
+  cv::fillConvexPoly(inside, hull, cv::Scalar(255));
+  cv::bitwise_and(patch_ink, inside, inside);
+  out.net_area_m2 = cv::countNonZero(inside) * scale * scale;
+  out.void_ratio = std::max(0.0, 1 - out.net_area_m2 / out.gross_area_m2);
+  CentroidOffset(inside, out, hull, &out);
+  if (o.debug_image) out.debug = DebugImage(grey, hull, out);
+  return out;
+}
+
+Footprint AnalysePressure(const cv::Mat& pressure, double pitch_m, const AnalysisOptions& o) {
+  if (pressure.empty()) throw FootprintError("empty pressure map");
+  if (pressure.channels() != 1) throw FootprintError("a pressure map has one channel");
+  if (!(pitch_m > 0)) throw FootprintError("no sensel pitch given");
+  cv::Mat p;
+  pressure.convertTo(p, CV_32F);
+  double pmax;
+  cv::minMaxLoc(p, nullptr, &pmax);
+  if (!(pmax > 0)) throw FootprintError("no print found (no positive pressure)");
+  // Mean contact pressure over the loaded sensels, then the edge iso-line.
+  cv::Mat loaded = p > 0.05 * pmax;
+  const double mean = cv::mean(p, loaded)[0];
+  const double level = o.edge_fraction * mean;
+  cv::Mat mask = p > level;
+  cv::Mat patch = LargestComponent(mask, 4);
+  Footprint out;
+  const std::vector<cv::Point> hull = HullOf(patch);
+  Measure(hull, p, level, o.heading_deg, pitch_m, &out);
+  cv::Mat around;
+  cv::dilate(patch, around, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  cv::Mat around01;
+  around.convertTo(around01, CV_32F, 1.0 / 255);
+  out.load_n = cv::sum(p.mul(around01))[0] * pitch_m * pitch_m;
+  cv::Mat weights;
+  p.copyTo(weights, patch);
+  out.net_area_m2 = cv::countNonZero(patch) * pitch_m * pitch_m;
+  out.void_ratio = std::max(0.0, 1 - out.net_area_m2 / out.gross_area_m2);
+  CentroidOffset(weights, out, hull, &out);
+  if (o.debug_image) {
+    cv::Mat g;
+    cv::normalize(p, g, 0, 255, cv::NORM_MINMAX);
+    cv::Mat big;
+    const int up = std::max(1, 600 / std::max(p.cols, p.rows));
+    cv::resize(255.0 - g, big, cv::Size(), up, up, cv::INTER_NEAREST);
+    std::vector<cv::Point> h2;
+    for (const cv::Point& q : hull) h2.emplace_back(q.x * up + up / 2, q.y * up + up / 2);
+    Footprint scaled = out;
+    scaled.scale_m_per_px = pitch_m / up;
+    out.debug = DebugImage(big, h2, scaled);
+  }
+  return out;
+}
+
+cv::Mat LoadImage(const std::string& path) {
+  cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  if (m.empty()) throw FootprintError("cannot read the image (missing, empty or not an image)");
+  return m;
+}
+
+cv::Mat LoadPressureCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw FootprintError("cannot open the pressure grid");
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    for (char& c : line)
+      if (c == ',' || c == ';' || c == '\t' || c == '\r') c = ' ';
+    std::istringstream ss(line);
+    std::vector<double> row;
+    std::string tok;
+    while (ss >> tok) {
+      char* end = nullptr;
+      const double v = std::strtod(tok.c_str(), &end);
+      if (end == tok.c_str() || *end != '\0' || !std::isfinite(v))
+        throw FootprintError("line " + std::to_string(line_no) + ": '" + tok + "' is not a number");
+      row.push_back(v);
+    }
+    if (row.empty()) continue;
+    if (!rows.empty() && row.size() != rows[0].size())
+      throw FootprintError("line " + std::to_string(line_no) + ": " + std::to_string(row.size()) +
+                           " values, the first row has " + std::to_string(rows[0].size()));
+    rows.push_back(std::move(row));
+  }
+  if (rows.empty()) throw FootprintError("empty pressure grid");
+  cv::Mat m(static_cast<int>(rows.size()), static_cast<int>(rows[0].size()), CV_64F);
+  for (int i = 0; i < m.rows; ++i)
+    for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = rows[i][j];
+  return m;
+}
+
+}  // namespace mcswift::footprints

@@ -1,0 +1,77 @@
+// Footprint analysis: pure functions from an image (and its scale) to the
+// contact-patch dimensions of MODEL.md section 5. No globals, no files
+// except in the two loaders at the end.
+//
+// Paint/ink prints: grey conversion, polarity from the sheet's border
+// (dark print on light paper or inverted), background flattening by a
+// quadratic surface fitted to the paper, Otsu threshold, a closing wider than
+// the grooves (on a reduced image, for speed) to find the patch as one
+// component, its convex hull at full resolution as the gross outline, the ink
+// inside it as the net area. Lengths are measured in the rolling direction
+// (given, or the principal axis of the gross outline) with sub-pixel edges
+// where the normalised image crosses the threshold.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace mcswift::footprints {
+
+// Why an image gave no footprint. The message is the reason only; callers
+// add the file name.
+class FootprintError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Checkerboard {
+  int cols = 0, rows = 0;  // inner corners
+  double square_m = 0;
+};
+
+struct AnalysisOptions {
+  double scale_m_per_px = 0;  // 0: from the checkerboard (which must be given)
+  std::optional<Checkerboard> board;
+  std::optional<double> heading_deg;  // rolling direction in the image; else estimated
+  double groove_m = 8e-3;             // closing diameter: wider than the tread grooves
+  double rectified_scale_m_per_px = 1e-4;  // photographed prints are rectified to this
+  double max_reprojection_m = 0.2e-3;      // refuse a checkerboard fit worse than this
+  double edge_fraction = 0.1;  // pressure maps: edge at this fraction of the mean pressure
+  bool debug_image = false;
+};
+
+struct Footprint {
+  double length_m = 0, width_m = 0;  // L and W of the gross outline
+  double a_m = 0, b_m = 0;           // equivalent rectangle: 2a = L sqrt(pi/4), 2b = W sqrt(pi/4)
+  double gross_area_m2 = 0, net_area_m2 = 0, void_ratio = 0;
+  // Lateral offset of the net centroid (pressure-weighted for maps) from the
+  // middle of the width, positive to the left of the rolling direction.
+  double centroid_offset_m = 0;
+  double heading_deg = 0;      // rolling direction in the (rectified) image
+  double scale_m_per_px = 0;
+  double reprojection_error_m = -1;  // checkerboard rectification, -1 if none
+  double load_n = -1;                // pressure maps: sum(p A), -1 for prints
+  cv::Mat debug;                     // BGR: outline, axes, dimensions (when asked)
+};
+
+// Throws FootprintError for an empty image, no print, several prints, a
+// print touching the border, no scale, a failed or inaccurate checkerboard,
+// or an implausible size (2a outside 20-400 mm).
+Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& options);
+
+// A pressure map in Pa (any single-channel type; converted to double) with
+// the sensel pitch in m. The edge is the iso-line at
+// options.edge_fraction times the mean contact pressure.
+Footprint AnalysePressure(const cv::Mat& pressure_pa, double pitch_m, const AnalysisOptions& options);
+
+// Loaders: an image of any type OpenCV reads (PNG, JPEG, TIFF; 8 or 16 bit),
+// and a pressure grid as CSV (one row of numbers per sensel row). Throw
+// FootprintError for an unreadable or empty file.
+cv::Mat LoadImage(const std::string& path);
+cv::Mat LoadPressureCsv(const std::string& path);
+
+}  // namespace mcswift::footprints
