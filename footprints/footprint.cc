@@ -129,6 +129,11 @@ double EdgeOffset(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double level
   return 0.5;
 }
 
+std::string ImplausibleSize(double two_a_m, double scale) {
+  return "2a = " + Mm(two_a_m) + " mm is implausible (20-400 mm): check the scale (" +
+         Mm(scale, 4) + " mm/px)";
+}
+
 // Dimensions of the gross outline `hull` (px) measured on `img` (the ink
 // measure or the pressure) at threshold `level`.
 void Measure(const std::vector<cv::Point>& hull, const cv::Mat& img, double level,
@@ -166,31 +171,50 @@ void Measure(const std::vector<cv::Point>& hull, const cv::Mat& img, double leve
   out->scale_m_per_px = scale;
   // Hull through pixel centres, grown by half a pixel: A + P/2 + pi/4.
   out->gross_area_m2 = (cv::contourArea(hull) + 0.5 * cv::arcLength(hull, true) + kPi / 4) * scale * scale;
-  const double two_a_mm = 2e3 * out->a_m;
-  if (two_a_mm < 20 || two_a_mm > 400)
-    throw FootprintError("2a = " + Mm(2 * out->a_m) +
-                         " mm is implausible (20-400 mm): check the scale (" +
-                         std::to_string(scale * 1e3) + " mm/px)");
+  if (2 * out->a_m < 20e-3 || 2 * out->a_m > 400e-3) throw FootprintError(ImplausibleSize(2 * out->a_m, scale));
 }
 
-// The patch as one component of `mask` (8-bit, 0/255): largest component,
-// refusing several prints of similar size and a print touching the border.
-cv::Mat LargestComponent(const cv::Mat& mask, double min_area_px) {
+// The patch as one component of `mask` (8-bit, 0/255, `scale` m per px):
+// the largest component, refusing an implausible size, several prints, a
+// print that falls apart, and a print touching the border.
+cv::Mat LargestComponent(const cv::Mat& mask, double cell_m, double scale, double min_area_px,
+                         double closing_px, const std::string& closing) {
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   int best = 0;
   for (int i = 1; i < n; ++i)
     if (!best || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
   if (!best || stats.at<int>(best, cv::CC_STAT_AREA) < min_area_px) throw FootprintError("no print found");
-  int others = 0;
+  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  // A first size check on the bounding box: a wrong scale is the likeliest
+  // cause of everything below, so it is named first.
+  const double two_a = std::max(box.width, box.height) * cell_m * kRootQuarterPi;
+  if (two_a < 20e-3 || two_a > 400e-3) throw FootprintError(ImplausibleSize(two_a, scale));
+  // Other large components: pieces of this print when a chain of gaps of
+  // at most a few closings joins them to it (the grooves did not close),
+  // else separate prints.
+  std::vector<int> big;
   for (int i = 1; i < n; ++i)
     if (i != best && stats.at<int>(i, cv::CC_STAT_AREA) > 0.2 * stats.at<int>(best, cv::CC_STAT_AREA))
-      ++others;
-  if (others)
-    throw FootprintError(std::to_string(others + 1) + " separate prints found; one print per image");
-  const int x = stats.at<int>(best, cv::CC_STAT_LEFT), y = stats.at<int>(best, cv::CC_STAT_TOP);
-  const int w = stats.at<int>(best, cv::CC_STAT_WIDTH), h = stats.at<int>(best, cv::CC_STAT_HEIGHT);
-  if (x == 0 || y == 0 || x + w >= mask.cols || y + h >= mask.rows)
+      big.push_back(i);
+  int apart = 0, pieces = 0;
+  if (!big.empty()) {
+    cv::Mat grown, clusters;
+    const int d = 2 * static_cast<int>(std::ceil(2 * closing_px)) + 1;  // bridges gaps of 4 closings
+    cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(d, d)));
+    cv::connectedComponents(grown, clusters, 8, CV_32S);
+    std::vector<int> cluster_of(static_cast<std::size_t>(n), -1);
+    for (int y = 0; y < labels.rows; ++y)
+      for (int x = 0; x < labels.cols; ++x) cluster_of[static_cast<std::size_t>(labels.at<int>(y, x))] = clusters.at<int>(y, x);
+    for (int i : big) (cluster_of[static_cast<std::size_t>(i)] == cluster_of[static_cast<std::size_t>(best)] ? pieces : apart) += 1;
+  }
+  if (apart) throw FootprintError(std::to_string(apart + 1) + " separate prints found; one print per image");
+  if (pieces)
+    throw FootprintError("the print falls apart into " + std::to_string(pieces + 1) +
+                         " pieces: tread grooves wider than the " + closing +
+                         " closing, or a wrong scale (" + Mm(scale, 4) + " mm/px)");
+  if (box.x == 0 || box.y == 0 || box.x + box.width >= mask.cols || box.y + box.height >= mask.rows)
     throw FootprintError("the print touches the image border");
   cv::Mat out;
   cv::compare(labels, best, out, cv::CMP_EQ);
@@ -262,12 +286,13 @@ Rectified Rectify(const cv::Mat& grey, const Checkerboard& b, const AnalysisOpti
   cv::Mat g8;
   grey.convertTo(g8, CV_8U);
   const cv::Size pattern(b.cols, b.rows);
-  const double f = std::min(1.0, 1600.0 / std::max(g8.rows, g8.cols));
+  const double f = std::min(1.0, 1000.0 / std::max(g8.rows, g8.cols));
   cv::Mat small;
   cv::resize(g8, small, cv::Size(), f, f, cv::INTER_AREA);
   std::vector<cv::Point2f> corners;
   if (!cv::findChessboardCorners(small, pattern, corners,
-                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE |
+                                     cv::CALIB_CB_FAST_CHECK))
     throw FootprintError("no " + std::to_string(b.cols) + "x" + std::to_string(b.rows) +
                          " checkerboard found (and no scale given)");
   for (cv::Point2f& p : corners) p *= static_cast<float>(1 / f);
@@ -345,14 +370,14 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
 
   // The patch as one component: close the grooves on a reduced mask.
   const double groove_px = o.groove_m / scale;
-  const int r = std::max(1, static_cast<int>(groove_px / 8));
+  const int r = std::max(1, std::min(static_cast<int>(groove_px / 8), std::min(ink.rows, ink.cols) / 60));
   cv::Mat coarse;
   cv::resize(ink, coarse, cv::Size((ink.cols + r - 1) / r, (ink.rows + r - 1) / r), 0, 0, cv::INTER_AREA);
   cv::threshold(coarse, coarse, 0.3 * 255, 255, cv::THRESH_BINARY);
   const int k = std::max(3, static_cast<int>(std::lround(groove_px / r)) | 1);
   cv::morphologyEx(coarse, coarse, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
   const double min_area_px = std::pow(10e-3 / (scale * r), 2);  // a patch under 10 x 10 mm is no print
-  cv::Mat patch = LargestComponent(coarse, min_area_px);
+  cv::Mat patch = LargestComponent(coarse, scale * r, scale, min_area_px, k, Mm(o.groove_m, 0) + " mm");
   cv::dilate(patch, patch, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   cv::Mat region;
   cv::resize(patch, region, ink.size(), 0, 0, cv::INTER_NEAREST);
@@ -401,32 +426,36 @@ Footprint AnalysePressure(const cv::Mat& pressure, double pitch_m, const Analysi
   const double mean = cv::mean(p, loaded)[0];
   const double level = o.edge_fraction * mean;
   cv::Mat mask = p > level;
-  cv::Mat patch = LargestComponent(mask, 4);
+  cv::Mat patch = LargestComponent(mask, pitch_m, pitch_m, 4, 1, "sensel");
+  // The outline on the bilinear interpolation of the sensel centres, a
+  // quarter millimetre or finer: a tilted edge then gives the same iso-line
+  // whatever the phase of the sensel grid, which the sensel centres alone
+  // do not (their extreme is the one sensel that reaches furthest out).
+  const int up = std::clamp(static_cast<int>(std::ceil(pitch_m / 0.25e-3)), 1, 16);
+  cv::Mat fine, region, fine_mask;
+  cv::resize(p, fine, cv::Size(p.cols * up, p.rows * up), 0, 0, cv::INTER_LINEAR);
+  cv::dilate(patch, region, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+  cv::resize(region, region, fine.size(), 0, 0, cv::INTER_NEAREST);
+  cv::bitwise_and(fine > level, region, fine_mask);
   Footprint out;
-  const std::vector<cv::Point> hull = HullOf(patch);
-  Measure(hull, p, level, o.heading_deg, pitch_m, &out);
+  const std::vector<cv::Point> hull = HullOf(fine_mask);
+  Measure(hull, fine, level, o.heading_deg, pitch_m / up, &out);
   cv::Mat around;
   cv::dilate(patch, around, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
   cv::Mat around01;
   around.convertTo(around01, CV_32F, 1.0 / 255);
   out.load_n = cv::sum(p.mul(around01))[0] * pitch_m * pitch_m;
   cv::Mat weights;
-  p.copyTo(weights, patch);
-  out.net_area_m2 = cv::countNonZero(patch) * pitch_m * pitch_m;
+  fine.copyTo(weights, fine_mask);
+  out.net_area_m2 = cv::countNonZero(fine_mask) * out.scale_m_per_px * out.scale_m_per_px;
   out.void_ratio = std::max(0.0, 1 - out.net_area_m2 / out.gross_area_m2);
   CentroidOffset(weights, out, hull, &out);
   if (o.debug_image) {
     cv::Mat g;
-    cv::normalize(p, g, 0, 255, cv::NORM_MINMAX);
-    cv::Mat big;
-    const int up = std::max(1, 600 / std::max(p.cols, p.rows));
-    cv::resize(255.0 - g, big, cv::Size(), up, up, cv::INTER_NEAREST);
-    std::vector<cv::Point> h2;
-    for (const cv::Point& q : hull) h2.emplace_back(q.x * up + up / 2, q.y * up + up / 2);
-    Footprint scaled = out;
-    scaled.scale_m_per_px = pitch_m / up;
-    out.debug = DebugImage(big, h2, scaled);
+    cv::normalize(fine, g, 0, 255, cv::NORM_MINMAX);
+    out.debug = DebugImage(255.0 - g, hull, out);
   }
+  out.scale_m_per_px = pitch_m;  // report the sensel pitch, not the interpolation's
   return out;
 }
 

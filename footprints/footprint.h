@@ -40,7 +40,12 @@ struct AnalysisOptions {
   double groove_m = 8e-3;             // closing diameter: wider than the tread grooves
   double rectified_scale_m_per_px = 1e-4;  // photographed prints are rectified to this
   double max_reprojection_m = 0.2e-3;      // refuse a checkerboard fit worse than this
-  double edge_fraction = 0.1;  // pressure maps: edge at this fraction of the mean pressure
+  // Pressure maps: the edge is the iso-line at this fraction of the mean
+  // contact pressure. At one half it lies where the field is smooth, and the
+  // bilinear interpolation of the sensels finds it within half a sensel; at
+  // low fractions on a steep edge the sensel average moves it outward by up
+  // to most of a sensel (docs/footprints.md has the measured figures).
+  double edge_fraction = 0.5;
   bool debug_image = false;
 };
 

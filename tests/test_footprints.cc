@@ -1,0 +1,231 @@
+// Footprint analysis against rendered prints with a known truth: scans in
+// several styles, a photographed print with a checkerboard, pressure maps,
+// and the bad images of the issue.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "footprints/footprint.h"
+#include "footprints/render.h"
+#include "test_util.h"
+
+namespace mcswift::footprints {
+namespace {
+
+struct Case {
+  double length_mm, width_mm, heading_deg, void_ratio, noise;
+  bool colour, inverted;
+};
+
+// 0.1 mm/px: L and W within 0.5 mm, gross area within 1 %, across rotation
+// (-15..15 deg), void ratios 0.2-0.4, noise, colour and inverted sheets.
+TEST(Footprint, ScansRecoverLengthWidthAndArea) {
+  const Case cases[] = {
+      {86, 31, 0, 0.2, 0.03, false, false},   {117, 44, -15, 0.3, 0.05, false, false},
+      {144, 56, 15, 0.4, 0.03, true, false},  {169, 66, 8, 0.25, 0.08, false, true},
+      {130, 50, -6, 0.35, 0.04, true, true},
+  };
+  std::uint32_t seed = 100;
+  for (const Case& c : cases) {
+    PrintStyle s;
+    s.length_m = c.length_mm * 1e-3;
+    s.width_m = c.width_mm * 1e-3;
+    s.heading_deg = c.heading_deg;
+    s.void_ratio = c.void_ratio;
+    s.noise = c.noise;
+    s.colour = c.colour;
+    s.inverted = c.inverted;
+    s.seed = ++seed;
+    const RenderedPrint r = RenderPrint(s);
+    AnalysisOptions o;
+    o.scale_m_per_px = s.scale_m_per_px;
+    const Footprint f = AnalysePrint(r.image, o);
+    SCOPED_TRACE(::testing::Message() << "L " << c.length_mm << " heading " << c.heading_deg);
+    EXPECT_NEAR(f.length_m, s.length_m, 0.5e-3);
+    EXPECT_NEAR(f.width_m, s.width_m, 0.5e-3);
+    EXPECT_NEAR(f.gross_area_m2 / r.gross_area_m2, 1.0, 0.01);
+    EXPECT_NEAR(f.net_area_m2 / r.net_area_m2, 1.0, 0.02);
+    EXPECT_NEAR(f.void_ratio, 1 - r.net_area_m2 / r.gross_area_m2, 0.02);
+    EXPECT_NEAR(f.heading_deg, c.heading_deg, 0.5);
+    EXPECT_NEAR(f.a_m, 0.5 * f.length_m * std::sqrt(M_PI / 4), 1e-15);
+    EXPECT_NEAR(f.centroid_offset_m, 0.0, 0.3e-3);  // the tread is symmetric
+    EXPECT_EQ(f.reprojection_error_m, -1);
+  }
+}
+
+TEST(Footprint, GivenHeadingIsUsed) {
+  PrintStyle s;
+  s.heading_deg = 10;
+  const RenderedPrint r = RenderPrint(s);
+  AnalysisOptions o;
+  o.scale_m_per_px = s.scale_m_per_px;
+  o.heading_deg = 10;
+  const Footprint f = AnalysePrint(r.image, o);
+  EXPECT_DOUBLE_EQ(f.heading_deg, 10);
+  EXPECT_NEAR(f.length_m, s.length_m, 0.5e-3);
+}
+
+// A photographed print with a 9x6 checkerboard of 10 mm squares, seen with a
+// perspective: within 1 mm after rectification, reprojection error reported.
+TEST(Footprint, CheckerboardPhotoIsRectified) {
+  PrintStyle s;
+  s.length_m = 0.13;
+  s.width_m = 0.05;
+  s.heading_deg = 4;
+  s.seed = 7;
+  PhotoStyle ph;
+  const RenderedPrint r = RenderPhoto(s, ph);
+  AnalysisOptions o;
+  o.board = Checkerboard{ph.cols, ph.rows, ph.square_m};
+  const Footprint f = AnalysePrint(r.image, o);
+  EXPECT_NEAR(f.length_m, s.length_m, 1e-3);
+  EXPECT_NEAR(f.width_m, s.width_m, 1e-3);
+  EXPECT_GE(f.reprojection_error_m, 0.0);
+  EXPECT_LT(f.reprojection_error_m, 0.2e-3);
+  EXPECT_DOUBLE_EQ(f.scale_m_per_px, o.rectified_scale_m_per_px);
+}
+
+std::string ErrorOf(const cv::Mat& image, const AnalysisOptions& o) {
+  try {
+    AnalysePrint(image, o);
+  } catch (const FootprintError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Barrel distortion bends the board's rows: no homography fits them to 0.2 mm.
+TEST(Footprint, DistortedPhotoIsRefused) {
+  PrintStyle s;
+  s.seed = 8;
+  PhotoStyle ph;
+  ph.tilt = 0.05;
+  const RenderedPrint r = RenderPhoto(s, ph);
+  cv::Mat mx(r.image.size(), CV_32F), my(r.image.size(), CV_32F);
+  const double cx = r.image.cols / 2.0, cy = r.image.rows / 2.0, k = 0.08 / (cx * cx);
+  for (int y = 0; y < r.image.rows; ++y)
+    for (int x = 0; x < r.image.cols; ++x) {
+      const double dx = x - cx, dy = y - cy, f = 1 + k * (dx * dx + dy * dy);
+      mx.at<float>(y, x) = static_cast<float>(cx + dx * f);
+      my.at<float>(y, x) = static_cast<float>(cy + dy * f);
+    }
+  cv::Mat bent;
+  cv::remap(r.image, bent, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(235));
+  AnalysisOptions o;
+  o.board = Checkerboard{ph.cols, ph.rows, ph.square_m};
+  EXPECT_NE(ErrorOf(bent, o).find("reprojection error"), std::string::npos) << ErrorOf(bent, o);
+}
+
+// Pressure maps at the default edge (half the mean pressure): within half a
+// sensel for 2.54, 5.08 and 10 mm sensels at several headings, and the load
+// check sum(p A) within 0.5 % of the load.
+TEST(Footprint, PressureMapsWithinHalfASensel) {
+  std::uint32_t seed = 40;
+  for (double pitch : {2.54e-3, 5.08e-3, 10e-3})
+    for (double heading : {0.0, 7.0, -13.0}) {
+      PressureStyle ps;
+      ps.pitch_m = pitch;
+      ps.heading_deg = heading;
+      ps.seed = ++seed;
+      AnalysisOptions o;
+      const RenderedPressure r = RenderPressure(ps, o.edge_fraction);
+      const Footprint f = AnalysePressure(r.pressure_pa, pitch, o);
+      SCOPED_TRACE(::testing::Message() << "pitch " << pitch << " heading " << heading);
+      EXPECT_NEAR(f.length_m, r.length_m, pitch / 2);
+      EXPECT_NEAR(f.width_m, r.width_m, pitch / 2);
+      EXPECT_NEAR(f.load_n, ps.load_n, 0.005 * ps.load_n);
+      EXPECT_DOUBLE_EQ(f.scale_m_per_px, pitch);
+    }
+}
+
+TEST(Footprint, BadImagesGiveReasons) {
+  AnalysisOptions o;
+  o.scale_m_per_px = 1e-4;
+  EXPECT_EQ(ErrorOf(cv::Mat(), o), "empty image");
+  EXPECT_EQ(ErrorOf(cv::Mat(800, 600, CV_8UC1, cv::Scalar(230)), o), "no print found (no contrast)");
+
+  PrintStyle s;
+  s.seed = 3;
+  const cv::Mat one = RenderPrint(s).image;
+  cv::Mat two;
+  cv::hconcat(one, one, two);
+  EXPECT_EQ(ErrorOf(two, o), "2 separate prints found; one print per image");
+  EXPECT_EQ(ErrorOf(one(cv::Rect(0, 0, one.cols / 2, one.rows)).clone(), o),
+            "the print touches the image border");
+  AnalysisOptions no_scale;
+  EXPECT_EQ(ErrorOf(one, no_scale), "no scale given and no checkerboard to find it");
+  AnalysisOptions wrong = o;
+  wrong.scale_m_per_px = 1.5e-5;  // a print of 18 mm
+  EXPECT_NE(ErrorOf(one, wrong).find("mm is implausible (20-400 mm): check the scale (0.0150 mm/px)"),
+            std::string::npos) << ErrorOf(one, wrong);
+  wrong.scale_m_per_px = 1e-3;  // ten times too coarse: the grooves no longer close
+  EXPECT_NE(ErrorOf(one, wrong).find("pieces: tread grooves wider than the 8 mm closing, or a wrong scale (1.0000 mm/px)"),
+            std::string::npos) << ErrorOf(one, wrong);
+  AnalysisOptions board = o;
+  board.board = Checkerboard{9, 6, 0.01};
+  EXPECT_EQ(ErrorOf(one, board), "no 9x6 checkerboard found (and no scale given)");
+}
+
+// Files: PNG, JPEG, TIFF (8 and 16 bit) load; a 16-bit TIFF pressure map and
+// a CSV grid give the same outline; unreadable files are reasons.
+TEST(Footprint, LoadsImageFormatsAndPressureFiles) {
+  const auto dir = testing::ScratchDir("files");
+  PrintStyle s;
+  s.seed = 5;
+  s.colour = true;
+  const cv::Mat img = RenderPrint(s).image;
+  AnalysisOptions o;
+  o.scale_m_per_px = s.scale_m_per_px;
+  for (const char* ext : {".png", ".jpg", ".tif"}) {
+    const std::string p = (dir / (std::string("print") + ext)).string();
+    ASSERT_TRUE(cv::imwrite(p, img));
+    const Footprint f = AnalysePrint(LoadImage(p), o);
+    EXPECT_NEAR(f.length_m, s.length_m, 0.5e-3) << ext;
+    EXPECT_NEAR(f.width_m, s.width_m, 0.5e-3) << ext;
+  }
+  PressureStyle ps;
+  ps.seed = 6;
+  AnalysisOptions po;
+  const RenderedPressure r = RenderPressure(ps, po.edge_fraction);
+  cv::Mat counts;  // one count = 10 Pa
+  r.pressure_pa.convertTo(counts, CV_16U, 0.1);
+  ASSERT_TRUE(cv::imwrite((dir / "map.tif").string(), counts));
+  cv::Mat back = LoadImage((dir / "map.tif").string());
+  ASSERT_EQ(back.depth(), CV_16U);
+  back.convertTo(back, CV_64F, 10.0);
+  const Footprint ft = AnalysePressure(back, ps.pitch_m, po);
+  std::string csv;
+  for (int y = 0; y < r.pressure_pa.rows; ++y) {
+    for (int x = 0; x < r.pressure_pa.cols; ++x)
+      csv += (x ? "," : "") + std::to_string(r.pressure_pa.at<double>(y, x));
+    csv += "\n";
+  }
+  testing::WriteFile(dir / "map.csv", csv);
+  const Footprint fc = AnalysePressure(LoadPressureCsv((dir / "map.csv").string()), ps.pitch_m, po);
+  EXPECT_NEAR(ft.length_m, r.length_m, ps.pitch_m / 2);
+  EXPECT_NEAR(fc.length_m, ft.length_m, 0.05e-3);
+  EXPECT_NEAR(fc.width_m, ft.width_m, 0.05e-3);
+
+  testing::WriteFile(dir / "empty.png", "");
+  testing::WriteFile(dir / "text.png", "not an image");
+  for (const char* bad : {"empty.png", "text.png", "missing.png"}) {
+    try {
+      LoadImage((dir / bad).string());
+      ADD_FAILURE() << bad;
+    } catch (const FootprintError& e) {
+      EXPECT_EQ(std::string(e.what()), "cannot read the image (missing, empty or not an image)");
+    }
+  }
+  testing::WriteFile(dir / "ragged.csv", "1,2,3\n4,5\n");
+  try {
+    LoadPressureCsv((dir / "ragged.csv").string());
+    ADD_FAILURE();
+  } catch (const FootprintError& e) {
+    EXPECT_EQ(std::string(e.what()), "line 2: 2 values, the first row has 3");
+  }
+}
+
+}  // namespace
+}  // namespace mcswift::footprints
