@@ -51,47 +51,68 @@ float BorderMedian(const cv::Mat& g) {
   return Median(std::move(v));
 }
 
-// Ink measure n = 1 - g / background: ~0 on paper, towards 1 in ink. The
-// background is a quadratic surface fitted to the paper of a reduced copy
-// (paper = above Otsu's threshold), so a lighting gradient does not move the
-// threshold across the sheet.
-cv::Mat FlattenedInk(const cv::Mat& grey) {
-  const double f = std::min(1.0, 400.0 / std::max(grey.rows, grey.cols));
-  cv::Mat small;
-  cv::resize(grey, small, cv::Size(), f, f, cv::INTER_AREA);
-  cv::Mat small8;
-  small.convertTo(small8, CV_8U);
+// The sheet's brightness: a quadratic surface in full-resolution pixel
+// coordinates, fitted to the paper (above Otsu's threshold) of a reduced
+// copy, so that a lighting gradient does not move the threshold across the
+// sheet.
+struct Background {
+  double c[6] = {};
+  double inv_w = 1, inv_h = 1;  // normalisation of x and y
+  double At(double x, double y) const {
+    const double X = x * inv_w, Y = y * inv_h;
+    return std::max(1.0, c[0] + c[1] * X + c[2] * Y + c[3] * X * X + c[4] * X * Y + c[5] * Y * Y);
+  }
+};
+
+// `reduced` is the grey image reduced by `r` (a reduced pixel covers r x r
+// full pixels).
+Background FitBackground(const cv::Mat& reduced, int r, cv::Size full) {
+  cv::Mat r8;
+  reduced.convertTo(r8, CV_8U);
   cv::Mat paper;
-  cv::threshold(small8, paper, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  cv::Mat A = cv::Mat::zeros(6, 6, CV_64F), b = cv::Mat::zeros(6, 1, CV_64F);
-  const double sx = 1.0 / small.cols, sy = 1.0 / small.rows;
-  for (int y = 0; y < small.rows; ++y)
-    for (int x = 0; x < small.cols; ++x) {
+  cv::threshold(r8, paper, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  Background bg;
+  bg.inv_w = 1.0 / full.width;
+  bg.inv_h = 1.0 / full.height;
+  cv::Matx66d A = cv::Matx66d::zeros();
+  cv::Vec6d b;
+  const int step = std::max(1, std::max(reduced.rows, reduced.cols) / 400);
+  for (int y = 0; y < reduced.rows; y += step)
+    for (int x = 0; x < reduced.cols; x += step) {
       if (!paper.at<uchar>(y, x)) continue;
-      const double X = x * sx, Y = y * sy;
+      const double X = ((x + 0.5) * r - 0.5) * bg.inv_w, Y = ((y + 0.5) * r - 0.5) * bg.inv_h;
       const double t[6] = {1, X, Y, X * X, X * Y, Y * Y};
       for (int i = 0; i < 6; ++i) {
-        for (int j = 0; j < 6; ++j) A.at<double>(i, j) += t[i] * t[j];
-        b.at<double>(i) += t[i] * small.at<float>(y, x);
+        for (int j = 0; j < 6; ++j) A(i, j) += t[i] * t[j];
+        b[i] += t[i] * reduced.at<float>(y, x);
       }
     }
-  cv::Mat c;
+  cv::Vec6d c;
   if (!cv::solve(A, b, c, cv::DECOMP_SVD)) throw FootprintError("no paper background found");
-  cv::Mat bg_small(small.size(), CV_32F);
-  for (int y = 0; y < small.rows; ++y)
-    for (int x = 0; x < small.cols; ++x) {
-      const double X = x * sx, Y = y * sy;
-      const double t[6] = {1, X, Y, X * X, X * Y, Y * Y};
-      double v = 0;
-      for (int i = 0; i < 6; ++i) v += c.at<double>(i) * t[i];
-      bg_small.at<float>(y, x) = static_cast<float>(std::max(v, 1.0));
-    }
-  cv::Mat bg;
-  cv::resize(bg_small, bg, grey.size(), 0, 0, cv::INTER_LINEAR);
-  cv::Mat n;
-  cv::divide(grey, bg, n);
-  n = 1.0 - n;
+  for (int i = 0; i < 6; ++i) bg.c[i] = c[i];
+  return bg;
+}
+
+// Ink measure n = 1 - g / background: ~0 on paper, towards 1 in ink, for a
+// grey image whose pixel (0, 0) is full-resolution pixel `origin` and whose
+// pixels each cover `r` x `r` full pixels.
+cv::Mat InkMeasure(const cv::Mat& grey, const Background& bg, cv::Point origin, int r) {
+  cv::Mat n(grey.size(), CV_32F);
+  for (int y = 0; y < grey.rows; ++y) {
+    const float* g = grey.ptr<float>(y);
+    float* o = n.ptr<float>(y);
+    const double fy = origin.y + (y + 0.5) * r - 0.5;
+    for (int x = 0; x < grey.cols; ++x)
+      o[x] = static_cast<float>(1.0 - g[x] / bg.At(origin.x + (x + 0.5) * r - 0.5, fy));
+  }
   return n;
+}
+
+// Otsu's level on an ink measure (0..1) and the binary mask above it.
+double OtsuLevel(const cv::Mat& n, cv::Mat* mask) {
+  cv::Mat n8;
+  n.convertTo(n8, CV_8U, 255.0);
+  return cv::threshold(n8, *mask, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU) / 255.0;
 }
 
 // Mean of img along a short segment across the edge, at offset t (px) from
@@ -347,40 +368,52 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   Footprint out;
   double scale = o.scale_m_per_px;
   if (o.board) {
-    const Rectified r = Rectify(grey, *o.board, o);
-    grey = r.grey;
-    scale = r.scale;
-    out.reprojection_error_m = r.reprojection_m;
+    const Rectified rect = Rectify(grey, *o.board, o);
+    grey = rect.grey;
+    scale = rect.scale;
+    out.reprojection_error_m = rect.reprojection_m;
   }
   if (!(scale > 0)) throw FootprintError("no scale given and no checkerboard to find it");
-  // Polarity: the sheet is the border; a dark sheet means a light print.
-  if (BorderMedian(grey) < 128) grey = 255.0 - grey;
-  const cv::Mat ink_measure = FlattenedInk(grey);
-  cv::Mat n8;
-  ink_measure.convertTo(n8, CV_8U, 255.0);
-  cv::Mat ink;
-  const double level8 = cv::threshold(n8, ink, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  const double level = level8 / 255.0;
-  // Contrast between the classes: a blank sheet has none worth the name.
-  const cv::Scalar ink_mean = cv::mean(ink_measure, ink);
-  cv::Mat not_ink;
-  cv::bitwise_not(ink, not_ink);
-  const cv::Scalar paper_mean = cv::mean(ink_measure, not_ink);
-  if (ink_mean[0] - paper_mean[0] < 0.2) throw FootprintError("no print found (no contrast)");
 
-  // The patch as one component: close the grooves on a reduced mask.
+  // Find the patch on a copy reduced so that the groove closing is a few
+  // pixels wide: background, threshold, closing, one component.
   const double groove_px = o.groove_m / scale;
-  const int r = std::max(1, std::min(static_cast<int>(groove_px / 8), std::min(ink.rows, ink.cols) / 60));
+  const int r = std::max(1, std::min(static_cast<int>(groove_px / 8), std::min(grey.rows, grey.cols) / 60));
+  cv::Mat reduced;
+  cv::resize(grey, reduced, cv::Size((grey.cols + r - 1) / r, (grey.rows + r - 1) / r), 0, 0, cv::INTER_AREA);
+  // Polarity: the sheet is the border; a dark sheet means a light print.
+  const bool inverted = BorderMedian(reduced) < 128;
+  if (inverted) reduced = 255.0 - reduced;
+  const Background bg = FitBackground(reduced, r, grey.size());
+  const cv::Mat n_reduced = InkMeasure(reduced, bg, {0, 0}, r);
   cv::Mat coarse;
-  cv::resize(ink, coarse, cv::Size((ink.cols + r - 1) / r, (ink.rows + r - 1) / r), 0, 0, cv::INTER_AREA);
-  cv::threshold(coarse, coarse, 0.3 * 255, 255, cv::THRESH_BINARY);
+  OtsuLevel(n_reduced, &coarse);
+  {
+    // Contrast between the classes: a blank sheet has none worth the name.
+    cv::Mat paper;
+    cv::bitwise_not(coarse, paper);
+    if (cv::mean(n_reduced, coarse)[0] - cv::mean(n_reduced, paper)[0] < 0.2)
+      throw FootprintError("no print found (no contrast)");
+  }
   const int k = std::max(3, static_cast<int>(std::lround(groove_px / r)) | 1);
   cv::morphologyEx(coarse, coarse, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
   const double min_area_px = std::pow(10e-3 / (scale * r), 2);  // a patch under 10 x 10 mm is no print
   cv::Mat patch = LargestComponent(coarse, scale * r, scale, min_area_px, k, Mm(o.groove_m, 0) + " mm");
   cv::dilate(patch, patch, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+
+  // Full resolution from here, in the patch's box only.
+  cv::Rect box_r = cv::boundingRect(patch);
+  box_r = cv::Rect(box_r.x - 2, box_r.y - 2, box_r.width + 4, box_r.height + 4) & cv::Rect(cv::Point(), patch.size());
+  const cv::Rect box = cv::Rect(box_r.x * r, box_r.y * r, box_r.width * r, box_r.height * r) &
+                       cv::Rect(cv::Point(), grey.size());
   cv::Mat region;
-  cv::resize(patch, region, ink.size(), 0, 0, cv::INTER_NEAREST);
+  cv::resize(patch(box_r), region, cv::Size(box_r.width * r, box_r.height * r), 0, 0, cv::INTER_NEAREST);
+  region = region(cv::Rect(0, 0, box.width, box.height));
+  cv::Mat g = grey(box).clone();
+  if (inverted) g = 255.0 - g;
+  const cv::Mat ink_measure = InkMeasure(g, bg, box.tl(), 1);
+  cv::Mat ink;
+  const double level = OtsuLevel(ink_measure, &ink);
   cv::Mat patch_ink;
   cv::bitwise_and(ink, region, patch_ink);
   // Paint speckle next to the print is not print: keep the pieces of ink
@@ -402,13 +435,17 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   cv::Mat smooth;
   cv::GaussianBlur(ink_measure, smooth, cv::Size(), 1.0);
   Measure(hull, smooth, level, o.heading_deg, scale, &out);
-  cv::Mat inside = cv::Mat::zeros(ink.size(), CV_8U);
+  cv::Mat inside = cv::Mat::zeros(patch_ink.size(), CV_8U);
   cv::fillConvexPoly(inside, hull, cv::Scalar(255));
   cv::bitwise_and(patch_ink, inside, inside);
   out.net_area_m2 = cv::countNonZero(inside) * scale * scale;
   out.void_ratio = std::max(0.0, 1 - out.net_area_m2 / out.gross_area_m2);
   CentroidOffset(inside, out, hull, &out);
-  if (o.debug_image) out.debug = DebugImage(grey, hull, out);
+  if (o.debug_image) {
+    std::vector<cv::Point> shifted;
+    for (const cv::Point& p : hull) shifted.push_back(p + box.tl());
+    out.debug = DebugImage(inverted ? 255.0 - grey : grey, shifted, out);
+  }
   return out;
 }
 
