@@ -17,11 +17,23 @@ const std::array<ExtensionSpec, kNumExtensions>& Catalogue() {
        "lateral force set by c_y, and its vertical stiffness falls with camber.",
        {},
        {"static_load", "rolling_radius"}},
+      {"camber_contact_length",
+       "The contact patch lengthens with camber as the crown's curvature along the "
+       "cambered contour is flatter: a(Fz, g) = a(Fz, 0) (1 + q_ag1 |g| + q_ag2 g^2).",
+       {P::q_ag1, P::q_ag2},
+       {"footprint", "step", "cleat_fixed_axle", "drum_cleat"}},
   }};
   return catalogue;
 }
 
 const ExtensionSpec& Spec(Extension e) { return Catalogue()[static_cast<std::size_t>(e)]; }
+
+std::optional<Extension> ExtensionOf(P p) {
+  for (std::size_t i = 0; i < kNumExtensions; ++i)
+    for (P q : Catalogue()[i].params)
+      if (q == p) return static_cast<Extension>(i);
+  return std::nullopt;
+}
 
 ExtensionSet ExtensionSet::All() {
   ExtensionSet s;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <bitset>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,7 @@ namespace mcswift::model {
 enum class Extension : std::size_t {
   elliptic_contour,  // elliptical cross-section (b_s, c_s)
   cambered_carcass,  // axial carcass spring rotates with the wheel
+  camber_contact_length,  // contact (tandem) length grows with camber (q_ag1, q_ag2)
   kCount
 };
 
@@ -31,6 +33,9 @@ struct ExtensionSpec {
 
 const std::array<ExtensionSpec, kNumExtensions>& Catalogue();
 const ExtensionSpec& Spec(Extension e);
+
+// The extension a parameter belongs to; nullopt for parameters of the baseline.
+std::optional<Extension> ExtensionOf(P p);
 
 class ExtensionSet {
  public:

@@ -23,6 +23,12 @@ enum class P : std::size_t {
   BREFF,  // effective rolling radius law                      (MODEL.md section 4)
   DREFF,
   FREFF,
+  q_a1,   // contact half-length law a = q_a1 Fz + q_a2 sqrt(Fz) [m/N]   (MODEL.md section 5)
+  q_a2,   //                                                  [m/sqrt(N)]
+  q_b1,   // contact half-width law b = q_b1 Fz + q_b2 Fz^(1/3) [m/N]
+  q_b2,   //                                                  [m/N^(1/3)]
+  q_ag1,  // a(Fz, g) = a(Fz, 0) (1 + q_ag1 |g| + q_ag2 g^2) [1/rad]   (camber_contact_length)
+  q_ag2,  //                                                  [1/rad^2]
   kCount
 };
 
@@ -44,7 +50,8 @@ struct ParamSpec {
 // Defaults: the seed tire (Bridgestone 120/70ZR17 front, 250 kPa): radial law of
 // seed eq. 3.1 (1.5 N/mm^2, 163 N/mm), c_y = 140 N/mm (seed section 6.3),
 // R0 = 299 mm, and a plausible 120/70 crown ellipse. BREFF/DREFF/FREFF are
-// MF-Tyre 6.1 typical values.
+// MF-Tyre 6.1 typical values. The contact-patch laws are fitted to the seed's
+// footprint tables 3.7 and 3.8 (camber 0: 2a = 103.7 mm at 1300 N).
 inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
     {"R0", "UNLOADED_RADIUS", "DIMENSION", "m", 0.299, 0.10, 1.00,
      "Free tyre radius"},
@@ -64,6 +71,18 @@ inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
      "Peak value of effective rolling radius"},
     {"FREFF", "FREFF", "VERTICAL", "-", 0.07, -1.0, 5.0,
      "High load stiffness of effective rolling radius"},
+    {"q_a1", "Q_RA2", "CONTACT_PATCH", "m/N", 1.27e-6, -1.0e-4, 1.0e-4,
+     "Contact half-length, linear term (Q_RA2 = q_a1 Cz)"},
+    {"q_a2", "Q_RA1", "CONTACT_PATCH", "m/N^0.5", 1.39e-3, 0.0, 2.0e-2,
+     "Contact half-length, square-root term (Q_RA1 = q_a2 sqrt(Cz/R0))"},
+    {"q_b1", "Q_RB2", "CONTACT_PATCH", "m/N", 5.1e-6, -1.0e-4, 1.0e-4,
+     "Contact half-width, linear term (Q_RB2 = q_b1 Cz R0 / WIDTH)"},
+    {"q_b2", "Q_RB1", "CONTACT_PATCH", "m/N^(1/3)", 1.16e-3, 0.0, 5.0e-2,
+     "Contact half-width, cube-root term (Q_RB1 = q_b2 (Cz R0)^(1/3) / WIDTH)"},
+    {"q_ag1", "", "MC_EXTENSIONS", "1/rad", 0.0, -2.0, 5.0,
+     "Contact length growth with camber, linear in |camber|"},
+    {"q_ag2", "", "MC_EXTENSIONS", "1/rad^2", 0.0, -5.0, 10.0,
+     "Contact length growth with camber, quadratic"},
 }};
 
 constexpr const ParamSpec& Spec(P p) { return kParamSpecs[Idx(p)]; }

@@ -16,21 +16,26 @@ namespace mcswift::model {
 template <class T>
 struct TireParams {
   T R0, c_z0, c_z1, c_y, b_s, c_s, BREFF, DREFF, FREFF;
+  T q_a1, q_a2, q_b1, q_b2, q_ag1, q_ag2;
 };
 
 template <class T>
 TireParams<T> Unpack(const T* x) {
   return {x[Idx(P::R0)],    x[Idx(P::c_z0)],  x[Idx(P::c_z1)],
           x[Idx(P::c_y)],   x[Idx(P::b_s)],   x[Idx(P::c_s)],
-          x[Idx(P::BREFF)], x[Idx(P::DREFF)], x[Idx(P::FREFF)]};
+          x[Idx(P::BREFF)], x[Idx(P::DREFF)], x[Idx(P::FREFF)],
+          x[Idx(P::q_a1)],  x[Idx(P::q_a2)],  x[Idx(P::q_b1)],
+          x[Idx(P::q_b2)],  x[Idx(P::q_ag1)], x[Idx(P::q_ag2)]};
 }
 
 // Which mechanisms are on, as plain flags for the inner loops.
 struct Switches {
   bool elliptic_contour = false;
   bool cambered_carcass = false;
+  bool camber_contact_length = false;
   static Switches From(const ExtensionSet& s) {
-    return {s.Has(Extension::elliptic_contour), s.Has(Extension::cambered_carcass)};
+    return {s.Has(Extension::elliptic_contour), s.Has(Extension::cambered_carcass),
+            s.Has(Extension::camber_contact_length)};
   }
 };
 

@@ -54,23 +54,52 @@ Display DisplayOf(P p) {
 
 }  // namespace
 
+TirKey StandardKey(P p) {
+  const model::ParamSpec& s = model::Spec(p);
+  return {std::string(s.section), std::string(s.key)};
+}
+TirKey ExtensionKey(P p) { return {"MC_EXTENSIONS", "MC_" + Upper(std::string(model::Spec(p).name))}; }
+
 bool KeyUsable(P p, const TirContext& c) {
   if (model::Spec(p).key.empty()) return false;
-  if (p == P::c_z1) return c.fz0 > 0 && c.r0 > 0;
-  if (p == P::b_s || p == P::c_s) return c.width > 0;
-  return true;
+  switch (p) {
+    case P::c_z1: return c.fz0 > 0 && c.r0 > 0;
+    case P::b_s:
+    case P::c_s: return c.width > 0;
+    case P::q_a1:
+    case P::q_a2: return c.cz > 0 && c.r0 > 0;
+    case P::q_b1:
+    case P::q_b2: return c.cz > 0 && c.r0 > 0 && c.width > 0;
+    default: return true;
+  }
 }
 
+// The laws convert as pairs; each key depends on one parameter only, so the
+// partner enters as zero.
 double KeyValue(P p, double v, const TirContext& c) {
-  if (p == P::c_z1) return QFz2FromCz1(v, c.r0, c.fz0);
-  if (p == P::b_s || p == P::c_s) return ContourFraction(v, c.width);
-  return v;
+  switch (p) {
+    case P::c_z1: return QFz2FromCz1(v, c.r0, c.fz0);
+    case P::b_s:
+    case P::c_s: return ContourFraction(v, c.width);
+    case P::q_a1: return QRaKeys({v, 0}, c.r0, c.cz).k2;
+    case P::q_a2: return QRaKeys({0, v}, c.r0, c.cz).k1;
+    case P::q_b1: return QRbKeys({v, 0}, c.width, c.r0, c.cz).k2;
+    case P::q_b2: return QRbKeys({0, v}, c.width, c.r0, c.cz).k1;
+    default: return v;
+  }
 }
 
 double ParamValue(P p, double k, const TirContext& c) {
-  if (p == P::c_z1) return Cz1FromQFz2(k, c.r0, c.fz0);
-  if (p == P::b_s || p == P::c_s) return SemiAxisFromFraction(k, c.width);
-  return k;
+  switch (p) {
+    case P::c_z1: return Cz1FromQFz2(k, c.r0, c.fz0);
+    case P::b_s:
+    case P::c_s: return SemiAxisFromFraction(k, c.width);
+    case P::q_a1: return HalfLengthLaw({0, k}, c.r0, c.cz).q1;
+    case P::q_a2: return HalfLengthLaw({k, 0}, c.r0, c.cz).q2;
+    case P::q_b1: return HalfWidthLaw({0, k}, c.width, c.r0, c.cz).q1;
+    case P::q_b2: return HalfWidthLaw({k, 0}, c.width, c.r0, c.cz).q2;
+    default: return k;
+  }
 }
 
 TirParams ParamsFromTir(const data::TirFile& tir) {
@@ -79,14 +108,17 @@ TirParams ParamsFromTir(const data::TirFile& tir) {
                tir.Si("DIMENSION", "WIDTH").value_or(0.0)};
   for (std::size_t i = 0; i < kNumParams; ++i) {
     const P p = static_cast<P>(i);
-    const model::ParamSpec& s = model::Spec(p);
-    const std::optional<double> k = s.key.empty()
-                                        ? std::nullopt
-                                        : tir.Si(std::string(s.section), std::string(s.key));
-    if (!k || !KeyUsable(p, c)) continue;
-    out.value[i] = ParamValue(p, *k, c);
-    out.present[i] = true;
-    if (p == P::R0) c.r0 = out.value[i];
+    const TirKey std_key = StandardKey(p), ext_key = ExtensionKey(p);
+    const std::optional<double> k = std_key.key.empty() ? std::nullopt : tir.Si(std_key.section, std_key.key);
+    if (k && KeyUsable(p, c)) {
+      out.value[i] = ParamValue(p, *k, c);
+      out.present[i] = true;
+    } else if (const std::optional<double> raw = tir.Si(ext_key.section, ext_key.key)) {
+      out.value[i] = *raw;
+      out.present[i] = true;
+    }
+    if (out.present[i] && p == P::R0) c.r0 = out.value[i];
+    if (out.present[i] && p == P::c_z0) c.cz = out.value[i];
   }
   return out;
 }
@@ -194,19 +226,24 @@ std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::str
   } else {
     tir.SetSi("VERTICAL", "FNOMIN", fz0, "Nominal wheel load");
   }
-  const TirContext ctx{v(P::R0), fz0, width};
+  const TirContext ctx{v(P::R0), fz0, width, v(P::c_z0)};
   for (std::size_t i = 0; i < kNumParams; ++i) {
     const P p = static_cast<P>(i);
     const model::ParamSpec& s = model::Spec(p);
-    if (s.key.empty() || !wanted(p)) continue;
+    if (!wanted(p)) continue;
     const std::string section(s.section), key(s.key), what(s.description);
+    // A parameter of an extension the model lacks, with no standard key to
+    // hold a neutral value, is left out.
+    const std::optional<model::Extension> ext = model::ExtensionOf(p);
+    if (s.key.empty() && ext && !r.model.Has(*ext)) continue;
     if ((p == P::b_s || p == P::c_s) && !contour) {
       if (!merge) tir.SetSi(section, key, 0.0, "No contour (flat cross-section)");
       continue;
     }
     if (!KeyUsable(p, ctx)) {
-      // No standard key can carry it here (a contour without WIDTH).
-      tir.SetSi("MC_EXTENSIONS", "MC_" + Upper(std::string(s.name)), v(p), what + " [" + std::string(s.unit) + "]");
+      // No standard key, or none that can carry it here (a contour without WIDTH).
+      const TirKey k = ExtensionKey(p);
+      tir.SetSi(k.section, k.key, v(p), what + " [" + std::string(s.unit) + "]");
       continue;
     }
     tir.SetSi(section, key, KeyValue(p, v(p), ctx), what);

@@ -30,7 +30,16 @@ using data::ShortestNumber;
 // What a property-file value needs besides its own parameter.
 struct TirContext {
   double r0 = 0, fz0 = 0, width = 0;  // m, N, m
+  double cz = 0;                      // N/m, VERTICAL_STIFFNESS (the Q_RA/Q_RB laws)
 };
+// Where a parameter lives in a property file: its standard key, or, for a
+// parameter without one (or whose conversion the context does not allow),
+// MC_<NAME> in [MC_EXTENSIONS] with the value in SI.
+struct TirKey {
+  std::string section, key;
+};
+TirKey StandardKey(model::P p);  // empty key when it has none
+TirKey ExtensionKey(model::P p);
 // The one binding between a parameter and its key (section and key from
 // model::kParamSpecs): the value written under the key, and back. KeyUsable
 // says whether the context allows the conversion (Q_FZ2 needs FNOMIN > 0,

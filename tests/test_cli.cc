@@ -75,7 +75,7 @@ TEST(Cli, SynthThenFitRecoversAndBaselineIsWorse) {
   }
   EXPECT_FALSE(bl["parameters"]["b_s"]["identified"].get<bool>());
   EXPECT_GT(FyRms(bl), 10 * FyRms(full));
-  EXPECT_EQ(full["model"].size(), 2u);
+  EXPECT_EQ(full["model"].size(), model::kNumExtensions);
   EXPECT_EQ(bl["model"].size(), 0u);
   // The property file carries the fitted contour as fractions of WIDTH.
   std::stringstream tir;

@@ -130,7 +130,9 @@ TEST(Recovery, FullModelRecoversPlantedParameters) {
     EXPECT_LT(rel(P::c_y), 0.03);
     EXPECT_LT(rel(P::b_s), 0.10);
     EXPECT_LT(rel(P::c_s), 0.10);
-    for (std::size_t i = 0; i < model::kNumParams; ++i) {
+    // The static experiments identify the static parameters (up to FREFF);
+    // the contact-patch laws come from footprints.
+    for (std::size_t i = 0; i <= Idx(P::FREFF); ++i) {
       if (i == Idx(P::R0)) {
         EXPECT_FALSE(r.identified[i]);  // held at the campaign's unloaded radius
         continue;

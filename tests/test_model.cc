@@ -47,7 +47,9 @@ TEST(Extensions, ParseNamesAndErrors) {
   const ExtensionSet s = ExtensionSet::Parse("cambered_carcass");
   EXPECT_TRUE(s.Has(Extension::cambered_carcass));
   EXPECT_FALSE(s.Has(Extension::elliptic_contour));
-  EXPECT_EQ(ExtensionSet::Parse("elliptic_contour,cambered_carcass"), ExtensionSet::All());
+  EXPECT_EQ(ExtensionSet::Parse("elliptic_contour,cambered_carcass,camber_contact_length"),
+            ExtensionSet::All());
+  EXPECT_FALSE(ExtensionSet::Parse("elliptic_contour,cambered_carcass") == ExtensionSet::All());
   try {
     ExtensionSet::Parse("cambered_carcas");
     FAIL() << "expected an error";
