@@ -19,6 +19,7 @@
 #include "data/error.h"
 #include "data/tir.h"
 #include "fit/measurements.h"
+#include "fit/contact_fit.h"
 #include "fit/static_fit.h"
 #include "model/extensions.h"
 #include "reports/results.h"
@@ -108,7 +109,7 @@ FitRun RunFit(const data::Campaign& campaign, const fit::FitOptions& options) {
     if (!e.supported)
       std::cerr << "note: experiment '" << e.id << "' (" << data::TypeName(e.type)
                 << ") is not used: no model for this type in this version\n";
-  run.result = fit::FitStatic(m, options);
+  run.result = fit::FitCampaign(m, options);
   return run;
 }
 

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -51,7 +52,12 @@ const std::vector<KeySpec>& SchemaFor(ExperimentType t) {
       {"scale", Kind::quantity, D::image_scale, false, 1e-9, 1.0},
       {"dpi", Kind::dpi, D::dimensionless, false, 1.0, 1e5},
       {"marker.type", Kind::text, D::dimensionless, false, 0, 0},
-      {"marker.size", Kind::quantity, D::length, false, 1e-6, 10.0}};
+      {"marker.size", Kind::quantity, D::length, false, 1e-6, 10.0},
+      {"marker.corners", Kind::text, D::dimensionless, false, 0, 0},
+      {"heading", Kind::quantity, D::angle, false, -kMaxCamber, kMaxCamber},
+      {"pitch", Kind::quantity, D::length, false, 1e-6, 0.1},
+      {"pressure_scale", Kind::quantity, D::pressure, false, 1e-9, 1e9},
+      {"edge_fraction", Kind::quantity, D::dimensionless, false, 0.01, 1.0}};
   static const std::vector<KeySpec> step{
       {"height", Kind::quantity, D::length, true, 0.0, 1.0},
       {"load", Kind::quantity, D::force, true, 1e-9, 1e6},
@@ -112,6 +118,42 @@ std::vector<std::string_view> RequiredChannels(ExperimentType t) {
 }
 
 int Line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+// A footprint needs exactly one source of scale: `scale` or `dpi` for a scan,
+// a checkerboard `marker` (type, square size, inner corners COLSxROWS) for a
+// photograph, `pitch` for a pressure map (an image or a .csv grid).
+void CheckFootprintScale(const std::string& file, const YAML::Node& node, Experiment& ex) {
+  const bool scale = ex.q.count("scale") != 0, pitch = ex.q.count("pitch") != 0;
+  const bool marker = ex.text.count("marker.type") || ex.q.count("marker.size") || ex.text.count("marker.corners");
+  const int sources = int(scale) + int(pitch) + int(marker);
+  const std::string where = " (experiment '" + ex.id + "')";
+  if (sources == 0)
+    Fail(file, ex.line, "scale", "", "a footprint needs scale, dpi, marker or pitch" + where);
+  if (sources > 1)
+    Fail(file, ex.line, "scale", "", "give one of scale/dpi, marker or pitch" + where);
+  const std::string ext = ex.image_file.size() >= 4 ? ex.image_file.substr(ex.image_file.size() - 4) : "";
+  if ((ext == ".csv" || ext == ".CSV") && !pitch)
+    Fail(file, Line(node["image"]), "image", ex.image_file, "a pressure grid (.csv) needs the sensel pitch" + where);
+  if ((ex.q.count("pressure_scale") || ex.q.count("edge_fraction")) && !pitch)
+    Fail(file, ex.line, ex.q.count("pressure_scale") ? "pressure_scale" : "edge_fraction", "",
+         "only pressure maps (with pitch) take it" + where);
+  if (!marker) return;
+  const YAML::Node m = node["marker"];
+  const int line = Line(m);
+  const std::string type = ex.text.count("marker.type") ? ex.text.at("marker.type") : "";
+  if (type != "checkerboard")
+    Fail(file, line, "marker.type", type,
+         "only a checkerboard marker is supported (marker: {type: checkerboard, size: 10 mm, corners: 9x6})");
+  if (!ex.q.count("marker.size")) Fail(file, line, "marker.size", "", "the square size of the checkerboard is missing");
+  const std::string corners = ex.text.count("marker.corners") ? ex.text.at("marker.corners") : "";
+  int cols = 0, rows = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(corners.c_str(), "%d%c%d%c", &cols, &x, &rows, &extra) != 3 || (x != 'x' && x != 'X') ||
+      cols < 2 || rows < 2 || cols > 100 || rows > 100)
+    Fail(file, line, "marker.corners", corners, "expected the inner corners as COLSxROWS, e.g. 9x6");
+  ex.q["marker.cols"] = cols;
+  ex.q["marker.rows"] = rows;
+}
 
 std::string Scalar(const std::string& file, const YAML::Node& n, const std::string& key) {
   if (!n.IsScalar()) Fail(file, Line(n), key, "", "expected a single value");
@@ -242,7 +284,7 @@ Experiment ParseExperiment(const std::string& file, const YAML::Node& node,
         break;
       }
       case Kind::text:
-        Scalar(file, value, key);
+        ex.text[key] = Scalar(file, value, key);
         break;
     }
   }
@@ -254,6 +296,8 @@ Experiment ParseExperiment(const std::string& file, const YAML::Node& node,
       !ex.q.count("hub_rotation_height"))
     Fail(file, ex.line, "hub_rotation_height", "",
          "load case C needs the rig's hub rotation height (experiment '" + ex.id + "')");
+
+  if (ex.type == ExperimentType::footprint) CheckFootprintScale(file, node, ex);
 
   if (!ex.data_file.empty()) {
     ex.channels = ReadChannelFile(ex.data_file, options);

@@ -35,6 +35,7 @@ struct Experiment {
   bool holdout = false;
   std::optional<LoadCaseTag> load_case;
   std::map<std::string, double> q;  // quantities in SI: camber, load, height, ...
+  std::map<std::string, std::string> text;  // text values: marker.type, marker.corners
   std::string data_file;            // resolved path, empty if the type has none
   std::string image_file;
   ChannelTable channels;            // loaded for types with a data file

@@ -15,6 +15,33 @@ model::LoadCase ToModel(data::LoadCaseTag t) {
   }
   return model::LoadCase::Z;
 }
+// The image of a footprint experiment through footprints/: a scan (scale or
+// dpi), a photograph (checkerboard marker) or a pressure map (pitch; an image
+// in counts of pressure_scale, or a .csv grid). A failed analysis is the
+// user's input error, naming the image.
+footprints::Footprint AnalyseFootprint(const data::Experiment& ex) {
+  footprints::AnalysisOptions o;
+  if (ex.q.count("heading")) o.heading_deg = ex.Get("heading") * 180 / 3.14159265358979323846;
+  try {
+    if (ex.q.count("pitch")) {
+      o.edge_fraction = ex.GetOr("edge_fraction", o.edge_fraction);
+      const std::string& f = ex.image_file;
+      const bool csv = f.size() >= 4 && (f.substr(f.size() - 4) == ".csv" || f.substr(f.size() - 4) == ".CSV");
+      cv::Mat p = csv ? footprints::LoadPressureCsv(f) : footprints::LoadImage(f);
+      if (p.channels() != 1) data::Fail(f, 0, "image", "", "a pressure map has one channel");
+      p.convertTo(p, CV_64F, ex.GetOr("pressure_scale", 1.0));
+      return footprints::AnalysePressure(p, ex.Get("pitch"), o);
+    }
+    o.scale_m_per_px = ex.GetOr("scale", 0.0);
+    if (ex.q.count("marker.size"))
+      o.board = footprints::Checkerboard{static_cast<int>(ex.Get("marker.cols")),
+                                         static_cast<int>(ex.Get("marker.rows")), ex.Get("marker.size")};
+    return footprints::AnalysePrint(footprints::LoadImage(ex.image_file), o);
+  } catch (const footprints::FootprintError& e) {
+    data::Fail(ex.image_file, 0, "", "", std::string(e.what()) + " (experiment '" + ex.id + "')");
+  }
+}
+
 }  // namespace
 
 Measurements FromCampaign(const data::Campaign& campaign) {
@@ -67,6 +94,8 @@ Measurements FromCampaign(const data::Campaign& campaign) {
       const auto& camber = ch.Get("camber");
       const auto& re = ch.Get("re");
       for (std::size_t i = 0; i < ch.rows(); ++i) e.rolling_samples.push_back({fz[i], camber[i], re[i]});
+    } else if (ex.type == data::ExperimentType::footprint) {
+      e.footprint_samples.push_back({ex.Get("load"), e.camber, AnalyseFootprint(ex)});
     } else {
       e.supported = false;
     }

@@ -1,12 +1,14 @@
 // Measurements as the fits see them: one struct per sample and experiment type,
 // extracted from a loaded campaign. fit/ knows nothing of files; this is the
-// only place that reads data::Campaign.
+// only place that reads data::Campaign (and, through footprints/, the images
+// of its footprint experiments).
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "data/campaign.h"
+#include "footprints/footprint.h"
 #include "model/static_contact.h"
 
 namespace mcswift::fit {
@@ -47,6 +49,13 @@ struct RollingSample {
   double fz = 0, camber = 0, re = 0;
 };
 
+// A footprint experiment, analysed: the load and camber it was taken at and
+// what the image gave (MODEL.md section 5).
+struct FootprintSample {
+  double fz = 0, camber = 0;  // N, rad
+  footprints::Footprint print;
+};
+
 struct ExperimentData {
   std::string id;
   data::ExperimentType type{};
@@ -54,6 +63,7 @@ struct ExperimentData {
   double camber = 0;  // rad, for reports and trend analysis
   std::vector<StaticSample> static_samples;
   std::vector<RollingSample> rolling_samples;
+  std::vector<FootprintSample> footprint_samples;
   bool supported = true;  // false: no model for this experiment type yet
 };
 

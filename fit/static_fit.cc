@@ -1,6 +1,7 @@
 #include "fit/static_fit.h"
 
 #include "fit/manifold.h"
+#include "model/contact_patch.h"
 
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
@@ -24,7 +25,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool Fitted(const ExperimentData& e) {
   return e.supported && !e.holdout &&
-         (!e.static_samples.empty() || !e.rolling_samples.empty());
+         (!e.static_samples.empty() || !e.rolling_samples.empty() || !e.footprint_samples.empty());
 }
 
 ceres::LossFunction* MakeLoss(Loss loss) {
@@ -214,6 +215,27 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
       s.rms_unit = "m";
       s.n = static_cast<int>(e.rolling_samples.size());
     }
+    if (!e.footprint_samples.empty()) {
+      // nrmse against the campaign's range of a and b (one print has none).
+      std::vector<double> ra, rb, ma, mb;
+      for (const FootprintSample& f : e.footprint_samples) {
+        ra.push_back(model::ContactHalfLength(p, sw, f.fz, f.camber) - f.print.a_m);
+        rb.push_back(model::ContactHalfWidth(p, f.fz) - f.print.b_m);
+      }
+      for (const ExperimentData& o : m.experiments)
+        for (const FootprintSample& f : o.footprint_samples) {
+          ma.push_back(f.print.a_m);
+          mb.push_back(f.print.b_m);
+        }
+      ChannelScore a = MakeChannel("a", ra, ma), b = MakeChannel("b", rb, mb);
+      a.nrmse = Range(ma) > 0 ? a.rms / Range(ma) : kNaN;
+      b.nrmse = Range(mb) > 0 ? b.rms / Range(mb) : kNaN;
+      s.channels = {a, b};
+      ra.insert(ra.end(), rb.begin(), rb.end());
+      s.rms = Rms(ra);
+      s.rms_unit = "m";
+      s.n = static_cast<int>(e.footprint_samples.size());
+    }
     double acc = 0;
     int k = 0;
     for (const ChannelScore& c : s.channels)
@@ -342,7 +364,7 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   double acc = 0;
   int k = 0;
   for (const ExperimentScore& e : res.experiments) {
-    if (!e.fitted || !std::isfinite(e.nrmse)) continue;
+    if (!e.fitted || !std::isfinite(e.nrmse) || e.type == "footprint") continue;  // FitContactLaws
     acc += e.nrmse;
     ++k;
     if (o.progress)

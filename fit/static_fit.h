@@ -39,6 +39,14 @@ struct ChannelScore {
   double nrmse = 0;  // rms / range of the measured channel
 };
 
+// A per-experiment estimate (INTERFACES.md "estimates"): e.g. the length and
+// width a footprint gave. std is NaN when the experiment alone cannot say.
+struct Estimate {
+  std::string name;
+  double value = 0, std = 0;
+  std::string unit;
+};
+
 struct ExperimentScore {
   std::string id;
   std::string type;
@@ -51,6 +59,15 @@ struct ExperimentScore {
   std::string rms_unit;
   double nrmse = 0;  // root mean square of the channel nrmse values
   std::vector<ChannelScore> channels;
+  std::vector<Estimate> estimates;
+};
+
+// Repeated footprints of one condition (load and camber): the pooled
+// within-condition standard deviation of a and b.
+struct Repeatability {
+  int conditions = 0;  // conditions with two or more prints
+  int prints = 0;      // prints in those conditions
+  double a = 0, b = 0; // m, NaN when no condition was repeated
 };
 
 struct FitResult {
@@ -72,6 +89,7 @@ struct FitResult {
   std::vector<double> position_factors;  // fitted stiffness factor per position (mean 1)
   std::vector<ExperimentScore> experiments;
   double nrmse = 0;  // mean experiment nrmse over the fitted experiments
+  Repeatability footprint_repeatability;
 };
 
 FitResult FitStatic(const Measurements& m, const FitOptions& options);

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "model/contact_patch.h"
+
 namespace mcswift::reports {
 
 namespace {
@@ -48,6 +50,12 @@ Display DisplayOf(P p) {
     case P::c_z0:
     case P::c_y: return {1e-3, "N/mm", 2};
     case P::c_z1: return {1e-6, "N/mm^2", 4};
+    case P::q_a1:
+    case P::q_b1: return {1e6, "mm/kN", 4};
+    case P::q_a2: return {1e3, "mm/N^.5", 5};
+    case P::q_b2: return {1e3, "mm/N^.33", 5};
+    case P::q_ag1: return {1.0, "1/rad", 4};
+    case P::q_ag2: return {1.0, "1/rad^2", 4};
     default: return {1.0, "-", 4};
   }
 }
@@ -179,10 +187,20 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
     for (const fit::ChannelScore& c : e.channels)
       ch.push_back({{"channel", c.channel}, {"rms", c.rms}, {"nrmse", NumOrNull(c.nrmse)}, {"n", c.n}});
     o["channels"] = ch;
+    if (!e.estimates.empty()) {
+      nlohmann::ordered_json es;
+      for (const fit::Estimate& s : e.estimates)
+        es[s.name] = {{"value", NumOrNull(s.value)}, {"std", NumOrNull(s.std)}, {"unit", s.unit}};
+      o["estimates"] = es;
+    }
     ex.push_back(o);
   }
   j["experiments"] = ex;
   j["nrmse"] = NumOrNull(r.nrmse);
+  const fit::Repeatability& rep = r.footprint_repeatability;
+  if (rep.conditions > 0)
+    j["footprint_repeatability"] = {{"conditions", rep.conditions}, {"prints", rep.prints},
+                                    {"a_std_m", NumOrNull(rep.a)}, {"b_std_m", NumOrNull(rep.b)}};
   return j.dump(2) + "\n";
 }
 
@@ -285,6 +303,22 @@ std::string Summary(const fit::FitResult& r, const RunInfo& info) {
     o << line;
   }
   o << "\nmean nrmse over fitted experiments: " << Fixed(r.nrmse, 4) << "\n";
+  if (r.identified[Idx(P::q_a2)] && info.nominal_load > 0) {
+    const model::TireParams<double> p = model::Unpack(r.value.data());
+    const model::Switches sw = model::Switches::From(r.model);
+    o << "contact patch at the nominal load (" << Fixed(info.nominal_load, 0) << " N): 2a = "
+      << Fixed(2e3 * model::ContactHalfLength(p, sw, info.nominal_load, 0.0), 1) << " mm, 2b = "
+      << Fixed(2e3 * model::ContactHalfWidth(p, info.nominal_load), 1) << " mm";
+    if (sw.camber_contact_length && r.identified[Idx(P::q_ag1)])
+      o << "; 2a at 30 deg camber = "
+        << Fixed(2e3 * model::ContactHalfLength(p, sw, info.nominal_load, 30 * 3.14159265358979323846 / 180), 1)
+        << " mm";
+    o << "\n";
+  }
+  const fit::Repeatability& rep = r.footprint_repeatability;
+  if (rep.conditions > 0)
+    o << "footprint repeatability (" << rep.prints << " prints in " << rep.conditions
+      << " repeated conditions): a " << Fixed(rep.a * 1e3, 2) << " mm, b " << Fixed(rep.b * 1e3, 2) << " mm (1 sigma)\n";
   return o.str();
 }
 

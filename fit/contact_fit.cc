@@ -1,0 +1,242 @@
+#include "fit/contact_fit.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "model/contact_patch.h"
+
+namespace mcswift::fit {
+
+namespace {
+
+using model::Idx;
+using model::P;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// One print against the length law; q = {q_a1, q_a2, q_ag1, q_ag2}.
+struct LengthResidual {
+  double fz, camber, a;
+  model::Switches sw;
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    model::TireParams<T> p{};
+    p.q_a1 = q[0];
+    p.q_a2 = q[1];
+    p.q_ag1 = q[2];
+    p.q_ag2 = q[3];
+    r[0] = model::ContactHalfLength(p, sw, fz, camber) - T(a);
+    return true;
+  }
+};
+
+// One print against the width law; q = {q_b1, q_b2}.
+struct WidthResidual {
+  double fz, b;
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    model::TireParams<T> p{};
+    p.q_b1 = q[0];
+    p.q_b2 = q[1];
+    r[0] = model::ContactHalfWidth(p, fz) - T(b);
+    return true;
+  }
+};
+
+template <std::size_t N>
+struct LawFit {
+  std::array<double, N> value{}, std{};
+  std::array<bool, N> identified{};
+  Eigen::Matrix<double, int(N), int(N)> correlation = Eigen::Matrix<double, int(N), int(N)>::Constant(kNaN);
+  double rms = kNaN;
+  bool converged = false;
+  std::string message;
+};
+
+// One law as its own least-squares problem: residuals in metres, unit
+// weights, then the covariance scaled by the residual variance
+// s^2 = 2 cost / (n - p) (the prints' scatter sets the noise level).
+template <std::size_t N, class Functor>
+LawFit<N> SolveLaw(const std::vector<Functor>& residuals, const std::array<P, N>& params,
+                   const std::array<bool, N>& free, const model::ParamVector& start) {
+  LawFit<N> out;
+  for (int i = 0; i < int(N); ++i) out.value[std::size_t(i)] = start[Idx(params[std::size_t(i)])];
+  out.std.fill(kNaN);
+  int n_free = 0;
+  for (bool f : free) n_free += f;
+  const int n = static_cast<int>(residuals.size());
+  if (n_free == 0 || n == 0) {
+    out.message = "nothing to fit";
+    return out;
+  }
+  ceres::Problem problem;
+  double* x = out.value.data();
+  problem.AddParameterBlock(x, int(N));
+  for (const Functor& f : residuals)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Functor, 1, int(N)>(new Functor(f)), nullptr, x);
+  std::vector<int> fixed;
+  for (int i = 0; i < int(N); ++i) {
+    if (!free[std::size_t(i)]) {
+      fixed.push_back(i);
+      continue;
+    }
+    const model::ParamSpec& s = model::Spec(params[std::size_t(i)]);
+    problem.SetParameterLowerBound(x, i, s.lower);
+    problem.SetParameterUpperBound(x, i, s.upper);
+  }
+  if (!fixed.empty()) problem.SetManifold(x, new ceres::SubsetManifold(int(N), fixed));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 100;
+  so.function_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-14;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
+  out.message = summary.message;
+  out.rms = std::sqrt(2 * summary.final_cost / n);
+  if (n <= n_free) return out;  // a law through its points: no scatter to scale by
+  const double s2 = 2 * summary.final_cost / (n - n_free);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{x, x}};
+  if (!cov.Compute(blocks, &problem)) return out;
+  Eigen::Matrix<double, int(N), int(N), Eigen::RowMajor> c;
+  cov.GetCovarianceBlock(x, x, c.data());
+  c *= s2;
+  for (int i = 0; i < int(N); ++i)
+    if (free[std::size_t(i)] && c(i, i) > 0) {
+      out.std[std::size_t(i)] = std::sqrt(c(i, i));
+      out.identified[std::size_t(i)] = true;
+    }
+  for (int i = 0; i < int(N); ++i)
+    for (int j = 0; j < int(N); ++j)
+      if (out.identified[std::size_t(i)] && out.identified[std::size_t(j)]) out.correlation(i, j) = c(i, j) / (out.std[std::size_t(i)] * out.std[std::size_t(j)]);
+  return out;
+}
+
+template <std::size_t N>
+void Store(const LawFit<N>& fit, const std::array<P, N>& params, const std::array<bool, N>& free,
+           FitResult& r) {
+  for (int i = 0; i < int(N); ++i) {
+    const std::size_t u = std::size_t(i), k = Idx(params[u]);
+    r.value[k] = fit.value[u];
+    r.std[k] = fit.std[u];
+    r.free[k] = free[u];
+    r.identified[k] = fit.identified[u];
+    for (int j = 0; j < int(N); ++j)
+      r.correlation(Eigen::Index(k), Eigen::Index(Idx(params[std::size_t(j)]))) = fit.correlation(i, j);
+  }
+}
+
+bool Fixed(const FitOptions& o, P p) {
+  return std::find(o.fixed.begin(), o.fixed.end(), p) != o.fixed.end();
+}
+
+// Conditions of a print: load to 1 N and camber to 0.01 degree.
+std::pair<long, long> Condition(const FootprintSample& f) {
+  return {std::lround(f.fz), std::lround(f.camber * kRadToDeg * 100)};
+}
+
+}  // namespace
+
+Repeatability FootprintRepeatability(const Measurements& m) {
+  std::map<std::pair<long, long>, std::vector<const FootprintSample*>> groups;
+  for (const ExperimentData& e : m.experiments)
+    for (const FootprintSample& f : e.footprint_samples) groups[Condition(f)].push_back(&f);
+  Repeatability out;
+  double ssa = 0, ssb = 0;
+  int dof = 0;
+  for (const auto& [c, g] : groups) {
+    if (g.size() < 2) continue;
+    double ma = 0, mb = 0;
+    for (const FootprintSample* f : g) ma += f->print.a_m, mb += f->print.b_m;
+    ma /= static_cast<double>(g.size());
+    mb /= static_cast<double>(g.size());
+    for (const FootprintSample* f : g) {
+      ssa += (f->print.a_m - ma) * (f->print.a_m - ma);
+      ssb += (f->print.b_m - mb) * (f->print.b_m - mb);
+    }
+    dof += static_cast<int>(g.size()) - 1;
+    ++out.conditions;
+    out.prints += static_cast<int>(g.size());
+  }
+  out.a = dof ? std::sqrt(ssa / dof) : kNaN;
+  out.b = dof ? std::sqrt(ssb / dof) : kNaN;
+  return out;
+}
+
+void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
+  const model::Switches sw = model::Switches::From(o.model);
+  std::vector<LengthResidual> length;
+  std::vector<WidthResidual> width;
+  std::set<long> loads, cambers;
+  for (const ExperimentData& e : m.experiments) {
+    if (e.holdout) continue;
+    for (const FootprintSample& f : e.footprint_samples) {
+      length.push_back({f.fz, f.camber, f.print.a_m, sw});
+      width.push_back({f.fz, f.print.b_m});
+      loads.insert(Condition(f).first);
+      cambers.insert(std::abs(Condition(f).second));
+    }
+  }
+  if (!length.empty()) {
+    const bool two_loads = loads.size() >= 2;
+    const std::array<P, 4> lp{P::q_a1, P::q_a2, P::q_ag1, P::q_ag2};
+    const std::array<bool, 4> lf{two_loads && !Fixed(o, P::q_a1), two_loads && !Fixed(o, P::q_a2),
+                                 sw.camber_contact_length && cambers.size() >= 2 && !Fixed(o, P::q_ag1),
+                                 sw.camber_contact_length && cambers.size() >= 3 && !Fixed(o, P::q_ag2)};
+    const LawFit<4> a = SolveLaw<4>(length, lp, lf, r.value);
+    Store(a, lp, lf, r);
+    const std::array<P, 2> wp{P::q_b1, P::q_b2};
+    const std::array<bool, 2> wf{two_loads && !Fixed(o, P::q_b1), two_loads && !Fixed(o, P::q_b2)};
+    const LawFit<2> b = SolveLaw<2>(width, wp, wf, r.value);
+    Store(b, wp, wf, r);
+    if (o.progress)
+      o.progress("fitted the contact-patch laws to " + std::to_string(length.size()) + " footprints: a rms " +
+                 std::to_string(a.rms * 1e3) + " mm, b rms " + std::to_string(b.rms * 1e3) + " mm" +
+                 (two_loads ? "" : " (one load only: laws held)"));
+  }
+  r.footprint_repeatability = FootprintRepeatability(m);
+  r.experiments = Score(m, r.value, r.model, r.position_factors);
+  const Repeatability& rep = r.footprint_repeatability;
+  for (std::size_t i = 0; i < r.experiments.size(); ++i) {
+    for (const FootprintSample& f : m.experiments[i].footprint_samples) {
+      const footprints::Footprint& p = f.print;
+      const double sa = rep.a, sb = rep.b;  // repeatability of one print, NaN if never repeated
+      r.experiments[i].estimates = {
+          {"length", p.length_m, sa / std::sqrt(3.14159265358979323846 / 4) * 2, "m"},
+          {"width", p.width_m, sb / std::sqrt(3.14159265358979323846 / 4) * 2, "m"},
+          {"a", p.a_m, sa, "m"},
+          {"b", p.b_m, sb, "m"},
+          {"gross_area", p.gross_area_m2, kNaN, "m^2"},
+          {"net_area", p.net_area_m2, kNaN, "m^2"},
+          {"void_ratio", p.void_ratio, kNaN, "-"},
+          {"centroid_offset", p.centroid_offset_m, kNaN, "m"},
+          {"heading", p.heading_deg, kNaN, "deg"}};
+    }
+  }
+  double acc = 0;
+  int k = 0;
+  for (const ExperimentScore& e : r.experiments)
+    if (e.fitted && std::isfinite(e.nrmse)) acc += e.nrmse, ++k;
+  r.nrmse = k ? acc / k : kNaN;
+}
+
+FitResult FitCampaign(const Measurements& m, const FitOptions& o) {
+  FitResult r = FitStatic(m, o);
+  FitContactLaws(m, o, r);
+  return r;
+}
+
+}  // namespace mcswift::fit
