@@ -10,6 +10,10 @@
 
 #include "data/channels.h"
 #include "data/tydex.h"
+#include "footprints/render.h"
+#include "model/contact_patch.h"
+
+#include <opencv2/imgcodecs.hpp>
 #include "model/static_contact.h"
 
 namespace mcswift::synth {
@@ -127,11 +131,12 @@ Noise Noise::Scaled(double level) const {
   n.re *= level;
   n.hysteresis *= level;
   n.position_spread *= level;
+  n.footprint *= level;
   return n;
 }
 
 const std::vector<std::string>& SupportedTypes() {
-  static const std::vector<std::string> types{"static_load", "rolling_radius"};
+  static const std::vector<std::string> types{"static_load", "rolling_radius", "footprint"};
   return types;
 }
 
@@ -140,7 +145,7 @@ FileSet MakeCampaign(const Options& o) {
   for (const std::string& t : types)
     if (std::find(SupportedTypes().begin(), SupportedTypes().end(), t) == SupportedTypes().end())
       throw std::invalid_argument("synth cannot write experiment type '" + t +
-                                  "' in this version (supported: static_load, rolling_radius)");
+                                  "' in this version (supported: static_load, rolling_radius, footprint)");
   const auto want = [&](const std::string& t) {
     return std::find(types.begin(), types.end(), t) != types.end();
   };
@@ -149,6 +154,14 @@ FileSet MakeCampaign(const Options& o) {
   };
   const Noise noise = Noise().Scaled(o.noise_level);
   std::mt19937 rng(o.seed);
+  // The truth as planted: an effect asked for with zero size gets the
+  // seed-like size (kPlantedQag1/2).
+  model::ParamVector truth_x = o.truth;
+  if (o.effects.Has(model::Extension::camber_contact_length) && truth_x[model::Idx(model::P::q_ag1)] == 0 &&
+      truth_x[model::Idx(model::P::q_ag2)] == 0) {
+    truth_x[model::Idx(model::P::q_ag1)] = kPlantedQag1;
+    truth_x[model::Idx(model::P::q_ag2)] = kPlantedQag2;
+  }
   FileSet files;
   std::ostringstream y;
   y << "# Synthetic campaign written by mcswift synth (seed " << o.seed << ", noise level "
@@ -177,6 +190,51 @@ FileSet MakeCampaign(const Options& o) {
     y << "  - id: re_sweep\n    type: rolling_radius\n    data: " << path << "\n";
     if (held("re_sweep")) y << "    holdout: true\n";
   }
+  if (want("footprint")) {
+    // Scans at 0.2 mm/px (JPEG): four loads at four cambers, and repeated prints of
+    // two conditions for the repeatability. Their own random stream, so the
+    // other experiments do not change when footprints are asked for.
+    std::mt19937 frng(o.seed * 7919u + 17u);
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const model::TireParams<double> p = model::Unpack(truth_x.data());
+    const model::Switches sw = model::Switches::From(o.effects);
+    const double k = std::sqrt(3.14159265358979323846 / 4);
+    struct Print {
+      double fz, camber_deg;
+      char copy;
+    };
+    std::vector<Print> prints;
+    for (double fz : {700.0, 1300.0, 2000.0, 2600.0})
+      for (double c : {0.0, 15.0, 30.0, 45.0}) prints.push_back({fz, c, 'a'});
+    for (char copy : {'b', 'c'}) prints.push_back({1300, 0, copy});
+    prints.push_back({1300, 30, 'b'});
+    for (const Print& pr : prints) {
+      footprints::PrintStyle s;
+      const double a = model::ContactHalfLength(p, sw, pr.fz, pr.camber_deg * kDeg) * (1 + noise.footprint * g(frng));
+      const double b = model::ContactHalfWidth(p, pr.fz) * (1 + noise.footprint * g(frng));
+      s.length_m = 2 * a / k;
+      s.width_m = 2 * b / k;
+      s.scale_m_per_px = 2e-4;
+      s.groove_width_m = 3e-3;
+      s.heading_deg = -10 + 20 * u(frng);
+      s.void_ratio = 0.22 + 0.16 * u(frng);
+      s.noise = 0.03 * std::max(1.0, o.noise_level);
+      s.blur_px = 0.8;
+      s.seed = static_cast<std::uint32_t>(frng());
+      const std::string id = "fp_" + data::ShortestNumber(pr.fz) + "_" + data::ShortestNumber(pr.camber_deg) +
+                             "_" + std::string(1, pr.copy);
+      // JPEG as a scanner saves it: a tenth of the PNG's size with this noise.
+      std::vector<uchar> jpg;
+      cv::imencode(".jpg", footprints::RenderPrint(s).image, jpg, {cv::IMWRITE_JPEG_QUALITY, 92});
+      const std::string path = "footprints/" + id + ".jpg";
+      files[path] = std::string(jpg.begin(), jpg.end());
+      y << "  - id: " << id << "\n    type: footprint\n    image: " << path << "\n    load: "
+        << data::ShortestNumber(pr.fz) << " N\n    camber: " << data::ShortestNumber(pr.camber_deg)
+        << " deg\n    load_case: Z\n    scale: 0.2 mm/px\n";
+      if (held(id)) y << "    holdout: true\n";
+    }
+  }
   files["campaign.yaml"] = y.str();
 
   nlohmann::ordered_json truth;
@@ -185,13 +243,14 @@ FileSet MakeCampaign(const Options& o) {
   nlohmann::ordered_json params;
   for (std::size_t i = 0; i < model::kNumParams; ++i) {
     const model::ParamSpec& s = model::kParamSpecs[i];
-    params[std::string(s.name)] = {{"value", o.truth[i]}, {"unit", std::string(s.unit)}};
+    params[std::string(s.name)] = {{"value", truth_x[i]}, {"unit", std::string(s.unit)}};
   }
   truth["parameters"] = params;
   truth["noise"] = {{"level", o.noise_level},       {"fz_N", noise.fz},
                     {"fy_N", noise.fy},             {"mx_Nm", noise.mx},
                     {"axle_height_m", noise.axle_height}, {"re_m", noise.re},
-                    {"hysteresis", noise.hysteresis}, {"position_spread", noise.position_spread}};
+                    {"hysteresis", noise.hysteresis}, {"position_spread", noise.position_spread},
+                    {"footprint_rel", noise.footprint}};
   files["truth.json"] = truth.dump(2) + "\n";
   return files;
 }

@@ -23,9 +23,14 @@ struct Noise {
   double re = 0.1e-3;            // m
   double hysteresis = 0.02;      // fraction of the force, +loading / -unloading
   double position_spread = 0.015;  // relative stiffness difference between positions
+  double footprint = 0.01;         // print-to-print scatter of a and b (relative, 1 sigma)
 
   Noise Scaled(double level) const;
 };
+
+// The camber_contact_length effect when planted without --set values:
+// 2a 20 % longer at 30 degrees, 3 % at 10 (seed section 6.6, drum PSDs).
+inline constexpr double kPlantedQag1 = 0.1, kPlantedQag2 = 0.54;
 
 enum class Format { csv, tdx };  // channel files: CSV or TYDEX 1.3
 

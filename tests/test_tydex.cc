@@ -181,6 +181,7 @@ TEST(Tydex, CodesMapBothWays) {
 TEST(Tydex, TdxCampaignLoadsTheSameNumbersAsCsv) {
   synth::Options o;
   o.seed = 11;
+  o.experiments = {"static_load", "rolling_radius"};  // the types with channel files
   const Campaign csv = LoadCampaign(testing::WriteSynth(o, "csv"), {});
   o.format = synth::Format::tdx;
   const Campaign tdx = LoadCampaign(testing::WriteSynth(o, "tdx"), {});
