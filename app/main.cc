@@ -15,12 +15,16 @@
 #include <sstream>
 #include <string>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "data/campaign.h"
 #include "data/error.h"
 #include "data/tir.h"
-#include "fit/measurements.h"
+#include "data/units.h"
 #include "fit/contact_fit.h"
+#include "fit/measurements.h"
 #include "fit/static_fit.h"
+#include "footprints/footprint.h"
 #include "model/extensions.h"
 #include "reports/results.h"
 #include "synth/synth.h"
@@ -279,6 +283,85 @@ int CmdTirMerge(const std::string& base, const std::string& fit_path, const std:
   return 0;
 }
 
+struct FootprintArgs {
+  std::vector<std::string> images;
+  std::string scale, board, square, pitch, pressure_scale = "1 Pa", json, debug;
+  double dpi = 0, heading = NAN, edge_fraction = 0.5;
+};
+
+// `mcswift footprint`: every image analysed, one line each on stdout, the
+// JSON (when asked) listing failures with their reason; exit 1 if any failed.
+int CmdFootprint(const FootprintArgs& a) {
+  footprints::AnalysisOptions o;
+  const auto quantity = [](std::string text, data::Dimension d, const char* name) {
+    // "0.1mm/px" as well as "0.1 mm/px": a blank before the unit if missing.
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const char c = text[i];
+      const bool exponent = (c == 'e' || c == 'E') && i + 1 < text.size() &&
+                            (std::isdigit(static_cast<unsigned char>(text[i + 1])) || text[i + 1] == '-' ||
+                             text[i + 1] == '+');
+      if (std::isalpha(static_cast<unsigned char>(c)) && !exponent) {
+        if (i > 0 && text[i - 1] != ' ') text.insert(i, " ");
+        break;
+      }
+    }
+    try {
+      return data::ParseQuantity(text, d);
+    } catch (const std::invalid_argument& e) {
+      throw UserError(std::string(name) + " '" + text + "': " + e.what());
+    }
+  };
+  if (!a.scale.empty()) o.scale_m_per_px = quantity(a.scale, data::Dimension::image_scale, "--scale");
+  if (a.dpi > 0) o.scale_m_per_px = 0.0254 / a.dpi;
+  if (!a.board.empty()) {
+    int cols = 0, rows = 0;
+    char x = 0;
+    if (std::sscanf(a.board.c_str(), "%d%c%d", &cols, &x, &rows) != 3 || (x != 'x' && x != 'X'))
+      throw UserError("--board '" + a.board + "': expected inner corners COLSxROWS, e.g. 9x6");
+    if (a.square.empty()) throw UserError("--board needs --square (the checkerboard's square size)");
+    o.board = footprints::Checkerboard{cols, rows, quantity(a.square, data::Dimension::length, "--square")};
+  }
+  if (std::isfinite(a.heading)) o.heading_deg = a.heading;
+  o.edge_fraction = a.edge_fraction;
+  o.debug_image = !a.debug.empty();
+  const double pitch = a.pitch.empty() ? 0 : quantity(a.pitch, data::Dimension::length, "--pitch");
+  const double pscale = quantity(a.pressure_scale, data::Dimension::pressure, "--pressure-scale");
+  std::vector<reports::FootprintReport> reports;
+  std::map<std::string, std::string> debug_files;
+  bool failed = false;
+  for (const std::string& image : a.images) {
+    reports::FootprintReport r;
+    r.image = image;
+    try {
+      if (pitch > 0) {
+        const bool csv = fs::path(image).extension() == ".csv";
+        cv::Mat p = csv ? footprints::LoadPressureCsv(image) : footprints::LoadImage(image);
+        p.convertTo(p, CV_64F, pscale);
+        r.print = footprints::AnalysePressure(p, pitch, o);
+      } else {
+        r.print = footprints::AnalysePrint(footprints::LoadImage(image), o);
+      }
+      if (o.debug_image) {
+        std::vector<uchar> png;
+        cv::imencode(".png", r.print->debug, png);
+        debug_files[fs::path(image).stem().string() + "_outline.png"] = std::string(png.begin(), png.end());
+      }
+    } catch (const footprints::FootprintError& e) {
+      r.error = e.what();
+      failed = true;
+    }
+    std::cout << reports::FootprintLine(r) << "\n";
+    reports.push_back(std::move(r));
+  }
+  if (!a.json.empty()) {
+    const fs::path dst(a.json);
+    WriteAll(dst.parent_path().empty() ? fs::path(".") : dst.parent_path(),
+             {{dst.filename().string(), reports::FootprintJson(reports)}});
+  }
+  if (!debug_files.empty()) WriteAll(a.debug, debug_files);
+  return failed ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -316,6 +399,21 @@ int main(int argc, char** argv) {
   syn->add_option("--format", format, "channel files: csv (default) or tdx (TYDEX 1.3)");
   syn->add_option("--out", out, "output directory")->required();
 
+  FootprintArgs fp;
+  auto* foot = app.add_subcommand("footprint", "analyse footprint images (scans, photos, pressure maps)");
+  foot->add_option("images", fp.images, "images (PNG, JPEG, TIFF) or pressure grids (.csv)")->required();
+  foot->add_option("--scale", fp.scale, "scan scale, e.g. 0.1mm/px");
+  foot->add_option("--dpi", fp.dpi, "scan resolution in dots per inch")->check(CLI::PositiveNumber);
+  foot->add_option("--board", fp.board, "checkerboard inner corners COLSxROWS (photographed prints)");
+  foot->add_option("--square", fp.square, "checkerboard square size, e.g. 10mm");
+  foot->add_option("--pitch", fp.pitch, "pressure map sensel pitch, e.g. 2.54mm");
+  foot->add_option("--pressure-scale", fp.pressure_scale, "pressure of one map unit (default 1 Pa)");
+  foot->add_option("--edge-fraction", fp.edge_fraction, "pressure maps: edge at this fraction of the mean")
+      ->check(CLI::Range(0.01, 1.0));
+  foot->add_option("--heading", fp.heading, "rolling direction in the image, deg (default: estimated)");
+  foot->add_option("--json", fp.json, "write the results as JSON");
+  foot->add_option("--debug", fp.debug, "write an outline image per input into this folder");
+
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
   FLAGS_minloglevel = 2;  // Ceres' own messages only as errors; fits report through results
@@ -340,6 +438,7 @@ int main(int argc, char** argv) {
     if (*check) return CmdTirCheck(tir_file);
     if (*merge) return CmdTirMerge(tir_base, tir_fit, tir_out);
     if (*syn) return CmdSynth(effects, experiments, seed, noise, sets, holdout, format, out);
+    if (*foot) return CmdFootprint(fp);
   } catch (const data::InputError& e) {
     std::cerr << "mcswift: error: " << e.what() << "\n";
     return 1;

@@ -497,6 +497,9 @@ Footprint AnalysePressure(const cv::Mat& pressure, double pitch_m, const Analysi
 }
 
 cv::Mat LoadImage(const std::string& path) {
+  // Checked first: OpenCV would print its own warning for a missing file.
+  if (!std::ifstream(path, std::ios::binary).good())
+    throw FootprintError("cannot read the image (missing, empty or not an image)");
   cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
   if (m.empty()) throw FootprintError("cannot read the image (missing, empty or not an image)");
   return m;

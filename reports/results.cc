@@ -322,4 +322,46 @@ std::string Summary(const fit::FitResult& r, const RunInfo& info) {
   return o.str();
 }
 
+std::string FootprintJson(const std::vector<FootprintReport>& reports) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const FootprintReport& r : reports) {
+    nlohmann::ordered_json o{{"image", r.image}};
+    if (!r.print) {
+      o["error"] = r.error;
+    } else {
+      const footprints::Footprint& f = *r.print;
+      o["length_mm"] = f.length_m * 1e3;
+      o["width_mm"] = f.width_m * 1e3;
+      o["a_m"] = f.a_m;
+      o["b_m"] = f.b_m;
+      o["gross_area_mm2"] = f.gross_area_m2 * 1e6;
+      o["net_area_mm2"] = f.net_area_m2 * 1e6;
+      o["void_ratio"] = f.void_ratio;
+      o["centroid_offset_mm"] = f.centroid_offset_m * 1e3;
+      o["heading_deg"] = f.heading_deg;
+      o["scale_mm_per_px"] = f.scale_m_per_px * 1e3;
+      if (f.reprojection_error_m >= 0) o["reprojection_error_mm"] = f.reprojection_error_m * 1e3;
+      if (f.load_n >= 0) o["load_N"] = f.load_n;
+    }
+    j.push_back(o);
+  }
+  return j.dump(2) + "\n";
+}
+
+std::string FootprintLine(const FootprintReport& r) {
+  if (!r.print) return r.image + ": error: " + r.error;
+  const footprints::Footprint& f = *r.print;
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "%s: L %.1f mm  W %.1f mm  2a %.1f mm  2b %.1f mm  gross %.0f mm^2  net %.0f mm^2  "
+                "void %.2f  offset %.1f mm  heading %.1f deg",
+                r.image.c_str(), f.length_m * 1e3, f.width_m * 1e3, 2e3 * f.a_m, 2e3 * f.b_m,
+                f.gross_area_m2 * 1e6, f.net_area_m2 * 1e6, f.void_ratio, f.centroid_offset_m * 1e3,
+                f.heading_deg);
+  std::string s = line;
+  if (f.reprojection_error_m >= 0) s += "  reprojection " + Fixed(f.reprojection_error_m * 1e3, 3) + " mm";
+  if (f.load_n >= 0) s += "  sum(pA) " + Fixed(f.load_n, 0) + " N";
+  return s;
+}
+
 }  // namespace mcswift::reports

@@ -3,7 +3,9 @@
 // summary printed on stdout. Reads results only.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "data/tir.h"
 #include "reports/conversions.h"
@@ -24,6 +26,18 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info);
 std::string TirFile(const fit::FitResult& r, const RunInfo& info,
                     const std::string& base_path = "");
 std::string Summary(const fit::FitResult& r, const RunInfo& info);
+
+// `mcswift footprint`: one analysed image, or the reason it gave none.
+struct FootprintReport {
+  std::string image;
+  std::optional<footprints::Footprint> print;
+  std::string error;
+};
+// The JSON of INTERFACES.md (one object per image, lengths in mm, "error"
+// instead of the numbers for an image that failed).
+std::string FootprintJson(const std::vector<FootprintReport>& reports);
+// One line per image for stdout.
+std::string FootprintLine(const FootprintReport& report);
 
 using data::ShortestNumber;
 
