@@ -125,7 +125,7 @@ int Line(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 
 void CheckFootprintScale(const std::string& file, const YAML::Node& node, Experiment& ex) {
   const bool scale = ex.q.count("scale") != 0, pitch = ex.q.count("pitch") != 0;
   const bool marker = ex.text.count("marker.type") || ex.q.count("marker.size") || ex.text.count("marker.corners");
-  const int sources = int(scale) + int(pitch) + int(marker);
+  const int sources = int(scale) + int(pitch) + int(marker) + int(node["scale"] && node["dpi"]);
   const std::string where = " (experiment '" + ex.id + "')";
   if (sources == 0)
     Fail(file, ex.line, "scale", "", "a footprint needs scale, dpi, marker or pitch" + where);

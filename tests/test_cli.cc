@@ -9,6 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "footprints/render.h"
 #include "test_util.h"
 
 namespace mcswift {
@@ -186,6 +189,75 @@ TEST(Cli, TydexCampaignFitsExactlyLikeCsv) {
   EXPECT_EQ(a["parameters"], b["parameters"]);  // every value and std, bit for bit
   EXPECT_EQ(a["nrmse"], b["nrmse"]);
   EXPECT_EQ(Mcswift("synth --format xlsx --out " + (d / "x").string(), d).status, 1);
+}
+
+// `mcswift footprint` on good and bad images, and footprint experiments in a
+// campaign whose images or scale are wrong: exit 1 naming the file and reason.
+TEST(Cli, FootprintCommandAndCampaignErrors) {
+  const fs::path d = ScratchDir("fp");
+  footprints::PrintStyle s;
+  s.seed = 9;
+  s.length_m = 0.117;
+  s.width_m = 0.044;
+  ASSERT_TRUE(cv::imwrite((d / "good.png").string(), footprints::RenderPrint(s).image));
+  WriteFile(d / "blank.png", "");
+  const CliRun ok = Mcswift("footprint " + (d / "good.png").string() + " --scale 0.1mm/px --json " +
+                                (d / "fp.json").string(), d);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_NE(ok.out.find("good.png: L 11"), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find(" mm  2a 103."), std::string::npos) << ok.out;
+  const nlohmann::json j = ReadJson(d / "fp.json");
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_NEAR(j[0]["length_mm"].get<double>(), 117.0, 0.5);
+  EXPECT_NEAR(j[0]["a_m"].get<double>(), 0.5 * 0.117 * std::sqrt(M_PI / 4), 0.3e-3);
+  EXPECT_DOUBLE_EQ(j[0]["scale_mm_per_px"].get<double>(), 0.1);
+
+  const CliRun bad = Mcswift("footprint " + (d / "good.png").string() + " " + (d / "blank.png").string() +
+                                 " --dpi 254 --json " + (d / "fp2.json").string(), d);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("blank.png: error: cannot read the image"), std::string::npos) << bad.out;
+  const nlohmann::json j2 = ReadJson(d / "fp2.json");
+  ASSERT_EQ(j2.size(), 2u);
+  EXPECT_TRUE(j2[0].contains("length_mm"));
+  EXPECT_EQ(j2[1]["error"], "cannot read the image (missing, empty or not an image)");
+  EXPECT_EQ(Mcswift("footprint " + (d / "good.png").string(), d).status, 1);  // no scale
+
+  const std::string head = "tire:\n  name: t\n  nominal_load: 1300 N\nexperiments:\n"
+                           "  - id: fp\n    type: footprint\n    image: good.png\n    load: 1300 N\n"
+                           "    camber: 0 deg\n";
+  fs::create_directories(d / "c");
+  fs::copy_file(d / "good.png", d / "c" / "good.png");
+  const auto fit_error = [&](const std::string& tail) {
+    WriteFile(d / "c" / "campaign.yaml", head + tail);
+    const CliRun r = Mcswift("fit " + (d / "c" / "campaign.yaml").string() + " --out " + (d / "o").string(), d);
+    EXPECT_EQ(r.status, 1) << tail;
+    EXPECT_FALSE(fs::exists(d / "o"));
+    return r.err;
+  };
+  EXPECT_NE(fit_error("").find("campaign.yaml:5: key 'scale': a footprint needs scale, dpi, marker or pitch"),
+            std::string::npos);
+  EXPECT_NE(fit_error("    scale: 0.01 mm/px\n").find("good.png: 2a ="), std::string::npos);
+  EXPECT_NE(fit_error("    scale: 0.1 mm/px\n    dpi: 254\n").find("give one of"), std::string::npos);
+  EXPECT_NE(fit_error("    marker: {type: aruco, size: 40 mm}\n").find("only a checkerboard marker"),
+            std::string::npos);
+  EXPECT_NE(fit_error("    marker: {type: checkerboard, size: 10 mm, corners: 9by6}\n")
+                .find("key 'marker.corners': value '9by6'"),
+            std::string::npos);
+  EXPECT_NE(fit_error("    marker: {type: checkerboard, size: 10 mm, corners: 9x6}\n")
+                .find("no 9x6 checkerboard found"),
+            std::string::npos);
+  WriteFile(d / "c" / "campaign.yaml", head + "    scale: 0.1 mm/px\n");
+  const CliRun good = Mcswift("fit " + (d / "c" / "campaign.yaml").string() + " --out " + (d / "o").string(), d);
+  EXPECT_EQ(good.status, 0) << good.err;
+  const nlohmann::json fit = ReadJson(d / "o" / "fit.json");
+  bool seen = false;
+  for (const auto& e : fit["experiments"])
+    if (e["id"] == "fp") {
+      seen = true;
+      EXPECT_NEAR(e["estimates"]["length"]["value"].get<double>(), 0.117, 0.5e-3);
+    }
+  EXPECT_TRUE(seen);
+  EXPECT_FALSE(fit["parameters"]["q_a2"]["identified"].get<bool>());  // one load: law held
 }
 
 }  // namespace
