@@ -31,13 +31,10 @@ void BM_AnalyseScan(benchmark::State& state) {
   const cv::Mat scan = Scan(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   AnalysisOptions o;
   o.scale_m_per_px = 1e-4;
-  double length = 0;
   for (auto _ : state) {
     const Footprint f = AnalysePrint(scan, o);
-    length = f.length_m;
-    benchmark::DoNotOptimize(length);
+    benchmark::DoNotOptimize(f.length_m);
   }
-  state.counters["L_mm"] = length * 1e3;
   state.counters["Mpx"] = static_cast<double>(scan.total()) * 1e-6;
 }
 BENCHMARK(BM_AnalyseScan)->Args({4000, 3000})->Args({2000, 1500})->Unit(benchmark::kMillisecond);

@@ -430,7 +430,13 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
       for (int x = 0; x < labels.cols; ++x) m[x] = keep[static_cast<std::size_t>(l[x])];
     }
   }
-  const std::vector<cv::Point> hull = HullOf(patch_ink);
+  // The outline from the ink opened by about half a millimetre: paint
+  // spatter touching the edge is not contact (tread blocks are far wider).
+  cv::Mat outline_ink;
+  const int open = std::max(3, static_cast<int>(std::lround(0.6e-3 / scale)) | 1);
+  cv::morphologyEx(patch_ink, outline_ink, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(open, open)));
+  const std::vector<cv::Point> hull = HullOf(outline_ink);
 
   cv::Mat smooth;
   cv::GaussianBlur(ink_measure, smooth, cv::Size(), 1.0);
