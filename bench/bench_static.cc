@@ -48,7 +48,7 @@ void BM_StaticResidualWithJacobian(benchmark::State& state) {
   std::array<double, fit::kPositionBlock> e{};
   std::unique_ptr<ceres::CostFunction> cf(fit::StaticLoadResidual::Create(
       Sample(model::LoadCase::Z), model::Switches::From(model::ExtensionSet::All()), {}, 3));
-  double r[3], j0[3 * model::kNumParams], j1[3 * fit::kPositionBlock];
+  double r[3], j0[3 * model::kNumStaticParams], j1[3 * fit::kPositionBlock];
   double* jac[] = {j0, j1};
   const double* params[] = {x.data(), e.data()};
   for (auto _ : state) {

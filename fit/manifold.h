@@ -13,7 +13,7 @@
 
 namespace mcswift::fit {
 
-using model::kNumParams;
+using model::kNumStaticParams;
 
 // A subset manifold that also scales: x = x0 + S*delta over the free
 // coordinates only. The tangent space is then dimensionless and well
@@ -22,20 +22,21 @@ using model::kNumParams;
 // back as S C_tangent S^T in SI.
 class ScaledSubsetManifold final : public ceres::Manifold {
  public:
-  ScaledSubsetManifold(const std::array<bool, kNumParams>& free, const model::ParamVector& scale) {
-    for (std::size_t i = 0; i < kNumParams; ++i)
+  // Over the static slice of the parameter vector (the static fit's block).
+  ScaledSubsetManifold(const std::array<bool, model::kNumParams>& free, const model::ParamVector& scale) {
+    for (std::size_t i = 0; i < kNumStaticParams; ++i)
       if (free[i]) index_.push_back(i), scale_.push_back(scale[i]);
   }
-  int AmbientSize() const override { return static_cast<int>(kNumParams); }
+  int AmbientSize() const override { return static_cast<int>(kNumStaticParams); }
   int TangentSize() const override { return static_cast<int>(index_.size()); }
   bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
-    std::copy(x, x + kNumParams, x_plus_delta);
+    std::copy(x, x + kNumStaticParams, x_plus_delta);
     for (std::size_t k = 0; k < index_.size(); ++k) x_plus_delta[index_[k]] += scale_[k] * delta[k];
     return true;
   }
   bool PlusJacobian(const double*, double* jacobian) const override {
     const std::size_t t = index_.size();
-    std::fill(jacobian, jacobian + kNumParams * t, 0.0);
+    std::fill(jacobian, jacobian + kNumStaticParams * t, 0.0);
     for (std::size_t k = 0; k < t; ++k) jacobian[index_[k] * t + k] = scale_[k];
     return true;
   }
@@ -46,8 +47,8 @@ class ScaledSubsetManifold final : public ceres::Manifold {
   }
   bool MinusJacobian(const double*, double* jacobian) const override {
     const std::size_t t = index_.size();
-    std::fill(jacobian, jacobian + kNumParams * t, 0.0);
-    for (std::size_t k = 0; k < t; ++k) jacobian[k * kNumParams + index_[k]] = 1.0 / scale_[k];
+    std::fill(jacobian, jacobian + kNumStaticParams * t, 0.0);
+    for (std::size_t k = 0; k < t; ++k) jacobian[k * kNumStaticParams + index_[k]] = 1.0 / scale_[k];
     return true;
   }
 
@@ -60,7 +61,7 @@ class ScaledSubsetManifold final : public ceres::Manifold {
 // bound span when the default is zero.
 inline model::ParamVector ParamScales() {
   model::ParamVector s{};
-  for (std::size_t i = 0; i < kNumParams; ++i) {
+  for (std::size_t i = 0; i < model::kNumParams; ++i) {
     const model::ParamSpec& p = model::kParamSpecs[i];
     s[i] = std::max(std::abs(p.default_value), 1e-3 * (p.upper - p.lower));
   }

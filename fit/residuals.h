@@ -35,11 +35,12 @@ class StaticLoadResidual {
                      int num_positions)
       : s_(s), sw_(sw), w_(w), num_positions_(num_positions) {}
 
-  // x: the model parameters; e: the circumferential position offsets.
+  // x: the static slice of the model parameters; e: the circumferential
+  // position offsets.
   template <class T>
   bool operator()(const T* x, const T* e, T* r) const {
     const model::StaticResponse<T> y =
-        Predict(model::Unpack(x), sw_, s_, PositionFactor(e, s_.position, num_positions_));
+        Predict(model::UnpackStatic(x), sw_, s_, PositionFactor(e, s_.position, num_positions_));
     r[0] = (y.fz - s_.fz) / w_.fz;
     r[1] = (y.fy - s_.fy) / w_.fy;
     r[2] = s_.has_mx ? (y.mx - s_.mx) / w_.mx : T(0);
@@ -49,7 +50,7 @@ class StaticLoadResidual {
   static ceres::CostFunction* Create(const StaticSample& s, const model::Switches& sw,
                                      const ChannelScales& w, int num_positions) {
     return new ceres::AutoDiffCostFunction<StaticLoadResidual, kResiduals,
-                                           static_cast<int>(model::kNumParams), kPositionBlock>(
+                                           static_cast<int>(model::kNumStaticParams), kPositionBlock>(
         new StaticLoadResidual(s, sw, w, num_positions));
   }
 
@@ -70,14 +71,14 @@ class RollingRadiusResidual {
 
   template <class T>
   bool operator()(const T* x, T* r) const {
-    r[0] = (Predict(model::Unpack(x), sw_, s_, fz0_) - s_.re) / w_.re;
+    r[0] = (Predict(model::UnpackStatic(x), sw_, s_, fz0_) - s_.re) / w_.re;
     return AllFinite(r, kResiduals);
   }
 
   static ceres::CostFunction* Create(const RollingSample& s, const model::Switches& sw,
                                      const ChannelScales& w, double fz0) {
     return new ceres::AutoDiffCostFunction<RollingRadiusResidual, kResiduals,
-                                           static_cast<int>(model::kNumParams)>(
+                                           static_cast<int>(model::kNumStaticParams)>(
         new RollingRadiusResidual(s, sw, w, fz0));
   }
 

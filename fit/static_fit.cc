@@ -19,6 +19,7 @@ namespace {
 
 using model::Idx;
 using model::kNumParams;
+using model::kNumStaticParams;
 using model::P;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -68,10 +69,10 @@ std::array<bool, kNumParams> Influential(ceres::Problem& problem) {
     return used;
   std::array<double, kNumParams> norm{};
   for (std::size_t k = 0; k < jac.values.size(); ++k)
-    if (jac.cols[k] < static_cast<int>(kNumParams))
+    if (jac.cols[k] < static_cast<int>(kNumStaticParams))
       norm[static_cast<std::size_t>(jac.cols[k])] += jac.values[k] * jac.values[k];
   const double top = *std::max_element(norm.begin(), norm.end());
-  for (std::size_t i = 0; i < kNumParams; ++i) used[i] = norm[i] > 1e-20 * top && norm[i] > 0;
+  for (std::size_t i = 0; i < kNumStaticParams; ++i) used[i] = norm[i] > 1e-20 * top && norm[i] > 0;
   return used;
 }
 
@@ -103,7 +104,7 @@ Solved SolveOnce(const Measurements& m, const FitOptions& o, const model::Switch
     problem->SetParameterBlockConstant(x);
   } else {
     problem->SetManifold(x, new ScaledSubsetManifold(free, ParamScales()));
-    for (std::size_t i = 0; i < kNumParams; ++i) {
+    for (std::size_t i = 0; i < kNumStaticParams; ++i) {
       if (!free[i]) continue;
       problem->SetParameterLowerBound(x, static_cast<int>(i), model::kParamSpecs[i].lower);
       problem->SetParameterUpperBound(x, static_cast<int>(i), model::kParamSpecs[i].upper);
@@ -342,16 +343,16 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
     std::vector<std::pair<const double*, const double*>> blocks{{x.data(), x.data()}};
     // Covariance is evaluated at the final point held in x.
     if (cov.Compute(blocks, problem.get())) {
-      Eigen::Matrix<double, kNumParams, kNumParams, Eigen::RowMajor> c;
+      Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
       cov.GetCovarianceBlock(x.data(), x.data(), c.data());
       c *= res.sigma_scale * res.sigma_scale;
-      for (std::size_t i = 0; i < kNumParams; ++i) {
+      for (std::size_t i = 0; i < kNumStaticParams; ++i) {
         if (!res.free[i] || !(c(i, i) > 0)) continue;
         res.std[i] = std::sqrt(c(i, i));
         res.identified[i] = true;
       }
-      for (std::size_t i = 0; i < kNumParams; ++i)
-        for (std::size_t j = 0; j < kNumParams; ++j)
+      for (std::size_t i = 0; i < kNumStaticParams; ++i)
+        for (std::size_t j = 0; j < kNumStaticParams; ++j)
           if (res.identified[i] && res.identified[j])
             res.correlation(i, j) = c(i, j) / (res.std[i] * res.std[j]);
     } else {

@@ -36,6 +36,11 @@ inline constexpr std::size_t kNumParams = static_cast<std::size_t>(P::kCount);
 
 constexpr std::size_t Idx(P p) { return static_cast<std::size_t>(p); }
 
+// The static model (sections 1-4) uses the leading parameters only; the
+// static fit's parameter block is this slice of the vector, so its
+// derivatives do not carry the contact-patch laws (fitted apart).
+inline constexpr std::size_t kNumStaticParams = Idx(P::FREFF) + 1;
+
 struct ParamSpec {
   std::string_view name;         // name in fit.json (INTERFACES.md)
   std::string_view key;          // property-file key, empty when it has none

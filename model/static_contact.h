@@ -28,6 +28,16 @@ TireParams<T> Unpack(const T* x) {
           x[Idx(P::q_b2)],  x[Idx(P::q_ag1)], x[Idx(P::q_ag2)]};
 }
 
+// The static slice only (x has kNumStaticParams entries); the contact-patch
+// law coefficients, which no static response uses, are zero.
+template <class T>
+TireParams<T> UnpackStatic(const T* x) {
+  static_assert(kNumStaticParams == 9, "UnpackStatic lists the static parameters");
+  return {x[Idx(P::R0)],    x[Idx(P::c_z0)],  x[Idx(P::c_z1)], x[Idx(P::c_y)], x[Idx(P::b_s)],
+          x[Idx(P::c_s)],   x[Idx(P::BREFF)], x[Idx(P::DREFF)], x[Idx(P::FREFF)],
+          T(0), T(0), T(0), T(0), T(0), T(0)};
+}
+
 // Which mechanisms are on, as plain flags for the inner loops.
 struct Switches {
   bool elliptic_contour = false;
