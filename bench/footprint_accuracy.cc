@@ -58,7 +58,8 @@ int main() {
                 (f.width_m - s.width_m) * 1e3, f.reprojection_error_m * 1e3);
   }
 
-  std::printf("\npressure maps (edge at half the mean pressure)\n");
+  for (double fraction : {0.5, 0.1}) {
+  std::printf("\npressure maps (edge at %.1f of the mean pressure)\n", fraction);
   for (double pitch : {2.54e-3, 5.08e-3, 10e-3})
     for (double heading : {0.0, 7.0, -13.0}) {
       PressureStyle ps;
@@ -66,11 +67,13 @@ int main() {
       ps.heading_deg = heading;
       ps.seed = 5;
       AnalysisOptions o;
+      o.edge_fraction = fraction;
       const RenderedPressure r = RenderPressure(ps, o.edge_fraction);
       const Footprint f = AnalysePressure(r.pressure_pa, pitch, o);
       std::printf("pitch %5.2f mm heading %5.1f: dL %6.3f mm, dW %6.3f mm (half sensel %.2f), sum(pA) %.1f N of %.0f\n",
                   pitch * 1e3, heading, (f.length_m - r.length_m) * 1e3, (f.width_m - r.width_m) * 1e3,
                   pitch * 500, f.load_n, ps.load_n);
     }
+  }
   return 0;
 }
