@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "data/error.h"
+#include "data/text.h"
 #include "data/tydex.h"
 #include "data/units.h"
 
@@ -365,11 +366,8 @@ Campaign FromYaml(const YAML::Node& root, const std::string& path, const ReadOpt
 }  // namespace
 
 Campaign LoadCampaign(const std::string& path, const ReadOptions& options) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) Fail(path, 0, "", "", "campaign file not found");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return ParseCampaign(text.str(), path, options);
+  if (!fs::is_regular_file(path)) Fail(path, 0, "", "", "campaign file not found");
+  return ParseCampaign(ReadFileText(path, "campaign file"), path, options);
 }
 
 Campaign ParseCampaign(const std::string& text, const std::string& path,

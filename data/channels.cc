@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "data/error.h"
+#include "data/text.h"
 
 namespace mcswift::data {
 
@@ -125,11 +126,7 @@ ChannelTable ChannelTableBuilder::Finish() {
 }
 
 ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) Fail(path, 0, "", "", "cannot open channel file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return ParseChannelCsv(text.str(), path, options);
+  return ParseChannelCsv(ReadFileText(path, "channel file"), path, options);
 }
 
 ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
@@ -162,6 +159,20 @@ ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
   return builder.Finish();
 }
 
+std::string FormatRows(const std::vector<std::vector<double>>& columns_si,
+                       const std::vector<double>& factor, char separator) {
+  std::string out;
+  const std::size_t n = columns_si.empty() ? 0 : columns_si[0].size();
+  for (std::size_t r = 0; r < n; ++r) {
+    for (std::size_t c = 0; c < columns_si.size(); ++c) {
+      if (c) out += separator;
+      out += ShortestNumber(columns_si[c][r] * factor[c]);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
 std::string FormatChannelCsv(const std::vector<std::string>& names,
                              const std::vector<std::string>& units,
                              const std::vector<std::vector<double>>& columns_si) {
@@ -174,15 +185,7 @@ std::string FormatChannelCsv(const std::vector<std::string>& names,
     out += (c ? "," : "") + names[c] + "[" + units[c] + "]";
   }
   out += "\n";
-  const std::size_t n = columns_si.empty() ? 0 : columns_si[0].size();
-  for (std::size_t r = 0; r < n; ++r) {
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      if (c) out += ',';
-      out += ShortestNumber(columns_si[c][r] * factor[c]);
-    }
-    out += "\n";
-  }
-  return out;
+  return out + FormatRows(columns_si, factor, ',');
 }
 
 }  // namespace mcswift::data

@@ -69,6 +69,11 @@ class ChannelTableBuilder {
   std::vector<double> row_;
 };
 
+// Data rows of a channel file: column c of SI values times factor[c] (to the
+// file's unit), shortest round-trip text, one row per line.
+std::string FormatRows(const std::vector<std::vector<double>>& columns_si,
+                       const std::vector<double>& factor, char separator);
+
 // Writes SI values with the given units per column (one header row). Used by
 // `mcswift synth`. Units must be known symbols of the channel's dimension.
 std::string FormatChannelCsv(const std::vector<std::string>& names,

@@ -12,20 +12,13 @@
 #include <sstream>
 
 #include "data/error.h"
+#include "data/text.h"
 #include "data/units.h"
 
 namespace mcswift::data {
 
 namespace {
 
-std::string Upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 bool Space(char c) { return c == ' ' || c == '\t'; }
 
 std::string Unquote(std::string v) {
@@ -217,11 +210,7 @@ TirFile TirFile::Parse(const std::string& text, const std::string& path) {
 }
 
 TirFile TirFile::Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, 0, "", "", "cannot open property file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return Parse(ss.str(), path);
+  return Parse(ReadFileText(path, "property file"), path);
 }
 
 std::string TirFile::Serialize() const {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "data/error.h"
+#include "data/text.h"
 #include "data/units.h"
 
 namespace mcswift::data {
@@ -49,14 +50,6 @@ constexpr std::array<CodeName, 22> kCodes{{
 
 constexpr std::string_view kMissing = "NOTAVAIL";
 
-std::string Upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 // Blanks are what the >> of Tokens() skips, so that a line that trims to
 // something always has a token.
 constexpr const char* kBlanks = " \t\r\n\v\f";
@@ -278,11 +271,7 @@ TydexData ParseTydex(const std::string& text, const std::string& path, const Rea
 }
 
 TydexData ReadTydex(const std::string& path, const ReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, 0, "", "", "cannot open TYDEX file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseTydex(ss.str(), path, options);
+  return ParseTydex(ReadFileText(path, "TYDEX file"), path, options);
 }
 
 std::string FormatTydex(const TydexMeta& meta, const std::vector<std::string>& names,
@@ -313,16 +302,7 @@ std::string FormatTydex(const TydexMeta& meta, const std::vector<std::string>& n
       if (k.code == code) desc = k.description;
     out += Pad(std::string(code), 10) + Pad(std::string(desc), 30) + Pad(units[c], 10) + "1 0 0\n";
   }
-  out += "**MEASURDATA\n";
-  const std::size_t n = columns_si.empty() ? 0 : columns_si[0].size();
-  for (std::size_t r = 0; r < n; ++r) {
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      if (c) out += ' ';
-      out += ShortestNumber(columns_si[c][r] * factor[c]);
-    }
-    out += "\n";
-  }
-  out += "**END\n";
+  out += "**MEASURDATA\n" + FormatRows(columns_si, factor, ' ') + "**END\n";
   return out;
 }
 

@@ -1,10 +1,9 @@
 // CSV channel files: accepted data are finite, one value per row in every channel.
-#include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 
 #include "data/channels.h"
+#include "check_table.h"
 #include "data/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -13,12 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     mcswift::data::ReadOptions o;
     o.drop_bad_rows = drop;
     try {
-      const mcswift::data::ChannelTable t = mcswift::data::ParseChannelCsv(text, "fuzz.csv", o);
-      for (const auto& [name, v] : t.values) {
-        if (v.size() != t.rows()) std::abort();
-        for (double x : v)
-          if (!std::isfinite(x)) std::abort();
-      }
+      CheckTable(mcswift::data::ParseChannelCsv(text, "fuzz.csv", o));
     } catch (const mcswift::data::InputError&) {
     }
   }

@@ -1,9 +1,8 @@
 // TYDEX files: accepted data are finite, one value per row in every channel.
-#include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 
+#include "check_table.h"
 #include "data/error.h"
 #include "data/tydex.h"
 
@@ -13,12 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     mcswift::data::ReadOptions o;
     o.drop_bad_rows = drop;
     try {
-      const mcswift::data::TydexData d = mcswift::data::ParseTydex(text, "fuzz.tdx", o);
-      for (const auto& [name, v] : d.channels.values) {
-        if (v.size() != d.channels.rows()) std::abort();
-        for (double x : v)
-          if (!std::isfinite(x)) std::abort();
-      }
+      CheckTable(mcswift::data::ParseTydex(text, "fuzz.tdx", o).channels);
     } catch (const mcswift::data::InputError&) {
     }
   }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "data/text.h"
 #include "model/contact_patch.h"
 
 namespace mcswift::reports {
@@ -19,10 +20,7 @@ using model::Idx;
 using model::kNumParams;
 using model::P;
 
-std::string Upper(std::string s) {
-  for (char& ch : s) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  return s;
-}
+using data::Upper;
 
 nlohmann::ordered_json NumOrNull(double v) {
   if (!std::isfinite(v)) return nullptr;
