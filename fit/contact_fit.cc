@@ -224,6 +224,14 @@ void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
           {"void_ratio", p.void_ratio, kNaN, "-"},
           {"centroid_offset", p.centroid_offset_m, kNaN, "m"},
           {"heading", p.heading_deg, kNaN, "deg"}};
+      if (p.load_n >= 0) {
+        // A pressure map carries its own load: sum(p A) against the rig's.
+        r.experiments[i].estimates.push_back({"pressure_load", p.load_n, kNaN, "N"});
+        if (std::abs(p.load_n / f.fz - 1) > 0.1)
+          r.experiments[i].note = "sum(p A) = " + std::to_string(static_cast<int>(std::lround(p.load_n))) +
+                                  " N against a load of " + std::to_string(static_cast<int>(std::lround(f.fz))) +
+                                  " N: check pressure_scale or the mat's calibration";
+      }
     }
   }
   double acc = 0;

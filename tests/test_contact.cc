@@ -174,5 +174,50 @@ TEST(ContactLaws, OneLoadHoldsTheLaws) {
   EXPECT_LT(r.footprint_repeatability.a, 1.5e-3);
 }
 
+// Pressure maps in a campaign: a CSV grid (kPa) and a 16-bit TIFF (counts of
+// 100 Pa); sum(p A) is checked against the rig's load and a mismatch noted.
+TEST(ContactLaws, PressureMapsInACampaign) {
+  const auto dir = testing::ScratchDir("pmap");
+  footprints::PressureStyle ps;
+  ps.load_n = 1300;
+  ps.length_m = 0.117;
+  ps.width_m = 0.044;
+  const footprints::RenderedPressure r = footprints::RenderPressure(ps, 0.5);
+  std::string csv;
+  for (int y = 0; y < r.pressure_pa.rows; ++y) {
+    for (int x = 0; x < r.pressure_pa.cols; ++x) csv += (x ? ";" : "") + std::to_string(r.pressure_pa.at<double>(y, x) / 1e3);
+    csv += "\n";
+  }
+  testing::WriteFile(dir / "map.csv", csv);
+  cv::Mat counts;
+  r.pressure_pa.convertTo(counts, CV_16U, 0.01);
+  ASSERT_TRUE(cv::imwrite((dir / "map.tif").string(), counts));
+  testing::WriteFile(dir / "campaign.yaml",
+                     "tire:\n  name: mat\n  nominal_load: 1300 N\nexperiments:\n"
+                     "  - id: csv\n    type: footprint\n    image: map.csv\n    load: 1300 N\n    camber: 0 deg\n"
+                     "    pitch: 2.54 mm\n    pressure_scale: 1 kPa\n"
+                     "  - id: tif\n    type: footprint\n    image: map.tif\n    load: 1300 N\n    camber: 0 deg\n"
+                     "    pitch: 2.54 mm\n    pressure_scale: 100 Pa\n"
+                     "  - id: wrong\n    type: footprint\n    image: map.tif\n    load: 1300 N\n    camber: 0 deg\n"
+                     "    pitch: 2.54 mm\n    pressure_scale: 200 Pa\n");
+  const Measurements m = FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
+  FitResult res;
+  res.value = model::DefaultParams();
+  res.std.fill(NAN);
+  res.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, NAN);
+  FitContactLaws(m, FitOptions{}, res);
+  ASSERT_EQ(res.experiments.size(), 3u);
+  for (const ExperimentScore& e : res.experiments) {
+    double length = 0, load = 0;
+    for (const Estimate& est : e.estimates) {
+      if (est.name == "length") length = est.value;
+      if (est.name == "pressure_load") load = est.value;
+    }
+    EXPECT_NEAR(length, r.length_m, ps.pitch_m / 2) << e.id;
+    EXPECT_NEAR(load, e.id == "wrong" ? 2600 : 1300, e.id == "wrong" ? 30 : 15) << e.id;
+    EXPECT_EQ(e.note.find("sum(p A)") != std::string::npos, e.id == "wrong") << e.id << ": " << e.note;
+  }
+}
+
 }  // namespace
 }  // namespace mcswift::fit
