@@ -29,6 +29,10 @@ enum class P : std::size_t {
   q_b2,   //                                                  [m/N^(1/3)]
   q_ag1,  // a(Fz, g) = a(Fz, 0) (1 + q_ag1 |g| + q_ag2 g^2) [1/rad]   (camber_contact_length)
   q_ag2,  //                                                  [1/rad^2]
+  p_ae,   // tandem cam semi-length / R0 (ELLIPS_LENGTH)       (MODEL.md section 6)
+  p_be,   // tandem cam semi-height / R0 (ELLIPS_HEIGHT)
+  c_e,    // tandem cam exponent (ELLIPS_ORDER)
+  p_ls,   // cam distance / contact length 2a (ELLIPS_SHIFT)
   kCount
 };
 
@@ -56,7 +60,9 @@ struct ParamSpec {
 // seed eq. 3.1 (1.5 N/mm^2, 163 N/mm), c_y = 140 N/mm (seed section 6.3),
 // R0 = 299 mm, and a plausible 120/70 crown ellipse. BREFF/DREFF/FREFF are
 // MF-Tyre 6.1 typical values. The contact-patch laws are fitted to the seed's
-// footprint tables 3.7 and 3.8 (camber 0: 2a = 103.7 mm at 1300 N).
+// footprint tables 3.7 and 3.8 (camber 0: 2a = 103.7 mm at 1300 N). The
+// tandem defaults are the seed's motorcycle fit (table 6.3); the bounds are
+// the wider motorcycle domain the fit must search.
 inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
     {"R0", "UNLOADED_RADIUS", "DIMENSION", "m", 0.299, 0.10, 1.00,
      "Free tyre radius"},
@@ -88,6 +94,14 @@ inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
      "Contact length growth with camber, linear in |camber|"},
     {"q_ag2", "", "MC_EXTENSIONS", "1/rad^2", 0.0, -5.0, 10.0,
      "Contact length growth with camber, quadratic"},
+    {"p_ae", "ELLIPS_LENGTH", "CONTACT_PATCH", "-", 1.8, 0.5, 3.0,
+     "Semi-major axis of the enveloping ellipse / R0"},
+    {"p_be", "ELLIPS_HEIGHT", "CONTACT_PATCH", "-", 1.0, 0.3, 2.0,
+     "Semi-minor axis of the enveloping ellipse / R0"},
+    {"c_e", "ELLIPS_ORDER", "CONTACT_PATCH", "-", 1.34, 1.0, 3.0,
+     "Order of the enveloping ellipse"},
+    {"p_ls", "ELLIPS_SHIFT", "CONTACT_PATCH", "-", 0.74, 0.3, 1.2,
+     "Distance of the two cams / contact length"},
 }};
 
 constexpr const ParamSpec& Spec(P p) { return kParamSpecs[Idx(p)]; }

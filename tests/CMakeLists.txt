@@ -8,6 +8,7 @@ function(mcswift_test name)
 endfunction()
 
 mcswift_test(test_model mcswift::model Ceres::ceres)
+mcswift_test(test_tandem mcswift::model Ceres::ceres)
 mcswift_test(test_data mcswift::data mcswift::synth)
 mcswift_test(test_fit mcswift::fit mcswift::synth)
 mcswift_test(test_reports mcswift::reports nlohmann_json::nlohmann_json)

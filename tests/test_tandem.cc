@@ -1,0 +1,116 @@
+// The tandem of elliptical cams (MODEL.md section 6): limits and exact
+// values over steps and cleats, the smooth max against the exact one, the
+// derivatives of the smooth version, and the step/cleat test responses.
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/params.h"
+#include "model/tandem.h"
+
+namespace mcswift::model {
+namespace {
+
+Tandem<double> Seed() {
+  // Seed table 6.3, motorcycle: p_ae 1.8, p_be 1.0, c_e 1.34, p_ls 0.74, R0 0.299 m, 2a 0.12 m.
+  return {1.8 * 0.299, 1.0 * 0.299, 1.34, 0.74 * 0.12};
+}
+
+TEST(Tandem, CamProfileAndLimits) {
+  const Tandem<double> t = Seed();
+  EXPECT_DOUBLE_EQ(CamProfile(t, 0.0), t.b_e);
+  const double x = 0.5 * t.a_e;
+  EXPECT_NEAR(CamProfile(t, x), t.b_e * std::pow(1 - std::pow(0.5, 1.34), 1 / 1.34), 1e-15);
+  EXPECT_DOUBLE_EQ(CamProfile(t, -x), CamProfile(t, x));
+  const Road flat{{}, {}};
+  EXPECT_DOUBLE_EQ(TandemEnvelope(t, flat, 0.3).w, 0.0);
+  const Road step = Road::Step(0.02);
+  // Far before the step the tyre feels nothing; far after it, all of it.
+  EXPECT_DOUBLE_EQ(TandemEnvelope(t, step, -(t.a_e + t.ls)).w, 0.0);
+  EXPECT_NEAR(TandemEnvelope(t, step, t.a_e + t.ls).w, 0.02, 1e-15);
+  // In between: monotonic, and the slope is negative (front higher).
+  double prev = -1;
+  for (double X = -0.6; X <= 0.6; X += 0.005) {
+    const Envelope<double> e = TandemEnvelope(t, step, X);
+    EXPECT_GE(e.w, prev - 1e-15) << X;
+    EXPECT_LE(e.beta_y, 1e-15) << X;
+    prev = e.w;
+  }
+}
+
+TEST(Tandem, ExactCamHeightOverAStep) {
+  const Tandem<double> t = Seed();
+  const Road step = Road::Step(0.02);
+  // Centre a_e/2 before the edge: the step's nearest point is x = a_e/2.
+  const double X = -0.5 * t.a_e;
+  EXPECT_NEAR(CamHeight(t, step, X), std::max(t.b_e, 0.02 + CamProfile(t, 0.5 * t.a_e)), 1e-15);
+  // A cleat of 25 mm: the same as a step until the cam passes its end.
+  const Road cleat = Road::Cleat(0.01, 0.025);
+  EXPECT_NEAR(CamHeight(t, cleat, -0.1), CamHeight(t, Road::Step(0.01), -0.1), 1e-15);
+  EXPECT_NEAR(CamHeight(t, cleat, 0.0125), 0.01 + t.b_e, 1e-15);
+  EXPECT_NEAR(CamHeight(t, cleat, 0.2), std::max(t.b_e, 0.01 + CamProfile(t, -(0.2 - 0.025))), 1e-15);
+}
+
+TEST(Tandem, SmoothMaxBoundsTheExactOne) {
+  const Tandem<double> t = Seed();
+  const Road cleat = Road::Cleat(0.01, 0.025);
+  const double tau = 1e-4;
+  for (double X = -0.4; X <= 0.4; X += 0.01) {
+    const double exact = CamHeight(t, cleat, X), smooth = CamHeight(t, cleat, X, tau);
+    EXPECT_GE(smooth, exact - 1e-15);
+    EXPECT_LE(smooth, exact + tau * std::log(3.0) + 1e-15);
+  }
+}
+
+TEST(Tandem, DerivativesOfTheSmoothEnvelope) {
+  using J = ceres::Jet<double, 4>;
+  const Road step = Road::Step(0.02);
+  const double R0 = 0.299, a = 0.06;
+  const double p[4] = {1.8, 1.0, 1.34, 0.74};
+  const auto w = [&](const double* q, double X) {
+    const Tandem<double> t{q[0] * R0, q[1] * R0, q[2], q[3] * 2 * a};
+    return TandemEnvelope(t, step, X, 1e-4).w;
+  };
+  for (double X : {-0.35, -0.2, -0.1, -0.03, 0.02, 0.08}) {
+    const Tandem<J> tj{J(p[0], 0) * R0, J(p[1], 1) * R0, J(p[2], 2), J(p[3], 3) * (2 * a)};
+    const J wj = TandemEnvelope(tj, step, X, 1e-4).w;
+    EXPECT_NEAR(wj.a, w(p, X), 1e-15);
+    for (int k = 0; k < 4; ++k) {
+      double qp[4] = {p[0], p[1], p[2], p[3]}, qm[4] = {p[0], p[1], p[2], p[3]};
+      const double h = 1e-7 * p[k];
+      qp[k] += h;
+      qm[k] -= h;
+      EXPECT_NEAR(wj.v[k], (w(qp, X) - w(qm, X)) / (2 * h), 1e-6 + 1e-5 * std::abs(wj.v[k]))
+          << "X " << X << " parameter " << k;
+    }
+  }
+}
+
+TEST(Tandem, StepAndCleatResponses) {
+  ParamVector x = DefaultParams();
+  const TireParams<double> p = Unpack(x.data());
+  // The radial deflection inverts the radial law.
+  for (double fz : {300.0, 1300.0, 3000.0})
+    EXPECT_NEAR(RadialForce(p, RadialDeflection(p, fz)), fz, 1e-9 * fz);
+  const Tandem<double> t = MakeTandem(p, 0.06);
+  EXPECT_NEAR(t.ls, 0.74 * 0.12, 1e-15);
+  // Constant load over a step: the axle rises by w.
+  const Road step = Road::Step(0.02);
+  EXPECT_NEAR(StepAxleRise(p, t, step, 0.0, 1300, 1300), TandemEnvelope(t, step, 0.0).w, 1e-15);
+  // A load rise sinks the axle by the extra deflection.
+  EXPECT_NEAR(StepAxleRise(p, t, step, 0.5, 1400, 1300),
+              0.02 - (RadialDeflection(p, 1400.0) - RadialDeflection(p, 1300.0)), 1e-12);
+  // Fixed axle over a cleat: Fz grows by the radial law over w, Fx retards.
+  const Road cleat = Road::Cleat(0.01, 0.025);
+  const CleatForces<double> before = CleatResponse(p, t, cleat, -0.5, 1300);
+  EXPECT_NEAR(before.fz, 1300, 1e-9);
+  EXPECT_DOUBLE_EQ(before.fx, 0.0);
+  const CleatForces<double> on = CleatResponse(p, t, cleat, -0.02, 1300);
+  EXPECT_GT(on.fz, 1300);
+  EXPECT_LT(on.fx, 0);
+  EXPECT_NEAR(on.fx, on.fz * std::tan(TandemEnvelope(t, cleat, -0.02).beta_y), 1e-12);
+}
+
+}  // namespace
+}  // namespace mcswift::model
