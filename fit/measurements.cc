@@ -42,6 +42,37 @@ footprints::Footprint AnalyseFootprint(const data::Experiment& ex) {
   }
 }
 
+// A step or cleat run: x must increase (the tyre rolls over the obstacle
+// once); the level before the obstacle comes from the run's first 5 cm.
+EnvelopeRun EnvelopeRunOf(const data::Experiment& ex) {
+  const data::ChannelTable& ch = ex.channels;
+  const auto& x = ch.Get("x");
+  const auto& z = ch.Get("axle_height");
+  const auto& fz = ch.Get("fz");
+  for (std::size_t i = 1; i < x.size(); ++i)
+    if (!(x[i] > x[i - 1]))
+      data::Fail(ch.file, ch.lines[i], "x", std::to_string(x[i]),
+                 "the axle travel must increase monotonically (experiment '" + ex.id + "')");
+  EnvelopeRun run;
+  run.fixed_axle = ex.type == data::ExperimentType::cleat_fixed_axle;
+  run.road = run.fixed_axle ? model::Road::Cleat(ex.Get("height"), ex.Get("length"))
+                            : model::Road::Step(ex.Get("height"));
+  run.camber = ex.GetOr("camber", 0.0);
+  run.has_fx = ch.Has("fx");
+  double z0 = 0, f0 = 0;
+  int n0 = 0;
+  for (std::size_t i = 0; i < x.size() && x[i] < x[0] + 0.05; ++i) z0 += z[i], f0 += fz[i], ++n0;
+  z0 /= n0;
+  f0 /= n0;
+  if (x.front() > -0.05)
+    data::Fail(ch.file, ch.lines[0], "x", std::to_string(x.front()),
+               "the run must start at least 5 cm before the obstacle (experiment '" + ex.id + "')");
+  run.fz0 = run.fixed_axle ? ex.Get("load") : f0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    run.samples.push_back({x[i], fz[i], z[i] - z0, run.has_fx ? ch.Get("fx")[i] : 0.0});
+  return run;
+}
+
 }  // namespace
 
 Measurements FromCampaign(const data::Campaign& campaign) {
@@ -94,6 +125,8 @@ Measurements FromCampaign(const data::Campaign& campaign) {
       const auto& camber = ch.Get("camber");
       const auto& re = ch.Get("re");
       for (std::size_t i = 0; i < ch.rows(); ++i) e.rolling_samples.push_back({fz[i], camber[i], re[i]});
+    } else if (ex.type == data::ExperimentType::step || ex.type == data::ExperimentType::cleat_fixed_axle) {
+      e.envelope_runs.push_back(EnvelopeRunOf(ex));
     } else if (ex.type == data::ExperimentType::footprint) {
       e.footprint_samples.push_back({ex.Get("load"), e.camber, AnalyseFootprint(ex)});
     } else {

@@ -10,6 +10,7 @@
 #include "data/campaign.h"
 #include "footprints/footprint.h"
 #include "model/static_contact.h"
+#include "model/tandem.h"
 
 namespace mcswift::fit {
 
@@ -56,6 +57,25 @@ struct FootprintSample {
   footprints::Footprint print;
 };
 
+// One row of a step or fixed-axle cleat run over the obstacle (the edge at
+// x = 0). Step: the measured axle rise from before the step and the measured
+// load; cleat: the measured forces at the fixed axle.
+struct EnvelopeSample {
+  double x = 0;     // axle position, m
+  double fz = 0;    // N
+  double rise = 0;  // step: axle height minus its value before the step, m
+  double fx = 0;    // cleat: N (when measured)
+};
+
+struct EnvelopeRun {
+  bool fixed_axle = false;  // cleat_fixed_axle (else step with an air spring)
+  model::Road road;
+  double fz0 = 0;     // load before the obstacle: step, the mean of the first 5 cm; cleat, `load`
+  double camber = 0;  // rad
+  bool has_fx = false;
+  std::vector<EnvelopeSample> samples;
+};
+
 struct ExperimentData {
   std::string id;
   data::ExperimentType type{};
@@ -64,6 +84,7 @@ struct ExperimentData {
   std::vector<StaticSample> static_samples;
   std::vector<RollingSample> rolling_samples;
   std::vector<FootprintSample> footprint_samples;
+  std::vector<EnvelopeRun> envelope_runs;  // one for a step or cleat experiment
   bool supported = true;  // false: no model for this experiment type yet
 };
 

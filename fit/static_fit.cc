@@ -2,6 +2,7 @@
 
 #include "fit/manifold.h"
 #include "model/contact_patch.h"
+#include "model/tandem.h"
 
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
@@ -26,7 +27,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool Fitted(const ExperimentData& e) {
   return e.supported && !e.holdout &&
-         (!e.static_samples.empty() || !e.rolling_samples.empty() || !e.footprint_samples.empty());
+         (!e.static_samples.empty() || !e.rolling_samples.empty() || !e.footprint_samples.empty() ||
+          !e.envelope_runs.empty());
 }
 
 ceres::LossFunction* MakeLoss(Loss loss) {
@@ -216,6 +218,34 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
       s.rms_unit = "m";
       s.n = static_cast<int>(e.rolling_samples.size());
     }
+    for (const EnvelopeRun& run : e.envelope_runs) {
+      const model::Tandem<double> t =
+          model::MakeTandem(p, model::ContactHalfLength(p, sw, run.fz0, run.camber));
+      std::vector<double> r1, m1, r2, m2, r3, m3;
+      for (const EnvelopeSample& es : run.samples) {
+        if (run.fixed_axle) {
+          const model::CleatForces<double> f = model::CleatResponse(p, t, run.road, es.x, run.fz0);
+          r1.push_back(f.fz - es.fz);
+          m1.push_back(es.fz);
+          if (run.has_fx) r2.push_back(f.fx - es.fx), m2.push_back(es.fx);
+        } else {
+          r3.push_back(model::StepAxleRise(p, t, run.road, es.x, es.fz, run.fz0) - es.rise);
+          m3.push_back(es.rise);
+        }
+      }
+      if (run.fixed_axle) {
+        s.channels.push_back(MakeChannel("fz", r1, m1));
+        if (run.has_fx) s.channels.push_back(MakeChannel("fx", r2, m2));
+        r1.insert(r1.end(), r2.begin(), r2.end());
+        s.rms = Rms(r1);
+        s.rms_unit = "N";
+      } else {
+        s.channels.push_back(MakeChannel("rise", r3, m3));
+        s.rms = Rms(r3);
+        s.rms_unit = "m";
+      }
+      s.n = static_cast<int>(run.samples.size());
+    }
     if (!e.footprint_samples.empty()) {
       // nrmse against the campaign's range of a and b (one print has none).
       std::vector<double> ra, rb, ma, mb;
@@ -365,7 +395,10 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   double acc = 0;
   int k = 0;
   for (const ExperimentScore& e : res.experiments) {
-    if (!e.fitted || !std::isfinite(e.nrmse) || e.type == "footprint") continue;  // FitContactLaws
+    // Footprints, steps and cleats are fitted (and reported) by their own fits.
+    if (!e.fitted || !std::isfinite(e.nrmse) || e.type == "footprint" || e.type == "step" ||
+        e.type == "cleat_fixed_axle")
+      continue;
     acc += e.nrmse;
     ++k;
     if (o.progress)

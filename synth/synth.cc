@@ -12,6 +12,7 @@
 #include "data/tydex.h"
 #include "footprints/render.h"
 #include "model/contact_patch.h"
+#include "model/tandem.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include "model/static_contact.h"
@@ -107,6 +108,54 @@ Table RollingTable(const Options& o, const Noise& noise, std::mt19937& rng) {
   return {{"fz", "camber", "re", "speed"}, {"N", "deg", "mm", "m/s"}, cols};
 }
 
+// Step with an air spring (seed section 3.3): the load stays near fz0 but
+// lags: it rises with the axle and the regulator restores it over
+// noise.air_spring_lag of travel. The axle rise and the load solve the
+// step model together (a few fixed-point passes per sample).
+Table StepTable(const model::ParamVector& truth, const model::ExtensionSet& effects, const Noise& noise,
+                double height, double fz0, std::mt19937& rng) {
+  const model::TireParams<double> p = model::Unpack(truth.data());
+  const model::Switches sw = model::Switches::From(effects);
+  const model::Tandem<double> t = model::MakeTandem(p, model::ContactHalfLength(p, sw, fz0, 0.0));
+  const model::Road road = model::Road::Step(height);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double z0 = p.R0 - model::RadialDeflection(p, fz0), dx = 2e-3;
+  std::vector<std::vector<double>> cols(3);
+  double lag = 0;
+  for (double x = -0.35; x <= 0.45 + 1e-9; x += dx) {
+    double rise = model::TandemEnvelope(t, road, x).w, fz = fz0;
+    for (int it = 0; it < 4; ++it) {
+      fz = fz0 + noise.air_spring * (rise - lag);
+      rise = model::StepAxleRise(p, t, road, x, fz, fz0);
+    }
+    lag += (rise - lag) * dx / noise.air_spring_lag;
+    cols[0].push_back(x);
+    cols[1].push_back(z0 + rise + noise.axle_height * g(rng));
+    cols[2].push_back(fz + noise.fz * g(rng));
+  }
+  return {{"x", "axle_height", "fz"}, {"m", "mm", "N"}, cols};
+}
+
+// Fixed-axle cleat at low speed: the axle held at its height under fz0.
+Table CleatTable(const model::ParamVector& truth, const model::ExtensionSet& effects, const Noise& noise,
+                 double height, double length, double fz0, double camber, std::mt19937& rng) {
+  const model::TireParams<double> p = model::Unpack(truth.data());
+  const model::Switches sw = model::Switches::From(effects);
+  const model::Tandem<double> t = model::MakeTandem(p, model::ContactHalfLength(p, sw, fz0, camber));
+  const model::Road road = model::Road::Cleat(height, length);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double z0 = p.R0 - model::RadialDeflection(p, fz0);
+  std::vector<std::vector<double>> cols(4);
+  for (double x = -0.3; x <= 0.35 + 1e-9; x += 1e-3) {
+    const model::CleatForces<double> f = model::CleatResponse(p, t, road, x, fz0);
+    cols[0].push_back(x);
+    cols[1].push_back(z0);
+    cols[2].push_back(f.fz + noise.fz * g(rng));
+    cols[3].push_back(f.fx + noise.fx * g(rng));
+  }
+  return {{"x", "axle_height", "fz", "fx"}, {"m", "mm", "N", "N"}, cols};
+}
+
 // The file name and text of a table in the campaign's channel format.
 std::pair<std::string, std::string> ChannelFile(const Options& o, const std::string& stem,
                                                 const std::string& id, const Table& t) {
@@ -132,11 +181,13 @@ Noise Noise::Scaled(double level) const {
   n.hysteresis *= level;
   n.position_spread *= level;
   n.footprint *= level;
+  n.fx *= level;
   return n;
 }
 
 const std::vector<std::string>& SupportedTypes() {
-  static const std::vector<std::string> types{"static_load", "rolling_radius", "footprint"};
+  static const std::vector<std::string> types{"static_load", "rolling_radius", "footprint", "step",
+                                              "cleat_fixed_axle"};
   return types;
 }
 
@@ -145,7 +196,7 @@ FileSet MakeCampaign(const Options& o) {
   for (const std::string& t : types)
     if (std::find(SupportedTypes().begin(), SupportedTypes().end(), t) == SupportedTypes().end())
       throw std::invalid_argument("synth cannot write experiment type '" + t +
-                                  "' in this version (supported: static_load, rolling_radius, footprint)");
+                                  "' in this version (supported: static_load, rolling_radius, footprint, step, cleat_fixed_axle)");
   const auto want = [&](const std::string& t) {
     return std::find(types.begin(), types.end(), t) != types.end();
   };
@@ -235,6 +286,34 @@ FileSet MakeCampaign(const Options& o) {
       if (held(id)) y << "    holdout: true\n";
     }
   }
+  if (want("step") || want("cleat_fixed_axle")) {
+    // Seed conditions: steps of 10, 20, 30 mm at 700, 1300, 2000 N; a cleat
+    // of 10 x 25 mm at cambers 0-15 deg. Their own random stream.
+    std::mt19937 erng(o.seed * 104729u + 3u);
+    for (double fz0 : {700.0, 1300.0, 2000.0}) {
+      if (want("step"))
+        for (double h_mm : {10.0, 20.0, 30.0}) {
+          const std::string id = "step_" + data::ShortestNumber(h_mm) + "_" + data::ShortestNumber(fz0);
+          const auto [path, text] =
+              ChannelFile(o, "envelope/" + id, id, StepTable(truth_x, o.effects, noise, h_mm * 1e-3, fz0, erng));
+          files[path] = text;
+          y << "  - id: " << id << "\n    type: step\n    height: " << data::ShortestNumber(h_mm)
+            << " mm\n    load: " << data::ShortestNumber(fz0) << " N\n    camber: 0 deg\n    data: " << path << "\n";
+          if (held(id)) y << "    holdout: true\n";
+        }
+      if (want("cleat_fixed_axle"))
+        for (double c : {0.0, 5.0, 10.0, 15.0}) {
+          const std::string id = "cleat_10_" + data::ShortestNumber(fz0) + "_" + data::ShortestNumber(c);
+          const auto [path, text] = ChannelFile(
+              o, "envelope/" + id, id, CleatTable(truth_x, o.effects, noise, 0.01, 0.025, fz0, c * kDeg, erng));
+          files[path] = text;
+          y << "  - id: " << id << "\n    type: cleat_fixed_axle\n    height: 10 mm\n    length: 25 mm\n    load: "
+            << data::ShortestNumber(fz0) << " N\n    camber: " << data::ShortestNumber(c) << " deg\n    data: " << path
+            << "\n";
+          if (held(id)) y << "    holdout: true\n";
+        }
+    }
+  }
   files["campaign.yaml"] = y.str();
 
   nlohmann::ordered_json truth;
@@ -250,7 +329,8 @@ FileSet MakeCampaign(const Options& o) {
                     {"fy_N", noise.fy},             {"mx_Nm", noise.mx},
                     {"axle_height_m", noise.axle_height}, {"re_m", noise.re},
                     {"hysteresis", noise.hysteresis}, {"position_spread", noise.position_spread},
-                    {"footprint_rel", noise.footprint}};
+                    {"footprint_rel", noise.footprint}, {"fx_N", noise.fx},
+                    {"air_spring_N_per_m", noise.air_spring}, {"air_spring_lag_m", noise.air_spring_lag}};
   files["truth.json"] = truth.dump(2) + "\n";
   return files;
 }

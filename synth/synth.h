@@ -24,6 +24,9 @@ struct Noise {
   double hysteresis = 0.02;      // fraction of the force, +loading / -unloading
   double position_spread = 0.015;  // relative stiffness difference between positions
   double footprint = 0.01;         // print-to-print scatter of a and b (relative, 1 sigma)
+  double fx = 3.0;                 // N, cleat runs
+  double air_spring = 2e3;         // N/m: the step rig's air spring, load rise per axle rise
+  double air_spring_lag = 0.15;    // m: travel over which its regulator restores the load
 
   Noise Scaled(double level) const;
 };
