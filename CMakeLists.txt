@@ -27,6 +27,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(NLopt REQUIRED)
 
 # Warnings for our own targets only.
 add_library(mcswift_warnings INTERFACE)

@@ -10,6 +10,7 @@
 #include <memory>
 #include <set>
 
+#include "fit/enveloping.h"
 #include "model/contact_patch.h"
 
 namespace mcswift::fit {
@@ -208,7 +209,7 @@ void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
                  (two_loads ? "" : " (one load only: laws held)"));
   }
   r.footprint_repeatability = FootprintRepeatability(m);
-  r.experiments = Score(m, r.value, r.model, r.position_factors);
+  Rescore(m, r);
   const Repeatability& rep = r.footprint_repeatability;
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     for (const FootprintSample& f : m.experiments[i].footprint_samples) {
@@ -234,16 +235,12 @@ void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
       }
     }
   }
-  double acc = 0;
-  int k = 0;
-  for (const ExperimentScore& e : r.experiments)
-    if (e.fitted && std::isfinite(e.nrmse)) acc += e.nrmse, ++k;
-  r.nrmse = k ? acc / k : kNaN;
 }
 
 FitResult FitCampaign(const Measurements& m, const FitOptions& o) {
   FitResult r = FitStatic(m, o);
   FitContactLaws(m, o, r);
+  FitEnveloping(m, o, r);
   return r;
 }
 

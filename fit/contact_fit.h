@@ -17,7 +17,8 @@ namespace mcswift::fit {
 // three (q_ag1 and q_ag2) distinct camber magnitudes.
 void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r);
 
-// The whole campaign: FitStatic, then FitContactLaws.
+// The whole campaign: FitStatic, FitContactLaws, then FitEnveloping (which
+// uses the radial law and the contact length the first two found).
 FitResult FitCampaign(const Measurements& m, const FitOptions& o);
 
 Repeatability FootprintRepeatability(const Measurements& m);

@@ -277,6 +277,20 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
   return out;
 }
 
+void Rescore(const Measurements& m, FitResult& r) {
+  std::vector<ExperimentScore> scores = Score(m, r.value, r.model, r.position_factors);
+  for (std::size_t i = 0; i < scores.size() && i < r.experiments.size(); ++i) {
+    scores[i].estimates = r.experiments[i].estimates;
+    if (scores[i].note.empty()) scores[i].note = r.experiments[i].note;
+  }
+  r.experiments = std::move(scores);
+  double acc = 0;
+  int k = 0;
+  for (const ExperimentScore& e : r.experiments)
+    if (e.fitted && std::isfinite(e.nrmse)) acc += e.nrmse, ++k;
+  r.nrmse = k ? acc / k : kNaN;
+}
+
 FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   FitResult res;
   res.model = o.model;

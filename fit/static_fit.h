@@ -20,6 +20,18 @@ namespace mcswift::fit {
 
 enum class Loss { none, huber, cauchy };
 
+// The enveloping fit's global stage (fit/enveloping.h): the search domain of
+// p_ae, p_be, c_e, p_ls (default: the parameters' bounds, the motorcycle
+// domain) and the NLopt algorithm ("crs2", "direct", "isres", "esch").
+struct EnvelopingSearch {
+  std::array<double, 4> lower{}, upper{};  // all zero: the parameters' bounds
+  std::string algorithm = "crs2";
+  int max_evaluations = 2000;
+  int subsample = 4;      // the global stage uses every k-th sample
+  unsigned seed = 1;      // NLopt's random stream
+  double tau = 2e-5;      // m: width of the smooth max in the polish
+};
+
 struct FitOptions {
   model::ExtensionSet model = model::ExtensionSet::All();
   std::vector<model::P> fixed;      // held at their start value
@@ -30,6 +42,7 @@ struct FitOptions {
   int threads = 1;
   std::function<void(const std::string&)> progress;  // one line per step, may be empty
   bool verbose = false;  // also report every solver iteration through `progress`
+  EnvelopingSearch enveloping;
 };
 
 struct ChannelScore {
@@ -90,9 +103,22 @@ struct FitResult {
   std::vector<ExperimentScore> experiments;
   double nrmse = 0;  // mean experiment nrmse over the fitted experiments
   Repeatability footprint_repeatability;
+  struct Enveloping {
+    bool fitted = false;
+    std::string algorithm;
+    int evaluations = 0;
+    double global_cost = 0, polished_cost = 0;  // sums of squared weighted residuals
+    double seconds = 0;                          // global stage
+    bool at_bound = false;  // a tandem parameter ended on the search domain's edge
+    std::string message;
+  } enveloping;
 };
 
 FitResult FitStatic(const Measurements& m, const FitOptions& options);
+
+// Scores every experiment again with r's parameters, keeping the estimates
+// and notes earlier fits attached, and recomputes r.nrmse.
+void Rescore(const Measurements& m, FitResult& r);
 
 // Scores every experiment of m with the given parameters and model, and the
 // circumferential position factors of a fit (empty: all positions alike).

@@ -1,0 +1,258 @@
+#include "fit/enveloping.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "model/contact_patch.h"
+#include "model/tandem.h"
+
+namespace mcswift::fit {
+
+namespace {
+
+using model::Idx;
+using model::P;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::array<P, 4> kTandem{P::p_ae, P::p_be, P::c_e, P::p_ls};
+
+struct Weights {
+  double rise = 5e-5, fz = 5.0, fx = 5.0;  // m, N, N: nominal, then re-estimated
+};
+
+// The tandem at run `run` for parameters q (the other parameters from x).
+template <class T>
+model::Tandem<T> TandemOf(const T* q, const model::ParamVector& x, const model::Switches& sw,
+                          const EnvelopeRun& run) {
+  const model::TireParams<double> p = model::Unpack(x.data());
+  const double a = model::ContactHalfLength(p, sw, run.fz0, run.camber);
+  return {q[0] * p.R0, q[1] * p.R0, q[2], q[3] * T(2 * a)};
+}
+
+// All residuals of one run, weighted: the step's axle rise, or the cleat's Fz
+// (and Fx when measured). `stride` thins the samples for the global stage.
+template <class T>
+void RunResiduals(const T* q, const model::ParamVector& x, const model::Switches& sw, const EnvelopeRun& run,
+                  const Weights& w, double tau, int stride, T* r) {
+  const model::TireParams<double> pd = model::Unpack(x.data());
+  model::TireParams<T> p{};
+  p.R0 = T(pd.R0);
+  p.c_z0 = T(pd.c_z0);
+  p.c_z1 = T(pd.c_z1);
+  const model::Tandem<T> t = TandemOf(q, x, sw, run);
+  int k = 0;
+  for (std::size_t i = 0; i < run.samples.size(); i += static_cast<std::size_t>(stride)) {
+    const EnvelopeSample& s = run.samples[i];
+    if (run.fixed_axle) {
+      const model::CleatForces<T> f = model::CleatResponse(p, t, run.road, s.x, run.fz0, tau);
+      r[k++] = (f.fz - s.fz) / w.fz;
+      if (run.has_fx) r[k++] = (f.fx - s.fx) / w.fx;
+    } else {
+      r[k++] = (model::StepAxleRise(p, t, run.road, s.x, s.fz, run.fz0, tau) - s.rise) / w.rise;
+    }
+  }
+}
+
+int NumResiduals(const EnvelopeRun& run, int stride) {
+  const int n = static_cast<int>((run.samples.size() + static_cast<std::size_t>(stride) - 1) /
+                                 static_cast<std::size_t>(stride));
+  return run.fixed_axle && run.has_fx ? 2 * n : n;
+}
+
+struct RunCost {
+  const EnvelopeRun* run;
+  model::ParamVector x;
+  model::Switches sw;
+  Weights w;
+  double tau;
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    RunResiduals(q, x, sw, *run, w, tau, 1, r);
+    for (int i = 0; i < NumResiduals(*run, 1); ++i)
+      if (!ceres::isfinite(r[i])) return false;
+    return true;
+  }
+};
+
+struct Global {
+  const std::vector<const EnvelopeRun*>* runs;
+  const model::ParamVector* x;
+  model::Switches sw;
+  Weights w;
+  int stride;
+  int evaluations = 0;
+};
+
+double GlobalCost(const std::vector<double>& q, std::vector<double>& grad, void* data) {
+  (void)grad;  // derivative-free algorithms only
+  Global& g = *static_cast<Global*>(data);
+  ++g.evaluations;
+  double cost = 0;
+  std::vector<double> r;
+  for (const EnvelopeRun* run : *g.runs) {
+    r.assign(static_cast<std::size_t>(NumResiduals(*run, g.stride)), 0.0);
+    RunResiduals(q.data(), *g.x, g.sw, *run, g.w, 0.0, g.stride, r.data());
+    for (double v : r) cost += v * v;
+  }
+  return std::isfinite(cost) ? 0.5 * cost : 1e300;
+}
+
+nlopt::algorithm Algorithm(const std::string& name) {
+  if (name == "crs2") return nlopt::GN_CRS2_LM;
+  if (name == "direct") return nlopt::GN_DIRECT_L;
+  if (name == "isres") return nlopt::GN_ISRES;
+  if (name == "esch") return nlopt::GN_ESCH;
+  throw std::invalid_argument("unknown enveloping search algorithm '" + name + "' (crs2, direct, isres, esch)");
+}
+
+// Pooled rms per channel of the weighted residuals, as new weights.
+Weights Reestimate(const std::vector<const EnvelopeRun*>& runs, const double* q, const model::ParamVector& x,
+                   const model::Switches& sw, const Weights& w, double tau) {
+  double ss[3] = {0, 0, 0};
+  int n[3] = {0, 0, 0};
+  for (const EnvelopeRun* run : runs) {
+    std::vector<double> r(static_cast<std::size_t>(NumResiduals(*run, 1)));
+    RunResiduals(q, x, sw, *run, w, tau, 1, r.data());
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const int c = !run->fixed_axle ? 0 : (run->has_fx && i % 2 ? 2 : 1);
+      ss[c] += r[i] * r[i];
+      ++n[c];
+    }
+  }
+  Weights out = w;
+  if (n[0]) out.rise *= std::sqrt(ss[0] / n[0]);
+  if (n[1]) out.fz *= std::sqrt(ss[1] / n[1]);
+  if (n[2]) out.fx *= std::sqrt(ss[2] / n[2]);
+  return out;
+}
+
+}  // namespace
+
+void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
+  std::vector<const EnvelopeRun*> runs;
+  for (const ExperimentData& e : m.experiments)
+    if (!e.holdout)
+      for (const EnvelopeRun& run : e.envelope_runs) runs.push_back(&run);
+  if (runs.empty()) return;
+  const model::Switches sw = model::Switches::From(o.model);
+  const EnvelopingSearch& es = o.enveloping;
+  std::array<double, 4> lo = es.lower, hi = es.upper;
+  std::array<bool, 4> free{};
+  for (std::size_t i = 0; i < 4; ++i) {
+    const model::ParamSpec& s = model::Spec(kTandem[i]);
+    if (lo[i] == 0 && hi[i] == 0) lo[i] = s.lower, hi[i] = s.upper;
+    free[i] = std::find(o.fixed.begin(), o.fixed.end(), kTandem[i]) == o.fixed.end();
+    if (!free[i]) lo[i] = hi[i] = r.value[Idx(kTandem[i])];
+  }
+  auto& rep = r.enveloping;
+  rep.fitted = true;
+  rep.algorithm = es.algorithm;
+
+  // Global stage: NLopt over the domain, the exact max, thinned samples.
+  Global g{&runs, &r.value, sw, Weights{}, std::max(1, es.subsample)};
+  std::vector<double> q(4);
+  for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(r.value[Idx(kTandem[i])], lo[i], hi[i]);
+  nlopt::srand(es.seed);
+  nlopt::opt opt(Algorithm(es.algorithm), 4);
+  opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
+  opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));
+  opt.set_min_objective(GlobalCost, &g);
+  opt.set_maxeval(es.max_evaluations);
+  opt.set_ftol_rel(1e-10);
+  const auto t0 = std::chrono::steady_clock::now();
+  double fbest = 0;
+  try {
+    opt.optimize(q, fbest);
+  } catch (const std::exception& e) {
+    rep.message = std::string("global search stopped: ") + e.what();  // q holds its best point
+    fbest = GlobalCost(q, q, &g);
+  }
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.evaluations = g.evaluations;
+  rep.global_cost = fbest;
+
+  // Polish: Ceres on every sample with the smooth max, twice (channel
+  // weights re-estimated from the first), bounds = the search domain.
+  Weights w;
+  double qv[4] = {q[0], q[1], q[2], q[3]};
+  ceres::Solver::Summary summary;
+  std::unique_ptr<ceres::Problem> problem;
+  int n_res = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    problem = std::make_unique<ceres::Problem>();
+    n_res = 0;
+    for (const EnvelopeRun* run : runs) {
+      const int nr = NumResiduals(*run, 1);
+      n_res += nr;
+      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<RunCost, ceres::DYNAMIC, 4>(
+                                    new RunCost{run, r.value, sw, w, es.tau}, nr),
+                                nullptr, qv);
+    }
+    std::vector<int> fixed;
+    for (int i = 0; i < 4; ++i) {
+      if (!free[static_cast<std::size_t>(i)]) {
+        fixed.push_back(i);
+        continue;
+      }
+      problem->SetParameterLowerBound(qv, i, lo[static_cast<std::size_t>(i)]);
+      problem->SetParameterUpperBound(qv, i, hi[static_cast<std::size_t>(i)]);
+    }
+    if (fixed.size() == 4) problem->SetParameterBlockConstant(qv);
+    else if (!fixed.empty()) problem->SetManifold(qv, new ceres::SubsetManifold(4, fixed));
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = 100;
+    so.num_threads = std::max(1, o.threads);
+    ceres::Solve(so, problem.get(), &summary);
+    if (pass == 0) w = Reestimate(runs, qv, r.value, sw, w, es.tau);
+  }
+  rep.polished_cost = summary.final_cost;
+  if (rep.message.empty()) rep.message = summary.BriefReport();
+  const int n_free = static_cast<int>(std::count(free.begin(), free.end(), true));
+  for (std::size_t i = 0; i < 4; ++i) {
+    const std::size_t k = Idx(kTandem[i]);
+    r.value[k] = qv[i];
+    r.free[k] = free[i];
+    r.identified[k] = false;
+    r.std[k] = kNaN;
+    const double span = hi[i] - lo[i];
+    if (free[i] && (qv[i] - lo[i] < 1e-3 * span || hi[i] - qv[i] < 1e-3 * span)) rep.at_bound = true;
+  }
+  if (summary.IsSolutionUsable() && n_free > 0 && n_res > n_free) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = -1;
+    ceres::Covariance cov(co);
+    std::vector<std::pair<const double*, const double*>> blocks{{qv, qv}};
+    if (cov.Compute(blocks, problem.get())) {
+      double c[16];
+      cov.GetCovarianceBlock(qv, qv, c);
+      const double s2 = 2 * summary.final_cost / (n_res - n_free);
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double v = c[i * 4 + i] * s2;
+        if (!free[i] || !(v > 0)) continue;
+        r.std[Idx(kTandem[i])] = std::sqrt(v);
+        r.identified[Idx(kTandem[i])] = true;
+      }
+      for (std::size_t i = 0; i < 4; ++i)
+        for (std::size_t j = 0; j < 4; ++j)
+          if (r.identified[Idx(kTandem[i])] && r.identified[Idx(kTandem[j])])
+            r.correlation(static_cast<Eigen::Index>(Idx(kTandem[i])), static_cast<Eigen::Index>(Idx(kTandem[j]))) =
+                c[i * 4 + j] * s2 / (r.std[Idx(kTandem[i])] * r.std[Idx(kTandem[j])]);
+    }
+  }
+  if (o.progress)
+    o.progress("fitted the tandem to " + std::to_string(runs.size()) + " step/cleat runs: " + es.algorithm + " " +
+               std::to_string(rep.evaluations) + " evaluations in " + std::to_string(rep.seconds) +
+               " s, then Ceres" + (rep.at_bound ? " (a parameter is at the edge of the search domain)" : ""));
+  Rescore(m, r);
+}
+
+}  // namespace mcswift::fit
