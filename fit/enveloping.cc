@@ -159,21 +159,26 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
   Global g{&runs, &r.value, sw, Weights{}, std::max(1, es.subsample)};
   std::vector<double> q(4);
   for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(r.value[Idx(kTandem[i])], lo[i], hi[i]);
-  nlopt::srand(es.seed);
-  nlopt::opt opt(Algorithm(es.algorithm), 4);
-  opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
-  opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));
-  opt.set_min_objective(GlobalCost, &g);
-  opt.set_maxeval(es.max_evaluations);
-  opt.set_ftol_rel(1e-10);
   const auto t0 = std::chrono::steady_clock::now();
   double fbest = 0;
-  try {
-    opt.optimize(q, fbest);
-  } catch (const std::exception& e) {
-    rep.message = std::string("global search stopped: ") + e.what();  // q holds its best point
+  if (es.algorithm == "none") {
     fbest = GlobalCost(q, q, &g);
+  } else {
+    nlopt::srand(es.seed);
+    nlopt::opt opt(Algorithm(es.algorithm), 4);
+    opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
+    opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));
+    opt.set_min_objective(GlobalCost, &g);
+    opt.set_maxeval(es.max_evaluations);
+    opt.set_ftol_rel(1e-10);
+    try {
+      opt.optimize(q, fbest);
+    } catch (const std::exception& e) {
+      rep.message = std::string("global search stopped: ") + e.what();  // q holds its best point
+      fbest = GlobalCost(q, q, &g);
+    }
   }
+  for (std::size_t i = 0; i < 4; ++i) rep.global_point[i] = q[i];
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.evaluations = g.evaluations;
   rep.global_cost = fbest;

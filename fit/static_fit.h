@@ -22,11 +22,12 @@ enum class Loss { none, huber, cauchy };
 
 // The enveloping fit's global stage (fit/enveloping.h): the search domain of
 // p_ae, p_be, c_e, p_ls (default: the parameters' bounds, the motorcycle
-// domain) and the NLopt algorithm ("crs2", "direct", "isres", "esch").
+// domain) and the NLopt algorithm ("crs2", "direct", "isres", "esch"; "none"
+// skips the global stage and polishes from the start values).
 struct EnvelopingSearch {
   std::array<double, 4> lower{}, upper{};  // all zero: the parameters' bounds
   std::string algorithm = "crs2";
-  int max_evaluations = 2000;
+  int max_evaluations = 500;
   int subsample = 4;      // the global stage uses every k-th sample
   unsigned seed = 1;      // NLopt's random stream
   double tau = 2e-5;      // m: width of the smooth max in the polish
@@ -109,6 +110,7 @@ struct FitResult {
     int evaluations = 0;
     double global_cost = 0, polished_cost = 0;  // sums of squared weighted residuals
     double seconds = 0;                          // global stage
+    std::array<double, 4> global_point{};        // where the global stage ended
     bool at_bound = false;  // a tandem parameter ended on the search domain's edge
     std::string message;
   } enveloping;

@@ -60,25 +60,35 @@ T CamHeight(const Tandem<T>& t, const Road& road, const T& X, double tau = 0.0) 
   using std::exp;
   using std::log;
   const std::size_t n = road.start.size();
-  T best(0);
-  bool any = false;
-  std::vector<T> values;
-  for (std::size_t i = 0; i <= n; ++i) {
-    // Segment i - 1 of the list, with the road at 0 before the first start.
-    const double h = i == 0 ? 0.0 : road.height[i - 1];
-    // Cam-frame interval of the segment and its point closest to the centre.
-    T x_star(0);
+  // Value of the cam over segment i (of n + 1, the first from -infinity at
+  // height 0); false when the segment lies beyond the cam.
+  const auto over = [&](std::size_t i, T* v) {
+    T x_star(0);  // the segment's point closest to the cam's centre
     if (i > 0 && T(road.start[i - 1]) - X > T(0)) x_star = T(road.start[i - 1]) - X;
     else if (i < n && T(road.start[i]) - X < T(0)) x_star = T(road.start[i]) - X;
-    if (!(abs(x_star) < t.a_e)) continue;  // the segment lies beyond the cam
-    const T v = T(h) + CamProfile(t, x_star);
-    if (tau > 0) values.push_back(v);
-    if (!any || v > best) best = v;
-    any = true;
+    if (!(abs(x_star) < t.a_e)) return false;
+    *v = T(i == 0 ? 0.0 : road.height[i - 1]) + CamProfile(t, x_star);
+    return true;
+  };
+  // The segment under the centre gives its height + b_e; a segment no higher
+  // cannot beat it (z_e <= b_e), so the exact max skips it (and its pow).
+  std::size_t centre = 0;
+  while (centre < n && X >= T(road.start[centre])) ++centre;
+  const double h_centre = centre == 0 ? 0.0 : road.height[centre - 1];
+  T best = T(h_centre) + t.b_e, v(0);
+  int count = 1;
+  for (std::size_t i = 0; i <= n; ++i) {
+    if (i == centre) continue;
+    if (!(tau > 0) && (i == 0 ? 0.0 : road.height[i - 1]) <= h_centre) continue;
+    if (over(i, &v)) {
+      ++count;
+      if (v > best) best = v;
+    }
   }
-  if (!(tau > 0) || values.size() < 2) return best;
+  if (!(tau > 0) || count < 2) return best;
   T sum(0);
-  for (const T& v : values) sum += exp((v - best) / tau);
+  for (std::size_t i = 0; i <= n; ++i)
+    if (over(i, &v)) sum += exp((v - best) / tau);
   return best + tau * log(sum);
 }
 
