@@ -22,6 +22,11 @@ const std::array<ExtensionSpec, kNumExtensions>& Catalogue() {
        "cambered contour is flatter: a(Fz, g) = a(Fz, 0) (1 + q_ag1 |g| + q_ag2 g^2).",
        {P::q_ag1, P::q_ag2},
        {"footprint", "step", "cleat_fixed_axle", "drum_cleat"}},
+      {"camber_relaxation",
+       "The lateral relaxation length grows with camber (seed table 3.4), which the "
+       "load-only MF law cannot follow: sigma_y(Fz, g) = sigma_y(Fz) (1 + p_tyg |g|).",
+       {P::p_tyg},
+       {"relaxation"}},
   }};
   return catalogue;
 }

@@ -19,6 +19,7 @@ enum class Extension : std::size_t {
   elliptic_contour,  // elliptical cross-section (b_s, c_s)
   cambered_carcass,  // axial carcass spring rotates with the wheel
   camber_contact_length,  // contact (tandem) length grows with camber (q_ag1, q_ag2)
+  camber_relaxation,      // relaxation length grows with camber (p_tyg)
   kCount
 };
 

@@ -33,6 +33,9 @@ enum class P : std::size_t {
   p_be,   // tandem cam semi-height / R0 (ELLIPS_HEIGHT)
   c_e,    // tandem cam exponent (ELLIPS_ORDER)
   p_ls,   // cam distance / contact length 2a (ELLIPS_SHIFT)
+  PTY1,   // relaxation length law sigma_y = PTY1 R0 sin(2 atan(Fz/(PTY2 Fz0)))  (section 7)
+  PTY2,
+  p_tyg,  // camber_relaxation: sigma_y (1 + p_tyg |g|) [1/rad]
   kCount
 };
 
@@ -62,7 +65,9 @@ struct ParamSpec {
 // MF-Tyre 6.1 typical values. The contact-patch laws are fitted to the seed's
 // footprint tables 3.7 and 3.8 (camber 0: 2a = 103.7 mm at 1300 N). The
 // tandem defaults are the seed's motorcycle fit (table 6.3); the bounds are
-// the wider motorcycle domain the fit must search.
+// the wider motorcycle domain the fit must search. PTY1, PTY2 put sigma_y
+// at 38 / 50 / 49 mm at 700 / 1300 / 2000 N (Fz0 1300 N) before any camber
+// growth.
 inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
     {"R0", "UNLOADED_RADIUS", "DIMENSION", "m", 0.299, 0.10, 1.00,
      "Free tyre radius"},
@@ -102,6 +107,12 @@ inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
      "Order of the enveloping ellipse"},
     {"p_ls", "ELLIPS_SHIFT", "CONTACT_PATCH", "-", 0.74, 0.3, 1.2,
      "Distance of the two cams / contact length"},
+    {"PTY1", "PTY1", "LATERAL_COEFFICIENTS", "-", 0.17, 0.005, 5.0,
+     "Peak value of relaxation length sigma_y / R0"},
+    {"PTY2", "PTY2", "LATERAL_COEFFICIENTS", "-", 1.2, 0.05, 20.0,
+     "Shape factor of the relaxation length law"},
+    {"p_tyg", "", "MC_EXTENSIONS", "1/rad", 0.0, -5.0, 100.0,
+     "Relaxation length growth with camber, linear in |camber|"},
 }};
 
 constexpr const ParamSpec& Spec(P p) { return kParamSpecs[Idx(p)]; }

@@ -18,6 +18,7 @@ struct TireParams {
   T R0, c_z0, c_z1, c_y, b_s, c_s, BREFF, DREFF, FREFF;
   T q_a1, q_a2, q_b1, q_b2, q_ag1, q_ag2;
   T p_ae, p_be, c_e, p_ls;
+  T PTY1, PTY2, p_tyg;
 };
 
 template <class T>
@@ -28,7 +29,8 @@ TireParams<T> Unpack(const T* x) {
           x[Idx(P::q_a1)],  x[Idx(P::q_a2)],  x[Idx(P::q_b1)],
           x[Idx(P::q_b2)],  x[Idx(P::q_ag1)], x[Idx(P::q_ag2)],
           x[Idx(P::p_ae)],  x[Idx(P::p_be)],  x[Idx(P::c_e)],
-          x[Idx(P::p_ls)]};
+          x[Idx(P::p_ls)],  x[Idx(P::PTY1)],  x[Idx(P::PTY2)],
+          x[Idx(P::p_tyg)]};
 }
 
 // The static slice only (x has kNumStaticParams entries); the contact-patch
@@ -38,7 +40,7 @@ TireParams<T> UnpackStatic(const T* x) {
   static_assert(kNumStaticParams == 9, "UnpackStatic lists the static parameters");
   return {x[Idx(P::R0)],    x[Idx(P::c_z0)],  x[Idx(P::c_z1)], x[Idx(P::c_y)], x[Idx(P::b_s)],
           x[Idx(P::c_s)],   x[Idx(P::BREFF)], x[Idx(P::DREFF)], x[Idx(P::FREFF)],
-          T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
+          T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
 }
 
 // Which mechanisms are on, as plain flags for the inner loops.
@@ -46,9 +48,10 @@ struct Switches {
   bool elliptic_contour = false;
   bool cambered_carcass = false;
   bool camber_contact_length = false;
+  bool camber_relaxation = false;
   static Switches From(const ExtensionSet& s) {
     return {s.Has(Extension::elliptic_contour), s.Has(Extension::cambered_carcass),
-            s.Has(Extension::camber_contact_length)};
+            s.Has(Extension::camber_contact_length), s.Has(Extension::camber_relaxation)};
   }
 };
 

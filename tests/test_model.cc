@@ -47,7 +47,7 @@ TEST(Extensions, ParseNamesAndErrors) {
   const ExtensionSet s = ExtensionSet::Parse("cambered_carcass");
   EXPECT_TRUE(s.Has(Extension::cambered_carcass));
   EXPECT_FALSE(s.Has(Extension::elliptic_contour));
-  EXPECT_EQ(ExtensionSet::Parse("elliptic_contour,cambered_carcass,camber_contact_length"),
+  EXPECT_EQ(ExtensionSet::Parse("elliptic_contour,cambered_carcass,camber_contact_length,camber_relaxation"),
             ExtensionSet::All());
   EXPECT_FALSE(ExtensionSet::Parse("elliptic_contour,cambered_carcass") == ExtensionSet::All());
   try {
