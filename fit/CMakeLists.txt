@@ -1,4 +1,4 @@
-add_library(mcswift_fit measurements.cc static_fit.cc contact_fit.cc enveloping.cc)
+add_library(mcswift_fit measurements.cc static_fit.cc contact_fit.cc enveloping.cc relaxation.cc)
 target_include_directories(mcswift_fit PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mcswift_fit PUBLIC mcswift::model mcswift::data mcswift::footprints Ceres::ceres NLopt::nlopt Eigen3::Eigen
   PRIVATE mcswift_warnings)

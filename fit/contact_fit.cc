@@ -11,6 +11,7 @@
 #include <set>
 
 #include "fit/enveloping.h"
+#include "fit/relaxation.h"
 #include "model/contact_patch.h"
 
 namespace mcswift::fit {
@@ -241,6 +242,7 @@ FitResult FitCampaign(const Measurements& m, const FitOptions& o) {
   FitResult r = FitStatic(m, o);
   FitContactLaws(m, o, r);
   FitEnveloping(m, o, r);
+  FitRelaxation(m, o, r);
   return r;
 }
 

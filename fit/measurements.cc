@@ -127,6 +127,13 @@ Measurements FromCampaign(const data::Campaign& campaign) {
       for (std::size_t i = 0; i < ch.rows(); ++i) e.rolling_samples.push_back({fz[i], camber[i], re[i]});
     } else if (ex.type == data::ExperimentType::step || ex.type == data::ExperimentType::cleat_fixed_axle) {
       e.envelope_runs.push_back(EnvelopeRunOf(ex));
+    } else if (ex.type == data::ExperimentType::relaxation) {
+      const auto& x = ch.Get("x");
+      for (std::size_t i = 1; i < x.size(); ++i)
+        if (!(x[i] > x[i - 1]))
+          data::Fail(ch.file, ch.lines[i], "x", std::to_string(x[i]),
+                     "the travelled distance must increase monotonically (experiment '" + ex.id + "')");
+      e.relaxation_runs.push_back({ex.Get("load"), e.camber, x, ch.Get("fy")});
     } else if (ex.type == data::ExperimentType::footprint) {
       e.footprint_samples.push_back({ex.Get("load"), e.camber, AnalyseFootprint(ex)});
     } else {

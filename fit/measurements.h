@@ -76,6 +76,12 @@ struct EnvelopeRun {
   std::vector<EnvelopeSample> samples;
 };
 
+// A relaxation run: Fy against travelled distance at the run's load and camber.
+struct RelaxationRun {
+  double fz = 0, camber = 0;  // N, rad (the experiment's load and camber)
+  std::vector<double> x, fy;  // m, N
+};
+
 struct ExperimentData {
   std::string id;
   data::ExperimentType type{};
@@ -85,6 +91,7 @@ struct ExperimentData {
   std::vector<RollingSample> rolling_samples;
   std::vector<FootprintSample> footprint_samples;
   std::vector<EnvelopeRun> envelope_runs;  // one for a step or cleat experiment
+  std::vector<RelaxationRun> relaxation_runs;
   bool supported = true;  // false: no model for this experiment type yet
 };
 

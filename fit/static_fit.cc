@@ -28,7 +28,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 bool Fitted(const ExperimentData& e) {
   return e.supported && !e.holdout &&
          (!e.static_samples.empty() || !e.rolling_samples.empty() || !e.footprint_samples.empty() ||
-          !e.envelope_runs.empty());
+          !e.envelope_runs.empty() || !e.relaxation_runs.empty());
 }
 
 ceres::LossFunction* MakeLoss(Loss loss) {
@@ -282,6 +282,15 @@ void Rescore(const Measurements& m, FitResult& r) {
   for (std::size_t i = 0; i < scores.size() && i < r.experiments.size(); ++i) {
     scores[i].estimates = r.experiments[i].estimates;
     if (scores[i].note.empty()) scores[i].note = r.experiments[i].note;
+    // Experiments scored by their own fit (relaxation runs) keep those scores.
+    if (scores[i].channels.empty() && !r.experiments[i].channels.empty()) {
+      scores[i].channels = r.experiments[i].channels;
+      scores[i].rms = r.experiments[i].rms;
+      scores[i].rms_unit = r.experiments[i].rms_unit;
+      scores[i].nrmse = r.experiments[i].nrmse;
+      scores[i].n = r.experiments[i].n;
+      scores[i].fitted = r.experiments[i].fitted;
+    }
   }
   r.experiments = std::move(scores);
   double acc = 0;
@@ -411,7 +420,7 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   for (const ExperimentScore& e : res.experiments) {
     // Footprints, steps and cleats are fitted (and reported) by their own fits.
     if (!e.fitted || !std::isfinite(e.nrmse) || e.type == "footprint" || e.type == "step" ||
-        e.type == "cleat_fixed_axle")
+        e.type == "cleat_fixed_axle" || e.type == "relaxation")
       continue;
     acc += e.nrmse;
     ++k;

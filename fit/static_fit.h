@@ -114,6 +114,11 @@ struct FitResult {
     bool at_bound = false;  // a tandem parameter ended on the search domain's edge
     std::string message;
   } enveloping;
+  struct Relaxation {
+    int runs = 0, usable = 0;          // runs, and runs whose sigma_y is identifiable
+    double bic_baseline = 0, bic_camber = 0;  // BIC of the two laws on the per-run lengths
+    std::string preferred;             // "baseline" or "camber_relaxation"
+  } relaxation;
 };
 
 FitResult FitStatic(const Measurements& m, const FitOptions& options);

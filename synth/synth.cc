@@ -12,6 +12,7 @@
 #include "data/tydex.h"
 #include "footprints/render.h"
 #include "model/contact_patch.h"
+#include "model/relaxation.h"
 #include "model/tandem.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -156,6 +157,32 @@ Table CleatTable(const model::ParamVector& truth, const model::ExtensionSet& eff
   return {{"x", "axle_height", "fz", "fx"}, {"m", "mm", "N", "N"}, cols};
 }
 
+// Relaxation run on the Flatplank (45 mm/s from standstill, fixed axle):
+// Fy starts at the static model's non-lagging force at this load and camber
+// and relaxes over sigma_y of the truth's law to the camber thrust
+// Fy_ss = 0.9 Fz g (a motorcycle tyre's camber stiffness, about 0.9 N/N/rad).
+Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet& effects, const Noise& noise,
+                      double fz, double camber, double fz0, std::mt19937& rng) {
+  const model::TireParams<double> p = model::Unpack(truth.data());
+  const model::Switches sw = model::Switches::From(effects);
+  const double sigma = model::RelaxationLength(p, sw, fz, camber, fz0);
+  double lo = 0, hi = 0.2;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, mid).fz < fz ? lo : hi) = mid;
+  }
+  const double fy_nl = model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, 0.5 * (lo + hi)).fy;
+  const double fy_ss = 0.9 * fz * camber;
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<std::vector<double>> cols(3);
+  for (double x = -0.02; x <= std::max(0.4, 5 * sigma) + 1e-9; x += 1e-3) {
+    cols[0].push_back(x);
+    cols[1].push_back(model::RelaxationFy(fy_ss, fy_nl, 0.0, sigma, x) + noise.fy * g(rng));
+    cols[2].push_back(fz + noise.fz * g(rng));
+  }
+  return {{"x", "fy", "fz"}, {"m", "N", "N"}, cols};
+}
+
 // The file name and text of a table in the campaign's channel format.
 std::pair<std::string, std::string> ChannelFile(const Options& o, const std::string& stem,
                                                 const std::string& id, const Table& t) {
@@ -187,7 +214,7 @@ Noise Noise::Scaled(double level) const {
 
 const std::vector<std::string>& SupportedTypes() {
   static const std::vector<std::string> types{"static_load", "rolling_radius", "footprint", "step",
-                                              "cleat_fixed_axle"};
+                                              "cleat_fixed_axle", "relaxation"};
   return types;
 }
 
@@ -196,7 +223,8 @@ FileSet MakeCampaign(const Options& o) {
   for (const std::string& t : types)
     if (std::find(SupportedTypes().begin(), SupportedTypes().end(), t) == SupportedTypes().end())
       throw std::invalid_argument("synth cannot write experiment type '" + t +
-                                  "' in this version (supported: static_load, rolling_radius, footprint, step, cleat_fixed_axle)");
+                                  "' in this version (supported: static_load, rolling_radius, footprint, step, cleat_fixed_axle, "
+                                  "relaxation)");
   const auto want = [&](const std::string& t) {
     return std::find(types.begin(), types.end(), t) != types.end();
   };
@@ -213,6 +241,8 @@ FileSet MakeCampaign(const Options& o) {
     truth_x[model::Idx(model::P::q_ag1)] = kPlantedQag1;
     truth_x[model::Idx(model::P::q_ag2)] = kPlantedQag2;
   }
+  if (o.effects.Has(model::Extension::camber_relaxation) && truth_x[model::Idx(model::P::p_tyg)] == 0)
+    truth_x[model::Idx(model::P::p_tyg)] = kPlantedPtyg;
   FileSet files;
   std::ostringstream y;
   y << "# Synthetic campaign written by mcswift synth (seed " << o.seed << ", noise level "
@@ -313,6 +343,20 @@ FileSet MakeCampaign(const Options& o) {
           if (held(id)) y << "    holdout: true\n";
         }
     }
+  }
+  if (want("relaxation")) {
+    // Seed conditions (table 3.4): cambers 5, 10, 15 deg at 700, 1300, 2000 N.
+    std::mt19937 rrng(o.seed * 15485863u + 11u);
+    for (double c : {5.0, 10.0, 15.0})
+      for (double fz : {700.0, 1300.0, 2000.0}) {
+        const std::string id = "relax_" + data::ShortestNumber(c) + "_" + data::ShortestNumber(fz);
+        const auto [path, text] = ChannelFile(
+            o, "relaxation/" + id, id, RelaxationTable(truth_x, o.effects, noise, fz, c * kDeg, o.nominal_load, rrng));
+        files[path] = text;
+        y << "  - id: " << id << "\n    type: relaxation\n    load: " << data::ShortestNumber(fz)
+          << " N\n    camber: " << data::ShortestNumber(c) << " deg\n    speed: 45 mm/s\n    data: " << path << "\n";
+        if (held(id)) y << "    holdout: true\n";
+      }
   }
   files["campaign.yaml"] = y.str();
 

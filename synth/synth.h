@@ -34,6 +34,9 @@ struct Noise {
 // The camber_contact_length effect when planted without --set values:
 // 2a 20 % longer at 30 degrees, 3 % at 10 (seed section 6.6, drum PSDs).
 inline constexpr double kPlantedQag1 = 0.1, kPlantedQag2 = 0.54;
+// camber_relaxation planted without --set: sigma_y 1.6 times longer at
+// 10 degrees than at 5 (seed table 3.4).
+inline constexpr double kPlantedPtyg = 17.0;
 
 enum class Format { csv, tdx };  // channel files: CSV or TYDEX 1.3
 

@@ -1,0 +1,251 @@
+#include "fit/relaxation.h"
+
+#include <ceres/ceres.h>
+#include <ceres/covariance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "model/relaxation.h"
+
+namespace mcswift::fit {
+
+namespace {
+
+using model::Idx;
+using model::P;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct RunFit {
+  double fy_ss = 0, fy_nl = 0, x0 = 0, sigma = 0;
+  double std[4] = {kNaN, kNaN, kNaN, kNaN};
+  double rms = kNaN;
+  bool identifiable = false;
+  std::string why;
+};
+
+struct RunResidual {
+  const RelaxationRun* run;
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    for (std::size_t i = 0; i < run->x.size(); ++i)
+      r[i] = model::RelaxationFy(q[0], q[1], q[2], q[3], run->x[i]) - T(run->fy[i]);
+    return true;
+  }
+};
+
+RunFit FitRun(const RelaxationRun& run) {
+  RunFit out;
+  const std::size_t n = run.x.size();
+  const double span = run.x.back() - run.x.front();
+  if (n < 8 || !(span > 0)) {
+    out.why = "sigma not identifiable: too few samples";
+    return out;
+  }
+  // Start: Fy_nl from the first 2 %, Fy_ss from the last 10 % of the travel,
+  // x0 at the start, sigma a fifth of the travel.
+  double a = 0, b = 0;
+  int na = 0, nb = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (run.x[i] <= run.x.front() + 0.02 * span) a += run.fy[i], ++na;
+    if (run.x[i] >= run.x.back() - 0.1 * span) b += run.fy[i], ++nb;
+  }
+  double q[4] = {b / nb, a / na, run.x.front(), 0.2 * span};
+  ceres::Problem problem;
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RunResidual, ceres::DYNAMIC, 4>(
+                               new RunResidual{&run}, static_cast<int>(n)),
+                           nullptr, q);
+  problem.SetParameterLowerBound(q, 2, run.x.front() - 0.1 * span);
+  problem.SetParameterUpperBound(q, 2, run.x.back());
+  problem.SetParameterLowerBound(q, 3, 1e-4);
+  problem.SetParameterUpperBound(q, 3, 10 * span);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 200;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.fy_ss = q[0], out.fy_nl = q[1], out.x0 = q[2], out.sigma = q[3];
+  out.rms = std::sqrt(2 * summary.final_cost / static_cast<double>(n));
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{q, q}};
+  if (summary.IsSolutionUsable() && cov.Compute(blocks, &problem)) {
+    double c[16];
+    cov.GetCovarianceBlock(q, q, c);
+    const double s2 = 2 * summary.final_cost / static_cast<double>(n - 4);
+    for (int i = 0; i < 4; ++i) out.std[i] = c[i * 5] > 0 ? std::sqrt(c[i * 5] * s2) : kNaN;
+  }
+  if (run.x.back() - out.x0 < 1.5 * out.sigma)
+    out.why = "sigma not identifiable: the run ends " + std::to_string(run.x.back() - out.x0) +
+              " m after the start of rolling, less than 1.5 sigma_y (" + std::to_string(out.sigma) + " m)";
+  else if (!(out.std[3] < 0.3 * out.sigma))
+    out.why = "sigma not identifiable: its standard deviation exceeds 30 %";
+  else
+    out.identifiable = true;
+  return out;
+}
+
+// Static Fy at the run's load and camber (load case Z), for the cross-check.
+double StaticFy(const model::ParamVector& x, const model::Switches& sw, double fz, double camber) {
+  const model::TireParams<double> p = model::Unpack(x.data());
+  double lo = 0, hi = 0.2;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, mid).fz < fz ? lo : hi) = mid;
+  }
+  return model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, 0.5 * (lo + hi)).fy;
+}
+
+struct LawResidual {
+  double fz, camber, sigma, fz0;
+  model::ParamVector x;
+  model::Switches sw;
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    model::TireParams<T> p{};
+    p.R0 = T(x[Idx(P::R0)]);
+    p.PTY1 = q[0];
+    p.PTY2 = q[1];
+    p.p_tyg = q[2];
+    r[0] = model::RelaxationLength(p, sw, fz, camber, fz0) / T(sigma) - T(1);
+    return true;
+  }
+};
+
+struct LawFit {
+  double q[3] = {0, 0, 0}, std[3] = {kNaN, kNaN, kNaN};
+  double bic = kNaN;
+  bool usable = false;
+};
+
+LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, const model::ParamVector& x,
+              bool camber, double fz0) {
+  LawFit out;
+  out.q[0] = x[Idx(P::PTY1)], out.q[1] = x[Idx(P::PTY2)], out.q[2] = camber ? x[Idx(P::p_tyg)] : 0.0;
+  model::Switches sw;
+  sw.camber_relaxation = camber;
+  ceres::Problem problem;
+  int n = 0;
+  for (const auto& [run, fit] : runs) {
+    if (!fit.identifiable) continue;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LawResidual, 1, 3>(
+                                 new LawResidual{run->fz, run->camber, fit.sigma, fz0, x, sw}),
+                             nullptr, out.q);
+    ++n;
+  }
+  const int k = camber ? 3 : 2;
+  if (n <= k) return out;
+  for (int i = 0; i < 3; ++i) {
+    problem.SetParameterLowerBound(out.q, i, model::Spec(i == 0 ? P::PTY1 : i == 1 ? P::PTY2 : P::p_tyg).lower);
+    problem.SetParameterUpperBound(out.q, i, model::Spec(i == 0 ? P::PTY1 : i == 1 ? P::PTY2 : P::p_tyg).upper);
+  }
+  if (!camber) problem.SetManifold(out.q, new ceres::SubsetManifold(3, {2}));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 200;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  const double rss = 2 * summary.final_cost;
+  out.bic = n * std::log(std::max(rss, 1e-300) / n) + k * std::log(static_cast<double>(n));
+  out.usable = summary.IsSolutionUsable();
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{out.q, out.q}};
+  if (out.usable && cov.Compute(blocks, &problem)) {
+    double c[9];
+    cov.GetCovarianceBlock(out.q, out.q, c);
+    const double s2 = rss / (n - k);
+    for (int i = 0; i < k; ++i) out.std[i] = c[i * 4] > 0 ? std::sqrt(c[i * 4] * s2) : kNaN;
+  }
+  return out;
+}
+
+}  // namespace
+
+void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
+  const model::Switches sw = model::Switches::From(o.model);
+  std::vector<std::pair<const RelaxationRun*, RunFit>> fits;
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < m.experiments.size(); ++i)
+    for (const RelaxationRun& run : m.experiments[i].relaxation_runs) {
+      fits.emplace_back(&run, FitRun(run));
+      index.push_back(i);
+    }
+  if (fits.empty()) return;
+  const double fz0 = m.nominal_load > 0 ? m.nominal_load : 1300.0;
+  // Laws over the runs that are not held out.
+  std::vector<std::pair<const RelaxationRun*, RunFit>> fitted;
+  for (std::size_t k = 0; k < fits.size(); ++k)
+    if (!m.experiments[index[k]].holdout) fitted.push_back(fits[k]);
+  const LawFit base = FitLaw(fitted, r.value, false, fz0);
+  const LawFit cam = FitLaw(fitted, r.value, true, fz0);
+  auto& rep = r.relaxation;
+  rep.runs = static_cast<int>(fits.size());
+  rep.usable = static_cast<int>(std::count_if(fitted.begin(), fitted.end(), [](const auto& f) {
+    return f.second.identifiable;
+  }));
+  rep.bic_baseline = base.bic;
+  rep.bic_camber = cam.bic;
+  rep.preferred = std::isfinite(cam.bic) && std::isfinite(base.bic) ? (cam.bic < base.bic ? "camber_relaxation" : "baseline") : "";
+  const LawFit& chosen = sw.camber_relaxation ? cam : base;
+  const P law[3] = {P::PTY1, P::PTY2, P::p_tyg};
+  for (int i = 0; i < (sw.camber_relaxation ? 3 : 2); ++i) {
+    if (!chosen.usable) break;
+    r.value[Idx(law[i])] = chosen.q[i];
+    r.std[Idx(law[i])] = chosen.std[i];
+    r.free[Idx(law[i])] = true;
+    r.identified[Idx(law[i])] = std::isfinite(chosen.std[i]);
+  }
+  if (o.progress)
+    o.progress("fitted " + std::to_string(rep.usable) + " of " + std::to_string(rep.runs) +
+               " relaxation runs; BIC baseline law " + std::to_string(base.bic) + ", camber_relaxation " +
+               std::to_string(cam.bic));
+
+  // Per-run estimates, the cross-check with the static model, and the score
+  // of the law: each run with its own Fy_ss, Fy_nl, x0 and the law's sigma_y.
+  const model::TireParams<double> p = model::Unpack(r.value.data());
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    const auto& [run, f] = fits[k];
+    ExperimentScore& s = r.experiments[index[k]];
+    const double fy_static = StaticFy(r.value, sw, run->fz, run->camber);
+    s.estimates = {{"sigma_y", f.sigma, f.std[3], "m"},
+                   {"fy_ss", f.fy_ss, f.std[0], "N"},
+                   {"fy_nl", f.fy_nl, f.std[1], "N"},
+                   {"x0", f.x0, f.std[2], "m"},
+                   {"fy_nl_static", fy_static, kNaN, "N"}};
+    if (!f.identifiable) s.note = f.why;
+    const double tol = 3 * (std::isfinite(f.std[1]) ? f.std[1] : 0) + 0.1 * std::max(std::abs(fy_static), 10.0);
+    if (std::abs(f.fy_nl - fy_static) > tol) {
+      const std::string msg = "Fy_nl " + std::to_string(static_cast<int>(std::lround(f.fy_nl))) +
+                              " N disagrees with the static model's " +
+                              std::to_string(static_cast<int>(std::lround(fy_static))) + " N at this load and camber";
+      s.note = s.note.empty() ? msg : s.note + "; " + msg;
+    }
+    const double sigma_law = model::RelaxationLength(p, sw, run->fz, run->camber, fz0);
+    std::vector<double> res, meas;
+    for (std::size_t i = 0; i < run->x.size(); ++i) {
+      res.push_back(model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, sigma_law, run->x[i]) - run->fy[i]);
+      meas.push_back(run->fy[i]);
+    }
+    double ss = 0;
+    for (double v : res) ss += v * v;
+    const double lo = *std::min_element(meas.begin(), meas.end()), hi = *std::max_element(meas.begin(), meas.end());
+    ChannelScore c{"fy", static_cast<int>(res.size()), std::sqrt(ss / static_cast<double>(res.size())), kNaN};
+    c.nrmse = hi > lo ? c.rms / (hi - lo) : kNaN;
+    s.channels = {c};
+    s.rms = c.rms;
+    s.rms_unit = "N";
+    s.nrmse = c.nrmse;
+    s.n = c.n;
+    s.fitted = !m.experiments[index[k]].holdout && f.identifiable;
+  }
+  Rescore(m, r);
+}
+
+}  // namespace mcswift::fit
