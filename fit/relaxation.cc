@@ -101,7 +101,7 @@ double StaticFy(const model::ParamVector& x, const model::Switches& sw, double f
 }
 
 struct LawResidual {
-  double fz, camber, sigma, fz0;
+  double fz, camber, sigma, sigma_std, fz0;
   model::ParamVector x;
   model::Switches sw;
   template <class T>
@@ -111,7 +111,7 @@ struct LawResidual {
     p.PTY1 = q[0];
     p.PTY2 = q[1];
     p.p_tyg = q[2];
-    r[0] = model::RelaxationLength(p, sw, fz, camber, fz0) / T(sigma) - T(1);
+    r[0] = (model::RelaxationLength(p, sw, fz, camber, fz0) - T(sigma)) / T(sigma_std);
     return true;
   }
 };
@@ -133,7 +133,7 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   for (const auto& [run, fit] : runs) {
     if (!fit.identifiable) continue;
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LawResidual, 1, 3>(
-                                 new LawResidual{run->fz, run->camber, fit.sigma, fz0, x, sw}),
+                                 new LawResidual{run->fz, run->camber, fit.sigma, fit.std[3], fz0, x, sw}),
                              nullptr, out.q);
     ++n;
   }
@@ -149,8 +149,10 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   so.max_num_iterations = 200;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  const double rss = 2 * summary.final_cost;
-  out.bic = n * std::log(std::max(rss, 1e-300) / n) + k * std::log(static_cast<double>(n));
+  // Residuals weighted by each run's standard deviation: chi^2 and, for
+  // Gaussian errors of known variance, BIC = chi^2 + k ln n.
+  const double chi2 = 2 * summary.final_cost;
+  out.bic = chi2 + k * std::log(static_cast<double>(n));
   out.usable = summary.IsSolutionUsable();
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
@@ -160,7 +162,9 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   if (out.usable && cov.Compute(blocks, &problem)) {
     double c[9];
     cov.GetCovarianceBlock(out.q, out.q, c);
-    const double s2 = rss / (n - k);
+    // The runs' own standard deviations set the scale unless the law misses
+    // them by more (chi^2 per degree of freedom above one).
+    const double s2 = std::max(1.0, chi2 / (n - k));
     for (int i = 0; i < k; ++i) out.std[i] = c[i * 4] > 0 ? std::sqrt(c[i * 4] * s2) : kNaN;
   }
   return out;

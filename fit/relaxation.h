@@ -3,9 +3,9 @@
 // that does not travel 1.5 sigma_y past x0, or whose sigma_y has a relative
 // standard deviation above 30 %, is reported "sigma not identifiable" and
 // kept out of the laws. Then the length laws over the runs' sigma_y: the
-// baseline PTY1/PTY2 law and the camber_relaxation law, both fitted, compared
-// by BIC on the relative residuals; the one of the chosen model goes into
-// the parameters. Fy_nl of each run is checked against the static model at
+// baseline PTY1/PTY2 law and the camber_relaxation law, both fitted to the
+// runs' sigma_y weighted by their standard deviations and compared by BIC
+// (chi^2 + k ln n); the one of the chosen model goes into the parameters. Fy_nl of each run is checked against the static model at
 // the run's load and camber (load case Z); a mismatch is noted.
 #pragma once
 

@@ -199,6 +199,16 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
   if (rep.conditions > 0)
     j["footprint_repeatability"] = {{"conditions", rep.conditions}, {"prints", rep.prints},
                                     {"a_std_m", NumOrNull(rep.a)}, {"b_std_m", NumOrNull(rep.b)}};
+  if (r.enveloping.fitted)
+    j["enveloping"] = {{"algorithm", r.enveloping.algorithm},   {"evaluations", r.enveloping.evaluations},
+                       {"global_seconds", r.enveloping.seconds}, {"at_bound", r.enveloping.at_bound},
+                       {"message", r.enveloping.message}};
+  if (r.relaxation.runs > 0)
+    j["relaxation"] = {{"runs", r.relaxation.runs},
+                       {"usable", r.relaxation.usable},
+                       {"bic_baseline_law", NumOrNull(r.relaxation.bic_baseline)},
+                       {"bic_camber_relaxation_law", NumOrNull(r.relaxation.bic_camber)},
+                       {"preferred", r.relaxation.preferred}};
   return j.dump(2) + "\n";
 }
 
@@ -313,6 +323,15 @@ std::string Summary(const fit::FitResult& r, const RunInfo& info) {
         << " mm";
     o << "\n";
   }
+  if (r.enveloping.fitted)
+    o << "enveloping: " << r.enveloping.algorithm << " search, " << r.enveloping.evaluations
+      << " evaluations, then Ceres" << (r.enveloping.at_bound ? "; A TANDEM PARAMETER IS AT THE EDGE OF THE SEARCH DOMAIN" : "")
+      << "\n";
+  if (r.relaxation.runs > 0)
+    o << "relaxation: " << r.relaxation.usable << " of " << r.relaxation.runs << " runs with an identifiable sigma_y; BIC "
+      << Fixed(r.relaxation.bic_baseline, 1) << " (PTY1/PTY2 law) vs " << Fixed(r.relaxation.bic_camber, 1)
+      << " (camber_relaxation): " << (r.relaxation.preferred.empty() ? "no comparison" : r.relaxation.preferred + " preferred")
+      << "\n";
   const fit::Repeatability& rep = r.footprint_repeatability;
   if (rep.conditions > 0)
     o << "footprint repeatability (" << rep.prints << " prints in " << rep.conditions
