@@ -108,6 +108,51 @@ Envelope<T> TandemEnvelope(const Tandem<T>& t, const Road& road, double X, doubl
   return {T(0.5) * (zf + zr) - t.b_e, -atan((zf - zr) / t.ls)};
 }
 
+template <class T>
+struct Envelope3D {
+  T w;       // effective height, m
+  T beta_y;  // effective slope along x, rad (negative when the front is higher)
+  T beta_x;  // effective slope across, rad (positive when the road is higher at +y)
+};
+
+// 3D (MODEL.md section 6): n_t tandems side by side over the width 2b, at
+// the centres of n_t equal strips, each of n_c cams spread evenly over ls
+// (n_c = 2 is the 2D tandem's pair, n_c = 1 one cam at X). `road_at(y)` is
+// the road profile along x at lateral position y. w and beta_y average over
+// the tandems; beta_x is the slope of the tandems' w across y (least squares).
+template <class T, class RoadAt>
+Envelope3D<T> TandemEnvelope3D(const Tandem<T>& t, double half_width, int n_t, int n_c,
+                               const RoadAt& road_at, double X, double tau = 0.0) {
+  using std::atan;
+  T w_sum(0), slope_sum(0), wy(0);
+  double y_sum = 0, yy = 0;
+  std::vector<T> w(static_cast<std::size_t>(n_t));
+  for (int j = 0; j < n_t; ++j) {
+    const double y = -half_width + (2 * j + 1) * half_width / n_t;
+    const Road& road = road_at(y);
+    T z_sum(0), z_first(0), z_last(0);
+    for (int k = 0; k < n_c; ++k) {
+      const T xk = n_c == 1 ? T(X) : T(X) - T(0.5) * t.ls + t.ls * T(double(k) / (n_c - 1));
+      const T z = CamHeight(t, road, xk, tau);
+      z_sum += z;
+      if (k == 0) z_first = z;
+      if (k == n_c - 1) z_last = z;
+    }
+    w[static_cast<std::size_t>(j)] = z_sum / T(n_c) - t.b_e;
+    w_sum += w[static_cast<std::size_t>(j)];
+    if (n_c > 1) slope_sum += (z_last - z_first) / t.ls;
+    y_sum += y;
+  }
+  const T w_mean = w_sum / T(n_t);
+  const double y_mean = y_sum / n_t;
+  for (int j = 0; j < n_t; ++j) {
+    const double y = -half_width + (2 * j + 1) * half_width / n_t;
+    wy += (w[static_cast<std::size_t>(j)] - w_mean) * T(y - y_mean);
+    yy += (y - y_mean) * (y - y_mean);
+  }
+  return {w_mean, -atan(slope_sum / T(n_t)), yy > 0 ? atan(wy / T(yy)) : T(0)};
+}
+
 // Vertical deflection of the radial law at camber 0 for a load fz:
 // c_z1 rho^2 + c_z0 rho = fz (MODEL.md section 1).
 template <class T, class S>

@@ -112,5 +112,32 @@ TEST(Tandem, StepAndCleatResponses) {
   EXPECT_NEAR(on.fx, on.fz * std::tan(TandemEnvelope(t, cleat, -0.02).beta_y), 1e-12);
 }
 
+// 3D: a road the same across the width gives the 2D tandem (n_c = 2) and no
+// roll; a cleat under the left half only gives half the height and a roll.
+TEST(Tandem, ThreeDimensionalTandem) {
+  const Tandem<double> t = Seed();
+  const Road cleat = Road::Cleat(0.01, 0.025), flat{{}, {}};
+  const auto same = [&](double) -> const Road& { return cleat; };
+  const auto left = [&](double y) -> const Road& { return y > 0 ? cleat : flat; };
+  for (double X : {-0.2, -0.05, 0.0, 0.03, 0.1}) {
+    const Envelope<double> e2 = TandemEnvelope(t, cleat, X);
+    const Envelope3D<double> e3 = TandemEnvelope3D(t, 0.02, 4, 2, same, X);
+    EXPECT_NEAR(e3.w, e2.w, 1e-15) << X;
+    EXPECT_NEAR(e3.beta_y, e2.beta_y, 1e-15) << X;
+    EXPECT_DOUBLE_EQ(e3.beta_x, 0.0);
+    const Envelope3D<double> half = TandemEnvelope3D(t, 0.02, 4, 2, left, X);
+    EXPECT_NEAR(half.w, 0.5 * e2.w, 1e-15) << X;
+    if (e2.w > 1e-6) {
+      EXPECT_GT(half.beta_x, 0.0) << X;
+    }
+  }
+  // Five cams per tandem: a cleat shorter than the tandem lifts it less than
+  // its height, and nothing far from it.
+  const double w5 = TandemEnvelope3D(t, 0.02, 3, 5, same, 0.0125).w;
+  EXPECT_GT(w5, 0.0);
+  EXPECT_LT(w5, 0.01);
+  EXPECT_DOUBLE_EQ(TandemEnvelope3D(t, 0.02, 3, 5, same, -1.0).w, 0.0);
+}
+
 }  // namespace
 }  // namespace mcswift::model
