@@ -151,16 +151,23 @@ double SuperEllipseArea(double length, double width, double n) {
   return length * width * g1 * g1 / g2;
 }
 
+// A sheet with the patch in its middle and `margin` around its rotated box.
+Frame CentredSheet(double length, double width, double heading_deg, double margin, double scale, int* cols,
+                   int* rows) {
+  double hx, hy;
+  HalfBox(length, width, heading_deg, &hx, &hy);
+  *cols = static_cast<int>(std::ceil(2 * (hx + margin) / scale));
+  *rows = static_cast<int>(std::ceil(2 * (hy + margin) / scale));
+  return {0.5 * (*cols - 1), 0.5 * (*rows - 1), std::cos(heading_deg * kPi / 180),
+          std::sin(heading_deg * kPi / 180), scale};
+}
+
 }  // namespace
 
 RenderedPrint RenderPrint(const PrintStyle& s) {
   std::mt19937 rng(s.seed);
-  double hx, hy;
-  HalfBox(s.length_m, s.width_m, s.heading_deg, &hx, &hy);
-  const int cols = static_cast<int>(std::ceil(2 * (hx + s.margin_m) / s.scale_m_per_px));
-  const int rows = static_cast<int>(std::ceil(2 * (hy + s.margin_m) / s.scale_m_per_px));
-  const Frame f{0.5 * (cols - 1), 0.5 * (rows - 1), std::cos(s.heading_deg * kPi / 180),
-                std::sin(s.heading_deg * kPi / 180), s.scale_m_per_px};
+  int cols = 0, rows = 0;
+  const Frame f = CentredSheet(s.length_m, s.width_m, s.heading_deg, s.margin_m, s.scale_m_per_px, &cols, &rows);
   cv::Mat k = cv::Mat::zeros(rows, cols, CV_32F);
   const long inked = PaintPatch(s, f, rng, k);
   AddSpeckleAndSmudges(s, f, rng, k);
@@ -228,12 +235,8 @@ RenderedPrint RenderPhoto(const PrintStyle& style, const PhotoStyle& photo) {
 
 RenderedPressure RenderPressure(const PressureStyle& s, double edge_fraction) {
   std::mt19937 rng(s.seed);
-  double hx, hy;
-  HalfBox(s.length_m, s.width_m, s.heading_deg, &hx, &hy);
-  const int cols = static_cast<int>(std::ceil(2 * (hx + s.margin_m) / s.pitch_m));
-  const int rows = static_cast<int>(std::ceil(2 * (hy + s.margin_m) / s.pitch_m));
-  const Frame f{0.5 * (cols - 1), 0.5 * (rows - 1), std::cos(s.heading_deg * kPi / 180),
-                std::sin(s.heading_deg * kPi / 180), s.pitch_m};
+  int cols = 0, rows = 0;
+  const Frame f = CentredSheet(s.length_m, s.width_m, s.heading_deg, s.margin_m, s.pitch_m, &cols, &rows);
   constexpr int kSub = 6;
   cv::Mat p = cv::Mat::zeros(rows, cols, CV_64F);
   for (int y = 0; y < rows; ++y)
