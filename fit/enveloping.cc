@@ -253,6 +253,33 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
                 c[i * 4 + j] * s2 / (r.std[Idx(kTandem[i])] * r.std[Idx(kTandem[j])]);
     }
   }
+  // Only ls = p_ls 2a enters the model: the contact length's own
+  // uncertainty (from the footprint laws, when they were identified) adds to
+  // p_ls's, in relative terms, as the RMS over the runs.
+  if (r.identified[Idx(P::p_ls)]) {
+    const P qa[4] = {P::q_a1, P::q_a2, P::q_ag1, P::q_ag2};
+    const model::TireParams<double> p = model::Unpack(r.value.data());
+    double acc = 0;
+    for (const EnvelopeRun* run : runs) {
+      const double gm = std::abs(run->camber), fz = run->fz0;
+      const double a0 = p.q_a1 * fz + p.q_a2 * std::sqrt(fz);
+      const double fg = sw.camber_contact_length ? 1 + p.q_ag1 * gm + p.q_ag2 * gm * gm : 1.0;
+      const double jac[4] = {fz * fg, std::sqrt(fz) * fg, sw.camber_contact_length ? a0 * gm : 0.0,
+                             sw.camber_contact_length ? a0 * gm * gm : 0.0};
+      double var = 0;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+          const std::size_t ki = Idx(qa[i]), kj = Idx(qa[j]);
+          if (!r.identified[ki] || !r.identified[kj]) continue;
+          const double rho = ki == kj ? 1.0 : r.correlation(static_cast<Eigen::Index>(ki), static_cast<Eigen::Index>(kj));
+          if (std::isfinite(rho)) var += jac[i] * jac[j] * rho * r.std[ki] * r.std[kj];
+        }
+      acc += var / (a0 * fg * a0 * fg);
+    }
+    const double rel_a = std::sqrt(acc / static_cast<double>(runs.size()));
+    const std::size_t k = Idx(P::p_ls);
+    r.std[k] = std::sqrt(r.std[k] * r.std[k] + r.value[k] * r.value[k] * rel_a * rel_a);
+  }
   if (o.progress)
     o.progress("fitted the tandem to " + std::to_string(runs.size()) + " step/cleat runs: " + es.algorithm + " " +
                std::to_string(rep.evaluations) + " evaluations in " + std::to_string(rep.seconds) +

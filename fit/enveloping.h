@@ -5,7 +5,9 @@
 // covariance gives the standard deviations. The contact length in ls = p_ls
 // 2a comes from the contact-patch law at each run's load and camber (from
 // footprints when the campaign has them, else the defaults), the radial law
-// from the static fit. docs/enveloping.md says why each choice.
+// from the static fit. Since only ls = p_ls 2a enters, the standard
+// deviation of p_ls includes the contact length's (from the footprint laws'
+// covariance, when identified). docs/enveloping.md says why each choice.
 #pragma once
 
 #include "fit/static_fit.h"
