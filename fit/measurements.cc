@@ -133,7 +133,8 @@ Measurements FromCampaign(const data::Campaign& campaign) {
         if (!(x[i] > x[i - 1]))
           data::Fail(ch.file, ch.lines[i], "x", std::to_string(x[i]),
                      "the travelled distance must increase monotonically (experiment '" + ex.id + "')");
-      e.relaxation_runs.push_back({ex.Get("load"), e.camber, x, ch.Get("fy")});
+      e.relaxation_runs.push_back(
+          {ex.Get("load"), e.camber, x, ch.Get("fy"), ch.Has("fz") ? ch.Get("fz") : std::vector<double>{}});
     } else if (ex.type == data::ExperimentType::footprint) {
       e.footprint_samples.push_back({ex.Get("load"), e.camber, AnalyseFootprint(ex)});
     } else {

@@ -80,6 +80,7 @@ struct EnvelopeRun {
 struct RelaxationRun {
   double fz = 0, camber = 0;  // N, rad (the experiment's load and camber)
   std::vector<double> x, fy;  // m, N
+  std::vector<double> fz_measured;  // N, when the run has an fz channel (else empty)
 };
 
 struct ExperimentData {

@@ -92,12 +92,16 @@ RunFit FitRun(const RelaxationRun& run) {
 // Static Fy at the run's load and camber (load case Z), for the cross-check.
 double StaticFy(const model::ParamVector& x, const model::Switches& sw, double fz, double camber) {
   const model::TireParams<double> p = model::Unpack(x.data());
-  double lo = 0, hi = 0.2;
-  for (int i = 0; i < 80; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, mid).fz < fz ? lo : hi) = mid;
-  }
-  return model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, 0.5 * (lo + hi)).fy;
+  return model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, model::TravelForLoad(p, sw, camber, fz)).fy;
+}
+
+// Mean of v over the samples whose x lies in [lo, hi].
+double MeanOver(const RelaxationRun& run, const std::vector<double>& v, double lo, double hi) {
+  double acc = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < run.x.size(); ++i)
+    if (run.x[i] >= lo && run.x[i] <= hi) acc += v[i], ++n;
+  return n ? acc / n : kNaN;
 }
 
 struct LawResidual {
@@ -224,6 +228,20 @@ void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
                    {"x0", f.x0, f.std[2], "m"},
                    {"fy_nl_static", fy_static, kNaN, "N"}};
     if (!f.identifiable) s.note = f.why;
+    if (!run->fz_measured.empty()) {
+      // Fz at the fixed axle from standstill to the end of the run: measured
+      // (first 2 cm against the last 10 % of the travel) and as the model
+      // predicts it from the fitted Fy curve.
+      const double span = run->x.back() - run->x.front();
+      const double measured = MeanOver(*run, run->fz_measured, run->x.back() - 0.1 * span, run->x.back()) -
+                              MeanOver(*run, run->fz_measured, run->x.front(), run->x.front() + 0.02);
+      const double delta = model::TravelForLoad(p, sw, run->camber, run->fz);
+      const double fy_end = model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, f.sigma, run->x.back());
+      const double predicted = model::FixedAxleFz(p, sw, run->camber, delta, fy_end) -
+                               model::FixedAxleFz(p, sw, run->camber, delta, f.fy_nl);
+      s.estimates.push_back({"fz_change", measured, kNaN, "N"});
+      s.estimates.push_back({"fz_change_model", predicted, kNaN, "N"});
+    }
     const double tol = 3 * (std::isfinite(f.std[1]) ? f.std[1] : 0) + 0.1 * std::max(std::abs(fy_static), 10.0);
     if (std::abs(f.fy_nl - fy_static) > tol) {
       const std::string msg = "Fy_nl " + std::to_string(static_cast<int>(std::lround(f.fy_nl))) +

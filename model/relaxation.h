@@ -28,4 +28,34 @@ T RelaxationLength(const TireParams<T>& p, const Switches& sw, double fz, double
   return s * (T(1) + p.p_tyg * T(std::abs(camber)));
 }
 
+// The axle's vertical travel that carries the load fz in case Z at this
+// camber (bisection; the static model's Fz grows with the travel).
+inline double TravelForLoad(const TireParams<double>& p, const Switches& sw, double camber, double fz) {
+  double lo = 0, hi = 0.2;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (StaticLoad(p, sw, LoadCase::Z, camber, 0.0, mid).fz < fz ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Fixed axle height during relaxation (MODEL.md section 7): the tyre was
+// loaded to fz0 in case Z (axle travel delta), then rolls; the contact point
+// moves across until the carcass carries the lateral force fy. Returns the
+// vertical force then: with cambered_carcass the rotated axial spring turns
+// part of the lateral deflection into Fz (seed figure 6.9).
+inline double FixedAxleFz(const TireParams<double>& p, const Switches& sw, double camber, double delta, double fy) {
+  const double cg = std::cos(camber), sg = std::sin(camber);
+  // Fy falls with d_y (the carcass pushes the axle back): bisection on d_y.
+  double lo = -0.2, hi = 0.2;
+  StaticResponse<double> r{};
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    CarcassForce(p, sw, cg, sg, mid, -delta, r);
+    (r.fy > fy ? lo : hi) = mid;
+  }
+  CarcassForce(p, sw, cg, sg, 0.5 * (lo + hi), -delta, r);
+  return r.fz;
+}
+
 }  // namespace mcswift::model

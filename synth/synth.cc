@@ -166,19 +166,17 @@ Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet
   const model::TireParams<double> p = model::Unpack(truth.data());
   const model::Switches sw = model::Switches::From(effects);
   const double sigma = model::RelaxationLength(p, sw, fz, camber, fz0);
-  double lo = 0, hi = 0.2;
-  for (int i = 0; i < 80; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, mid).fz < fz ? lo : hi) = mid;
-  }
-  const double fy_nl = model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, 0.5 * (lo + hi)).fy;
+  const double delta = model::TravelForLoad(p, sw, camber, fz);
+  const double fy_nl = model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, delta).fy;
   const double fy_ss = 0.9 * fz * camber;
   std::normal_distribution<double> g(0.0, 1.0);
   std::vector<std::vector<double>> cols(3);
   for (double x = -0.02; x <= std::max(0.4, 5 * sigma) + 1e-9; x += 1e-3) {
     cols[0].push_back(x);
-    cols[1].push_back(model::RelaxationFy(fy_ss, fy_nl, 0.0, sigma, x) + noise.fy * g(rng));
-    cols[2].push_back(fz + noise.fz * g(rng));
+    // Fz at the fixed axle follows the lateral force through the carcass.
+    const double fy = model::RelaxationFy(fy_ss, fy_nl, 0.0, sigma, x);
+    cols[1].push_back(fy + noise.fy * g(rng));
+    cols[2].push_back(model::FixedAxleFz(p, sw, camber, delta, fy) + noise.fz * g(rng));
   }
   return {{"x", "fy", "fz"}, {"m", "N", "N"}, cols};
 }

@@ -45,6 +45,11 @@ TEST(Relaxation, SynthRunsAndLawsRecovered) {
     const double sigma = model::RelaxationLength(t, model::Switches::From(o.effects), run.fz, run.camber, 1300.0);
     EXPECT_NEAR(Estimate(r.experiments[i], "sigma_y") / sigma, 1.0, 0.03) << m.experiments[i].id;
     EXPECT_EQ(r.experiments[i].note.find("disagrees"), std::string::npos) << r.experiments[i].note;
+    // Fz at the fixed axle changes as the lateral force relaxes (cambered
+    // carcass); the model's prediction from the fitted Fy curve matches.
+    const double measured = Estimate(r.experiments[i], "fz_change");
+    EXPECT_NEAR(Estimate(r.experiments[i], "fz_change_model"), measured, 3.0 + 0.1 * std::abs(measured))
+        << m.experiments[i].id;
   }
   for (P p : {P::PTY1, P::PTY2, P::p_tyg}) {
     ASSERT_TRUE(r.identified[Idx(p)]);
