@@ -92,7 +92,8 @@ RunFit FitRun(const RelaxationRun& run) {
 // Static Fy at the run's load and camber (load case Z), for the cross-check.
 double StaticFy(const model::ParamVector& x, const model::Switches& sw, double fz, double camber) {
   const model::TireParams<double> p = model::Unpack(x.data());
-  return model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, model::TravelForLoad(p, sw, camber, fz)).fy;
+  return model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0,
+                           model::TravelForLoad(p, sw, model::LoadCase::Z, camber, fz)).fy;
 }
 
 // Mean of v over the samples whose x lies in [lo, hi].
@@ -235,7 +236,7 @@ void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
       const double span = run->x.back() - run->x.front();
       const double measured = MeanOver(*run, run->fz_measured, run->x.back() - 0.1 * span, run->x.back()) -
                               MeanOver(*run, run->fz_measured, run->x.front(), run->x.front() + 0.02);
-      const double delta = model::TravelForLoad(p, sw, run->camber, run->fz);
+      const double delta = model::TravelForLoad(p, sw, model::LoadCase::Z, run->camber, run->fz);
       const double fy_end = model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, f.sigma, run->x.back());
       const double predicted = model::FixedAxleFz(p, sw, run->camber, delta, fy_end) -
                                model::FixedAxleFz(p, sw, run->camber, delta, f.fy_nl);

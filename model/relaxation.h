@@ -28,17 +28,6 @@ T RelaxationLength(const TireParams<T>& p, const Switches& sw, double fz, double
   return s * (T(1) + p.p_tyg * T(std::abs(camber)));
 }
 
-// The axle's vertical travel that carries the load fz in case Z at this
-// camber (bisection; the static model's Fz grows with the travel).
-inline double TravelForLoad(const TireParams<double>& p, const Switches& sw, double camber, double fz) {
-  double lo = 0, hi = 0.2;
-  for (int i = 0; i < 80; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (StaticLoad(p, sw, LoadCase::Z, camber, 0.0, mid).fz < fz ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 // Fixed axle height during relaxation (MODEL.md section 7): the tyre was
 // loaded to fz0 in case Z (axle travel delta), then rolls; the contact point
 // moves across until the carcass carries the lateral force fy. Returns the

@@ -223,4 +223,17 @@ T EffectiveRollingRadius(const TireParams<T>& p, const Switches& sw, const T& ca
   return r_omega - (T(fz0) / cz) * (p.DREFF * atan(p.BREFF * rho_fz) + p.FREFF * rho_fz);
 }
 
+// The loading coordinate delta (cases Z, R) that carries the load fz at
+// this camber: bisection over 0-0.2 m, the static model's Fz growing with
+// delta. For synthetic data and cross-checks, not for fits.
+inline double TravelForLoad(const TireParams<double>& p, const Switches& sw, LoadCase load_case,
+                            double camber, double fz) {
+  double lo = 0.0, hi = 0.2;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (StaticLoad(p, sw, load_case, camber, 0.0, mid).fz < fz ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace mcswift::model

@@ -35,17 +35,6 @@ model::LoadCase Case(char c) {
 
 // Loading coordinate at which the truth gives fz = target (bisection: the
 // static response is monotonic in delta for positive stiffnesses).
-double DeltaForLoad(const model::TireParams<double>& p, const model::Switches& sw,
-                    model::LoadCase lc, double camber, double target) {
-  double lo = 0.0, hi = 0.2;
-  for (int i = 0; i < 100; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    const double fz = model::StaticLoad(p, sw, lc, camber, 0.0, mid).fz;
-    (fz < target ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 // One synthetic channel file before formatting.
 struct Table {
   std::vector<std::string> names, units;
@@ -66,8 +55,8 @@ Table StaticTable(const Options& o, const Noise& noise, char load_case, double c
     xp[model::Idx(model::P::c_z1)] *= k;
     xp[model::Idx(model::P::c_y)] *= k;
     const model::TireParams<double> p = model::Unpack(xp.data());
-    const double d_lo = DeltaForLoad(p, sw, lc, camber, kFzLow);
-    const double d_hi = DeltaForLoad(p, sw, lc, camber, kFzTop);
+    const double d_lo = model::TravelForLoad(p, sw, lc, camber, kFzLow);
+    const double d_hi = model::TravelForLoad(p, sw, lc, camber, kFzTop);
     for (int loop = 0; loop < kLoops; ++loop) {
       for (int i = 0; i < 2 * kStepsPerRamp; ++i) {
         const bool loading = i < kStepsPerRamp;
@@ -166,7 +155,7 @@ Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet
   const model::TireParams<double> p = model::Unpack(truth.data());
   const model::Switches sw = model::Switches::From(effects);
   const double sigma = model::RelaxationLength(p, sw, fz, camber, fz0);
-  const double delta = model::TravelForLoad(p, sw, camber, fz);
+  const double delta = model::TravelForLoad(p, sw, model::LoadCase::Z, camber, fz);
   const double fy_nl = model::StaticLoad(p, sw, model::LoadCase::Z, camber, 0.0, delta).fy;
   const double fy_ss = 0.9 * fz * camber;
   std::normal_distribution<double> g(0.0, 1.0);
