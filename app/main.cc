@@ -333,14 +333,7 @@ int CmdFootprint(const FootprintArgs& a) {
     reports::FootprintReport r;
     r.image = image;
     try {
-      if (pitch > 0) {
-        const bool csv = fs::path(image).extension() == ".csv";
-        cv::Mat p = csv ? footprints::LoadPressureCsv(image) : footprints::LoadImage(image);
-        p.convertTo(p, CV_64F, pscale);
-        r.print = footprints::AnalysePressure(p, pitch, o);
-      } else {
-        r.print = footprints::AnalysePrint(footprints::LoadImage(image), o);
-      }
+      r.print = footprints::AnalyseFile(image, o, pitch, pscale);
       if (o.debug_image) {
         std::vector<uchar> png;
         cv::imencode(".png", r.print->debug, png);

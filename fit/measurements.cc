@@ -22,21 +22,13 @@ model::LoadCase ToModel(data::LoadCaseTag t) {
 footprints::Footprint AnalyseFootprint(const data::Experiment& ex) {
   footprints::AnalysisOptions o;
   if (ex.q.count("heading")) o.heading_deg = ex.Get("heading") * 180 / 3.14159265358979323846;
+  o.edge_fraction = ex.GetOr("edge_fraction", o.edge_fraction);
+  o.scale_m_per_px = ex.GetOr("scale", 0.0);
+  if (ex.q.count("marker.size"))
+    o.board = footprints::Checkerboard{static_cast<int>(ex.Get("marker.cols")),
+                                       static_cast<int>(ex.Get("marker.rows")), ex.Get("marker.size")};
   try {
-    if (ex.q.count("pitch")) {
-      o.edge_fraction = ex.GetOr("edge_fraction", o.edge_fraction);
-      const std::string& f = ex.image_file;
-      const bool csv = f.size() >= 4 && (f.substr(f.size() - 4) == ".csv" || f.substr(f.size() - 4) == ".CSV");
-      cv::Mat p = csv ? footprints::LoadPressureCsv(f) : footprints::LoadImage(f);
-      if (p.channels() != 1) data::Fail(f, 0, "image", "", "a pressure map has one channel");
-      p.convertTo(p, CV_64F, ex.GetOr("pressure_scale", 1.0));
-      return footprints::AnalysePressure(p, ex.Get("pitch"), o);
-    }
-    o.scale_m_per_px = ex.GetOr("scale", 0.0);
-    if (ex.q.count("marker.size"))
-      o.board = footprints::Checkerboard{static_cast<int>(ex.Get("marker.cols")),
-                                         static_cast<int>(ex.Get("marker.rows")), ex.Get("marker.size")};
-    return footprints::AnalysePrint(footprints::LoadImage(ex.image_file), o);
+    return footprints::AnalyseFile(ex.image_file, o, ex.GetOr("pitch", 0.0), ex.GetOr("pressure_scale", 1.0));
   } catch (const footprints::FootprintError& e) {
     data::Fail(ex.image_file, 0, "", "", std::string(e.what()) + " (experiment '" + ex.id + "')");
   }

@@ -1,6 +1,7 @@
 #include "footprints/footprint.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -509,6 +510,16 @@ cv::Mat LoadImage(const std::string& path) {
   cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
   if (m.empty()) throw FootprintError("cannot read the image (missing, empty or not an image)");
   return m;
+}
+
+Footprint AnalyseFile(const std::string& path, const AnalysisOptions& o, double pitch_m, double pressure_scale) {
+  if (!(pitch_m > 0)) return AnalysePrint(LoadImage(path), o);
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  cv::Mat p = ext == ".csv" ? LoadPressureCsv(path) : LoadImage(path);
+  if (p.channels() != 1) throw FootprintError("a pressure map has one channel");
+  p.convertTo(p, CV_64F, pressure_scale);
+  return AnalysePressure(p, pitch_m, o);
 }
 
 cv::Mat LoadPressureCsv(const std::string& path) {

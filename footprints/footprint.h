@@ -79,4 +79,10 @@ Footprint AnalysePressure(const cv::Mat& pressure_pa, double pitch_m, const Anal
 cv::Mat LoadImage(const std::string& path);
 cv::Mat LoadPressureCsv(const std::string& path);
 
+// A footprint by its file, as campaigns and `mcswift footprint` give it:
+// with pitch_m > 0 a pressure map (a .csv grid, any case of the extension,
+// or an image), each value times pressure_scale Pa; else a print.
+Footprint AnalyseFile(const std::string& path, const AnalysisOptions& options, double pitch_m = 0,
+                      double pressure_scale = 1);
+
 }  // namespace mcswift::footprints
