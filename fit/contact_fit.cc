@@ -1,7 +1,6 @@
 #include "fit/contact_fit.h"
 
 #include <ceres/ceres.h>
-#include <ceres/covariance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <memory>
 #include <set>
 
+#include "fit/covariance.h"
 #include "fit/enveloping.h"
 #include "fit/relaxation.h"
 #include "model/contact_patch.h"
@@ -59,8 +59,6 @@ struct LawFit {
   std::array<bool, N> identified{};
   Eigen::Matrix<double, int(N), int(N)> correlation = Eigen::Matrix<double, int(N), int(N)>::Constant(kNaN);
   double rms = kNaN;
-  bool converged = false;
-  std::string message;
 };
 
 // One law as its own least-squares problem: residuals in metres, unit
@@ -75,10 +73,7 @@ LawFit<N> SolveLaw(const std::vector<Functor>& residuals, const std::array<P, N>
   int n_free = 0;
   for (bool f : free) n_free += f;
   const int n = static_cast<int>(residuals.size());
-  if (n_free == 0 || n == 0) {
-    out.message = "nothing to fit";
-    return out;
-  }
+  if (n_free == 0 || n == 0) return out;
   ceres::Problem problem;
   double* x = out.value.data();
   problem.AddParameterBlock(x, int(N));
@@ -102,20 +97,13 @@ LawFit<N> SolveLaw(const std::vector<Functor>& residuals, const std::array<P, N>
   so.parameter_tolerance = 1e-14;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  out.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
-  out.message = summary.message;
   out.rms = std::sqrt(2 * summary.final_cost / n);
   if (n <= n_free) return out;  // a law through its points: no scatter to scale by
   const double s2 = 2 * summary.final_cost / (n - n_free);
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks{{x, x}};
-  if (!cov.Compute(blocks, &problem)) return out;
-  Eigen::Matrix<double, int(N), int(N), Eigen::RowMajor> c;
-  cov.GetCovarianceBlock(x, x, c.data());
-  c *= s2;
+  const std::vector<double> cv = BlockCovariance(problem, x, int(N));
+  if (cv.empty()) return out;
+  Eigen::Matrix<double, int(N), int(N), Eigen::RowMajor> c =
+      Eigen::Map<const Eigen::Matrix<double, int(N), int(N), Eigen::RowMajor>>(cv.data()) * s2;
   for (int i = 0; i < int(N); ++i)
     if (free[std::size_t(i)] && c(i, i) > 0) {
       out.std[std::size_t(i)] = std::sqrt(c(i, i));
@@ -139,10 +127,6 @@ void Store(const LawFit<N>& fit, const std::array<P, N>& params, const std::arra
     for (int j = 0; j < int(N); ++j)
       r.correlation(Eigen::Index(k), Eigen::Index(Idx(params[std::size_t(j)]))) = fit.correlation(i, j);
   }
-}
-
-bool Fixed(const FitOptions& o, P p) {
-  return std::find(o.fixed.begin(), o.fixed.end(), p) != o.fixed.end();
 }
 
 // Conditions of a print: load to 1 N and camber to 0.01 degree.
@@ -195,13 +179,13 @@ void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
   if (!length.empty()) {
     const bool two_loads = loads.size() >= 2;
     const std::array<P, 4> lp{P::q_a1, P::q_a2, P::q_ag1, P::q_ag2};
-    const std::array<bool, 4> lf{two_loads && !Fixed(o, P::q_a1), two_loads && !Fixed(o, P::q_a2),
-                                 sw.camber_contact_length && cambers.size() >= 2 && !Fixed(o, P::q_ag1),
-                                 sw.camber_contact_length && cambers.size() >= 3 && !Fixed(o, P::q_ag2)};
+    const std::array<bool, 4> lf{two_loads && !o.IsFixed(P::q_a1), two_loads && !o.IsFixed(P::q_a2),
+                                 sw.camber_contact_length && cambers.size() >= 2 && !o.IsFixed(P::q_ag1),
+                                 sw.camber_contact_length && cambers.size() >= 3 && !o.IsFixed(P::q_ag2)};
     const LawFit<4> a = SolveLaw<4>(length, lp, lf, r.value);
     Store(a, lp, lf, r);
     const std::array<P, 2> wp{P::q_b1, P::q_b2};
-    const std::array<bool, 2> wf{two_loads && !Fixed(o, P::q_b1), two_loads && !Fixed(o, P::q_b2)};
+    const std::array<bool, 2> wf{two_loads && !o.IsFixed(P::q_b1), two_loads && !o.IsFixed(P::q_b2)};
     const LawFit<2> b = SolveLaw<2>(width, wp, wf, r.value);
     Store(b, wp, wf, r);
     if (o.progress)

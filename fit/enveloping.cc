@@ -1,7 +1,6 @@
 #include "fit/enveloping.h"
 
 #include <ceres/ceres.h>
-#include <ceres/covariance.h>
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <limits>
 #include <map>
 
+#include "fit/covariance.h"
 #include "model/contact_patch.h"
 #include "model/tandem.h"
 
@@ -148,7 +148,7 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
   for (std::size_t i = 0; i < 4; ++i) {
     const model::ParamSpec& s = model::Spec(kTandem[i]);
     if (lo[i] == 0 && hi[i] == 0) lo[i] = s.lower, hi[i] = s.upper;
-    free[i] = std::find(o.fixed.begin(), o.fixed.end(), kTandem[i]) == o.fixed.end();
+    free[i] = !o.IsFixed(kTandem[i]);
     if (!free[i]) lo[i] = hi[i] = r.value[Idx(kTandem[i])];
   }
   auto& rep = r.enveloping;
@@ -160,10 +160,7 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
   std::vector<double> q(4);
   for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(r.value[Idx(kTandem[i])], lo[i], hi[i]);
   const auto t0 = std::chrono::steady_clock::now();
-  double fbest = 0;
-  if (es.algorithm == "none") {
-    fbest = GlobalCost(q, q, &g);
-  } else {
+  if (es.algorithm != "none") {
     nlopt::srand(es.seed);
     nlopt::opt opt(Algorithm(es.algorithm), 4);
     opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
@@ -171,17 +168,16 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
     opt.set_min_objective(GlobalCost, &g);
     opt.set_maxeval(es.max_evaluations);
     opt.set_ftol_rel(1e-10);
+    double best = 0;
     try {
-      opt.optimize(q, fbest);
+      opt.optimize(q, best);
     } catch (const std::exception& e) {
       rep.message = std::string("global search stopped: ") + e.what();  // q holds its best point
-      fbest = GlobalCost(q, q, &g);
     }
   }
   for (std::size_t i = 0; i < 4; ++i) rep.global_point[i] = q[i];
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.evaluations = g.evaluations;
-  rep.global_cost = fbest;
 
   // Polish: Ceres on every sample with the smooth max, twice (channel
   // weights re-estimated from the first), bounds = the search domain.
@@ -218,7 +214,6 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
     ceres::Solve(so, problem.get(), &summary);
     if (pass == 0) w = Reestimate(runs, qv, r.value, sw, w, es.tau);
   }
-  rep.polished_cost = summary.final_cost;
   if (rep.message.empty()) rep.message = summary.BriefReport();
   const int n_free = static_cast<int>(std::count(free.begin(), free.end(), true));
   for (std::size_t i = 0; i < 4; ++i) {
@@ -231,14 +226,8 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
     if (free[i] && (qv[i] - lo[i] < 1e-3 * span || hi[i] - qv[i] < 1e-3 * span)) rep.at_bound = true;
   }
   if (summary.IsSolutionUsable() && n_free > 0 && n_res > n_free) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> blocks{{qv, qv}};
-    if (cov.Compute(blocks, problem.get())) {
-      double c[16];
-      cov.GetCovarianceBlock(qv, qv, c);
+    const std::vector<double> c = BlockCovariance(*problem, qv, 4);
+    if (!c.empty()) {
       const double s2 = 2 * summary.final_cost / (n_res - n_free);
       for (std::size_t i = 0; i < 4; ++i) {
         const double v = c[i * 4 + i] * s2;

@@ -1,12 +1,12 @@
 #include "fit/relaxation.h"
 
 #include <ceres/ceres.h>
-#include <ceres/covariance.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "fit/covariance.h"
 #include "model/relaxation.h"
 
 namespace mcswift::fit {
@@ -68,14 +68,8 @@ RunFit FitRun(const RelaxationRun& run) {
   ceres::Solve(so, &problem, &summary);
   out.fy_ss = q[0], out.fy_nl = q[1], out.x0 = q[2], out.sigma = q[3];
   out.rms = std::sqrt(2 * summary.final_cost / static_cast<double>(n));
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks{{q, q}};
-  if (summary.IsSolutionUsable() && cov.Compute(blocks, &problem)) {
-    double c[16];
-    cov.GetCovarianceBlock(q, q, c);
+  const std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, q, 4) : std::vector<double>{};
+  if (!c.empty()) {
     const double s2 = 2 * summary.final_cost / static_cast<double>(n - 4);
     for (int i = 0; i < 4; ++i) out.std[i] = c[i * 5] > 0 ? std::sqrt(c[i * 5] * s2) : kNaN;
   }
@@ -159,14 +153,8 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   const double chi2 = 2 * summary.final_cost;
   out.bic = chi2 + k * std::log(static_cast<double>(n));
   out.usable = summary.IsSolutionUsable();
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks{{out.q, out.q}};
-  if (out.usable && cov.Compute(blocks, &problem)) {
-    double c[9];
-    cov.GetCovarianceBlock(out.q, out.q, c);
+  const std::vector<double> c = out.usable ? BlockCovariance(problem, out.q, 3) : std::vector<double>{};
+  if (!c.empty()) {
     // The runs' own standard deviations set the scale unless the law misses
     // them by more (chi^2 per degree of freedom above one).
     const double s2 = std::max(1.0, chi2 / (n - k));

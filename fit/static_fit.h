@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <optional>
@@ -44,6 +45,8 @@ struct FitOptions {
   std::function<void(const std::string&)> progress;  // one line per step, may be empty
   bool verbose = false;  // also report every solver iteration through `progress`
   EnvelopingSearch enveloping;
+
+  bool IsFixed(model::P p) const { return std::find(fixed.begin(), fixed.end(), p) != fixed.end(); }
 };
 
 struct ChannelScore {
@@ -108,7 +111,6 @@ struct FitResult {
     bool fitted = false;
     std::string algorithm;
     int evaluations = 0;
-    double global_cost = 0, polished_cost = 0;  // sums of squared weighted residuals
     double seconds = 0;                          // global stage
     std::array<double, 4> global_point{};        // where the global stage ended
     bool at_bound = false;  // a tandem parameter ended on the search domain's edge
