@@ -34,17 +34,24 @@ footprints::Footprint AnalyseFootprint(const data::Experiment& ex) {
   }
 }
 
+// Travel channels must increase: the tyre rolls once over the rig.
+const std::vector<double>& IncreasingX(const data::Experiment& ex, const std::string& what) {
+  const data::ChannelTable& ch = ex.channels;
+  const auto& x = ch.Get("x");
+  for (std::size_t i = 1; i < x.size(); ++i)
+    if (!(x[i] > x[i - 1]))
+      data::Fail(ch.file, ch.lines[i], "x", std::to_string(x[i]),
+                 "the " + what + " must increase monotonically (experiment '" + ex.id + "')");
+  return x;
+}
+
 // A step or cleat run: x must increase (the tyre rolls over the obstacle
 // once); the level before the obstacle comes from the run's first 5 cm.
 EnvelopeRun EnvelopeRunOf(const data::Experiment& ex) {
   const data::ChannelTable& ch = ex.channels;
-  const auto& x = ch.Get("x");
+  const auto& x = IncreasingX(ex, "axle travel");
   const auto& z = ch.Get("axle_height");
   const auto& fz = ch.Get("fz");
-  for (std::size_t i = 1; i < x.size(); ++i)
-    if (!(x[i] > x[i - 1]))
-      data::Fail(ch.file, ch.lines[i], "x", std::to_string(x[i]),
-                 "the axle travel must increase monotonically (experiment '" + ex.id + "')");
   EnvelopeRun run;
   run.fixed_axle = ex.type == data::ExperimentType::cleat_fixed_axle;
   run.road = run.fixed_axle ? model::Road::Cleat(ex.Get("height"), ex.Get("length"))
@@ -120,11 +127,7 @@ Measurements FromCampaign(const data::Campaign& campaign) {
     } else if (ex.type == data::ExperimentType::step || ex.type == data::ExperimentType::cleat_fixed_axle) {
       e.envelope_runs.push_back(EnvelopeRunOf(ex));
     } else if (ex.type == data::ExperimentType::relaxation) {
-      const auto& x = ch.Get("x");
-      for (std::size_t i = 1; i < x.size(); ++i)
-        if (!(x[i] > x[i - 1]))
-          data::Fail(ch.file, ch.lines[i], "x", std::to_string(x[i]),
-                     "the travelled distance must increase monotonically (experiment '" + ex.id + "')");
+      const auto& x = IncreasingX(ex, "travelled distance");
       e.relaxation_runs.push_back(
           {ex.Get("load"), e.camber, x, ch.Get("fy"), ch.Has("fz") ? ch.Get("fz") : std::vector<double>{}});
     } else if (ex.type == data::ExperimentType::footprint) {

@@ -239,16 +239,10 @@ void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
       s.note = s.note.empty() ? msg : s.note + "; " + msg;
     }
     const double sigma_law = model::RelaxationLength(p, sw, run->fz, run->camber, fz0);
-    std::vector<double> res, meas;
-    for (std::size_t i = 0; i < run->x.size(); ++i) {
+    std::vector<double> res;
+    for (std::size_t i = 0; i < run->x.size(); ++i)
       res.push_back(model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, sigma_law, run->x[i]) - run->fy[i]);
-      meas.push_back(run->fy[i]);
-    }
-    double ss = 0;
-    for (double v : res) ss += v * v;
-    const double lo = *std::min_element(meas.begin(), meas.end()), hi = *std::max_element(meas.begin(), meas.end());
-    ChannelScore c{"fy", static_cast<int>(res.size()), std::sqrt(ss / static_cast<double>(res.size())), kNaN};
-    c.nrmse = hi > lo ? c.rms / (hi - lo) : kNaN;
+    const ChannelScore c = MakeChannel("fy", res, run->fy);
     s.channels = {c};
     s.rms = c.rms;
     s.rms_unit = "N";

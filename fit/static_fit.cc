@@ -150,16 +150,6 @@ double Range(const std::vector<double>& v) {
   return *hi - *lo;
 }
 
-ChannelScore MakeChannel(const std::string& name, const std::vector<double>& residual,
-                         const std::vector<double>& measured) {
-  ChannelScore c;
-  c.channel = name;
-  c.n = static_cast<int>(residual.size());
-  c.rms = Rms(residual);
-  const double range = Range(measured);
-  c.nrmse = range > 0 ? c.rms / range : kNaN;
-  return c;
-}
 
 }  // namespace
 
@@ -275,6 +265,17 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
     out.push_back(s);
   }
   return out;
+}
+
+ChannelScore MakeChannel(const std::string& name, const std::vector<double>& residual,
+                         const std::vector<double>& measured) {
+  ChannelScore c;
+  c.channel = name;
+  c.n = static_cast<int>(residual.size());
+  c.rms = Rms(residual);
+  const double range = Range(measured);
+  c.nrmse = range > 0 ? c.rms / range : kNaN;
+  return c;
 }
 
 void Rescore(const Measurements& m, FitResult& r) {

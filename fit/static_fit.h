@@ -125,6 +125,11 @@ struct FitResult {
 
 FitResult FitStatic(const Measurements& m, const FitOptions& options);
 
+// A channel's score from its residuals (model - measured) and measured
+// values: rms, and nrmse = rms / range of the measured channel.
+ChannelScore MakeChannel(const std::string& name, const std::vector<double>& residual,
+                         const std::vector<double>& measured);
+
 // Scores every experiment again with r's parameters, keeping the estimates
 // and notes earlier fits attached, and recomputes r.nrmse.
 void Rescore(const Measurements& m, FitResult& r);
