@@ -34,13 +34,6 @@ constexpr std::array<ChannelSpec, 15> kChannels{{
     {"slip_angle", Dimension::angle, -90.0 * kDeg, 90.0 * kDeg},
 }};
 
-std::string Trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
 std::vector<std::string> SplitComma(const std::string& line) {
   std::vector<std::string> out;
   std::stringstream ss(line);

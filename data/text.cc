@@ -18,6 +18,13 @@ std::string Lower(std::string s) {
   return s;
 }
 
+std::string Trim(std::string_view s, std::string_view blanks) {
+  const auto b = s.find_first_not_of(blanks);
+  if (b == std::string_view::npos) return "";
+  const auto e = s.find_last_not_of(blanks);
+  return std::string(s.substr(b, e - b + 1));
+}
+
 std::string ReadFileText(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, 0, "", "", "cannot open " + what);

@@ -2,11 +2,15 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 namespace mcswift::data {
 
 std::string Upper(std::string s);
 std::string Lower(std::string s);
+
+// s without the given blanks at either end.
+std::string Trim(std::string_view s, std::string_view blanks = " \t\r");
 
 // The whole file as bytes; throws InputError "FILE: cannot open <what>".
 std::string ReadFileText(const std::string& path, const std::string& what);

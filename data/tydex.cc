@@ -53,12 +53,7 @@ constexpr std::string_view kMissing = "NOTAVAIL";
 // Blanks are what the >> of Tokens() skips, so that a line that trims to
 // something always has a token.
 constexpr const char* kBlanks = " \t\r\n\v\f";
-std::string Trim(std::string_view s) {
-  const auto b = s.find_first_not_of(kBlanks);
-  if (b == std::string_view::npos) return "";
-  const auto e = s.find_last_not_of(kBlanks);
-  return std::string(s.substr(b, e - b + 1));
-}
+std::string TrimBlanks(std::string_view s) { return data::Trim(s, kBlanks); }
 std::vector<std::string> Tokens(const std::string& line) {
   std::vector<std::string> out;
   std::istringstream in(line);
@@ -73,7 +68,7 @@ std::string Join(const std::vector<std::string>& t, std::size_t b, std::size_t e
 }
 std::string Field(const std::string& line, std::size_t b, std::size_t e) {
   if (b >= line.size()) return "";
-  return Trim(std::string_view(line).substr(b, e - b));
+  return TrimBlanks(std::string_view(line).substr(b, e - b));
 }
 
 struct ChannelLine {
@@ -186,9 +181,9 @@ TydexData ParseTydex(const std::string& text, const std::string& path, const Rea
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string trimmed = Trim(line);
+    const std::string trimmed = TrimBlanks(line);
     if (trimmed.rfind("**", 0) == 0) {
-      const std::string name = Upper(Trim(trimmed.substr(2)));
+      const std::string name = Upper(TrimBlanks(trimmed.substr(2)));
       if (name == "HEADER") block = Block::header;
       else if (name == "COMMENTS") block = Block::comments;
       else if (name == "CONSTANTS") block = Block::constants;
