@@ -159,6 +159,12 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
   const model::Switches sw = model::Switches::From(ext);
   const model::TireParams<double> p = model::Unpack(x.data());
   std::vector<ExperimentScore> out;
+  std::vector<double> all_a, all_b;  // every print's a and b: the ranges of the footprint channels
+  for (const ExperimentData& e : m.experiments)
+    for (const FootprintSample& f : e.footprint_samples) {
+      all_a.push_back(f.print.a_m);
+      all_b.push_back(f.print.b_m);
+    }
   for (const ExperimentData& e : m.experiments) {
     ExperimentScore s;
     s.id = e.id;
@@ -238,20 +244,12 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
     }
     if (!e.footprint_samples.empty()) {
       // nrmse against the campaign's range of a and b (one print has none).
-      std::vector<double> ra, rb, ma, mb;
+      std::vector<double> ra, rb;
       for (const FootprintSample& f : e.footprint_samples) {
         ra.push_back(model::ContactHalfLength(p, sw, f.fz, f.camber) - f.print.a_m);
         rb.push_back(model::ContactHalfWidth(p, f.fz) - f.print.b_m);
       }
-      for (const ExperimentData& o : m.experiments)
-        for (const FootprintSample& f : o.footprint_samples) {
-          ma.push_back(f.print.a_m);
-          mb.push_back(f.print.b_m);
-        }
-      ChannelScore a = MakeChannel("a", ra, ma), b = MakeChannel("b", rb, mb);
-      a.nrmse = Range(ma) > 0 ? a.rms / Range(ma) : kNaN;
-      b.nrmse = Range(mb) > 0 ? b.rms / Range(mb) : kNaN;
-      s.channels = {a, b};
+      s.channels = {MakeChannel("a", ra, all_a), MakeChannel("b", rb, all_b)};
       ra.insert(ra.end(), rb.begin(), rb.end());
       s.rms = Rms(ra);
       s.rms_unit = "m";
