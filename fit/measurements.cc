@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "data/error.h"
+#include "data/tir.h"
 
 namespace mcswift::fit {
 
@@ -80,6 +81,13 @@ Measurements FromCampaign(const data::Campaign& campaign) {
   m.nominal_load = campaign.tire.nominal_load;
   m.unloaded_radius = campaign.tire.unloaded_radius;
   m.width = campaign.tire.width;
+  if (!campaign.tire.base_property_file.empty()) {
+    const data::TirFile tir = data::TirFile::Read(campaign.tire.base_property_file);
+    const auto pky1 = tir.Si("LATERAL_COEFFICIENTS", "PKY1"), pky2 = tir.Si("LATERAL_COEFFICIENTS", "PKY2");
+    const auto fz0 = tir.Si("VERTICAL", "FNOMIN");
+    if (pky1 && pky2 && fz0 && *pky2 != 0 && *fz0 > 0)
+      m.cornering = model::CorneringStiffnessLaw{*pky1, *pky2, tir.Si("LATERAL_COEFFICIENTS", "PKY4").value_or(2.0), *fz0};
+  }
   for (const data::Experiment& ex : campaign.experiments) {
     ExperimentData e;
     e.id = ex.id;

@@ -9,6 +9,7 @@
 
 #include "data/campaign.h"
 #include "footprints/footprint.h"
+#include "model/relaxation.h"
 #include "model/static_contact.h"
 #include "model/tandem.h"
 
@@ -102,6 +103,9 @@ struct Measurements {
   std::optional<double> unloaded_radius;  // m
   std::optional<double> width;            // m
   std::vector<ExperimentData> experiments;
+  // C_Falpha(Fz) from the base property file's PKY1, PKY2, PKY4, FNOMIN,
+  // for the physical relaxation-length law; absent without a base file.
+  std::optional<model::CorneringStiffnessLaw> cornering;
   int num_positions = 1;               // distinct circumferential positions
   std::vector<double> position_values;  // the recorded value of each index
 };

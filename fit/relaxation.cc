@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "fit/covariance.h"
 #include "model/relaxation.h"
@@ -163,6 +165,73 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   return out;
 }
 
+// The physical law sigma_y = C_Falpha(Fz)/c_ch(g): with the base property
+// file's C_Falpha nothing is free (k = 0); without one, PKY1 and PKY2 are
+// fitted (k = 2) and only the camber dependence through c_ch sets it apart
+// from the PTY1/PTY2 law.
+struct PhysicalLawResidual {
+  double fz, c_ch, sigma, sigma_std, fz0, pky4;  // c_ch: lateral stiffness at the run's load and camber
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    r[0] = (model::CorneringStiffness(q[0], q[1], pky4, fz, fz0) / T(c_ch) - T(sigma)) / T(sigma_std);
+    return true;
+  }
+};
+
+struct PhysicalLawFit {
+  double pky1 = kNaN, pky2 = kNaN, bic = kNaN;
+  bool fitted = false;  // PKY1, PKY2 fitted (no base property file)
+};
+
+PhysicalLawFit FitPhysicalLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs,
+                              const model::ParamVector& x, const model::Switches& sw,
+                              const std::optional<model::CorneringStiffnessLaw>& known, double fz0) {
+  PhysicalLawFit out;
+  const model::TireParams<double> p = model::Unpack(x.data());
+  const model::CorneringStiffnessLaw law = known.value_or(model::CorneringStiffnessLaw{0, 2, 2, fz0});
+  std::vector<PhysicalLawResidual> rs;
+  std::vector<double> k_guess;
+  for (const auto& [run, fit] : runs) {
+    if (!fit.identifiable) continue;
+    const double delta = model::TravelForLoad(p, sw, model::LoadCase::Z, run->camber, run->fz);
+    const double c_ch = model::LateralStiffness(p, run->camber, delta);
+    rs.push_back({run->fz, c_ch, fit.sigma, fit.std[3], law.fz0, law.pky4});
+    k_guess.push_back(fit.sigma * c_ch / model::CorneringStiffness(1.0, law.pky2, law.pky4, run->fz, law.fz0));
+  }
+  const int n = static_cast<int>(rs.size());
+  out.fitted = !known;
+  const int k = out.fitted ? 2 : 0;
+  if (n <= k) return out;
+  double q[2] = {law.pky1, law.pky2};
+  if (out.fitted) {
+    std::nth_element(k_guess.begin(), k_guess.begin() + n / 2, k_guess.end());
+    q[0] = k_guess[n / 2];
+    ceres::Problem problem;
+    for (const PhysicalLawResidual& r : rs)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PhysicalLawResidual, 1, 2>(new PhysicalLawResidual(r)),
+                               nullptr, q);
+    problem.SetParameterLowerBound(q, 0, 1e-3);
+    problem.SetParameterUpperBound(q, 0, 1e3);
+    problem.SetParameterLowerBound(q, 1, 0.05);
+    problem.SetParameterUpperBound(q, 1, 100);
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = 200;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    if (!summary.IsSolutionUsable()) return out;
+  }
+  double chi2 = 0;
+  for (const PhysicalLawResidual& r : rs) {
+    double e;
+    r(q, &e);
+    chi2 += e * e;
+  }
+  out.pky1 = q[0], out.pky2 = q[1];
+  out.bic = chi2 + k * std::log(static_cast<double>(n));
+  return out;
+}
+
 }  // namespace
 
 void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
@@ -182,6 +251,7 @@ void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
     if (!m.experiments[index[k]].holdout) fitted.push_back(fits[k]);
   const LawFit base = FitLaw(fitted, r.value, false, fz0);
   const LawFit cam = FitLaw(fitted, r.value, true, fz0);
+  const PhysicalLawFit phys = FitPhysicalLaw(fitted, r.value, sw, m.cornering, fz0);
   auto& rep = r.relaxation;
   rep.runs = static_cast<int>(fits.size());
   rep.usable = static_cast<int>(std::count_if(fitted.begin(), fitted.end(), [](const auto& f) {
@@ -189,7 +259,15 @@ void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
   }));
   rep.bic_baseline = base.bic;
   rep.bic_camber = cam.bic;
-  rep.preferred = std::isfinite(cam.bic) && std::isfinite(base.bic) ? (cam.bic < base.bic ? "camber_relaxation" : "baseline") : "";
+  rep.bic_physical = phys.bic;
+  rep.physical_pky1 = phys.pky1;
+  rep.physical_pky2 = phys.pky2;
+  rep.physical_source = phys.fitted ? "PKY1, PKY2 fitted" : "base property file";
+  rep.preferred.clear();
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [name, bic] : {std::pair<const char*, double>{"baseline", base.bic}, {"camber_relaxation", cam.bic},
+                                  {"physical", phys.bic}})
+    if (std::isfinite(bic) && bic < best) best = bic, rep.preferred = name;
   const LawFit& chosen = sw.camber_relaxation ? cam : base;
   const P law[3] = {P::PTY1, P::PTY2, P::p_tyg};
   for (int i = 0; i < (sw.camber_relaxation ? 3 : 2); ++i) {
@@ -202,7 +280,7 @@ void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
   if (o.progress)
     o.progress("fitted " + std::to_string(rep.usable) + " of " + std::to_string(rep.runs) +
                " relaxation runs; BIC baseline law " + std::to_string(base.bic) + ", camber_relaxation " +
-               std::to_string(cam.bic));
+               std::to_string(cam.bic) + ", physical C_Falpha/c_ch " + std::to_string(phys.bic));
 
   // Per-run estimates, the cross-check with the static model, and the score
   // of the law: each run with its own Fy_ss, Fy_nl, x0 and the law's sigma_y.

@@ -118,8 +118,11 @@ struct FitResult {
   } enveloping;
   struct Relaxation {
     int runs = 0, usable = 0;          // runs, and runs whose sigma_y is identifiable
-    double bic_baseline = 0, bic_camber = 0;  // BIC of the two laws on the per-run lengths
-    std::string preferred;             // "baseline" or "camber_relaxation"
+    double bic_baseline = 0, bic_camber = 0;  // BIC of the PTY1/PTY2 and camber_relaxation laws
+    double bic_physical = 0;           // BIC of sigma_y = C_Falpha/c_ch(g)
+    double physical_pky1 = 0, physical_pky2 = 0;  // its C_Falpha coefficients
+    std::string physical_source;       // "base property file" or "PKY1, PKY2 fitted"
+    std::string preferred;             // "baseline", "camber_relaxation" or "physical" (least BIC)
   } relaxation;
 };
 

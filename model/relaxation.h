@@ -28,6 +28,31 @@ T RelaxationLength(const TireParams<T>& p, const Switches& sw, double fz, double
   return s * (T(1) + p.p_tyg * T(std::abs(camber)));
 }
 
+// The physical law (MODEL.md section 7, seed eq. 6.1): sigma_y =
+// C_Falpha(Fz)/c_ch(g), the cornering stiffness over the tyre's lateral
+// stiffness. With the carcass cambered, c_ch = c_y cos^2 g + c_r(delta) sin^2 g,
+// c_r the tangent radial stiffness at the deflection of the load.
+// C_Falpha is the Magic Formula's K_ya0 = |PKY1| Fz0 sin(PKY4 atan(Fz/(PKY2 Fz0)))
+// (PKY4 = 2 in MF 5.2 files).
+struct CorneringStiffnessLaw {
+  double pky1 = 0, pky2 = 0, pky4 = 2, fz0 = 0;
+};
+
+template <class T>
+T CorneringStiffness(const T& pky1, const T& pky2, double pky4, double fz, double fz0) {
+  using std::abs;
+  using std::atan;
+  using std::sin;
+  return abs(pky1) * T(fz0) * sin(T(pky4) * atan(T(fz) / (pky2 * T(fz0))));
+}
+
+template <class T>
+T LateralStiffness(const TireParams<T>& p, double camber, const T& delta) {
+  const double c = std::cos(camber), s = std::sin(camber);
+  const T c_r = p.c_z0 + T(2) * p.c_z1 * delta;
+  return p.c_y * T(c * c) + c_r * T(s * s);
+}
+
 // Fixed axle height during relaxation (MODEL.md section 7): the tyre was
 // loaded to fz0 in case Z (axle travel delta), then rolls; the contact point
 // moves across until the carcass carries the lateral force fy. Returns the

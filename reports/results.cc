@@ -208,6 +208,10 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
                        {"usable", r.relaxation.usable},
                        {"bic_baseline_law", NumOrNull(r.relaxation.bic_baseline)},
                        {"bic_camber_relaxation_law", NumOrNull(r.relaxation.bic_camber)},
+                       {"bic_physical_law", NumOrNull(r.relaxation.bic_physical)},
+                       {"physical_law", {{"source", r.relaxation.physical_source},
+                                         {"PKY1", NumOrNull(r.relaxation.physical_pky1)},
+                                         {"PKY2", NumOrNull(r.relaxation.physical_pky2)}}},
                        {"preferred", r.relaxation.preferred}};
   return j.dump(2) + "\n";
 }
@@ -330,7 +334,8 @@ std::string Summary(const fit::FitResult& r, const RunInfo& info) {
   if (r.relaxation.runs > 0)
     o << "relaxation: " << r.relaxation.usable << " of " << r.relaxation.runs << " runs with an identifiable sigma_y; BIC "
       << Fixed(r.relaxation.bic_baseline, 1) << " (PTY1/PTY2 law) vs " << Fixed(r.relaxation.bic_camber, 1)
-      << " (camber_relaxation): " << (r.relaxation.preferred.empty() ? "no comparison" : r.relaxation.preferred + " preferred")
+      << " (camber_relaxation) vs " << Fixed(r.relaxation.bic_physical, 1) << " (C_Falpha/c_ch, "
+      << r.relaxation.physical_source << "): " << (r.relaxation.preferred.empty() ? "no comparison" : r.relaxation.preferred + " preferred")
       << "\n";
   const fit::Repeatability& rep = r.footprint_repeatability;
   if (rep.conditions > 0)

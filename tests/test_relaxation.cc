@@ -60,9 +60,15 @@ TEST(Relaxation, SynthRunsAndLawsRecovered) {
 }
 
 // Writes relaxation runs with given lengths (no law behind them).
-std::string WriteRuns(const std::vector<std::array<double, 3>>& runs, double travel, const std::string& name) {
+std::string WriteRuns(const std::vector<std::array<double, 3>>& runs, double travel, const std::string& name,
+                      const std::string& base_tir = "") {
   const auto dir = testing::ScratchDir(name);
-  std::string y = "tire:\n  name: t\n  unloaded_radius: 0.299 m\n  nominal_load: 1300 N\nexperiments:\n";
+  std::string y = "tire:\n  name: t\n  unloaded_radius: 0.299 m\n  nominal_load: 1300 N\n";
+  if (!base_tir.empty()) {
+    testing::WriteFile(dir / "base.tir", base_tir);
+    y += "  base_property_file: base.tir\n";
+  }
+  y += "experiments:\n";
   std::mt19937 rng(5);
   std::normal_distribution<double> g(0, 3.0);
   int k = 0;
@@ -100,6 +106,45 @@ TEST(Relaxation, SeedTableIsRecoveredAndCamberLawPreferred) {
   EXPECT_LT(r.relaxation.bic_camber, r.relaxation.bic_baseline - 6);  // "strong" evidence
   EXPECT_TRUE(r.identified[Idx(P::p_tyg)]);
   EXPECT_GT(r.value[Idx(P::p_tyg)], 3 * r.std[Idx(P::p_tyg)]);
+  // The physical law C_Falpha/c_ch shortens sigma_y with camber when the
+  // radial stiffness exceeds the axial one: the seed's lengths grow, so it
+  // loses (the seed's own observation, section 6.4).
+  EXPECT_EQ(r.relaxation.physical_source, "PKY1, PKY2 fitted");
+  EXPECT_GT(r.relaxation.bic_physical, r.relaxation.bic_camber + 6);
+}
+
+// Lengths planted from sigma_y = C_Falpha(Fz)/c_ch(g) with the MF cornering
+// stiffness of a base property file and this tyre's default carcass: with the
+// file the law has nothing free and is preferred; without it PKY1 and PKY2 are
+// recovered from the lengths.
+TEST(Relaxation, PhysicalLawPlantedIsPreferred) {
+  const model::CorneringStiffnessLaw law{-14.0, 1.6, 2.0, 1300.0};
+  model::ParamVector x = model::DefaultParams();
+  x[Idx(P::R0)] = 0.299;
+  const model::TireParams<double> p = model::Unpack(x.data());
+  const model::Switches sw = model::Switches::From(model::ExtensionSet::All());
+  std::vector<std::array<double, 3>> runs;
+  for (double camber : {5.0, 15.0, 30.0})
+    for (double fz : {700.0, 1300.0, 2000.0}) {
+      const double delta = model::TravelForLoad(p, sw, model::LoadCase::Z, camber * kDeg, fz);
+      runs.push_back({fz, camber,
+                      model::CorneringStiffness(law.pky1, law.pky2, law.pky4, fz, law.fz0) /
+                          model::LateralStiffness(p, camber * kDeg, delta)});
+    }
+  const std::string tir = "[VERTICAL]\nFNOMIN = 1300\n[LATERAL_COEFFICIENTS]\nPKY1 = -14\nPKY2 = 1.6\n";
+  for (const bool with_file : {true, false}) {
+    const Measurements m =
+        FromCampaign(data::LoadCampaign(WriteRuns(runs, 1.2, with_file ? "phys_tir" : "phys", with_file ? tir : ""), {}));
+    ASSERT_EQ(m.cornering.has_value(), with_file);
+    const FitResult r = FitCampaign(m, FitOptions{});
+    EXPECT_EQ(r.relaxation.usable, 9);
+    EXPECT_EQ(r.relaxation.preferred, "physical") << with_file;
+    EXPECT_LT(r.relaxation.bic_physical, std::min(r.relaxation.bic_baseline, r.relaxation.bic_camber) - 6);
+    if (!with_file) {
+      EXPECT_NEAR(r.relaxation.physical_pky1, 14.0, 0.03 * 14.0);
+      EXPECT_NEAR(r.relaxation.physical_pky2, 1.6, 0.05 * 1.6);
+    }
+  }
 }
 
 TEST(Relaxation, ShortRunIsNotIdentifiable) {
