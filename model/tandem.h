@@ -62,12 +62,23 @@ T CamHeight(const Tandem<T>& t, const Road& road, const T& X, double tau = 0.0) 
   const std::size_t n = road.start.size();
   // Value of the cam over segment i (of n + 1, the first from -infinity at
   // height 0); false when the segment lies beyond the cam.
-  const auto over = [&](std::size_t i, T* v) {
+  // With `floor`, a segment whose value cannot exceed *floor is skipped
+  // before the pow: for 1 <= c_e <= m (m = 2, 4, 8) and u = |x|/a_e < 1,
+  // (1 - u^c)^(1/c) <= 1 - u^c/c (concave in u^c) <= 1 - u^m/c, a bound in
+  // multiplications only. It prunes; it never changes the exact max.
+  const auto over = [&](std::size_t i, T* v, const T* floor) {
     T x_star(0);  // the segment's point closest to the cam's centre
     if (i > 0 && T(road.start[i - 1]) - X > T(0)) x_star = T(road.start[i - 1]) - X;
     else if (i < n && T(road.start[i]) - X < T(0)) x_star = T(road.start[i]) - X;
     if (!(abs(x_star) < t.a_e)) return false;
-    *v = T(i == 0 ? 0.0 : road.height[i - 1]) + CamProfile(t, x_star);
+    const T h(i == 0 ? 0.0 : road.height[i - 1]);
+    if (floor && t.c_e >= T(1) && t.c_e <= T(8)) {
+      const T u = abs(x_star) / t.a_e;
+      T um = u * u;
+      for (double m = 2; m < 8 && t.c_e > T(m); m *= 2) um *= um;
+      if (!(h + t.b_e * (T(1) - um / t.c_e) > *floor)) return false;
+    }
+    *v = h + CamProfile(t, x_star);
     return true;
   };
   // The segment under the centre gives its height + b_e; a segment no higher
@@ -80,7 +91,7 @@ T CamHeight(const Tandem<T>& t, const Road& road, const T& X, double tau = 0.0) 
   for (std::size_t i = 0; i <= n; ++i) {
     if (i == centre) continue;
     if (!(tau > 0) && (i == 0 ? 0.0 : road.height[i - 1]) <= h_centre) continue;
-    if (over(i, &v)) {
+    if (over(i, &v, tau > 0 ? nullptr : &best)) {
       ++count;
       if (v > best) best = v;
     }
@@ -88,7 +99,7 @@ T CamHeight(const Tandem<T>& t, const Road& road, const T& X, double tau = 0.0) 
   if (!(tau > 0) || count < 2) return best;
   T sum(0);
   for (std::size_t i = 0; i <= n; ++i)
-    if (over(i, &v)) sum += exp((v - best) / tau);
+    if (over(i, &v, nullptr)) sum += exp((v - best) / tau);
   return best + tau * log(sum);
 }
 

@@ -4,7 +4,9 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "model/params.h"
 #include "model/tandem.h"
@@ -50,6 +52,32 @@ TEST(Tandem, ExactCamHeightOverAStep) {
   EXPECT_NEAR(CamHeight(t, cleat, -0.1), CamHeight(t, Road::Step(0.01), -0.1), 1e-15);
   EXPECT_NEAR(CamHeight(t, cleat, 0.0125), 0.01 + t.b_e, 1e-15);
   EXPECT_NEAR(CamHeight(t, cleat, 0.2), std::max(t.b_e, 0.01 + CamProfile(t, -(0.2 - 0.025))), 1e-15);
+}
+
+// The exact max prunes segments by a bound before the pow; against a plain
+// max over every segment's closest point, on random roads and cams (c_e on
+// both sides of the bound's range), it must give the same number.
+TEST(Tandem, PrunedExactMaxEqualsThePlainOne) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Tandem<double> t{0.2 + 0.4 * u(rng), 0.1 + 0.3 * u(rng), 0.6 + 9.0 * u(rng), 0.1};
+    Road road;
+    double x = -0.3;
+    for (int k = 0; k < 6; ++k) {
+      road.start.push_back(x += 0.1 * u(rng));
+      road.height.push_back(0.04 * (u(rng) - 0.3));
+    }
+    for (double X = -0.6; X <= 0.6; X += 0.01) {
+      double plain = -1e9;
+      for (std::size_t i = 0; i <= road.start.size(); ++i) {
+        const double lo = i == 0 ? -1e9 : road.start[i - 1], hi = i == road.start.size() ? 1e9 : road.start[i];
+        const double xs = std::clamp(X, lo, hi) - X;
+        if (std::abs(xs) < t.a_e) plain = std::max(plain, (i == 0 ? 0.0 : road.height[i - 1]) + CamProfile(t, xs));
+      }
+      ASSERT_EQ(CamHeight(t, road, X), plain) << trial << " " << X << " c_e " << t.c_e;
+    }
+  }
 }
 
 TEST(Tandem, SmoothMaxBoundsTheExactOne) {
