@@ -320,7 +320,7 @@ void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
     std::vector<double> res;
     for (std::size_t i = 0; i < run->x.size(); ++i)
       res.push_back(model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, sigma_law, run->x[i]) - run->fy[i]);
-    const ChannelScore c = MakeChannel("fy", res, run->fy);
+    const ChannelScore c = MakeChannel("fy", res, run->fy, run->x, "x");
     s.channels = {c};
     s.rms = c.rms;
     s.rms_unit = "N";

@@ -178,7 +178,7 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
       continue;
     }
     if (e.holdout) s.note = "held out: scored, never fitted";
-    std::vector<double> rz, ry, rmx, mz, my, mmx, forces;
+    std::vector<double> rz, ry, rmx, mz, my, mmx, forces, ax, axmx;
     for (const StaticSample& ss : e.static_samples) {
       const double k = ss.position < static_cast<int>(position_factors.size())
                            ? position_factors[static_cast<std::size_t>(ss.position)]
@@ -188,15 +188,18 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
       ry.push_back(y.fy - ss.fy);
       mz.push_back(ss.fz);
       my.push_back(ss.fy);
+      ax.push_back(ss.axle_height_or_deflection);
       if (ss.has_mx) {
         rmx.push_back(y.mx - ss.mx);
         mmx.push_back(ss.mx);
+        axmx.push_back(ss.axle_height_or_deflection);
       }
     }
     if (!e.static_samples.empty()) {
-      s.channels.push_back(MakeChannel("fz", rz, mz));
-      s.channels.push_back(MakeChannel("fy", ry, my));
-      if (!rmx.empty()) s.channels.push_back(MakeChannel("mx", rmx, mmx));
+      const std::string an = e.static_samples[0].from_axle_height ? "axle_height" : "deflection";
+      s.channels.push_back(MakeChannel("fz", rz, mz, ax, an));
+      s.channels.push_back(MakeChannel("fy", ry, my, ax, an));
+      if (!rmx.empty()) s.channels.push_back(MakeChannel("mx", rmx, mmx, axmx, an));
       forces = rz;
       forces.insert(forces.end(), ry.begin(), ry.end());
       s.rms = Rms(forces);
@@ -204,12 +207,13 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
       s.n = static_cast<int>(e.static_samples.size());
     }
     if (!e.rolling_samples.empty()) {
-      std::vector<double> r, meas;
+      std::vector<double> r, meas, load;
       for (const RollingSample& rs : e.rolling_samples) {
         r.push_back(Predict(p, sw, rs, m.nominal_load) - rs.re);
         meas.push_back(rs.re);
+        load.push_back(rs.fz);
       }
-      s.channels.push_back(MakeChannel("re", r, meas));
+      s.channels.push_back(MakeChannel("re", r, meas, load, "fz"));
       s.rms = Rms(r);
       s.rms_unit = "m";
       s.n = static_cast<int>(e.rolling_samples.size());
@@ -217,8 +221,9 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
     for (const EnvelopeRun& run : e.envelope_runs) {
       const model::Tandem<double> t =
           model::MakeTandem(p, model::ContactHalfLength(p, sw, run.fz0, run.camber));
-      std::vector<double> r1, m1, r2, m2, r3, m3;
+      std::vector<double> r1, m1, r2, m2, r3, m3, xs;
       for (const EnvelopeSample& es : run.samples) {
+        xs.push_back(es.x);
         if (run.fixed_axle) {
           const model::CleatForces<double> f = model::CleatResponse(p, t, run.road, es.x, run.fz0);
           r1.push_back(f.fz - es.fz);
@@ -230,13 +235,13 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
         }
       }
       if (run.fixed_axle) {
-        s.channels.push_back(MakeChannel("fz", r1, m1));
-        if (run.has_fx) s.channels.push_back(MakeChannel("fx", r2, m2));
+        s.channels.push_back(MakeChannel("fz", r1, m1, xs, "x"));
+        if (run.has_fx) s.channels.push_back(MakeChannel("fx", r2, m2, xs, "x"));
         r1.insert(r1.end(), r2.begin(), r2.end());
         s.rms = Rms(r1);
         s.rms_unit = "N";
       } else {
-        s.channels.push_back(MakeChannel("rise", r3, m3));
+        s.channels.push_back(MakeChannel("rise", r3, m3, xs, "x"));
         s.rms = Rms(r3);
         s.rms_unit = "m";
       }
@@ -244,12 +249,17 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
     }
     if (!e.footprint_samples.empty()) {
       // nrmse against the campaign's range of a and b (one print has none).
-      std::vector<double> ra, rb;
+      std::vector<double> ra, rb, ma, mb, load;
       for (const FootprintSample& f : e.footprint_samples) {
         ra.push_back(model::ContactHalfLength(p, sw, f.fz, f.camber) - f.print.a_m);
         rb.push_back(model::ContactHalfWidth(p, f.fz) - f.print.b_m);
+        ma.push_back(f.print.a_m);
+        mb.push_back(f.print.b_m);
+        load.push_back(f.fz);
       }
-      s.channels = {MakeChannel("a", ra, all_a), MakeChannel("b", rb, all_b)};
+      s.channels = {MakeChannel("a", ra, all_a, load, "fz"), MakeChannel("b", rb, all_b, load, "fz")};
+      s.channels[0].measured = ma;
+      s.channels[1].measured = mb;
       ra.insert(ra.end(), rb.begin(), rb.end());
       s.rms = Rms(ra);
       s.rms_unit = "m";
@@ -266,13 +276,20 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
 }
 
 ChannelScore MakeChannel(const std::string& name, const std::vector<double>& residual,
-                         const std::vector<double>& measured) {
+                         const std::vector<double>& measured, const std::vector<double>& abscissa,
+                         const std::string& abscissa_name) {
   ChannelScore c;
   c.channel = name;
+  c.residual = residual;
+  c.abscissa = abscissa;
+  c.abscissa_name = abscissa_name;
   c.n = static_cast<int>(residual.size());
   c.rms = Rms(residual);
   const double range = Range(measured);
   c.nrmse = range > 0 ? c.rms / range : kNaN;
+  // The footprint channels pass the campaign's values for the range; keep
+  // the experiment's own measured values.
+  c.measured = measured.size() == residual.size() ? measured : std::vector<double>{};
   return c;
 }
 

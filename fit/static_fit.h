@@ -54,6 +54,10 @@ struct ChannelScore {
   int n = 0;
   double rms = 0;    // SI units of the channel
   double nrmse = 0;  // rms / range of the measured channel
+  // Per sample, for the diagnosis and the report's figures: model - measured,
+  // the measured value, and the abscissa the report plots against (SI).
+  std::vector<double> residual, measured, abscissa;
+  std::string abscissa_name;  // "deflection", "axle_height", "x", "fz"
 };
 
 // A per-experiment estimate (INTERFACES.md "estimates"): e.g. the length and
@@ -131,7 +135,8 @@ FitResult FitStatic(const Measurements& m, const FitOptions& options);
 // A channel's score from its residuals (model - measured) and measured
 // values: rms, and nrmse = rms / range of the measured channel.
 ChannelScore MakeChannel(const std::string& name, const std::vector<double>& residual,
-                         const std::vector<double>& measured);
+                         const std::vector<double>& measured, const std::vector<double>& abscissa = {},
+                         const std::string& abscissa_name = "");
 
 // Scores every experiment again with r's parameters, keeping the estimates
 // and notes earlier fits attached, and recomputes r.nrmse.

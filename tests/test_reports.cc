@@ -91,7 +91,7 @@ TEST(FitJson, ShapeAndNulls) {
   fit::ExperimentScore e;
   e.id = "z";
   e.type = "static_load";
-  e.channels.push_back({"fy", 10, 2.0, 0.01});
+  e.channels.push_back({"fy", 10, 2.0, 0.01, {}, {}, {}, ""});
   r.experiments.push_back(e);
   const nlohmann::json j = nlohmann::json::parse(FitJson(r, {"c.yaml", "t", 1300, 0.12}));
   EXPECT_EQ(j["model"][0], "elliptic_contour");
