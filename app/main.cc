@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -26,6 +27,7 @@
 #include "fit/static_fit.h"
 #include "footprints/footprint.h"
 #include "model/extensions.h"
+#include "reports/diagnosis_json.h"
 #include "reports/results.h"
 #include "synth/synth.h"
 
@@ -149,6 +151,29 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
   WriteAll(out, {{"fit.json", reports::FitJson(run.result, run.info)},
                  {"tire.tir", reports::TirFile(run.result, run.info, campaign.tire.base_property_file)}});
   std::cout << reports::Summary(run.result, run.info) << "results written to " << out << "/\n";
+  return 0;
+}
+
+int CmdDiagnose(const std::string& campaign_path, std::string out, const Common& c, int threads) {
+  const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
+  const fit::Measurements m = fit::FromCampaign(campaign);
+  diagnosis::Options o;
+  o.threads = threads;
+  o.source = campaign.file;
+  o.fit.verbose = false;
+  o.progress = [](const std::string& s) { std::cerr << s << "\n"; };
+  const diagnosis::Diagnosis d = diagnosis::Diagnose(m, o);
+  reports::RunInfo info;
+  info.campaign_file = campaign.file;
+  info.tire_name = campaign.tire.name;
+  info.nominal_load = campaign.tire.nominal_load;
+  info.width = campaign.tire.width.value_or(0.0);
+  if (out.empty()) out = DefaultOut(campaign.tire.name);
+  WriteAll(out, {{"diagnosis.json", reports::DiagnosisJson(d)},
+                 {"fit.json", reports::FitJson(d.final.fit, info)},
+                 {"tire.tir", reports::TirFile(d.final.fit, info, campaign.tire.base_property_file)}});
+  for (const std::string& f : d.findings) std::cout << "- " << f << "\n";
+  std::cout << "results written to " << out << "/\n";
   return 0;
 }
 
@@ -382,6 +407,10 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   double noise = 1.0;
   std::vector<std::string> sets;
+  auto* diag = app.add_subcommand("diagnose", "what the baseline gets wrong, why, and the gain");
+  diag->add_option("campaign", campaign, "campaign YAML")->required();
+  diag->add_option("--out", out, "output directory (default reports/<tire name>)");
+
   auto* syn = app.add_subcommand("synth", "write a synthetic campaign from known parameters");
   syn->add_option("--effect", effects, "planted extensions NAME[,NAME] (default none)");
   syn->add_option("--experiments", experiments, "experiment types TYPE,... (default all supported)");
@@ -409,7 +438,7 @@ int main(int argc, char** argv) {
 
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
-  FLAGS_minloglevel = 2;  // Ceres' own messages only as errors; fits report through results
+  FLAGS_minloglevel = 3;  // Ceres' messages off: fits report rank deficiency and failures in their results
   auto* tirc = app.add_subcommand("tir", "property-file tools");
   tirc->require_subcommand(1);
   std::string tir_file, tir_base, tir_fit, tir_out;
@@ -427,6 +456,11 @@ int main(int argc, char** argv) {
   }
   try {
     if (*demo) return CmdDemo(out, common);
+    if (*diag) {
+      const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+      return CmdDiagnose(campaign, out, common,
+                         app.count("--threads") ? common.threads : static_cast<int>(cores));
+    }
     if (*fitc) return CmdFit(campaign, model_text, out, free_text, fixed_text, loss, common);
     if (*check) return CmdTirCheck(tir_file);
     if (*merge) return CmdTirMerge(tir_base, tir_fit, tir_out);

@@ -33,6 +33,12 @@ const std::array<ExtensionSpec, kNumExtensions>& Catalogue() {
 
 const ExtensionSpec& Spec(Extension e) { return Catalogue()[static_cast<std::size_t>(e)]; }
 
+std::optional<Extension> ExtensionByName(std::string_view name) {
+  for (std::size_t i = 0; i < kNumExtensions; ++i)
+    if (Catalogue()[i].name == name) return static_cast<Extension>(i);
+  return std::nullopt;
+}
+
 std::optional<Extension> ExtensionOf(P p) {
   for (std::size_t i = 0; i < kNumExtensions; ++i)
     for (P q : Catalogue()[i].params)
@@ -61,14 +67,9 @@ ExtensionSet ExtensionSet::Parse(std::string_view text) {
     std::size_t end = text.find(',', start);
     if (end == std::string_view::npos) end = text.size();
     std::string_view item = text.substr(start, end - start);
-    bool found = false;
-    for (std::size_t i = 0; i < kNumExtensions; ++i) {
-      if (Catalogue()[i].name == item) {
-        s.bits_.set(i);
-        found = true;
-      }
-    }
-    if (!found) {
+    const std::optional<Extension> e = ExtensionByName(item);
+    if (e) s.bits_.set(static_cast<std::size_t>(*e));
+    else {
       std::string known;
       for (const auto& spec : Catalogue()) known += " " + std::string(spec.name);
       throw std::invalid_argument("unknown model extension '" + std::string(item) +

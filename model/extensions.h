@@ -35,6 +35,8 @@ struct ExtensionSpec {
 const std::array<ExtensionSpec, kNumExtensions>& Catalogue();
 const ExtensionSpec& Spec(Extension e);
 
+std::optional<Extension> ExtensionByName(std::string_view name);
+
 // The extension a parameter belongs to; nullopt for parameters of the baseline.
 std::optional<Extension> ExtensionOf(P p);
 

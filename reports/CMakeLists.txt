@@ -1,5 +1,5 @@
-add_library(mcswift_reports results.cc conversions.cc)
+add_library(mcswift_reports results.cc conversions.cc diagnosis_json.cc)
 target_include_directories(mcswift_reports PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mcswift_reports PUBLIC mcswift::fit mcswift::data PRIVATE nlohmann_json::nlohmann_json
-  mcswift_warnings)
+target_link_libraries(mcswift_reports PUBLIC mcswift::fit mcswift::diagnosis mcswift::data
+  PRIVATE nlohmann_json::nlohmann_json mcswift_warnings)
 add_library(mcswift::reports ALIAS mcswift_reports)

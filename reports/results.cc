@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "data/text.h"
+#include "reports/json.h"
 #include "model/contact_patch.h"
 
 namespace mcswift::reports {
@@ -21,11 +22,6 @@ using model::kNumParams;
 using model::P;
 
 using data::Upper;
-
-nlohmann::ordered_json NumOrNull(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  return v;
-}
 
 std::string Fixed(double v, int digits) {
   if (!std::isfinite(v)) return "n/a";
@@ -129,6 +125,29 @@ TirParams ParamsFromTir(const data::TirFile& tir) {
   return out;
 }
 
+nlohmann::ordered_json ExperimentsJson(const std::vector<fit::ExperimentScore>& experiments) {
+  nlohmann::ordered_json ex = nlohmann::ordered_json::array();
+  for (const fit::ExperimentScore& e : experiments) {
+    nlohmann::ordered_json o{{"id", e.id},         {"type", e.type},
+                             {"rms", NumOrNull(e.rms)}, {"rms_unit", e.rms_unit},
+                             {"nrmse", NumOrNull(e.nrmse)}, {"n", e.n},
+                             {"holdout", e.holdout}, {"fitted", e.fitted}};
+    if (!e.note.empty()) o["note"] = e.note;
+    nlohmann::ordered_json ch = nlohmann::ordered_json::array();
+    for (const fit::ChannelScore& c : e.channels)
+      ch.push_back({{"channel", c.channel}, {"rms", c.rms}, {"nrmse", NumOrNull(c.nrmse)}, {"n", c.n}});
+    o["channels"] = ch;
+    if (!e.estimates.empty()) {
+      nlohmann::ordered_json es;
+      for (const fit::Estimate& s : e.estimates)
+        es[s.name] = {{"value", NumOrNull(s.value)}, {"std", NumOrNull(s.std)}, {"unit", s.unit}};
+      o["estimates"] = es;
+    }
+    ex.push_back(o);
+  }
+  return ex;
+}
+
 std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
   nlohmann::ordered_json j;
   j["campaign"] = info.campaign_file;
@@ -174,26 +193,7 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
   nlohmann::ordered_json cj = nlohmann::ordered_json::array();
   for (const Corr& c : corr) cj.push_back({{"a", c.a}, {"b", c.b}, {"r", c.rho}});
   j["correlations"] = cj;
-  nlohmann::ordered_json ex = nlohmann::ordered_json::array();
-  for (const fit::ExperimentScore& e : r.experiments) {
-    nlohmann::ordered_json o{{"id", e.id},         {"type", e.type},
-                             {"rms", NumOrNull(e.rms)}, {"rms_unit", e.rms_unit},
-                             {"nrmse", NumOrNull(e.nrmse)}, {"n", e.n},
-                             {"holdout", e.holdout}, {"fitted", e.fitted}};
-    if (!e.note.empty()) o["note"] = e.note;
-    nlohmann::ordered_json ch = nlohmann::ordered_json::array();
-    for (const fit::ChannelScore& c : e.channels)
-      ch.push_back({{"channel", c.channel}, {"rms", c.rms}, {"nrmse", NumOrNull(c.nrmse)}, {"n", c.n}});
-    o["channels"] = ch;
-    if (!e.estimates.empty()) {
-      nlohmann::ordered_json es;
-      for (const fit::Estimate& s : e.estimates)
-        es[s.name] = {{"value", NumOrNull(s.value)}, {"std", NumOrNull(s.std)}, {"unit", s.unit}};
-      o["estimates"] = es;
-    }
-    ex.push_back(o);
-  }
-  j["experiments"] = ex;
+  j["experiments"] = ExperimentsJson(r.experiments);
   j["nrmse"] = NumOrNull(r.nrmse);
   const fit::Repeatability& rep = r.footprint_repeatability;
   if (rep.conditions > 0)

@@ -1,0 +1,537 @@
+#include "diagnosis/diagnosis.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "data/campaign.h"
+#include "data/error.h"
+
+namespace mcswift::diagnosis {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kCamberShown = 0.5 * kDeg;  // an experiment "at camber"
+
+std::string Num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream o;
+  o.precision(digits);
+  o << v;
+  return o.str();
+}
+
+double Mean(const std::vector<double>& v) {
+  double acc = 0;
+  int n = 0;
+  for (double x : v)
+    if (std::isfinite(x)) acc += x, ++n;
+  return n ? acc / n : kNaN;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const std::size_t k = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// Robust noise of a sampled channel from its second differences: for white
+// noise of std s, y[i+1] - 2 y[i] + y[i-1] has std s sqrt(6); the median of
+// |d| / 0.6745 ignores the few samples at turning points and edges.
+double SecondDifferenceNoise(const std::vector<double>& y) {
+  if (y.size() < 8) return kNaN;
+  std::vector<double> d;
+  d.reserve(y.size() - 2);
+  for (std::size_t i = 1; i + 1 < y.size(); ++i) d.push_back(std::abs(y[i + 1] - 2 * y[i] + y[i - 1]));
+  return Median(d) / 0.6745 / std::sqrt(6.0);
+}
+
+// The operating variables of an experiment (NaN where it has none).
+struct Operating {
+  double camber = kNaN, load = kNaN, load_case = kNaN, height = kNaN;
+};
+
+Operating OperatingOf(const fit::ExperimentData& e) {
+  Operating o;
+  o.camber = std::abs(e.camber);
+  if (!e.static_samples.empty()) {
+    double top = 0;
+    for (const auto& s : e.static_samples) top = std::max(top, s.fz);
+    o.load = top;
+    o.load_case = static_cast<double>(static_cast<int>(e.static_samples[0].load_case));
+  }
+  if (!e.rolling_samples.empty()) {
+    double acc = 0;
+    for (const auto& s : e.rolling_samples) acc += s.fz;
+    o.load = acc / static_cast<double>(e.rolling_samples.size());
+  }
+  if (!e.footprint_samples.empty()) {
+    double acc = 0;
+    for (const auto& s : e.footprint_samples) acc += s.fz;
+    o.load = acc / static_cast<double>(e.footprint_samples.size());
+  }
+  for (const auto& run : e.envelope_runs) {
+    o.load = run.fz0;
+    o.height = 0;
+    for (double h : run.road.height) o.height = std::max(o.height, std::abs(h));
+  }
+  for (const auto& run : e.relaxation_runs) o.load = run.fz;
+  return o;
+}
+
+const char* const kLoadCase[] = {"Z", "R", "C"};
+
+// The group an experiment's channel belongs to in the residual analysis.
+std::string GroupOf(const fit::ExperimentData& e) {
+  std::string g(data::TypeName(e.type));
+  if (!e.static_samples.empty()) g += std::string(" case ") + kLoadCase[static_cast<int>(e.static_samples[0].load_case)];
+  return g;
+}
+
+bool Reveals(const model::ExtensionSpec& spec, const fit::ExperimentData& e) {
+  const std::string type(data::TypeName(e.type));
+  if (std::find(spec.revealed_by.begin(), spec.revealed_by.end(), type) == spec.revealed_by.end()) return false;
+  // Every catalogued mechanism is a camber effect: it shows only at camber.
+  if (std::abs(e.camber) >= kCamberShown) return true;
+  for (const auto& f : e.footprint_samples)
+    if (std::abs(f.camber) >= kCamberShown) return true;
+  return false;
+}
+
+int FreeIdentified(const fit::FitResult& r) {
+  int k = 0;
+  for (std::size_t i = 0; i < model::kNumParams; ++i) k += r.free[i] && r.identified[i];
+  return k;
+}
+
+// chi^2 of the fitted experiments with the measured noise levels; channels
+// whose noise is unknown stay out.
+void Chi2(const fit::FitResult& r, const std::vector<std::vector<double>>& noise, double* chi2, int* n) {
+  *chi2 = 0;
+  *n = 0;
+  for (std::size_t i = 0; i < r.experiments.size(); ++i) {
+    const fit::ExperimentScore& e = r.experiments[i];
+    if (!e.fitted) continue;
+    for (std::size_t c = 0; c < e.channels.size() && c < noise[i].size(); ++c) {
+      const double s = noise[i][c];
+      if (!(s > 0)) continue;
+      for (double v : e.channels[c].residual) *chi2 += (v / s) * (v / s), ++*n;
+    }
+  }
+}
+
+// Mean over experiment types of the mean nrmse of the experiments selected.
+double TypeMean(const fit::Measurements& m, const std::vector<double>& per_experiment,
+                const std::function<bool(std::size_t)>& use) {
+  std::map<std::string, std::vector<double>> by_type;
+  for (std::size_t i = 0; i < per_experiment.size(); ++i)
+    if (use(i) && std::isfinite(per_experiment[i]))
+      by_type[std::string(data::TypeName(m.experiments[i].type))].push_back(per_experiment[i]);
+  std::vector<double> means;
+  for (const auto& [t, v] : by_type) means.push_back(Mean(v));
+  return Mean(means);
+}
+
+// Runs every job on `threads` threads (jobs are independent fits).
+void Parallel(std::size_t jobs, int threads, const std::function<void(std::size_t)>& run) {
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t j; (j = next++) < jobs;) run(j);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+class Scorer {
+ public:
+  Scorer(const fit::Measurements& m, const Options& o) : m_(m), o_(o) {
+    for (const auto& e : m.experiments) has_holdout_ = has_holdout_ || e.holdout;
+    // k-fold: within each type, the experiments in campaign order go to
+    // folds 0, 1, ..., k-1 in turn, so every fold holds some of each type.
+    std::map<int, int> rank;
+    fold_.assign(m.experiments.size(), -1);
+    for (std::size_t i = 0; i < m.experiments.size(); ++i) {
+      const auto& e = m.experiments[i];
+      if (e.holdout || !e.supported) continue;
+      fold_[i] = rank[static_cast<int>(e.type)]++ % o.folds;
+    }
+  }
+
+  bool has_holdout() const { return has_holdout_; }
+
+  // Fits the models; each gets the full fit and its held-out scores.
+  std::vector<ModelScore> Score(const std::vector<model::ExtensionSet>& models) const {
+    const int per_model = has_holdout_ ? 1 : 1 + o_.folds;
+    std::vector<fit::FitResult> fits(models.size() * static_cast<std::size_t>(per_model));
+    std::vector<std::string> errors(fits.size());
+    Parallel(fits.size(), o_.threads, [&](std::size_t j) {
+      const std::size_t mi = j / static_cast<std::size_t>(per_model);
+      const int fold = static_cast<int>(j % static_cast<std::size_t>(per_model)) - 1;
+      fit::FitOptions fo = o_.fit;
+      fo.model = models[mi];
+      fo.progress = nullptr;
+      fo.threads = 1;
+      try {
+        if (fold < 0) {
+          fits[j] = fit::FitCampaign(m_, fo);
+        } else {
+          fit::Measurements mf = m_;
+          for (std::size_t i = 0; i < mf.experiments.size(); ++i)
+            if (fold_[i] == fold) mf.experiments[i].holdout = true;
+          fits[j] = fit::FitCampaign(mf, fo);
+        }
+      } catch (const std::exception& ex) {
+        errors[j] = ex.what();
+      }
+    });
+    std::vector<ModelScore> out;
+    for (std::size_t mi = 0; mi < models.size(); ++mi) {
+      ModelScore s;
+      s.model = models[mi];
+      const std::size_t base = mi * static_cast<std::size_t>(per_model);
+      for (int f = 0; f < per_model; ++f)
+        if (!errors[base + static_cast<std::size_t>(f)].empty()) {
+          s.failed = true;
+          s.message = errors[base + static_cast<std::size_t>(f)];
+        }
+      if (s.failed) {
+        out.push_back(std::move(s));
+        continue;
+      }
+      s.fit = std::move(fits[base]);
+      if (!s.fit.usable) {
+        s.failed = true;
+        s.message = "the fit did not give a usable solution: " + s.fit.message;
+      }
+      s.holdout_by_experiment.assign(m_.experiments.size(), kNaN);
+      if (has_holdout_) {
+        for (std::size_t i = 0; i < m_.experiments.size(); ++i)
+          if (m_.experiments[i].holdout) s.holdout_by_experiment[i] = s.fit.experiments[i].nrmse;
+      } else {
+        for (int f = 0; f < o_.folds; ++f) {
+          const fit::FitResult& rf = fits[base + 1 + static_cast<std::size_t>(f)];
+          for (std::size_t i = 0; i < m_.experiments.size(); ++i)
+            if (fold_[i] == f && i < rf.experiments.size()) s.holdout_by_experiment[i] = rf.experiments[i].nrmse;
+        }
+      }
+      s.nrmse_fit = s.fit.nrmse;
+      s.nrmse_holdout = TypeMean(m_, s.holdout_by_experiment, [](std::size_t) { return true; });
+      s.k = FreeIdentified(s.fit);
+      out.push_back(std::move(s));
+    }
+    return out;
+  }
+
+ private:
+  const fit::Measurements& m_;
+  const Options& o_;
+  bool has_holdout_ = false;
+  std::vector<int> fold_;
+};
+
+std::string ModelName(const model::ExtensionSet& s) {
+  if (s.Empty()) return "baseline";
+  std::string out;
+  for (const std::string& n : s.Names()) out += (out.empty() ? "" : " + ") + n;
+  return "baseline + " + out;
+}
+
+}  // namespace
+
+double PermutationP(const std::vector<double>& x, const std::vector<double>& y, unsigned seed, int permutations) {
+  const std::size_t n = x.size();
+  if (n < 4 || y.size() != n) return 1.0;
+  const auto corr = [n](const std::vector<double>& a, const std::vector<double>& b) {
+    const double ma = std::accumulate(a.begin(), a.end(), 0.0) / static_cast<double>(n);
+    const double mb = std::accumulate(b.begin(), b.end(), 0.0) / static_cast<double>(n);
+    double sab = 0, saa = 0, sbb = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sab += (a[i] - ma) * (b[i] - mb);
+      saa += (a[i] - ma) * (a[i] - ma);
+      sbb += (b[i] - mb) * (b[i] - mb);
+    }
+    return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+  };
+  const double r0 = std::abs(corr(x, y));
+  if (r0 == 0) return 1.0;
+  std::mt19937 rng(seed);
+  std::vector<double> yp = y;
+  int hits = 0;
+  for (int k = 0; k < permutations; ++k) {
+    std::shuffle(yp.begin(), yp.end(), rng);
+    if (std::abs(corr(x, yp)) >= r0 - 1e-12) ++hits;
+  }
+  return (hits + 1.0) / (permutations + 1.0);
+}
+
+std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const fit::FitResult& any_fit) {
+  const fit::Repeatability rep = fit::FootprintRepeatability(m);
+  std::vector<std::vector<double>> out(m.experiments.size());
+  for (std::size_t i = 0; i < m.experiments.size() && i < any_fit.experiments.size(); ++i)
+    for (const fit::ChannelScore& c : any_fit.experiments[i].channels)
+      out[i].push_back(c.channel == "a"   ? rep.a
+                       : c.channel == "b" ? rep.b
+                                          : SecondDifferenceNoise(c.measured));
+  return out;
+}
+
+std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::FitResult& r,
+                                       const std::vector<std::vector<double>>& noise, const Options& o) {
+  struct Acc {
+    std::vector<double> nrmse, noise_nrmse, excess, camber, load, load_case, height;
+    double bias_num = 0, meas_sq = 0;
+    int samples = 0;
+    std::string lone_id;
+  };
+  std::map<std::pair<std::string, std::string>, Acc> groups;
+  for (std::size_t i = 0; i < m.experiments.size() && i < r.experiments.size(); ++i) {
+    const fit::ExperimentScore& s = r.experiments[i];
+    if (!s.fitted) continue;
+    const Operating op = OperatingOf(m.experiments[i]);
+    for (std::size_t c = 0; c < s.channels.size(); ++c) {
+      const fit::ChannelScore& ch = s.channels[c];
+      if (!std::isfinite(ch.nrmse)) continue;
+      Acc& a = groups[{GroupOf(m.experiments[i]), ch.channel}];
+      a.lone_id = s.id;
+      a.nrmse.push_back(ch.nrmse);
+      const double sigma = c < noise[i].size() ? noise[i][c] : kNaN;
+      a.noise_nrmse.push_back(ch.rms > 0 ? sigma * ch.nrmse / ch.rms : kNaN);
+      // What the trends are tested on: the residual in units of the noise
+      // (nrmse itself falls with the channel's range even for pure noise).
+      a.excess.push_back(sigma > 0 ? ch.rms / sigma : ch.nrmse);
+      a.camber.push_back(op.camber);
+      a.load.push_back(op.load);
+      a.load_case.push_back(op.load_case);
+      a.height.push_back(op.height);
+      for (std::size_t k = 0; k < ch.residual.size() && k < ch.measured.size(); ++k) {
+        a.bias_num += ch.residual[k] * (ch.measured[k] > 0 ? 1.0 : ch.measured[k] < 0 ? -1.0 : 0.0);
+        a.meas_sq += ch.measured[k] * ch.measured[k];
+        ++a.samples;
+      }
+    }
+  }
+  std::vector<Discrepancy> out;
+  unsigned seed = o.seed;
+  for (auto& [key, a] : groups) {
+    Discrepancy d;
+    d.experiment = a.nrmse.size() == 1 ? a.lone_id : key.first;
+    d.channel = key.second;
+    d.experiments = static_cast<int>(a.nrmse.size());
+    double sq = 0, nsq = 0;
+    int nn = 0;
+    for (std::size_t k = 0; k < a.nrmse.size(); ++k) {
+      sq += a.nrmse[k] * a.nrmse[k];
+      if (std::isfinite(a.noise_nrmse[k])) nsq += a.noise_nrmse[k] * a.noise_nrmse[k], ++nn;
+    }
+    d.nrmse = std::sqrt(sq / static_cast<double>(a.nrmse.size()));
+    d.noise_nrmse = nn ? std::sqrt(nsq / nn) : kNaN;
+    d.bias = a.samples && a.meas_sq > 0 ? (a.bias_num / a.samples) / std::sqrt(a.meas_sq / a.samples) : 0.0;
+    // The strongest trend of the experiments' nrmse against an operating variable.
+    for (const auto& [name, v] : {std::pair<const char*, const std::vector<double>*>{"camber", &a.camber},
+                                  {"load", &a.load},
+                                  {"load_case", &a.load_case},
+                                  {"height", &a.height}}) {
+      std::vector<double> x, y;
+      for (std::size_t k = 0; k < v->size(); ++k)
+        if (std::isfinite((*v)[k])) x.push_back((*v)[k]), y.push_back(a.excess[k]);
+      if (x.size() < 4 || *std::max_element(x.begin(), x.end()) - *std::min_element(x.begin(), x.end()) <= 0)
+        continue;
+      const double p = PermutationP(x, y, seed++);
+      if (p < d.trend.p) {
+        const double mx = Mean(x), my = Mean(y);
+        double sxy = 0, sxx = 0;
+        for (std::size_t k = 0; k < x.size(); ++k) sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
+        d.trend = {name, sxy / sxx, p};
+      }
+    }
+    // The sentence a tyre engineer reads.
+    std::ostringstream s;
+    s << d.experiment << ", " << d.channel << ": nrmse " << Num(d.nrmse) << " (noise alone "
+      << Num(d.noise_nrmse) << ")";
+    if (std::abs(d.bias) > 0.5 * d.nrmse && std::abs(d.bias) > 0.01)
+      s << "; the model " << (d.bias > 0 ? "over" : "under") << "-predicts |" << d.channel << "|";
+    if (d.trend.p < o.trend_p)
+      s << "; the error " << (d.trend.slope > 0 ? "grows" : "falls") << " with " << d.trend.variable
+        << " (p = " << Num(d.trend.p, 2) << ")";
+    d.sentence = s.str();
+    out.push_back(d);
+  }
+  std::sort(out.begin(), out.end(), [](const Discrepancy& a, const Discrepancy& b) {
+    const double ra = std::isfinite(a.noise_nrmse) && a.noise_nrmse > 0 ? a.nrmse / a.noise_nrmse : a.nrmse;
+    const double rb = std::isfinite(b.noise_nrmse) && b.noise_nrmse > 0 ? b.nrmse / b.noise_nrmse : b.nrmse;
+    return ra > rb;
+  });
+  return out;
+}
+
+Diagnosis Diagnose(const fit::Measurements& m, const Options& o) {
+  // Input checks: what the diagnosis needs before it fits anything.
+  int fitted = 0, held = 0;
+  for (const auto& e : m.experiments) {
+    if (!e.supported) continue;
+    (e.holdout ? held : fitted)++;
+  }
+  if (fitted == 0 && held > 0)
+    data::Fail(o.source, 0, "holdout", "true", "every experiment is held out: nothing is left to fit");
+  if (fitted < 2)
+    data::Fail(o.source, 0, "experiments", std::to_string(fitted),
+               "too few experiments for a diagnosis: it needs at least two that are fitted");
+  Options opt = o;
+  opt.folds = std::max(2, std::min(o.folds, fitted));
+  const auto say = [&](const std::string& s) {
+    if (o.progress) o.progress(s);
+  };
+
+  Diagnosis d;
+  const Scorer scorer(m, opt);
+  d.validation = scorer.has_holdout()
+                     ? "held-out nrmse on the campaign's holdout experiments"
+                     : "held-out nrmse by " + std::to_string(opt.folds) +
+                           "-fold cross-validation over the experiments (each experiment scored by a fit that did not see it)";
+
+  say("diagnose: fitting the baseline (MF-Swift 6.0-like)");
+  std::vector<ModelScore> first = scorer.Score({model::ExtensionSet::Baseline()});
+  ModelScore current = std::move(first[0]);
+  if (current.failed)
+    data::Fail(o.source, 0, "model", "baseline", "the baseline fit failed: " + current.message);
+  const std::vector<std::vector<double>> noise = NoiseLevels(m, current.fit);
+  const auto finish = [&](ModelScore& s) {
+    Chi2(s.fit, noise, &s.chi2, &s.n);
+    s.bic = s.chi2 + s.k * std::log(std::max(1, s.n));
+  };
+  finish(current);
+  d.baseline = current;
+  d.discrepancies = Discrepancies(m, current.fit, noise, opt);
+  say("baseline: nrmse " + Num(current.nrmse_fit) + ", held-out " + Num(current.nrmse_holdout));
+
+  // Which extensions this campaign can reveal at all.
+  std::vector<model::Extension> pool;
+  for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
+    const auto ext = static_cast<model::Extension>(k);
+    const model::ExtensionSpec& spec = model::Spec(ext);
+    bool seen = false;
+    for (const auto& e : m.experiments) seen = seen || (!e.holdout && e.supported && Reveals(spec, e));
+    if (seen) {
+      pool.push_back(ext);
+      continue;
+    }
+    std::string types;
+    for (auto t : spec.revealed_by) types += (types.empty() ? "" : ", ") + std::string(t);
+    d.not_identifiable.push_back(
+        {std::string(spec.name), "not identifiable from these experiments: it shows in " + types +
+                                     " experiments at camber, and the campaign fits none"});
+  }
+
+  // Forward selection.
+  for (int step = 1; !pool.empty(); ++step) {
+    std::vector<model::ExtensionSet> models;
+    for (model::Extension e : pool) models.push_back(current.model.With(e));
+    say("step " + std::to_string(step) + ": refitting " + std::to_string(models.size()) + " candidate(s) on " +
+        std::to_string(opt.threads) + " thread(s)");
+    std::vector<ModelScore> scores = scorer.Score(models);
+    int best = -1;
+    for (std::size_t c = 0; c < pool.size(); ++c) {
+      ModelScore& s = scores[c];
+      const model::ExtensionSpec& spec = model::Spec(pool[c]);
+      Candidate cand;
+      cand.extension = std::string(spec.name);
+      for (model::P p : spec.params) cand.params.push_back(std::string(model::Spec(p).name));
+      cand.step = step;
+      cand.failed = s.failed;
+      cand.message = s.message;
+      if (!s.failed) {
+        finish(s);
+        cand.nrmse_fit = s.nrmse_fit;
+        cand.nrmse_holdout = s.nrmse_holdout;
+        cand.delta_chi2 = s.chi2 - current.chi2;
+        cand.delta_k = s.k - current.k;
+        cand.delta_bic = s.bic - current.bic;
+        const auto revealing = [&](std::size_t i) {
+          return Reveals(spec, m.experiments[i]);
+        };
+        cand.holdout_revealing_before = TypeMean(m, current.holdout_by_experiment, revealing);
+        cand.holdout_revealing_after = TypeMean(m, s.holdout_by_experiment, revealing);
+        // Its own parameters must be identified: a mechanism the fit cannot
+        // pin down is not a cause.
+        bool identified = true;
+        for (model::P p : spec.params) identified = identified && s.fit.identified[model::Idx(p)];
+        const bool gains = cand.holdout_revealing_after <
+                           (1 - opt.min_holdout_gain) * cand.holdout_revealing_before;
+        cand.significant = identified && cand.delta_bic < -opt.bic_threshold && gains;
+        if (!identified) cand.message = "its parameters are not identified by this campaign";
+        if (cand.significant && (best < 0 || s.bic < scores[static_cast<std::size_t>(best)].bic))
+          best = static_cast<int>(c);
+      }
+      say("  " + cand.extension + ": " +
+          (cand.failed ? "FAILED: " + cand.message
+                       : "delta-BIC " + Num(cand.delta_bic, 4) + ", held-out nrmse of the revealing experiments " +
+                             Num(cand.holdout_revealing_before) + " -> " + Num(cand.holdout_revealing_after) +
+                             (cand.significant ? " (significant)" : "")));
+      d.candidates.push_back(cand);
+    }
+    if (best < 0) break;
+    current = std::move(scores[static_cast<std::size_t>(best)]);
+    d.causes.push_back(std::string(model::Spec(pool[static_cast<std::size_t>(best)]).name));
+    pool.erase(pool.begin() + best);
+  }
+  d.final = current;
+  d.unexplained.clear();
+  for (const Discrepancy& x : Discrepancies(m, current.fit, noise, opt)) {
+    const bool trend = x.trend.p < opt.trend_p;
+    const bool above = std::isfinite(x.noise_nrmse) && x.noise_nrmse > 0 && x.nrmse > opt.noise_factor * x.noise_nrmse;
+    if (trend || above) d.unexplained.push_back(x);
+  }
+  d.gain = {d.baseline.nrmse_fit, d.final.nrmse_fit, d.baseline.nrmse_holdout, d.final.nrmse_holdout};
+
+  // The findings in words.
+  auto& f = d.findings;
+  f.push_back("The baseline (MF-Swift 6.0-like) fitted to " + std::to_string(fitted) +
+              " experiments leaves a mean nrmse of " + Num(d.baseline.nrmse_fit) + " (held out: " +
+              Num(d.baseline.nrmse_holdout) + ").");
+  int shown = 0;
+  for (const Discrepancy& x : d.discrepancies)
+    if (shown < 4 && (x.trend.p < opt.trend_p || x.nrmse > opt.noise_factor * x.noise_nrmse))
+      f.push_back("Where it is wrong: " + x.sentence + "."), ++shown;
+  if (d.causes.empty())
+    f.push_back("No catalogued mechanism improves the fit significantly: the baseline is kept.");
+  for (std::size_t i = 0; i < d.causes.size(); ++i) {
+    const Candidate* c = nullptr;
+    for (const Candidate& x : d.candidates)
+      if (x.extension == d.causes[i] && x.step == static_cast<int>(i) + 1) c = &x;
+    const model::Extension e = *model::ExtensionByName(d.causes[i]);
+    std::string params;
+    for (model::P p : model::Spec(e).params) {
+      const std::size_t k = model::Idx(p);
+      params += (params.empty() ? "" : ", ") + std::string(model::Spec(p).name) + " = " + Num(d.final.fit.value[k], 4) +
+                " +- " + Num(d.final.fit.std[k], 2);
+    }
+    f.push_back("Cause " + std::to_string(i + 1) + ": " + d.causes[i] + ". " + std::string(model::Spec(e).mechanism) +
+                " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
+                Num(c->holdout_revealing_before) + " to " + Num(c->holdout_revealing_after) + " (" +
+                Num(100 * (1 - c->holdout_revealing_after / c->holdout_revealing_before), 3) + " % less), delta-BIC " +
+                Num(c->delta_bic, 4) + " with " + std::to_string(c->delta_k) + " more parameter(s)" +
+                (params.empty() ? "." : "; " + params + "."));
+  }
+  for (const NotIdentifiable& n : d.not_identifiable) f.push_back(n.extension + ": " + n.reason + ".");
+  for (const Candidate& c : d.candidates)
+    if (c.failed) f.push_back("The refit with " + c.extension + " failed: " + c.message + ".");
+  for (const Discrepancy& x : d.unexplained)
+    f.push_back("Not explained by any catalogued mechanism: " + x.sentence + ".");
+  f.push_back("Model selected: " + ModelName(d.final.model) + "; mean nrmse " + Num(d.gain.nrmse_before) + " -> " +
+              Num(d.gain.nrmse_after) + ", held out " + Num(d.gain.holdout_before) + " -> " +
+              Num(d.gain.holdout_after) + " (" + d.validation + ").");
+  return d;
+}
+
+}  // namespace mcswift::diagnosis

@@ -1,0 +1,129 @@
+// The diagnosis (`mcswift diagnose`): what the baseline (MF-Swift 6.0-like)
+// gets wrong, which catalogued mechanism is missing, and what switching it on
+// gains on data the fit did not see.
+//
+// 1. Fit the baseline to the non-holdout experiments.
+// 2. Residual structure per experiment type and channel: nrmse, bias, and the
+//    trend of the experiments' nrmse against the operating variables (camber,
+//    load, load case, obstacle height) with a permutation p-value.
+// 3. Forward selection over the catalogue: every extension the campaign can
+//    reveal (its `revealed_by` types present at camber) is switched on in
+//    turn and refitted; each candidate is scored by fit nrmse, held-out nrmse
+//    (holdout experiments, else k-fold over the experiments), and delta-BIC
+//    of a chi^2 whose per-channel noise comes from the measurements
+//    themselves (robust second differences of each sampled channel, the
+//    pooled scatter of repeated footprints). A candidate is significant when
+//    delta-BIC < -bic_threshold and it cuts the held-out nrmse of the
+//    experiments that reveal it by min_holdout_gain; the best significant one
+//    is kept and the search repeats until none is.
+// 4. What remains: trends and residuals above the noise that the selected
+//    model still shows ("unexplained"), and the extensions the campaign
+//    cannot reveal ("not identifiable"), never a guessed cause.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fit/contact_fit.h"
+#include "fit/measurements.h"
+#include "fit/static_fit.h"
+#include "model/extensions.h"
+
+namespace mcswift::diagnosis {
+
+struct Options {
+  fit::FitOptions fit;  // settings of every refit; its `model` is ignored
+  int threads = 2;      // candidate refits run in parallel
+  int folds = 3;        // k-fold over the experiments when none is held out
+  double bic_threshold = 10.0;    // "very strong" evidence (Kass & Raftery)
+  double min_holdout_gain = 0.10;  // relative cut of the revealing experiments' held-out nrmse
+  double trend_p = 0.01;           // a trend is reported below this p-value
+  double noise_factor = 2.0;       // unexplained: residual rms above this times the noise
+  unsigned seed = 1;               // permutation tests
+  std::string source;              // campaign file, for messages
+  std::function<void(const std::string&)> progress;  // may be empty
+};
+
+struct Trend {
+  std::string variable;  // camber, load, load_case, height ("" when none)
+  double slope = 0;      // d(rms/noise)/d variable (per rad, per N, per case, per m): of the
+                         // residual in units of the channel's noise, or of nrmse when unknown
+  double p = 1;          // two-sided permutation p-value of the correlation
+};
+
+// Residual structure of one experiment type and channel (a group of
+// experiments) under one model.
+struct Discrepancy {
+  std::string experiment;  // the group: "static_load", "step", ... (or an id for a lone experiment)
+  std::string channel;
+  double nrmse = 0;        // rms over the group's experiments
+  double noise_nrmse = 0;  // what the measurement noise alone would give
+  double bias = 0;         // mean of residual * sign(measured) / rms(measured): > 0 over-predicts |y|
+  int experiments = 0;
+  Trend trend;
+  std::string sentence;
+};
+
+struct ModelScore {
+  model::ExtensionSet model;
+  fit::FitResult fit;          // on the non-holdout experiments
+  double chi2 = 0;             // noise-normalised, over the fitted experiments
+  int n = 0, k = 0;            // residuals in chi2, free identified parameters
+  double bic = 0;
+  double nrmse_fit = 0;        // mean nrmse of the fitted experiments
+  double nrmse_holdout = 0;    // mean over types of the held-out experiments' nrmse
+  std::vector<double> holdout_by_experiment;  // per experiment of the campaign (NaN: not scored)
+  bool failed = false;
+  std::string message;
+};
+
+struct Candidate {
+  std::string extension;
+  std::vector<std::string> params;
+  int step = 1;  // forward-selection round (1: against the baseline)
+  double nrmse_fit = 0, nrmse_holdout = 0;
+  double holdout_revealing_before = 0, holdout_revealing_after = 0;  // on the experiments that reveal it
+  double delta_bic = 0, delta_chi2 = 0;
+  int delta_k = 0;
+  bool significant = false, failed = false;
+  std::string message;
+};
+
+struct NotIdentifiable {
+  std::string extension, reason;
+};
+
+struct Gain {
+  double nrmse_before = 0, nrmse_after = 0, holdout_before = 0, holdout_after = 0;
+};
+
+struct Diagnosis {
+  ModelScore baseline, final;
+  std::vector<Discrepancy> discrepancies;  // under the baseline, worst first
+  std::vector<Discrepancy> unexplained;    // under the final model
+  std::vector<Candidate> candidates;
+  std::vector<std::string> causes;  // selected extensions, best first
+  std::vector<NotIdentifiable> not_identifiable;
+  Gain gain;
+  std::string validation;             // how the held-out nrmse was obtained
+  std::vector<std::string> findings;  // the diagnosis in sentences
+};
+
+// Throws data::InputError for a campaign that cannot be diagnosed: fewer
+// than two fitted experiments, or every experiment held out.
+Diagnosis Diagnose(const fit::Measurements& m, const Options& o);
+
+// Residual structure of a fit (used for the baseline and the final model).
+std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::FitResult& r,
+                                       const std::vector<std::vector<double>>& noise, const Options& o);
+
+// Noise level per experiment and channel (same order as fit::Score's
+// channels), estimated from the measurements alone; NaN where they cannot say.
+std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const fit::FitResult& any_fit);
+
+// Two-sided permutation p-value of the Pearson correlation of x and y.
+double PermutationP(const std::vector<double>& x, const std::vector<double>& y, unsigned seed,
+                    int permutations = 1999);
+
+}  // namespace mcswift::diagnosis

@@ -1,0 +1,77 @@
+#include "reports/diagnosis_json.h"
+
+#include "reports/json.h"
+
+namespace mcswift::reports {
+
+namespace {
+
+nlohmann::ordered_json DiscrepanciesJson(const std::vector<diagnosis::Discrepancy>& v) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const diagnosis::Discrepancy& d : v) {
+    nlohmann::ordered_json trend = nullptr;
+    if (!d.trend.variable.empty())
+      trend = {{"variable", d.trend.variable}, {"slope", NumOrNull(d.trend.slope)}, {"p", NumOrNull(d.trend.p)}};
+    a.push_back({{"experiment", d.experiment},
+                 {"channel", d.channel},
+                 {"nrmse", NumOrNull(d.nrmse)},
+                 {"noise_nrmse", NumOrNull(d.noise_nrmse)},
+                 {"bias", NumOrNull(d.bias)},
+                 {"experiments", d.experiments},
+                 {"trend", trend},
+                 {"sentence", d.sentence}});
+  }
+  return a;
+}
+
+nlohmann::ordered_json ModelJson(const diagnosis::ModelScore& s) {
+  return {{"model", s.model.Names()},
+          {"experiments", ExperimentsJson(s.fit.experiments)},
+          {"nrmse", NumOrNull(s.nrmse_fit)},
+          {"nrmse_holdout", NumOrNull(s.nrmse_holdout)},
+          {"chi2", NumOrNull(s.chi2)},
+          {"n", s.n},
+          {"k", s.k},
+          {"bic", NumOrNull(s.bic)}};
+}
+
+}  // namespace
+
+std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
+  nlohmann::ordered_json j;
+  j["baseline"] = ModelJson(d.baseline);
+  j["discrepancies"] = DiscrepanciesJson(d.discrepancies);
+  nlohmann::ordered_json cands = nlohmann::ordered_json::array();
+  for (const diagnosis::Candidate& c : d.candidates) {
+    nlohmann::ordered_json o{{"extension", c.extension},
+                             {"params", c.params},
+                             {"step", c.step},
+                             {"nrmse_fit", NumOrNull(c.nrmse_fit)},
+                             {"nrmse_holdout", NumOrNull(c.nrmse_holdout)},
+                             {"holdout_revealing_before", NumOrNull(c.holdout_revealing_before)},
+                             {"holdout_revealing_after", NumOrNull(c.holdout_revealing_after)},
+                             {"delta_chi2", NumOrNull(c.delta_chi2)},
+                             {"delta_k", c.delta_k},
+                             {"delta_bic", NumOrNull(c.delta_bic)},
+                             {"significant", c.significant},
+                             {"failed", c.failed}};
+    if (!c.message.empty()) o["message"] = c.message;
+    cands.push_back(o);
+  }
+  j["candidates"] = cands;
+  j["causes"] = d.causes;
+  j["unexplained"] = DiscrepanciesJson(d.unexplained);
+  nlohmann::ordered_json ni = nlohmann::ordered_json::array();
+  for (const diagnosis::NotIdentifiable& n : d.not_identifiable) ni.push_back({{"extension", n.extension}, {"reason", n.reason}});
+  j["not_identifiable"] = ni;
+  j["gain"] = {{"nrmse_before", NumOrNull(d.gain.nrmse_before)},
+               {"nrmse_after", NumOrNull(d.gain.nrmse_after)},
+               {"holdout_before", NumOrNull(d.gain.holdout_before)},
+               {"holdout_after", NumOrNull(d.gain.holdout_after)}};
+  j["validation"] = d.validation;
+  j["final"] = ModelJson(d.final);
+  j["findings"] = d.findings;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace mcswift::reports
