@@ -17,6 +17,7 @@
 #include <thread>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "data/campaign.h"
 #include "data/error.h"
@@ -28,6 +29,7 @@
 #include "footprints/footprint.h"
 #include "model/extensions.h"
 #include "reports/diagnosis_json.h"
+#include "reports/html_report.h"
 #include "reports/results.h"
 #include "synth/synth.h"
 
@@ -125,15 +127,6 @@ std::string DefaultOut(const std::string& name) {
   return "reports/" + (s.empty() ? std::string("campaign") : s);
 }
 
-double FyRms(const fit::FitResult& r) {
-  double acc = 0;
-  int n = 0;
-  for (const auto& e : r.experiments)
-    for (const auto& c : e.channels)
-      if (c.channel == "fy" && e.fitted && std::isfinite(c.nrmse)) acc += c.rms * c.rms, ++n;
-  return n ? std::sqrt(acc / n) : NAN;
-}
-
 int CmdFit(const std::string& campaign_path, const std::string& model_text, std::string out,
            const std::string& free_text, const std::string& fixed_text, const std::string& loss,
            const Common& c) {
@@ -154,61 +147,81 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
   return 0;
 }
 
-int CmdDiagnose(const std::string& campaign_path, std::string out, const Common& c, int threads) {
-  const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
+// The footprint outlines for the report, scaled to 480 px wide PNGs.
+std::vector<reports::ReportImage> FootprintImages(const data::Campaign& campaign) {
+  std::vector<reports::ReportImage> out;
+  for (const data::Experiment& ex : campaign.experiments) {
+    if (ex.type != data::ExperimentType::footprint) continue;
+    const footprints::Footprint f = fit::AnalyseFootprint(ex, true);
+    if (f.debug.empty()) continue;
+    cv::Mat small;
+    const double k = 480.0 / f.debug.cols;
+    cv::resize(f.debug, small, cv::Size(), k, k, cv::INTER_AREA);
+    std::vector<unsigned char> png;
+    cv::imencode(".png", small, png);
+    char caption[200];
+    std::snprintf(caption, sizeof caption, "%s: 2a = %.1f mm, 2b = %.1f mm", ex.id.c_str(), 2e3 * f.a_m, 2e3 * f.b_m);
+    out.push_back({caption, std::string(png.begin(), png.end())});
+  }
+  return out;
+}
+
+// Diagnoses a loaded campaign and writes diagnosis.json, fit.json and
+// tire.tir of the selected model, fit_baseline.json and index.html.
+void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campaign_label, const std::string& out,
+                       int threads) {
   const fit::Measurements m = fit::FromCampaign(campaign);
   diagnosis::Options o;
   o.threads = threads;
   o.source = campaign.file;
-  o.fit.verbose = false;
   o.progress = [](const std::string& s) { std::cerr << s << "\n"; };
   const diagnosis::Diagnosis d = diagnosis::Diagnose(m, o);
   reports::RunInfo info;
-  info.campaign_file = campaign.file;
+  info.campaign_file = campaign_label;
   info.tire_name = campaign.tire.name;
   info.nominal_load = campaign.tire.nominal_load;
   info.width = campaign.tire.width.value_or(0.0);
-  if (out.empty()) out = DefaultOut(campaign.tire.name);
+  reports::ReportInput report;
+  report.info = info;
+  report.baseline = &d.baseline.fit;
+  report.model = &d.final.fit;
+  report.diagnosis = &d;
+  report.footprints = FootprintImages(campaign);
+  std::cerr << "drawing the report\n";
   WriteAll(out, {{"diagnosis.json", reports::DiagnosisJson(d)},
                  {"fit.json", reports::FitJson(d.final.fit, info)},
-                 {"tire.tir", reports::TirFile(d.final.fit, info, campaign.tire.base_property_file)}});
+                 {"fit_baseline.json", reports::FitJson(d.baseline.fit, info)},
+                 {"tire.tir", reports::TirFile(d.final.fit, info, campaign.tire.base_property_file)},
+                 {"index.html", reports::HtmlReport(report)}});
   for (const std::string& f : d.findings) std::cout << "- " << f << "\n";
-  std::cout << "results written to " << out << "/\n";
+  std::cout << "results written to " << out << "/ (report: " << out << "/index.html)\n";
+}
+
+int CmdDiagnose(const std::string& campaign_path, std::string out, const Common& c, int threads) {
+  const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
+  if (out.empty()) out = DefaultOut(campaign.tire.name);
+  DiagnoseAndReport(campaign, campaign.file, out, threads);
   return 0;
 }
 
-int CmdDemo(std::string out, const Common& c) {
-  // Unpack the embedded campaign into a scratch folder and fit it twice: the
-  // baseline and the full MC-Swift model, so the gain is visible at once.
+int CmdDemo(std::string out, const Common& c, int threads) {
+  // Unpack the embedded campaign into a scratch folder and diagnose it: the
+  // baseline, what it gets wrong, the extensions that fix it, the report.
   const fs::path scratch = fs::temp_directory_path() /
                            ("mcswift-demo-" + std::to_string(std::random_device{}()));
   std::map<std::string, std::string> files;
   for (std::size_t i = 0; i < kNumDemoFiles; ++i) files[kDemoFiles[i].path] = kDemoFiles[i].content;
   WriteAll(scratch, files);
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } cleanup{scratch};
   const data::Campaign campaign = data::LoadCampaign((scratch / "campaign.yaml").string(), ReadOpts(c));
-  fit::FitOptions o;
-  o.threads = c.threads;
-  o.verbose = c.verbose;
-  o.model = model::ExtensionSet::Baseline();
-  const FitRun base = RunFit(campaign, o);
-  o.model = model::ExtensionSet::All();
-  o.progress = [](const std::string& m) { std::cerr << m << "\n"; };
-  const FitRun full = RunFit(campaign, o);
-  std::error_code ec;
-  fs::remove_all(scratch, ec);
   if (out.empty()) out = "reports/demo";
-  reports::RunInfo info = full.info;
-  info.campaign_file = "embedded demo campaign (data/demo/campaign.yaml)";
-  WriteAll(out, {{"fit.json", reports::FitJson(full.result, info)},
-                 {"fit_baseline.json", reports::FitJson(base.result, info)},
-                 {"tire.tir", reports::TirFile(full.result, info)}});
-  std::cout << reports::Summary(full.result, info) << "\n";
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "baseline (MF-Swift 6.0-like) vs mcswift: mean nrmse %.4f -> %.4f, "
-                "lateral force rms %.1f N -> %.1f N\n",
-                base.result.nrmse, full.result.nrmse, FyRms(base.result), FyRms(full.result));
-  std::cout << line << "results written to " << out << "/\n";
+  DiagnoseAndReport(campaign, "embedded demo campaign (data/demo/campaign.yaml)", out, threads);
   return 0;
 }
 
@@ -455,12 +468,11 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 1;
   }
   try {
-    if (*demo) return CmdDemo(out, common);
-    if (*diag) {
-      const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-      return CmdDiagnose(campaign, out, common,
-                         app.count("--threads") ? common.threads : static_cast<int>(cores));
-    }
+    // The diagnosis refits its candidates in parallel: every core unless --threads says otherwise.
+    const int diag_threads = app.count("--threads") ? common.threads
+                                                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (*demo) return CmdDemo(out, common, diag_threads);
+    if (*diag) return CmdDiagnose(campaign, out, common, diag_threads);
     if (*fitc) return CmdFit(campaign, model_text, out, free_text, fixed_text, loss, common);
     if (*check) return CmdTirCheck(tir_file);
     if (*merge) return CmdTirMerge(tir_base, tir_fit, tir_out);

@@ -107,6 +107,14 @@ bool Reveals(const model::ExtensionSpec& spec, const fit::ExperimentData& e) {
   return false;
 }
 
+// Two mechanisms can only mask each other where they show in the same
+// experiment types.
+bool ShareExperiments(const model::ExtensionSpec& a, const model::ExtensionSpec& b) {
+  for (auto t : a.revealed_by)
+    if (std::find(b.revealed_by.begin(), b.revealed_by.end(), t) != b.revealed_by.end()) return true;
+  return false;
+}
+
 int FreeIdentified(const fit::FitResult& r) {
   int k = 0;
   for (std::size_t i = 0; i < model::kNumParams; ++i) k += r.free[i] && r.identified[i];
@@ -433,20 +441,33 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o) {
                                      " experiments at camber, and the campaign fits none"});
   }
 
-  // Forward selection.
-  for (int step = 1; !pool.empty(); ++step) {
+  // Forward selection. A round refits every remaining extension on top of
+  // the current model; when none is significant alone, the pairs that show
+  // in the same experiment types are tried:
+  // mechanisms that act on the same channels together (the contour and the
+  // cambered carcass both set Fy and the axle height at camber) may each
+  // make the fit worse without the other.
+  const auto evaluate = [&](std::vector<std::vector<model::Extension>> groups, int step, int* best_out,
+                            std::vector<ModelScore>* scores_out) {
     std::vector<model::ExtensionSet> models;
-    for (model::Extension e : pool) models.push_back(current.model.With(e));
-    say("step " + std::to_string(step) + ": refitting " + std::to_string(models.size()) + " candidate(s) on " +
+    for (const auto& g : groups) {
+      model::ExtensionSet set = current.model;
+      for (model::Extension e : g) set = set.With(e);
+      models.push_back(set);
+    }
+    say("step " + std::to_string(step) + ": refitting " + std::to_string(models.size()) + " candidate(s)" +
+        (groups[0].size() > 1 ? " (pairs: no single extension was significant)" : "") + " on " +
         std::to_string(opt.threads) + " thread(s)");
     std::vector<ModelScore> scores = scorer.Score(models);
     int best = -1;
-    for (std::size_t c = 0; c < pool.size(); ++c) {
+    for (std::size_t c = 0; c < groups.size(); ++c) {
       ModelScore& s = scores[c];
-      const model::ExtensionSpec& spec = model::Spec(pool[c]);
       Candidate cand;
-      cand.extension = std::string(spec.name);
-      for (model::P p : spec.params) cand.params.push_back(std::string(model::Spec(p).name));
+      for (model::Extension e : groups[c]) {
+        const model::ExtensionSpec& spec = model::Spec(e);
+        cand.extension += (cand.extension.empty() ? "" : "+") + std::string(spec.name);
+        for (model::P p : spec.params) cand.params.push_back(std::string(model::Spec(p).name));
+      }
       cand.step = step;
       cand.failed = s.failed;
       cand.message = s.message;
@@ -458,14 +479,17 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o) {
         cand.delta_k = s.k - current.k;
         cand.delta_bic = s.bic - current.bic;
         const auto revealing = [&](std::size_t i) {
-          return Reveals(spec, m.experiments[i]);
+          for (model::Extension e : groups[c])
+            if (Reveals(model::Spec(e), m.experiments[i])) return true;
+          return false;
         };
         cand.holdout_revealing_before = TypeMean(m, current.holdout_by_experiment, revealing);
         cand.holdout_revealing_after = TypeMean(m, s.holdout_by_experiment, revealing);
         // Its own parameters must be identified: a mechanism the fit cannot
         // pin down is not a cause.
         bool identified = true;
-        for (model::P p : spec.params) identified = identified && s.fit.identified[model::Idx(p)];
+        for (model::Extension e : groups[c])
+          for (model::P p : model::Spec(e).params) identified = identified && s.fit.identified[model::Idx(p)];
         const bool gains = cand.holdout_revealing_after <
                            (1 - opt.min_holdout_gain) * cand.holdout_revealing_before;
         cand.significant = identified && cand.delta_bic < -opt.bic_threshold && gains;
@@ -480,10 +504,30 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o) {
                              (cand.significant ? " (significant)" : "")));
       d.candidates.push_back(cand);
     }
+    *best_out = best < 0 ? -1 : static_cast<int>(d.candidates.size() - groups.size()) + best;
+    *scores_out = std::move(scores);
+    return best;
+  };
+  for (int step = 1; !pool.empty(); ++step) {
+    std::vector<std::vector<model::Extension>> groups;
+    for (model::Extension e : pool) groups.push_back({e});
+    int best_candidate = -1;
+    std::vector<ModelScore> scores;
+    int best = evaluate(groups, step, &best_candidate, &scores);
+    if (best < 0 && pool.size() >= 2) {
+      groups.clear();
+      for (std::size_t a = 0; a < pool.size(); ++a)
+        for (std::size_t c = a + 1; c < pool.size(); ++c)
+          if (ShareExperiments(model::Spec(pool[a]), model::Spec(pool[c]))) groups.push_back({pool[a], pool[c]});
+      if (!groups.empty()) best = evaluate(groups, ++step, &best_candidate, &scores);
+    }
     if (best < 0) break;
     current = std::move(scores[static_cast<std::size_t>(best)]);
-    d.causes.push_back(std::string(model::Spec(pool[static_cast<std::size_t>(best)]).name));
-    pool.erase(pool.begin() + best);
+    for (model::Extension e : groups[static_cast<std::size_t>(best)]) {
+      d.causes.push_back(std::string(model::Spec(e).name));
+      d.cause_candidate.push_back(best_candidate);
+      pool.erase(std::find(pool.begin(), pool.end(), e));
+    }
   }
   d.final = current;
   d.unexplained.clear();
@@ -506,9 +550,7 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o) {
   if (d.causes.empty())
     f.push_back("No catalogued mechanism improves the fit significantly: the baseline is kept.");
   for (std::size_t i = 0; i < d.causes.size(); ++i) {
-    const Candidate* c = nullptr;
-    for (const Candidate& x : d.candidates)
-      if (x.extension == d.causes[i] && x.step == static_cast<int>(i) + 1) c = &x;
+    const Candidate* c = &d.candidates[static_cast<std::size_t>(d.cause_candidate[i])];
     const model::Extension e = *model::ExtensionByName(d.causes[i]);
     std::string params;
     for (model::P p : model::Spec(e).params) {
@@ -517,6 +559,7 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o) {
                 " +- " + Num(d.final.fit.std[k], 2);
     }
     f.push_back("Cause " + std::to_string(i + 1) + ": " + d.causes[i] + ". " + std::string(model::Spec(e).mechanism) +
+                (c->extension.find('+') != std::string::npos ? " Found together with the other half of " + c->extension + " (neither alone is significant)." : "") +
                 " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
                 Num(c->holdout_revealing_before) + " to " + Num(c->holdout_revealing_after) + " (" +
                 Num(100 * (1 - c->holdout_revealing_after / c->holdout_revealing_before), 3) + " % less), delta-BIC " +

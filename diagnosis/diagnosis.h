@@ -15,7 +15,9 @@
 //    pooled scatter of repeated footprints). A candidate is significant when
 //    delta-BIC < -bic_threshold and it cuts the held-out nrmse of the
 //    experiments that reveal it by min_holdout_gain; the best significant one
-//    is kept and the search repeats until none is.
+//    is kept and the search repeats until none is. When no single extension
+//    is significant, the pairs of remaining ones that show in the same
+//    experiment types are tried once.
 // 4. What remains: trends and residuals above the noise that the selected
 //    model still shows ("unexplained"), and the extensions the campaign
 //    cannot reveal ("not identifiable"), never a guessed cause.
@@ -79,7 +81,7 @@ struct ModelScore {
 };
 
 struct Candidate {
-  std::string extension;
+  std::string extension;  // "a+b" for a pair
   std::vector<std::string> params;
   int step = 1;  // forward-selection round (1: against the baseline)
   double nrmse_fit = 0, nrmse_holdout = 0;
@@ -104,6 +106,7 @@ struct Diagnosis {
   std::vector<Discrepancy> unexplained;    // under the final model
   std::vector<Candidate> candidates;
   std::vector<std::string> causes;  // selected extensions, best first
+  std::vector<int> cause_candidate;  // per cause, the candidate that selected it (a pair selects two)
   std::vector<NotIdentifiable> not_identifiable;
   Gain gain;
   std::string validation;             // how the held-out nrmse was obtained

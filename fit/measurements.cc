@@ -16,12 +16,11 @@ model::LoadCase ToModel(data::LoadCaseTag t) {
   }
   return model::LoadCase::Z;
 }
-// The image of a footprint experiment through footprints/: a scan (scale or
-// dpi), a photograph (checkerboard marker) or a pressure map (pitch; an image
-// in counts of pressure_scale, or a .csv grid). A failed analysis is the
-// user's input error, naming the image.
-footprints::Footprint AnalyseFootprint(const data::Experiment& ex) {
+}  // namespace
+
+footprints::Footprint AnalyseFootprint(const data::Experiment& ex, bool debug_image) {
   footprints::AnalysisOptions o;
+  o.debug_image = debug_image;
   if (ex.q.count("heading")) o.heading_deg = ex.Get("heading") * 180 / 3.14159265358979323846;
   o.edge_fraction = ex.GetOr("edge_fraction", o.edge_fraction);
   o.scale_m_per_px = ex.GetOr("scale", 0.0);
@@ -34,6 +33,8 @@ footprints::Footprint AnalyseFootprint(const data::Experiment& ex) {
     data::Fail(ex.image_file, 0, "", "", std::string(e.what()) + " (experiment '" + ex.id + "')");
   }
 }
+
+namespace {
 
 // Travel channels must increase: the tyre rolls once over the rig.
 const std::vector<double>& IncreasingX(const data::Experiment& ex, const std::string& what) {
@@ -139,7 +140,7 @@ Measurements FromCampaign(const data::Campaign& campaign) {
       e.relaxation_runs.push_back(
           {ex.Get("load"), e.camber, x, ch.Get("fy"), ch.Has("fz") ? ch.Get("fz") : std::vector<double>{}});
     } else if (ex.type == data::ExperimentType::footprint) {
-      e.footprint_samples.push_back({ex.Get("load"), e.camber, AnalyseFootprint(ex)});
+      e.footprint_samples.push_back({ex.Get("load"), e.camber, AnalyseFootprint(ex, false)});
     } else {
       e.supported = false;
     }

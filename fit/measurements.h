@@ -112,6 +112,12 @@ struct Measurements {
 
 Measurements FromCampaign(const data::Campaign& campaign);
 
+// The image of a footprint experiment through footprints/: a scan (scale or
+// dpi), a photograph (checkerboard marker) or a pressure map (pitch; an image
+// in counts of pressure_scale, or a .csv grid), with the outline image when
+// asked. A failed analysis throws data::InputError naming the image.
+footprints::Footprint AnalyseFootprint(const data::Experiment& ex, bool debug_image);
+
 // The static response predicted for a sample: the one code path shared by the
 // residual functor (any scalar) and the scoring of a finished fit (double).
 template <class T>

@@ -23,6 +23,8 @@ using model::P;
 
 using data::Upper;
 
+}  // namespace
+
 std::string Fixed(double v, int digits) {
   if (!std::isfinite(v)) return "n/a";
   char buf[64];
@@ -30,12 +32,6 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-// How a parameter is shown to an engineer: scale and unit.
-struct Display {
-  double factor;
-  const char* unit;
-  int digits;
-};
 Display DisplayOf(P p) {
   switch (p) {
     case P::R0:
@@ -53,8 +49,6 @@ Display DisplayOf(P p) {
     default: return {1.0, "-", 4};
   }
 }
-
-}  // namespace
 
 TirKey StandardKey(P p) {
   const model::ParamSpec& s = model::Spec(p);

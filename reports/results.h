@@ -41,6 +41,16 @@ std::string FootprintLine(const FootprintReport& report);
 
 using data::ShortestNumber;
 
+// "n/a" for a value that is not finite, else printf %.*f.
+std::string Fixed(double v, int digits);
+// How a parameter is shown to an engineer: scale from SI, unit, digits.
+struct Display {
+  double factor;
+  const char* unit;
+  int digits;
+};
+Display DisplayOf(model::P p);
+
 // What a property-file value needs besides its own parameter.
 struct TirContext {
   double r0 = 0, fz0 = 0, width = 0;  // m, N, m

@@ -9,6 +9,7 @@ packages=(
   g++ cmake make pkg-config
   libceres-dev libeigen3-dev libnlopt-cxx-dev libopencv-dev libyaml-cpp-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox chromium
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -119,11 +119,17 @@ TEST(Cli, DemoRunsOnTheEmbeddedCampaign) {
   const fs::path d = ScratchDir("demo");
   const CliRun r = Mcswift("demo --out " + (d / "out").string(), d);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("baseline (MF-Swift 6.0-like) vs mcswift"), std::string::npos);
-  for (const char* f : {"fit.json", "fit_baseline.json", "tire.tir"})
+  for (const char* f : {"fit.json", "fit_baseline.json", "tire.tir", "diagnosis.json", "index.html"})
     EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  // The demo tyre has both static mechanisms planted: the diagnosis names
+  // both (as a pair: neither alone helps) and fits with them.
+  const nlohmann::json diag = ReadJson(d / "out" / "diagnosis.json");
+  EXPECT_EQ(diag["causes"], nlohmann::json({"elliptic_contour", "cambered_carcass"})) << diag["causes"];
+  EXPECT_LT(diag["gain"]["holdout_after"].get<double>(), 0.1 * diag["gain"]["holdout_before"].get<double>());
+  EXPECT_NE(r.out.find("Cause 1: elliptic_contour"), std::string::npos) << r.out;
   const nlohmann::json fit = ReadJson(d / "out" / "fit.json");
   EXPECT_TRUE(fit["converged"].get<bool>());
+  EXPECT_EQ(fit["model"], nlohmann::json({"elliptic_contour", "cambered_carcass"}));
   EXPECT_LT(std::abs(fit["parameters"]["c_y"]["value"].get<double>() / 140e3 - 1), 0.03);
 }
 

@@ -1,0 +1,321 @@
+#include "reports/html_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "reports/plots.h"
+
+namespace mcswift::reports {
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+std::string Escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string Sig(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream o;
+  o.precision(digits);
+  o << v;
+  return o.str();
+}
+
+// Display scale and unit of a channel or abscissa.
+struct Scale {
+  double factor;
+  const char* unit;
+};
+Scale ScaleOf(const std::string& name) {
+  if (name == "fz" || name == "fy" || name == "fx") return {1.0, "N"};
+  if (name == "mx") return {1.0, "N m"};
+  return {1e3, "mm"};  // re, a, b, rise, deflection, axle_height, x
+}
+
+std::vector<double> Scaled(const std::vector<double>& v, double k) {
+  std::vector<double> o(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) o[i] = v[i] * k;
+  return o;
+}
+
+std::vector<double> Sum(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> o(std::min(a.size(), b.size()));
+  for (std::size_t i = 0; i < o.size(); ++i) o[i] = a[i] + b[i];
+  return o;
+}
+
+const fit::ChannelScore* Channel(const fit::ExperimentScore& e, const std::string& name) {
+  for (const fit::ChannelScore& c : e.channels)
+    if (c.channel == name) return &c;
+  return nullptr;
+}
+
+Series Curve(const fit::ChannelScore& c, const std::vector<double>* residual, const std::string& title,
+             Series::Style style) {
+  Series s;
+  s.title = title;
+  s.style = style;
+  const Scale sx = ScaleOf(c.abscissa_name), sy = ScaleOf(c.channel);
+  s.x = Scaled(c.abscissa, sx.factor);
+  s.y = Scaled(residual ? Sum(c.measured, *residual) : c.measured, sy.factor);
+  Thin(s.x, s.y);
+  return s;
+}
+
+// The experiment's representative load: the peak of a measured fz channel,
+// else the mean of an fz abscissa; NaN when the results do not say.
+double LoadOf(const fit::ExperimentScore& e) {
+  if (const fit::ChannelScore* c = Channel(e, "fz"); c && !c->measured.empty())
+    return *std::max_element(c->measured.begin(), c->measured.end());
+  for (const fit::ChannelScore& c : e.channels)
+    if (c.abscissa_name == "fz" && !c.abscissa.empty()) {
+      double acc = 0;
+      for (double v : c.abscissa) acc += v;
+      return acc / static_cast<double>(c.abscissa.size());
+    }
+  return NAN;
+}
+
+std::string ModelLabel(const fit::FitResult& r) {
+  if (r.model.Empty()) return "baseline";
+  const auto names = r.model.Names();
+  if (names.size() == model::kNumExtensions) return "MC-Swift";
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : "+") + n;
+  return s;
+}
+
+}  // namespace
+
+std::string Base64(const std::string& bytes) {
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string o;
+  o.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    o += k[(v >> 18) & 63];
+    o += k[(v >> 12) & 63];
+    o += k[(v >> 6) & 63];
+    o += k[v & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    o += k[(v >> 18) & 63];
+    o += k[(v >> 12) & 63];
+    o += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
+    o += '=';
+  }
+  return o;
+}
+
+std::string HtmlReport(const ReportInput& in) {
+  const fit::FitResult& r = *in.model;
+  const fit::FitResult* b = in.baseline && !(in.baseline->model == r.model) ? in.baseline : nullptr;
+  const std::string model_label = ModelLabel(r);
+
+  // Figures: one per experiment (its channels side by side), the footprints
+  // together, and the residuals against camber and load.
+  std::vector<Figure> figures;
+  std::vector<std::string> captions;
+  for (std::size_t i = 0; i < r.experiments.size(); ++i) {
+    const fit::ExperimentScore& e = r.experiments[i];
+    if (e.channels.empty() || e.type == "footprint") continue;
+    Figure f;
+    for (const fit::ChannelScore& c : e.channels) {
+      if (c.abscissa.empty() || f.panels.size() == 3) continue;
+      Panel p;
+      p.title = c.channel + ": nrmse " + Sig(c.nrmse) + " (" + model_label + ")";
+      p.xlabel = c.abscissa_name + " [" + ScaleOf(c.abscissa_name).unit + "]";
+      p.ylabel = c.channel + " [" + ScaleOf(c.channel).unit + "]";
+      p.series.push_back(Curve(c, nullptr, "measured", Series::Style::measured));
+      p.series.push_back(Curve(c, &c.residual, model_label, Series::Style::model));
+      if (b && i < b->experiments.size())
+        if (const fit::ChannelScore* bc = Channel(b->experiments[i], c.channel))
+          if (bc->residual.size() == c.residual.size()) {
+            p.series.push_back(Curve(c, &bc->residual, "baseline", Series::Style::baseline));
+            p.title += ", baseline " + Sig(bc->nrmse);
+          }
+      f.panels.push_back(std::move(p));
+    }
+    if (f.panels.empty()) continue;
+    figures.push_back(std::move(f));
+    captions.push_back(e.id + " (" + e.type + ", camber " + Sig(e.camber * kRadToDeg) + " deg" +
+                       (e.holdout ? ", held out" : "") + ")");
+  }
+  {
+    Figure f;
+    for (const char* ch : {"a", "b"}) {
+      Panel p;
+      p.title = std::string("2") + ch + " against the load";
+      p.xlabel = "Fz [N]";
+      p.ylabel = std::string("2") + ch + " [mm]";
+      Series meas{{}, {}, "measured", Series::Style::points}, mod{{}, {}, model_label, Series::Style::model_points},
+          base{{}, {}, "baseline", Series::Style::open_points};
+      for (std::size_t i = 0; i < r.experiments.size(); ++i) {
+        const fit::ChannelScore* c = Channel(r.experiments[i], ch);
+        if (!c || r.experiments[i].type != "footprint") continue;
+        const fit::ChannelScore* bc = b && i < b->experiments.size() ? Channel(b->experiments[i], ch) : nullptr;
+        for (std::size_t k = 0; k < c->measured.size() && k < c->abscissa.size(); ++k) {
+          meas.x.push_back(c->abscissa[k]);
+          meas.y.push_back(2e3 * c->measured[k]);
+          mod.x.push_back(c->abscissa[k]);
+          mod.y.push_back(2e3 * (c->measured[k] + c->residual[k]));
+          if (bc && k < bc->residual.size()) {
+            base.x.push_back(c->abscissa[k]);
+            base.y.push_back(2e3 * (c->measured[k] + bc->residual[k]));
+          }
+        }
+      }
+      if (meas.x.empty()) break;
+      p.series = {meas, mod};
+      if (!base.x.empty()) p.series.push_back(base);
+      f.panels.push_back(std::move(p));
+    }
+    if (!f.panels.empty()) {
+      figures.push_back(std::move(f));
+      captions.push_back("footprints: the contact-patch laws against every print (all cambers)");
+    }
+  }
+  {
+    Figure f;
+    for (const char* var : {"camber", "load"}) {
+      Panel p;
+      p.title = std::string("experiment nrmse against ") + var;
+      p.xlabel = std::string(var) == "camber" ? "|camber| [deg]" : "load [N]";
+      p.ylabel = "nrmse";
+      Series mod{{}, {}, model_label, Series::Style::model_points}, base{{}, {}, "baseline", Series::Style::open_points};
+      for (std::size_t i = 0; i < r.experiments.size(); ++i) {
+        const fit::ExperimentScore& e = r.experiments[i];
+        const double x = std::string(var) == "camber" ? std::abs(e.camber) * kRadToDeg : LoadOf(e);
+        if (!std::isfinite(x) || !std::isfinite(e.nrmse)) continue;
+        mod.x.push_back(x);
+        mod.y.push_back(e.nrmse);
+        if (b && i < b->experiments.size() && std::isfinite(b->experiments[i].nrmse)) {
+          base.x.push_back(x);
+          base.y.push_back(b->experiments[i].nrmse);
+        }
+      }
+      p.series = {mod};
+      if (!base.x.empty()) p.series.push_back(base);
+      f.panels.push_back(std::move(p));
+    }
+    figures.push_back(std::move(f));
+    captions.push_back("residuals: each experiment's nrmse against its camber and load");
+  }
+  const std::vector<std::string> svgs = RenderSvg(figures);
+  const auto img = [&](std::size_t k) {
+    return "<figure><img alt=\"" + Escape(captions[k]) + "\" src=\"data:image/svg+xml;base64," + Base64(svgs[k]) +
+           "\"><figcaption>" + Escape(captions[k]) + "</figcaption></figure>\n";
+  };
+
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>mcswift report: "
+    << Escape(in.info.tire_name) << "</title>\n<style>\n"
+    << "body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222;line-height:1.4}"
+    << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}"
+    << "td:first-child,th:first-child{text-align:left}figure{display:inline-block;margin:0.5em}"
+    << "figcaption{font-size:90%;color:#555}img{max-width:100%}.bad{color:#b03a2e}.ok{color:#1e7b34}"
+    << "li{margin:0.3em 0}\n</style></head><body>\n";
+  h << "<h1>mcswift report: " << Escape(in.info.tire_name) << "</h1>\n<p>Campaign: "
+    << Escape(in.info.campaign_file) << ". Model: <b>" << Escape(model_label)
+    << "</b>. Figures: measurement thick black, " << Escape(model_label) << " red"
+    << (b ? ", baseline (MF-Swift 6.0-like) dotted blue" : "") << ".</p>\n";
+
+  if (const diagnosis::Diagnosis* d = in.diagnosis) {
+    h << "<h2 id=\"diagnosis\">Diagnosis</h2>\n<ol>\n";
+    for (const std::string& s : d->findings) h << "<li>" << Escape(s) << "</li>\n";
+    h << "</ol>\n<p>" << Escape(d->validation) << ".</p>\n";
+    h << "<table><tr><th>step</th><th>candidate</th><th>delta-BIC</th><th>extra parameters</th><th>fit nrmse</th>"
+         "<th>held-out nrmse</th><th>held-out, revealing experiments</th><th>verdict</th></tr>\n";
+    for (const diagnosis::Candidate& c : d->candidates) {
+      h << "<tr><td>" << c.step << "</td><td>" << Escape(c.extension) << "</td>";
+      if (c.failed) {
+        h << "<td colspan=\"5\"></td><td class=\"bad\">failed: " << Escape(c.message) << "</td></tr>\n";
+        continue;
+      }
+      h << "<td>" << Sig(c.delta_bic, 4) << "</td><td>" << c.delta_k << "</td><td>" << Sig(c.nrmse_fit) << "</td><td>"
+        << Sig(c.nrmse_holdout) << "</td><td>" << Sig(c.holdout_revealing_before) << " &rarr; "
+        << Sig(c.holdout_revealing_after) << "</td><td class=\"" << (c.significant ? "ok\">significant" : "\">not significant")
+        << (c.message.empty() ? "" : ": " + Escape(c.message)) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+
+  h << "<h2 id=\"parameters\">Parameters</h2>\n<table><tr><th>name</th><th>value</th><th>std</th><th>unit</th>"
+       "<th>property-file key</th><th>status</th></tr>\n";
+  for (std::size_t i = 0; i < model::kNumParams; ++i) {
+    const model::ParamSpec& s = model::kParamSpecs[i];
+    const Display dp = DisplayOf(static_cast<model::P>(i));
+    h << "<tr><td>" << s.name << "</td><td>" << Fixed(r.value[i] * dp.factor, dp.digits) << "</td><td>"
+      << (r.identified[i] ? Fixed(r.std[i] * dp.factor, dp.digits + 1) : "-") << "</td><td>" << dp.unit << "</td><td>"
+      << Escape(std::string(s.key)) << "</td><td>"
+      << (r.identified[i] ? "identified" : r.free[i] ? "free, not identifiable" : "held") << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  struct Corr {
+    std::size_t a, c;
+    double rho;
+  };
+  std::vector<Corr> corr;
+  for (std::size_t a = 0; a < model::kNumParams; ++a)
+    for (std::size_t c = a + 1; c < model::kNumParams; ++c)
+      if (r.correlation.rows() == static_cast<Eigen::Index>(model::kNumParams) &&
+          std::isfinite(r.correlation(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c))))
+        corr.push_back({a, c, r.correlation(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c))});
+  std::sort(corr.begin(), corr.end(), [](const Corr& x, const Corr& y) { return std::abs(x.rho) > std::abs(y.rho); });
+  if (!corr.empty()) {
+    h << "<p>Strongest correlations: ";
+    for (std::size_t k = 0; k < corr.size() && k < 6; ++k)
+      h << (k ? ", " : "") << model::kParamSpecs[corr[k].a].name << "&ndash;" << model::kParamSpecs[corr[k].c].name
+        << " " << Fixed(corr[k].rho, 3);
+    h << ".</p>\n";
+  }
+
+  h << "<h2 id=\"experiments\">Experiments</h2>\n<table><tr><th>experiment</th><th>type</th><th>camber [deg]</th>"
+       "<th>n</th><th>nrmse "
+    << Escape(model_label) << "</th>" << (b ? "<th>nrmse baseline</th>" : "") << "<th>note</th></tr>\n";
+  for (std::size_t i = 0; i < r.experiments.size(); ++i) {
+    const fit::ExperimentScore& e = r.experiments[i];
+    h << "<tr><td>" << Escape(e.id) << "</td><td>" << Escape(e.type) << "</td><td>" << Fixed(e.camber * kRadToDeg, 1)
+      << "</td><td>" << e.n << "</td><td>" << Sig(e.nrmse) << "</td>";
+    if (b) h << "<td>" << (i < b->experiments.size() ? Sig(b->experiments[i].nrmse) : "") << "</td>";
+    h << "<td>" << Escape(e.holdout && e.note.find("held out") == std::string::npos ? "held out; " + e.note : e.note)
+      << "</td></tr>\n";
+  }
+  h << "</table>\n<h2 id=\"figures\">Measured and simulated</h2>\n";
+  for (std::size_t k = 0; k < svgs.size(); ++k) h << img(k);
+  if (!in.footprints.empty()) {
+    h << "<h2 id=\"footprints\">Footprints</h2>\n";
+    for (const ReportImage& im : in.footprints)
+      h << "<figure><img alt=\"" << Escape(im.caption) << "\" src=\"data:image/png;base64," << Base64(im.png)
+        << "\" width=\"360\"><figcaption>" << Escape(im.caption) << "</figcaption></figure>\n";
+  }
+  // A self-check the browser test reads: every image decoded with a size.
+  h << "<pre id=\"selfcheck\"></pre>\n<script>\nwindow.addEventListener('load',function(){"
+       "var im=document.images,bad=0,zero=0;for(var i=0;i<im.length;i++){if(!im[i].complete||im[i].naturalWidth==0)"
+       "bad++;var r=im[i].getBoundingClientRect();if(r.width==0||r.height==0)zero++;}"
+       "var ext=0,all=document.querySelectorAll('[src],[href]');for(var k=0;k<all.length;k++){"
+       "var u=all[k].getAttribute('src')||all[k].getAttribute('href');if(u.indexOf('data:')!=0&&u.charAt(0)!='#')ext++;}"
+       "document.getElementById('selfcheck').textContent='images='+im.length+' broken='+bad+' zero_size='+zero+"
+       "' external='+ext;});"
+       "\n</script>\n</body></html>\n";
+  return h.str();
+}
+
+}  // namespace mcswift::reports

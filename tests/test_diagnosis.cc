@@ -1,0 +1,186 @@
+// The diagnosis must find what was hidden. Each test draws the planted
+// extension's truth from a plausible range with a seeded RNG, synthesizes a
+// campaign with it, and runs the diagnosis without telling it what was
+// planted. Required: the planted extension named first (both, for two), its
+// parameters within 2 standard deviations, the held-out nrmse of the
+// experiments that reveal it cut by at least half. Controls: an effect-free
+// campaign yields no cause; a campaign without the revealing experiments
+// yields "not identifiable", not a wrong cause.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "data/campaign.h"
+#include "data/error.h"
+#include "diagnosis/diagnosis.h"
+#include "fit/measurements.h"
+#include "test_util.h"
+
+namespace mcswift::diagnosis {
+namespace {
+
+using model::Extension;
+using model::Idx;
+using model::P;
+
+struct Planted {
+  synth::Options synth;
+  std::vector<P> params;  // the planted values to recover
+};
+
+// Truth for one extension, drawn from a plausible range.
+void Plant(Extension e, std::mt19937& rng, Planted& p) {
+  std::uniform_real_distribution<double> u(0, 1);
+  p.synth.effects = p.synth.effects.With(e);
+  auto set = [&](P q, double lo, double hi) {
+    p.synth.truth[Idx(q)] = lo + (hi - lo) * u(rng);
+    p.params.push_back(q);
+  };
+  switch (e) {
+    case Extension::elliptic_contour:
+      set(P::b_s, 0.055, 0.085);
+      set(P::c_s, 0.045, 0.070);
+      break;
+    case Extension::cambered_carcass:
+      set(P::c_y, 100e3, 180e3);
+      break;
+    case Extension::camber_contact_length:
+      set(P::q_ag1, 0.05, 0.15);
+      set(P::q_ag2, 0.3, 0.8);
+      break;
+    case Extension::camber_relaxation:
+      set(P::p_tyg, 8.0, 25.0);
+      break;
+    case Extension::kCount:
+      break;
+  }
+}
+
+Diagnosis DiagnoseSynth(const synth::Options& s, const std::string& name) {
+  const fit::Measurements m = fit::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, name), {}));
+  Options o;
+  o.threads = 2;
+  return Diagnose(m, o);
+}
+
+const Candidate& Selected(const Diagnosis& d, const std::string& ext) {
+  const auto step = static_cast<int>(std::find(d.causes.begin(), d.causes.end(), ext) - d.causes.begin()) + 1;
+  for (const Candidate& c : d.candidates)
+    if (c.extension == ext && c.step == step) return c;
+  ADD_FAILURE() << ext << " has no candidate entry";
+  return d.candidates.front();
+}
+
+void ExpectFound(const Diagnosis& d, const Planted& p, const std::string& ext) {
+  ASSERT_NE(std::find(d.causes.begin(), d.causes.end(), ext), d.causes.end()) << ext;
+  for (P q : p.params) {
+    const std::size_t k = Idx(q);
+    if (model::ExtensionOf(q) && model::Spec(*model::ExtensionOf(q)).name != ext) continue;
+    EXPECT_TRUE(d.final.fit.identified[k]) << model::Spec(q).name;
+    EXPECT_LT(std::abs(d.final.fit.value[k] - p.synth.truth[k]), 2 * d.final.fit.std[k])
+        << model::Spec(q).name << ": " << d.final.fit.value[k] << " +- " << d.final.fit.std[k] << " truth "
+        << p.synth.truth[k];
+  }
+  const Candidate& c = Selected(d, ext);
+  EXPECT_LT(c.holdout_revealing_after, 0.5 * c.holdout_revealing_before) << ext;
+}
+
+class OnePlanted : public ::testing::TestWithParam<Extension> {};
+
+TEST_P(OnePlanted, IsNamedFirstRecoveredAndHalvesTheHeldOutError) {
+  const Extension e = GetParam();
+  std::mt19937 rng(100 + static_cast<unsigned>(e));
+  Planted p;
+  p.synth.seed = 20 + static_cast<unsigned>(e);
+  Plant(e, rng, p);
+  const Diagnosis d = DiagnoseSynth(p.synth, "one");
+  ASSERT_FALSE(d.causes.empty());
+  EXPECT_EQ(d.causes.front(), model::Spec(e).name);
+  EXPECT_EQ(d.causes.size(), 1u) << d.causes.back();
+  ExpectFound(d, p, std::string(model::Spec(e).name));
+  EXPECT_LT(d.gain.holdout_after, d.gain.holdout_before);
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, OnePlanted,
+                         ::testing::Values(Extension::elliptic_contour, Extension::cambered_carcass,
+                                           Extension::camber_contact_length, Extension::camber_relaxation),
+                         [](const auto& p) { return std::string(model::Spec(p.param).name); });
+
+TEST(Diagnosis, TwoPlantedAreBothNamed) {
+  std::mt19937 rng(7);
+  Planted p;
+  p.synth.seed = 31;
+  Plant(Extension::elliptic_contour, rng, p);
+  Plant(Extension::camber_relaxation, rng, p);
+  const Diagnosis d = DiagnoseSynth(p.synth, "two");
+  ASSERT_EQ(d.causes.size(), 2u);
+  for (const char* ext : {"elliptic_contour", "camber_relaxation"}) ExpectFound(d, p, ext);
+}
+
+TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
+  synth::Options s;
+  s.seed = 41;
+  const Diagnosis d = DiagnoseSynth(s, "free");
+  EXPECT_TRUE(d.causes.empty()) << d.causes.front();
+  // Every extension tried alone, then the pairs that act on the same
+  // experiments; none kept.
+  EXPECT_EQ(std::count_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.step == 1; }),
+            static_cast<long>(model::kNumExtensions));
+  for (const Candidate& c : d.candidates) EXPECT_FALSE(c.significant) << c.extension;
+}
+
+// camber_relaxation planted, but the campaign has no relaxation runs: the
+// diagnosis says it cannot tell, and names no other mechanism instead.
+TEST(Diagnosis, MissingRevealingExperimentIsNotIdentifiable) {
+  std::mt19937 rng(9);
+  Planted p;
+  p.synth.seed = 51;
+  p.synth.experiments = {"static_load", "rolling_radius", "step"};
+  Plant(Extension::camber_relaxation, rng, p);
+  const Diagnosis d = DiagnoseSynth(p.synth, "missing");
+  EXPECT_TRUE(d.causes.empty()) << d.causes.front();
+  bool said = false;
+  for (const NotIdentifiable& n : d.not_identifiable)
+    if (n.extension == "camber_relaxation") said = n.reason.find("not identifiable") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+TEST(Diagnosis, RefusesCampaignsItCannotDiagnose) {
+  synth::Options s;
+  s.experiments = {"rolling_radius"};  // one experiment
+  const fit::Measurements one = fit::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, "one"), {}));
+  Options o;
+  o.source = "campaign.yaml";
+  try {
+    Diagnose(one, o);
+    FAIL() << "a single experiment was diagnosed";
+  } catch (const data::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("too few experiments"), std::string::npos) << e.what();
+  }
+  s.experiments = {"static_load"};
+  fit::Measurements all = fit::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, "all"), {}));
+  for (auto& e : all.experiments) e.holdout = true;
+  try {
+    Diagnose(all, o);
+    FAIL() << "a campaign held out entirely was diagnosed";
+  } catch (const data::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("every experiment is held out"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Diagnosis, PermutationTestSeesATrendAndNotNoise) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<double> x, trend, noise;
+  for (int i = 0; i < 12; ++i) {
+    x.push_back(i);
+    trend.push_back(0.5 * i + g(rng));
+    noise.push_back(g(rng));
+  }
+  EXPECT_LT(PermutationP(x, trend, 1), 0.01);
+  EXPECT_GT(PermutationP(x, noise, 1), 0.05);
+}
+
+}  // namespace
+}  // namespace mcswift::diagnosis
