@@ -366,4 +366,28 @@ FileSet MakeCampaign(const Options& o) {
   return files;
 }
 
+std::vector<model::P> PlantDrawn(model::Extension e, std::mt19937& rng, Options& o) {
+  std::uniform_real_distribution<double> u(0, 1);
+  o.effects = o.effects.With(e);
+  std::vector<model::P> set;
+  const auto draw = [&](model::P q, double lo, double hi) {
+    o.truth[model::Idx(q)] = lo + (hi - lo) * u(rng);
+    set.push_back(q);
+  };
+  switch (e) {
+    case model::Extension::elliptic_contour:
+      draw(model::P::b_s, 0.055, 0.085);
+      draw(model::P::c_s, 0.045, 0.070);
+      break;
+    case model::Extension::cambered_carcass: draw(model::P::c_y, 100e3, 180e3); break;
+    case model::Extension::camber_contact_length:
+      draw(model::P::q_ag1, 0.05, 0.15);
+      draw(model::P::q_ag2, 0.3, 0.8);
+      break;
+    case model::Extension::camber_relaxation: draw(model::P::p_tyg, 8.0, 25.0); break;
+    case model::Extension::kCount: break;
+  }
+  return set;
+}
+
 }  // namespace mcswift::synth

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -64,5 +65,11 @@ using FileSet = std::map<std::string, std::string>;
 
 // Throws std::invalid_argument for an unknown experiment type.
 FileSet MakeCampaign(const Options& options);
+
+// Plants extension e in o with truth values drawn uniformly from plausible
+// ranges (b_s 55-85 mm and c_s 45-70 mm; c_y 100-180 N/mm for the cambered
+// carcass; q_ag1 0.05-0.15, q_ag2 0.3-0.8; p_tyg 8-25 per rad). Returns the
+// parameters it set: the ones a diagnosis must recover.
+std::vector<model::P> PlantDrawn(model::Extension e, std::mt19937& rng, Options& o);
 
 }  // namespace mcswift::synth

@@ -29,32 +29,8 @@ struct Planted {
   std::vector<P> params;  // the planted values to recover
 };
 
-// Truth for one extension, drawn from a plausible range.
 void Plant(Extension e, std::mt19937& rng, Planted& p) {
-  std::uniform_real_distribution<double> u(0, 1);
-  p.synth.effects = p.synth.effects.With(e);
-  auto set = [&](P q, double lo, double hi) {
-    p.synth.truth[Idx(q)] = lo + (hi - lo) * u(rng);
-    p.params.push_back(q);
-  };
-  switch (e) {
-    case Extension::elliptic_contour:
-      set(P::b_s, 0.055, 0.085);
-      set(P::c_s, 0.045, 0.070);
-      break;
-    case Extension::cambered_carcass:
-      set(P::c_y, 100e3, 180e3);
-      break;
-    case Extension::camber_contact_length:
-      set(P::q_ag1, 0.05, 0.15);
-      set(P::q_ag2, 0.3, 0.8);
-      break;
-    case Extension::camber_relaxation:
-      set(P::p_tyg, 8.0, 25.0);
-      break;
-    case Extension::kCount:
-      break;
-  }
+  for (P q : synth::PlantDrawn(e, rng, p.synth)) p.params.push_back(q);
 }
 
 Diagnosis DiagnoseSynth(const synth::Options& s, const std::string& name) {
