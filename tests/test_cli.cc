@@ -115,6 +115,25 @@ TEST(Cli, BadInputExitsOneAndWritesNothing) {
   EXPECT_FALSE(fs::exists(d / "o4"));
 }
 
+// A campaign the diagnosis cannot work with: one message, exit 1, no files.
+TEST(Cli, DiagnoseRefusesWhatItCannotDiagnose) {
+  const fs::path d = ScratchDir("diagnose_bad");
+  ASSERT_EQ(Mcswift("synth --experiments rolling_radius --out " + (d / "one").string(), d).status, 0);
+  const CliRun one = Mcswift("diagnose " + (d / "one" / "campaign.yaml").string() + " --out " + (d / "o1").string(), d);
+  EXPECT_EQ(one.status, 1);
+  EXPECT_NE(one.err.find("too few experiments for a diagnosis"), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("campaign.yaml"), std::string::npos) << one.err;
+  EXPECT_FALSE(fs::exists(d / "o1"));
+  std::string all;
+  for (const char* c : {"z", "r"})
+    for (int g : {0, 5, 10, 15, 30, 45}) all += std::string(all.empty() ? "" : ",") + "static_" + c + "_" + std::to_string(g);
+  ASSERT_EQ(Mcswift("synth --experiments static_load --holdout " + all + " --out " + (d / "held").string(), d).status, 0);
+  const CliRun held = Mcswift("diagnose " + (d / "held" / "campaign.yaml").string() + " --out " + (d / "o2").string(), d);
+  EXPECT_EQ(held.status, 1);
+  EXPECT_NE(held.err.find("every experiment is held out"), std::string::npos) << held.err;
+  EXPECT_FALSE(fs::exists(d / "o2"));
+}
+
 TEST(Cli, DemoRunsOnTheEmbeddedCampaign) {
   const fs::path d = ScratchDir("demo");
   const CliRun r = Mcswift("demo --out " + (d / "out").string(), d);
