@@ -28,6 +28,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(NLopt REQUIRED)
+find_package(SUNDIALS REQUIRED COMPONENTS cvode)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(HARMINV REQUIRED IMPORTED_TARGET harminv)
 
 # Warnings for our own targets only.
 add_library(mcswift_warnings INTERFACE)

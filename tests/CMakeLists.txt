@@ -25,3 +25,4 @@ mcswift_test(test_diagnosis mcswift::diagnosis mcswift::synth)
 add_test(NAME Report.RendersInHeadlessChromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:mcswift>)
 set_tests_properties(Report.RendersInHeadlessChromium PROPERTIES TIMEOUT 300)
+mcswift_test(test_modal mcswift::fit)

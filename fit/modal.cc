@@ -1,0 +1,203 @@
+#include "fit/modal.h"
+
+#include <ceres/ceres.h>
+#include <fftw3.h>
+#include <harminv.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <mutex>
+
+#include "fit/covariance.h"
+
+namespace mcswift::fit {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// One mode at sample index n (time n/fs), in the (b, phi, f, zeta) form.
+template <class T>
+T ModeValue(const T& b, const T& phi, const T& f, const T& zeta, double t) {
+  using std::cos;
+  using std::exp;
+  using std::sqrt;
+  const T w = T(2 * kPi) * f;
+  return b * exp(-zeta * w * T(t)) * cos(w * sqrt(T(1) - zeta * zeta) * T(t) + phi);
+}
+
+struct SumOfModes {
+  const std::vector<double>* y;
+  double fs;
+  int modes;
+  template <class T>
+  bool operator()(T const* const* p, T* r) const {
+    const T* q = p[0];
+    for (std::size_t n = 0; n < y->size(); ++n) {
+      T v = q[4 * modes];  // offset
+      for (int k = 0; k < modes; ++k)
+        v += ModeValue(q[4 * k], q[4 * k + 1], q[4 * k + 2], q[4 * k + 3], static_cast<double>(n) / fs);
+      r[n] = v - T((*y)[n]);
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+std::vector<Mode> HarmonicInversion(const std::vector<double>& y, double fs, double fmin, double fmax, int nf) {
+  std::vector<Mode> out;
+  if (y.size() < 16 || !(fs > 0)) return out;
+  std::vector<harminv_complex> s(y.begin(), y.end());
+  const std::unique_ptr<harminv_data_struct, void (*)(harminv_data)> d(
+      harminv_data_create(static_cast<int>(s.size()), s.data(), fmin / fs, fmax / fs, nf), harminv_data_destroy);
+  harminv_solve(d.get());
+  for (int k = 0; k < harminv_get_num_freqs(d.get()); ++k) {
+    const double wd = 2 * kPi * harminv_get_freq(d.get(), k);  // rad per sample
+    const double alpha = harminv_get_decay(d.get(), k);         // 1 per sample
+    if (!(wd > 0) || !(alpha > 0)) continue;
+    harminv_complex a;
+    harminv_get_amplitude(&a, d.get(), k);
+    const double wn = std::hypot(wd, alpha);
+    Mode m;
+    m.f = wn * fs / (2 * kPi);
+    m.zeta = alpha / wn;
+    // harminv's convention is sum a exp(-i w t): b cos(w t + phi) has a = b/2 exp(-i phi).
+    m.amplitude = 2 * std::abs(a);
+    m.phase = -std::arg(a);
+    out.push_back(m);
+  }
+  return out;
+}
+
+std::vector<Mode> StableModes(const std::vector<double>& y, double fs, double fmin, double fmax,
+                              const std::vector<int>& orders, double rel_f, double rel_zeta) {
+  if (orders.empty()) return {};
+  std::vector<std::vector<Mode>> all;
+  for (int nf : orders) all.push_back(HarmonicInversion(y, fs, fmin, fmax, nf));
+  std::vector<Mode> out;
+  for (const Mode& m : all.back()) {
+    bool stable = true;
+    for (std::size_t i = 0; i + 1 < all.size() && stable; ++i) {
+      bool seen = false;
+      for (const Mode& o : all[i])
+        seen = seen || (std::abs(o.f - m.f) < rel_f * m.f && std::abs(o.zeta - m.zeta) < rel_zeta * m.zeta);
+      stable = seen;
+    }
+    if (stable) out.push_back(m);
+  }
+  return out;
+}
+
+std::vector<Mode> RefineModes(const std::vector<double>& y, double fs, std::vector<Mode> start) {
+  const int k = static_cast<int>(start.size());
+  if (k == 0 || y.size() < static_cast<std::size_t>(4 * k + 2)) return start;
+  std::vector<double> q(4 * static_cast<std::size_t>(k) + 1, 0.0);
+  for (int i = 0; i < k; ++i) {
+    q[4 * i] = start[i].amplitude;
+    q[4 * i + 1] = start[i].phase;
+    q[4 * i + 2] = start[i].f;
+    q[4 * i + 3] = start[i].zeta;
+  }
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<SumOfModes, 8>(new SumOfModes{&y, fs, k});
+  cost->AddParameterBlock(static_cast<int>(q.size()));
+  cost->SetNumResiduals(static_cast<int>(y.size()));
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, q.data());
+  for (int i = 0; i < k; ++i) {
+    problem.SetParameterLowerBound(q.data(), 4 * i + 2, 0.5 * start[i].f);
+    problem.SetParameterUpperBound(q.data(), 4 * i + 2, 2.0 * start[i].f);
+    problem.SetParameterLowerBound(q.data(), 4 * i + 3, 1e-6);
+    problem.SetParameterUpperBound(q.data(), 4 * i + 3, 0.99);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 100;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable()) return start;
+  const int p = static_cast<int>(q.size());
+  const std::vector<double> c = BlockCovariance(problem, q.data(), p);
+  const double s2 = 2 * summary.final_cost / static_cast<double>(static_cast<int>(y.size()) - p);
+  for (int i = 0; i < k; ++i) {
+    Mode& m = start[i];
+    m.amplitude = q[4 * i];
+    m.phase = q[4 * i + 1];
+    m.f = q[4 * i + 2];
+    m.zeta = q[4 * i + 3];
+    if (!c.empty()) {
+      m.f_std = std::sqrt(c[(4 * i + 2) * p + 4 * i + 2] * s2);
+      m.zeta_std = std::sqrt(c[(4 * i + 3) * p + 4 * i + 3] * s2);
+    }
+  }
+  return start;
+}
+
+ModeBound CramerRaoBound(double f, double zeta, double amplitude, double noise, double fs, int n, double phase) {
+  // Fisher matrix of (b, phi, f, zeta) for white noise: J^T J / noise^2,
+  // J by central differences of the mode itself.
+  const double theta[4] = {amplitude, phase, f, zeta};
+  const double h[4] = {1e-6 * amplitude, 1e-6, 1e-6 * f, 1e-6 * zeta};
+  Eigen::MatrixXd J(n, 4);
+  for (int j = 0; j < 4; ++j) {
+    double up[4], dn[4];
+    std::copy(theta, theta + 4, up);
+    std::copy(theta, theta + 4, dn);
+    up[j] += h[j];
+    dn[j] -= h[j];
+    for (int i = 0; i < n; ++i) {
+      const double t = i / fs;
+      J(i, j) = (ModeValue(up[0], up[1], up[2], up[3], t) - ModeValue(dn[0], dn[1], dn[2], dn[3], t)) / (2 * h[j]);
+    }
+  }
+  const Eigen::Matrix4d fisher = J.transpose() * J / (noise * noise);
+  const Eigen::Matrix4d cov = fisher.inverse();
+  return {std::sqrt(cov(2, 2)), std::sqrt(cov(3, 3))};
+}
+
+Psd WelchPsd(const std::vector<double>& y, double fs, int segment) {
+  Psd out;
+  if (segment < 8 || static_cast<int>(y.size()) < segment) return out;
+  const int bins = segment / 2 + 1;
+  std::vector<double> in(static_cast<std::size_t>(segment)), w(static_cast<std::size_t>(segment));
+  double w2 = 0;
+  for (int i = 0; i < segment; ++i) {
+    w[i] = 0.5 - 0.5 * std::cos(2 * kPi * i / segment);  // periodic Hann
+    w2 += w[i] * w[i];
+  }
+  // FFTW's planner is not thread-safe; execution of a plan is.
+  static std::mutex planner;
+  fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(bins));
+  fftw_plan plan;
+  {
+    const std::lock_guard<std::mutex> lock(planner);
+    plan = fftw_plan_dft_r2c_1d(segment, in.data(), spec, FFTW_ESTIMATE);
+  }
+  out.f.resize(static_cast<std::size_t>(bins));
+  out.p.assign(static_cast<std::size_t>(bins), 0.0);
+  int count = 0;
+  for (std::size_t start = 0; start + static_cast<std::size_t>(segment) <= y.size(); start += segment / 2) {
+    double mean = 0;
+    for (int i = 0; i < segment; ++i) mean += y[start + i];
+    mean /= segment;
+    for (int i = 0; i < segment; ++i) in[i] = (y[start + i] - mean) * w[i];
+    fftw_execute(plan);
+    for (int b = 0; b < bins; ++b) out.p[b] += spec[b][0] * spec[b][0] + spec[b][1] * spec[b][1];
+    ++count;
+  }
+  {
+    const std::lock_guard<std::mutex> lock(planner);
+    fftw_destroy_plan(plan);
+  }
+  fftw_free(spec);
+  for (int b = 0; b < bins; ++b) {
+    out.f[b] = b * fs / segment;
+    const double one_sided = (b == 0 || (segment % 2 == 0 && b == bins - 1)) ? 1.0 : 2.0;
+    out.p[b] *= one_sided / (fs * w2 * count);
+  }
+  return out;
+}
+
+}  // namespace mcswift::fit
