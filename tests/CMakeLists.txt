@@ -26,3 +26,4 @@ add_test(NAME Report.RendersInHeadlessChromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:mcswift>)
 set_tests_properties(Report.RendersInHeadlessChromium PROPERTIES TIMEOUT 300)
 mcswift_test(test_modal mcswift::fit)
+mcswift_test(test_ring mcswift::sim mcswift::fit)
