@@ -12,6 +12,7 @@
 
 #include "data/campaign.h"
 #include "data/error.h"
+#include "fit/modal.h"
 
 namespace mcswift::diagnosis {
 
@@ -35,24 +36,6 @@ double Mean(const std::vector<double>& v) {
   for (double x : v)
     if (std::isfinite(x)) acc += x, ++n;
   return n ? acc / n : kNaN;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return kNaN;
-  const std::size_t k = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
-// Robust noise of a sampled channel from its second differences: for white
-// noise of std s, y[i+1] - 2 y[i] + y[i-1] has std s sqrt(6); the median of
-// |d| / 0.6745 ignores the few samples at turning points and edges.
-double SecondDifferenceNoise(const std::vector<double>& y) {
-  if (y.size() < 8) return kNaN;
-  std::vector<double> d;
-  d.reserve(y.size() - 2);
-  for (std::size_t i = 1; i + 1 < y.size(); ++i) d.push_back(std::abs(y[i + 1] - 2 * y[i] + y[i - 1]));
-  return Median(d) / 0.6745 / std::sqrt(6.0);
 }
 
 // The operating variables of an experiment (NaN where it has none).
@@ -290,7 +273,7 @@ std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const f
     for (const fit::ChannelScore& c : any_fit.experiments[i].channels)
       out[i].push_back(c.channel == "a"   ? rep.a
                        : c.channel == "b" ? rep.b
-                                          : SecondDifferenceNoise(c.measured));
+                                          : fit::RobustNoise(c.measured));
   return out;
 }
 

@@ -5,6 +5,8 @@
 #include <harminv.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <limits>
 #include <cmath>
 #include <complex>
 #include <memory>
@@ -155,6 +157,16 @@ ModeBound CramerRaoBound(double f, double zeta, double amplitude, double noise, 
   const Eigen::Matrix4d fisher = J.transpose() * J / (noise * noise);
   const Eigen::Matrix4d cov = fisher.inverse();
   return {std::sqrt(cov(2, 2)), std::sqrt(cov(3, 3))};
+}
+
+double RobustNoise(const std::vector<double>& y) {
+  if (y.size() < 8) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> d;
+  d.reserve(y.size() - 2);
+  for (std::size_t i = 1; i + 1 < y.size(); ++i) d.push_back(std::abs(y[i + 1] - 2 * y[i] + y[i - 1]));
+  const std::size_t k = d.size() / 2;
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
+  return d[k] / 0.6745 / std::sqrt(6.0);
 }
 
 Psd WelchPsd(const std::vector<double>& y, double fs, int segment) {

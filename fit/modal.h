@@ -47,6 +47,12 @@ struct ModeBound {
 // noise of std `noise`, n samples at fs (phase, amplitude unknown too).
 ModeBound CramerRaoBound(double f, double zeta, double amplitude, double noise, double fs, int n, double phase = 0);
 
+// Noise of a sampled channel from its robust second differences: for white
+// noise of std s, y[i+1] - 2 y[i] + y[i-1] has std s sqrt(6); the median of
+// |d| / 0.6745 ignores the smooth signal and the few samples at turning
+// points and edges. NaN below 8 samples.
+double RobustNoise(const std::vector<double>& y);
+
 struct Psd {
   std::vector<double> f, p;  // Hz, units^2/Hz
 };

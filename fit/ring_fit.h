@@ -1,0 +1,43 @@
+// The rigid ring's frequencies and damping ratios from drum cleat runs, fitted
+// through the model (MODEL.md section 8: spectral peaks of the loaded tyre are
+// not the FREQ_* values). Each run is simulated by sim::SimulateDrumCleat with
+// its own contact (speed, camber, load); the residuals are the simulated minus
+// measured axle forces fx, fy, fz, each channel weighted by its noise; Ceres
+// (central differences through CVODE) fits f_xz, f_y, f_gp, f_theta and the
+// four damping ratios of all runs jointly, with standard deviations from the
+// covariance. The start comes from the modal estimates of the free decays
+// (harminv, loaded frequencies mapped back through the contact stiffness).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/rigid_ring.h"
+#include "model/tandem.h"
+#include "sim/drum.h"
+
+namespace mcswift::fit {
+
+struct DrumMeasurement {
+  std::string id;
+  model::RingContact contact;
+  model::Tandem<double> tandem;
+  sim::DrumCleat cleat;
+  std::vector<double> fx, fy, fz;  // measured axle forces about the static state, sampled at cleat.fs from t = 0
+};
+
+struct RingFit {
+  model::RingParams<double> value{};
+  std::array<double, 8> std{};  // f_xz, f_y, f_gp, f_theta, zeta_xz, zeta_y, zeta_gp, zeta_theta
+  bool converged = false;
+  int iterations = 0;
+  double rms = 0;  // N, over the fitted channels
+  std::string message;
+  std::array<double, 4> loaded_f{};  // harminv's loaded frequencies seen in the decays (Hz, 0 if none)
+};
+
+// start: masses and inertias (held) and the start frequencies/damping ratios.
+RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads = 1);
+
+}  // namespace mcswift::fit

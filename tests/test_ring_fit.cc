@@ -1,0 +1,72 @@
+// The ring's frequencies and damping ratios from synthetic drum cleat runs:
+// a planted ring (not the seed's) at cambers 0, 10, 30 deg and 30 / 70 km/h,
+// with force noise, fitted from the seed's values as the start. Required:
+// frequencies within 2 %, damping ratios within 10 % (the issue's
+// tolerances), and the truth within 3 standard deviations.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "fit/ring_fit.h"
+
+namespace mcswift::fit {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
+  model::RingParams<double> truth = model::SeedRing();
+  truth.f_xz = 170;
+  truth.f_y = 60;
+  truth.f_gp = 100;
+  truth.f_theta = 200;
+  truth.zeta_xz = 0.35;
+  truth.zeta_y = 0.04;
+  truth.zeta_gp = 0.05;
+  truth.zeta_theta = 0.02;
+  std::mt19937 rng(17);
+  std::normal_distribution<double> g(0, 1);
+  std::vector<DrumMeasurement> runs;
+  for (double camber : {0.0, 10.0, 30.0})
+    for (double kmh : {30.0, 70.0}) {
+      DrumMeasurement r;
+      r.id = std::to_string(static_cast<int>(camber)) + "_" + std::to_string(static_cast<int>(kmh));
+      r.contact.speed = kmh / 3.6;
+      r.contact.radius = 0.29;
+      r.contact.fz0 = 1300;
+      r.contact.camber = camber * kDeg;
+      r.contact.c_rz = 150e3;
+      r.contact.c_kappa = 25e3;
+      r.contact.c_alpha = 15e3;
+      r.contact.c_gamma = 1.2e3;
+      r.tandem = {1.8 * 0.299, 1.0 * 0.299, 1.34, 0.74 * 0.104};
+      r.cleat.duration = 0.1;
+      r.cleat.start = -0.06;
+      const sim::DrumRun s = sim::SimulateDrumCleat(truth, r.contact, r.tandem, r.cleat);
+      ASSERT_TRUE(s.ok) << s.message;
+      for (std::size_t i = 0; i < s.t.size(); ++i) {
+        r.fx.push_back(s.fx[i] + 3 * g(rng));
+        r.fy.push_back(s.fy[i] + 3 * g(rng));
+        r.fz.push_back(s.fz[i] + 5 * g(rng));
+      }
+      runs.push_back(r);
+    }
+  const RingFit f = FitRing(runs, model::SeedRing(), 2);
+  std::printf("ring fit: %d iterations, rms %.3f (noise units), loaded vertical %.1f Hz\n", f.iterations, f.rms, f.loaded_f[0]);
+  EXPECT_TRUE(f.converged) << f.message;
+  const double got[8] = {f.value.f_xz, f.value.f_y, f.value.f_gp, f.value.f_theta,
+                         f.value.zeta_xz, f.value.zeta_y, f.value.zeta_gp, f.value.zeta_theta};
+  const double want[8] = {truth.f_xz, truth.f_y, truth.f_gp, truth.f_theta,
+                          truth.zeta_xz, truth.zeta_y, truth.zeta_gp, truth.zeta_theta};
+  const char* names[8] = {"f_xz", "f_y", "f_gp", "f_theta", "zeta_xz", "zeta_y", "zeta_gp", "zeta_theta"};
+  for (int i = 0; i < 8; ++i) {
+    std::printf("%-10s truth %8.4f fit %8.4f +- %.4f\n", names[i], want[i], got[i], f.std[i]);
+    EXPECT_NEAR(got[i] / want[i], 1.0, i < 4 ? 0.02 : 0.10) << names[i] << " " << got[i] << " +- " << f.std[i];
+    EXPECT_LT(std::abs(got[i] - want[i]), 3 * f.std[i]) << names[i] << " " << got[i] << " +- " << f.std[i];
+  }
+}
+
+}  // namespace
+}  // namespace mcswift::fit
