@@ -36,6 +36,17 @@ enum class P : std::size_t {
   PTY1,   // relaxation length law sigma_y = PTY1 R0 sin(2 atan(Fz/(PTY2 Fz0)))  (section 7)
   PTY2,
   p_tyg,  // camber_relaxation: sigma_y (1 + p_tyg |g|) [1/rad]
+  f_xz,   // rigid ring, belt against rim with the rim fixed (section 8) [Hz]
+  f_y,
+  f_gp,   // camber and yaw (f_gamma = f_psi)
+  f_theta,
+  zeta_xz,  // damping ratios [-]
+  zeta_y,
+  zeta_gp,
+  zeta_theta,
+  m_b,    // belt mass [kg] (held: the drum runs cannot separate it from the stiffness)
+  I_bx,   // belt inertia about x and z [kg m^2]
+  I_by,   // belt inertia about the spin axis [kg m^2]
   kCount
 };
 
@@ -113,6 +124,21 @@ inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
      "Shape factor of the relaxation length law"},
     {"p_tyg", "", "MC_EXTENSIONS", "1/rad", 0.0, -5.0, 100.0,
      "Relaxation length growth with camber, linear in |camber|"},
+    // Rigid ring: seed table 6.3, MC-Swift column.
+    {"f_xz", "FREQ_LONG", "STRUCTURAL", "Hz", 185.0, 5.0, 1000.0,
+     "Undamped frequency of the belt, longitudinal and vertical (rim fixed)"},
+    {"f_y", "FREQ_LAT", "STRUCTURAL", "Hz", 53.0, 5.0, 1000.0, "Undamped frequency of the belt, lateral"},
+    {"f_gp", "FREQ_YAW", "STRUCTURAL", "Hz", 110.0, 5.0, 1000.0,
+     "Undamped frequency of the belt, yaw and camber"},
+    {"f_theta", "FREQ_WINDUP", "STRUCTURAL", "Hz", 188.0, 5.0, 1000.0,
+     "Undamped frequency of the belt, wind-up"},
+    {"zeta_xz", "DAMP_LONG", "STRUCTURAL", "-", 0.4542, 1e-4, 0.95, "Damping ratio, longitudinal and vertical"},
+    {"zeta_y", "DAMP_LAT", "STRUCTURAL", "-", 0.03, 1e-4, 0.95, "Damping ratio, lateral"},
+    {"zeta_gp", "DAMP_YAW", "STRUCTURAL", "-", 0.04, 1e-4, 0.95, "Damping ratio, yaw and camber"},
+    {"zeta_theta", "DAMP_WINDUP", "STRUCTURAL", "-", 0.0147, 1e-4, 0.95, "Damping ratio, wind-up"},
+    {"m_b", "BELT_MASS", "INERTIA", "kg", 3.50, 0.1, 50.0, "Belt mass"},
+    {"I_bx", "BELT_IXX", "INERTIA", "kg m^2", 0.10, 1e-3, 10.0, "Belt inertia about x (and z)"},
+    {"I_by", "BELT_IYY", "INERTIA", "kg m^2", 0.20, 1e-3, 10.0, "Belt inertia about the spin axis"},
 }};
 
 constexpr const ParamSpec& Spec(P p) { return kParamSpecs[Idx(p)]; }
