@@ -10,6 +10,7 @@
 #include <set>
 
 #include "fit/covariance.h"
+#include "fit/ring_fit.h"
 #include "fit/enveloping.h"
 #include "fit/relaxation.h"
 #include "model/contact_patch.h"
@@ -227,6 +228,7 @@ FitResult FitCampaign(const Measurements& m, const FitOptions& o) {
   FitContactLaws(m, o, r);
   FitEnveloping(m, o, r);
   FitRelaxation(m, o, r);
+  FitDrumRuns(m, o, r);
   return r;
 }
 

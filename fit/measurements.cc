@@ -1,9 +1,11 @@
 #include "fit/measurements.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "data/error.h"
 #include "data/tir.h"
+#include "fit/modal.h"
 
 namespace mcswift::fit {
 
@@ -37,12 +39,13 @@ footprints::Footprint AnalyseFootprint(const data::Experiment& ex, bool debug_im
 namespace {
 
 // Travel channels must increase: the tyre rolls once over the rig.
-const std::vector<double>& IncreasingX(const data::Experiment& ex, const std::string& what) {
+const std::vector<double>& IncreasingX(const data::Experiment& ex, const std::string& what,
+                                       const std::string& channel = "x") {
   const data::ChannelTable& ch = ex.channels;
-  const auto& x = ch.Get("x");
+  const auto& x = ch.Get(channel);
   for (std::size_t i = 1; i < x.size(); ++i)
     if (!(x[i] > x[i - 1]))
-      data::Fail(ch.file, ch.lines[i], "x", std::to_string(x[i]),
+      data::Fail(ch.file, ch.lines[i], channel, std::to_string(x[i]),
                  "the " + what + " must increase monotonically (experiment '" + ex.id + "')");
   return x;
 }
@@ -72,6 +75,49 @@ EnvelopeRun EnvelopeRunOf(const data::Experiment& ex) {
   for (std::size_t i = 0; i < x.size(); ++i)
     run.samples.push_back({x[i], fz[i], z[i] - z0, run.has_fx ? ch.Get("fx")[i] : 0.0});
   return run;
+}
+
+// Uniform sampling is required (the rate sets the simulation's output);
+// forces are taken about the static level before the cleat.
+DrumRunData DrumRunOf(const data::Experiment& ex) {
+  const data::ChannelTable& ch = ex.channels;
+  const auto& t = IncreasingX(ex, "time", "t");
+  DrumRunData d;
+  d.fz0 = ex.Get("load");
+  d.camber = ex.GetOr("camber", 0.0);
+  d.speed = ex.Get("speed");
+  d.drum_radius = ex.Get("drum_radius");
+  d.cleat_height = ex.Get("cleat.height");
+  d.cleat_length = ex.Get("cleat.length");
+  const std::size_t n = t.size();
+  if (n < 100)
+    data::Fail(ch.file, 0, "t", std::to_string(n) + " rows",
+               "a drum run needs at least 100 samples (experiment '" + ex.id + "')");
+  const double dt = (t.back() - t.front()) / static_cast<double>(n - 1);
+  for (std::size_t i = 1; i < n; ++i)
+    if (std::abs(t[i] - t[i - 1] - dt) > 0.01 * dt)
+      data::Fail(ch.file, ch.lines[i], "t", std::to_string(t[i]),
+                 "drum runs must be sampled uniformly (experiment '" + ex.id + "')");
+  d.fs = 1 / dt;
+  const std::size_t head = std::max<std::size_t>(10, n * 3 / 100);
+  for (const char* name : {"fx", "fy", "fz"}) {
+    const auto& v = ch.Get(name);
+    double mean = 0;
+    for (std::size_t i = 0; i < head; ++i) mean += v[i];
+    mean /= static_cast<double>(head);
+    std::vector<double>& out = name[1] == 'x' ? d.fx : name[1] == 'y' ? d.fy : d.fz;
+    for (double x : v) out.push_back(x - mean);
+  }
+  // The cleat's arrival: the first sample where fz leaves its noise band
+  // (the noise from second differences, blind to the slow signal).
+  const double s = RobustNoise(d.fz);
+  d.arrival = static_cast<double>(n) * dt;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(d.fz[i]) > 10 * s + 1e-9) {
+      d.arrival = static_cast<double>(i) * dt;
+      break;
+    }
+  return d;
 }
 
 }  // namespace
@@ -141,6 +187,8 @@ Measurements FromCampaign(const data::Campaign& campaign) {
           {ex.Get("load"), e.camber, x, ch.Get("fy"), ch.Has("fz") ? ch.Get("fz") : std::vector<double>{}});
     } else if (ex.type == data::ExperimentType::footprint) {
       e.footprint_samples.push_back({ex.Get("load"), e.camber, AnalyseFootprint(ex, false)});
+    } else if (ex.type == data::ExperimentType::drum_cleat) {
+      e.drum_runs.push_back(DrumRunOf(ex));
     } else {
       e.supported = false;
     }

@@ -84,6 +84,16 @@ struct RelaxationRun {
   std::vector<double> fz_measured;  // N, when the run has an fz channel (else empty)
 };
 
+// A drum cleat run (axle fixed): operating point and axle forces about the
+// static state (the mean of the first 3 % of the record, before the cleat).
+struct DrumRunData {
+  double fz0 = 0, camber = 0, speed = 0, drum_radius = 0;  // N, rad, m/s, m
+  double cleat_height = 0, cleat_length = 0;               // m
+  double fs = 0;                                           // Hz, from the t channel
+  double arrival = 0;  // s: first sample where |fz| exceeds 10 times its noise (the cleat's arrival)
+  std::vector<double> fx, fy, fz;
+};
+
 struct ExperimentData {
   std::string id;
   data::ExperimentType type{};
@@ -94,6 +104,7 @@ struct ExperimentData {
   std::vector<FootprintSample> footprint_samples;
   std::vector<EnvelopeRun> envelope_runs;  // one for a step or cleat experiment
   std::vector<RelaxationRun> relaxation_runs;
+  std::vector<DrumRunData> drum_runs;
   bool supported = true;  // false: no model for this experiment type yet
 };
 

@@ -3,9 +3,13 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 
 #include "fit/covariance.h"
 #include "fit/modal.h"
+#include "fit/static_fit.h"
+#include "model/drum_contact.h"
 
 namespace mcswift::fit {
 
@@ -35,8 +39,13 @@ struct DrumResidual {
   model::RingParams<double> base;
   Weights w;
   bool use_fy;
-  bool operator()(const double* q, double* r) const {
-    const sim::DrumRun s = sim::SimulateDrumCleat(WithQ(base, q), run->contact, run->tandem, run->cleat);
+  bool operator()(const double* q, const double* start, double* r) const {
+    sim::DrumCleat cleat = run->cleat;
+    cleat.start = start[0];
+    const model::RingParams<double> ring = WithQ(base, q);
+    model::RingContact contact = run->contact;
+    if (run->c_total > 0) contact.c_rz = model::ResidualVerticalStiffness(run->c_total, ring);
+    const sim::DrumRun s = sim::SimulateDrumCleat(ring, contact, run->tandem, cleat);
     const std::size_t n = run->fz.size();
     std::size_t k = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -88,7 +97,12 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
                  start.zeta_xz, start.zeta_y, start.zeta_gp, start.zeta_theta};
   ceres::Problem problem;
   int n_res = 0;
-  for (const DrumMeasurement& r : runs) {
+  // Where the cleat was at t = 0 is a nuisance parameter of each run (the
+  // record's timing against the cleat is never known to a sample).
+  std::vector<double> starts;
+  for (const DrumMeasurement& r : runs) starts.push_back(r.cleat.start);
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const DrumMeasurement& r = runs[j];
     Weights w;
     w.fx = 1 / std::max(RobustNoise(r.fx), 1e-6);
     w.fz = 1 / std::max(RobustNoise(r.fz), 1e-6);
@@ -98,9 +112,12 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
     n_res += m;
     ceres::NumericDiffOptions nd;
     nd.relative_step_size = 1e-4;
-    problem.AddResidualBlock(new ceres::NumericDiffCostFunction<DrumResidual, ceres::CENTRAL, ceres::DYNAMIC, 8>(
+    problem.AddResidualBlock(new ceres::NumericDiffCostFunction<DrumResidual, ceres::CENTRAL, ceres::DYNAMIC, 8, 1>(
                                  new DrumResidual{&r, start, w, use_fy}, ceres::TAKE_OWNERSHIP, m, nd),
-                             nullptr, q);
+                             nullptr, q, &starts[j]);
+    const double step = r.contact.speed / r.cleat.fs;  // one sample of travel
+    problem.SetParameterLowerBound(&starts[j], 0, r.cleat.start - 20 * step);
+    problem.SetParameterUpperBound(&starts[j], 0, r.cleat.start + 20 * step);
   }
   for (int i = 0; i < 4; ++i) {
     problem.SetParameterLowerBound(q, i, 0.3 * q[i]);
@@ -113,16 +130,115 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   so.max_num_iterations = 50;
   so.num_threads = threads;
   ceres::Solver::Summary summary;
+  // First the timing alone, the ring held: a timing error of a few samples
+  // at the start otherwise sends the yaw/camber mode into a wrong basin
+  // (seen: f_gp at its bound, zeta_gp at zero).
+  problem.SetParameterBlockConstant(q);
+  ceres::Solve(so, &problem, &summary);
+  problem.SetParameterBlockVariable(q);
   ceres::Solve(so, &problem, &summary);
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.message = summary.message;
   out.value = WithQ(start, q);
+  out.starts = starts;
   const std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, q, 8) : std::vector<double>{};
   const double s2 = std::max(1.0, 2 * summary.final_cost / std::max(1, n_res - 8));
   for (int i = 0; i < 8; ++i) out.std[static_cast<std::size_t>(i)] = c.empty() ? NAN : std::sqrt(c[i * 9] * s2);
   out.rms = std::sqrt(2 * summary.final_cost / std::max(1, n_res));  // in units of the noise
   return out;
+}
+
+void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
+  const model::Switches sw = model::Switches::From(o.model);
+  std::vector<DrumMeasurement> runs;
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < m.experiments.size(); ++i) {
+    const ExperimentData& e = m.experiments[i];
+    for (const DrumRunData& d : e.drum_runs) {
+      const double record = static_cast<double>(d.fz.size()) / d.fs;
+      if (record - d.arrival < 0.03) {
+        r.experiments[i].note = "not identifiable: the record ends " + std::to_string(1e3 * (record - d.arrival)) +
+                                " ms after the cleat, before the decay";
+        r.experiments[i].fitted = false;
+        continue;
+      }
+      if (e.holdout) continue;
+      const model::DrumSetup setup = model::MakeDrumSetup(r.value, sw, d.fz0, d.camber, d.speed);
+      DrumMeasurement dm;
+      dm.id = e.id;
+      dm.contact = setup.contact;
+      dm.c_total = setup.c_total;
+      dm.tandem = setup.tandem;
+      dm.cleat.cleat_height = d.cleat_height;
+      dm.cleat.cleat_length = d.cleat_length;
+      dm.cleat.fs = d.fs;
+      dm.cleat.duration = static_cast<double>(d.fz.size() - 1) / d.fs;
+      // Where the road starts to rise under the drum's tandem, and so where
+      // the cleat was at t = 0 for the force to leave its noise at `arrival`.
+      model::Tandem<double> t = setup.tandem;
+      t.ls *= dm.cleat.drum_factor;
+      const model::Road road = model::Road::Cleat(d.cleat_height, d.cleat_length);
+      const double w_threshold = 10 * RobustNoise(d.fz) / std::max(1.0, setup.contact.c_rz);
+      double x_touch = -1.0;
+      while (x_touch < 0.5 && model::TandemEnvelope(t, road, x_touch).w <= w_threshold) x_touch += 2e-4;
+      dm.cleat.start = x_touch - d.speed * d.arrival;
+      dm.fx = d.fx;
+      dm.fy = d.fy;
+      dm.fz = d.fz;
+      runs.push_back(std::move(dm));
+      index.push_back(i);
+    }
+  }
+  if (runs.empty()) return;
+  if (o.progress) o.progress("fitting the rigid ring to " + std::to_string(runs.size()) + " drum cleat runs");
+  const RingFit f = FitRing(runs, model::RingOf(r.value), o.threads);
+  const model::P ring[8] = {model::P::f_xz,    model::P::f_y,    model::P::f_gp,    model::P::f_theta,
+                            model::P::zeta_xz, model::P::zeta_y, model::P::zeta_gp, model::P::zeta_theta};
+  const double value[8] = {f.value.f_xz,    f.value.f_y,    f.value.f_gp,    f.value.f_theta,
+                           f.value.zeta_xz, f.value.zeta_y, f.value.zeta_gp, f.value.zeta_theta};
+  for (int k = 0; k < 8; ++k) {
+    const std::size_t j = model::Idx(ring[k]);
+    r.value[j] = value[k];
+    r.std[j] = f.std[static_cast<std::size_t>(k)];
+    r.free[j] = true;
+    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
+  }
+  if (o.progress) o.progress("rigid ring: " + f.message + ", " + std::to_string(f.iterations) + " iterations");
+  // Scores with the fitted ring and timing.
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    sim::DrumCleat cleat = runs[j].cleat;
+    cleat.start = f.starts[j];
+    model::RingContact contact = runs[j].contact;
+    if (runs[j].c_total > 0) contact.c_rz = model::ResidualVerticalStiffness(runs[j].c_total, f.value);
+    const sim::DrumRun s = sim::SimulateDrumCleat(f.value, contact, runs[j].tandem, cleat);
+    ExperimentScore& e = r.experiments[index[j]];
+    e.channels.clear();
+    for (const auto& [name, meas, simv] : {std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>{
+                                               "fx", &runs[j].fx, &s.fx},
+                                           {"fy", &runs[j].fy, &s.fy},
+                                           {"fz", &runs[j].fz, &s.fz}}) {
+      std::vector<double> res;
+      for (std::size_t i = 0; i < meas->size() && i < simv->size(); ++i) res.push_back((*simv)[i] - (*meas)[i]);
+      e.channels.push_back(MakeChannel(name, res, *meas, s.t, "t"));
+    }
+    e.rms = 0;
+    e.rms_unit = "N";
+    double acc = 0;
+    int k = 0;
+    for (const ChannelScore& c : e.channels)
+      if (std::isfinite(c.nrmse)) acc += c.nrmse * c.nrmse, ++k, e.rms = std::max(e.rms, c.rms);
+    e.nrmse = k ? std::sqrt(acc / k) : NAN;
+    e.n = static_cast<int>(runs[j].fz.size());
+    e.fitted = true;
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "linear slip stiffnesses (20, 12, 0.9 per unit load); cleat %.1f mm ahead at t = 0 (fitted; "
+                  "%.1f mm from the record's arrival)",
+                  -1e3 * f.starts[j], -1e3 * runs[j].cleat.start);
+    e.note = note;
+  }
+  Rescore(m, r);
 }
 
 }  // namespace mcswift::fit

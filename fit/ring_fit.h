@@ -18,12 +18,19 @@
 #include "sim/drum.h"
 
 namespace mcswift::fit {
+struct Measurements;
+struct FitOptions;
+struct FitResult;
+}  // namespace mcswift::fit
+
+namespace mcswift::fit {
 
 struct DrumMeasurement {
   std::string id;
   model::RingContact contact;
   model::Tandem<double> tandem;
-  sim::DrumCleat cleat;
+  double c_total = 0;    // > 0: contact.c_rz follows the fitted f_xz (series with the belt, seed eq. 4.1)
+  sim::DrumCleat cleat;  // cleat.start: the start of the run's timing nuisance, fitted within +-20 samples
   std::vector<double> fx, fy, fz;  // measured axle forces about the static state, sampled at cleat.fs from t = 0
 };
 
@@ -34,10 +41,18 @@ struct RingFit {
   int iterations = 0;
   double rms = 0;  // N, over the fitted channels
   std::string message;
+  std::vector<double> starts;  // fitted cleat position at t = 0 per run (m)
   std::array<double, 4> loaded_f{};  // harminv's loaded frequencies seen in the decays (Hz, 0 if none)
 };
 
 // start: masses and inertias (held) and the start frequencies/damping ratios.
 RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads = 1);
+
+// The campaign's drum cleat runs (FitCampaign's last stage): contact from
+// the static fit (model::MakeDrumSetup, linear slip stiffnesses), the cleat's
+// timing from each record, FitRing, then f_*/zeta_* into r with their stds
+// and each run scored (fx, fy, fz against time). A run whose record ends
+// before its decay (less than 30 ms after the cleat) is not identifiable.
+void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r);
 
 }  // namespace mcswift::fit

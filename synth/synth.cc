@@ -1,5 +1,8 @@
 #include "synth/synth.h"
 
+#include "model/drum_contact.h"
+#include "sim/drum.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -170,6 +173,28 @@ Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet
   return {{"x", "fy", "fz"}, {"m", "N", "N"}, cols};
 }
 
+// A drum cleat run at the seed's conditions (cleat 6 x 25 mm, drum 1.25 m):
+// the rigid ring on the drum from the truth, 0.2 s at 5 kHz (the cleat
+// 0.3 m ahead at the start), force noise.
+Table DrumTable(const model::ParamVector& truth, const model::ExtensionSet& effects, const Noise& noise, double fz0,
+                double camber, double speed, std::mt19937& rng) {
+  const model::DrumSetup setup = model::MakeDrumSetup(truth, model::Switches::From(effects), fz0, camber, speed);
+  sim::DrumCleat cleat;
+  cleat.start = -0.3;
+  cleat.duration = 0.2;
+  cleat.fs = 5000;
+  const sim::DrumRun run = sim::SimulateDrumCleat(model::RingOf(truth), setup.contact, setup.tandem, cleat);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<std::vector<double>> cols(4);
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
+    cols[0].push_back(run.t[i]);
+    cols[1].push_back(run.fx[i] + noise.fx * g(rng));
+    cols[2].push_back(run.fy[i] + fz0 * std::sin(camber) + noise.fy * g(rng));
+    cols[3].push_back(run.fz[i] + fz0 * std::cos(camber) + noise.fz * g(rng));
+  }
+  return {{"t", "fx", "fy", "fz"}, {"s", "N", "N", "N"}, cols};
+}
+
 // The file name and text of a table in the campaign's channel format.
 std::pair<std::string, std::string> ChannelFile(const Options& o, const std::string& stem,
                                                 const std::string& id, const Table& t) {
@@ -201,17 +226,23 @@ Noise Noise::Scaled(double level) const {
 
 const std::vector<std::string>& SupportedTypes() {
   static const std::vector<std::string> types{"static_load", "rolling_radius", "footprint", "step",
+                                              "cleat_fixed_axle", "relaxation", "drum_cleat"};
+  return types;
+}
+
+const std::vector<std::string>& DefaultTypes() {
+  static const std::vector<std::string> types{"static_load", "rolling_radius", "footprint", "step",
                                               "cleat_fixed_axle", "relaxation"};
   return types;
 }
 
 FileSet MakeCampaign(const Options& o) {
-  std::vector<std::string> types = o.experiments.empty() ? SupportedTypes() : o.experiments;
+  std::vector<std::string> types = o.experiments.empty() ? DefaultTypes() : o.experiments;
   for (const std::string& t : types)
     if (std::find(SupportedTypes().begin(), SupportedTypes().end(), t) == SupportedTypes().end())
       throw std::invalid_argument("synth cannot write experiment type '" + t +
                                   "' in this version (supported: static_load, rolling_radius, footprint, step, cleat_fixed_axle, "
-                                  "relaxation)");
+                                  "relaxation, drum_cleat)");
   const auto want = [&](const std::string& t) {
     return std::find(types.begin(), types.end(), t) != types.end();
   };
@@ -342,6 +373,20 @@ FileSet MakeCampaign(const Options& o) {
         files[path] = text;
         y << "  - id: " << id << "\n    type: relaxation\n    load: " << data::ShortestNumber(fz)
           << " N\n    camber: " << data::ShortestNumber(c) << " deg\n    speed: 45 mm/s\n    data: " << path << "\n";
+        if (held(id)) y << "    holdout: true\n";
+      }
+  }
+  if (want("drum_cleat")) {
+    std::mt19937 drng(o.seed * 2654435761u + 17u);
+    for (double c : {0.0, 5.0, 10.0, 15.0, 30.0, 40.0})
+      for (double kmh : {30.0, 50.0, 70.0}) {
+        const std::string id = "drum_" + data::ShortestNumber(c) + "_" + data::ShortestNumber(kmh);
+        const auto [path, text] =
+            ChannelFile(o, "drum/" + id, id, DrumTable(truth_x, o.effects, noise, o.nominal_load, c * kDeg, kmh / 3.6, drng));
+        files[path] = text;
+        y << "  - id: " << id << "\n    type: drum_cleat\n    load: " << data::ShortestNumber(o.nominal_load)
+          << " N\n    camber: " << data::ShortestNumber(c) << " deg\n    speed: " << data::ShortestNumber(kmh)
+          << " km/h\n    drum_radius: 1.25 m\n    cleat: {height: 6 mm, length: 25 mm}\n    data: " << path << "\n";
         if (held(id)) y << "    holdout: true\n";
       }
   }

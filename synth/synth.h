@@ -56,8 +56,11 @@ struct Options {
   Format format = Format::csv;
 };
 
-// The experiment types synth can write in this version.
+// The experiment types synth can write in this version, and the ones it
+// writes without --experiments (all but drum_cleat: 18 drum runs make every
+// fit of a default campaign a rigid-ring fit too, minutes in the diagnosis).
 const std::vector<std::string>& SupportedTypes();
+const std::vector<std::string>& DefaultTypes();
 
 // Relative path -> file content. Nothing touches the disk here, so the caller
 // can write all of it or nothing.

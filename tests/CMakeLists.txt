@@ -27,4 +27,4 @@ add_test(NAME Report.RendersInHeadlessChromium
 set_tests_properties(Report.RendersInHeadlessChromium PROPERTIES TIMEOUT 300)
 mcswift_test(test_modal mcswift::fit)
 mcswift_test(test_ring mcswift::sim mcswift::fit)
-mcswift_test(test_ring_fit mcswift::fit)
+mcswift_test(test_ring_fit mcswift::fit mcswift::synth)

@@ -9,7 +9,11 @@
 #include <cstdio>
 #include <random>
 
+#include "data/campaign.h"
+#include "fit/contact_fit.h"
+#include "fit/measurements.h"
 #include "fit/ring_fit.h"
+#include "test_util.h"
 
 namespace mcswift::fit {
 namespace {
@@ -66,6 +70,43 @@ TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
     EXPECT_NEAR(got[i] / want[i], 1.0, i < 4 ? 0.02 : 0.10) << names[i] << " " << got[i] << " +- " << f.std[i];
     EXPECT_LT(std::abs(got[i] - want[i]), 3 * f.std[i]) << names[i] << " " << got[i] << " +- " << f.std[i];
   }
+}
+
+// End to end: a synthetic drum campaign (the seed's 18 runs: cambers 0-40
+// deg, 30/50/70 km/h, cleat 6 x 25 mm) with static runs, through
+// FromCampaign and FitCampaign: the contact from the static fit, the cleat's
+// timing from each record, FREQ_*/DAMP_* into the results.
+TEST(RingFit, SynthDrumCampaignGivesFreqAndDamp) {
+  synth::Options o;
+  o.seed = 8;
+  o.effects = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
+  o.experiments = {"static_load", "drum_cleat"};
+  o.truth[model::Idx(model::P::f_xz)] = 175;
+  o.truth[model::Idx(model::P::f_y)] = 58;
+  o.truth[model::Idx(model::P::f_gp)] = 95;
+  o.truth[model::Idx(model::P::zeta_y)] = 0.035;
+  const Measurements m = FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "drum"), {}));
+  FitOptions fo;
+  fo.model = o.effects;
+  fo.threads = 2;
+  const FitResult r = FitCampaign(m, fo);
+  for (model::P p : {model::P::f_xz, model::P::f_y, model::P::f_gp, model::P::f_theta, model::P::zeta_xz,
+                     model::P::zeta_y, model::P::zeta_gp, model::P::zeta_theta}) {
+    const std::size_t k = model::Idx(p);
+    const bool freq = k <= model::Idx(model::P::f_theta);
+    ASSERT_TRUE(r.identified[k]) << model::Spec(p).name;
+    EXPECT_NEAR(r.value[k] / o.truth[k], 1.0, freq ? 0.02 : 0.10) << model::Spec(p).name;
+    EXPECT_LT(std::abs(r.value[k] - o.truth[k]), 3 * r.std[k])
+        << model::Spec(p).name << " " << r.value[k] << " +- " << r.std[k] << " truth " << o.truth[k];
+  }
+  int drum = 0;
+  for (const ExperimentScore& e : r.experiments)
+    if (e.type == "drum_cleat") {
+      ++drum;
+      EXPECT_TRUE(e.fitted) << e.id << ": " << e.note;
+      EXPECT_EQ(e.channels.size(), 3u);
+    }
+  EXPECT_EQ(drum, 18);
 }
 
 }  // namespace

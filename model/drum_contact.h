@@ -1,0 +1,62 @@
+// The drum cleat test's contact from the static model (MODEL.md sections 1,
+// 5, 6 and 8): the residual vertical spring in series with the belt's
+// (1/c_z,total = 1/c_bz + 1/c_rz, seed eq. 4.1, c_z,total the tangent of the
+// radial law at the run's load), the tandem with the contact length at the
+// load and camber, and linear slip stiffnesses. Shared by the fit and synth.
+#pragma once
+
+#include <cmath>
+
+#include "model/contact_patch.h"
+#include "model/rigid_ring.h"
+#include "model/static_contact.h"
+#include "model/tandem.h"
+
+namespace mcswift::model {
+
+inline RingParams<double> RingOf(const ParamVector& x) {
+  return {x[Idx(P::m_b)],     x[Idx(P::I_bx)],    x[Idx(P::I_by)],    x[Idx(P::f_xz)],
+          x[Idx(P::f_y)],     x[Idx(P::f_gp)],    x[Idx(P::f_theta)], x[Idx(P::zeta_xz)],
+          x[Idx(P::zeta_y)],  x[Idx(P::zeta_gp)], x[Idx(P::zeta_theta)]};
+}
+
+// Linear slip stiffnesses when no Magic Formula is at hand: typical
+// motorcycle values per unit load (longitudinal 20, cornering 12, camber
+// 0.9 per rad).
+struct LinearSlip {
+  double kappa_per_fz = 20.0, alpha_per_fz = 12.0, gamma_per_fz = 0.9;
+};
+
+struct DrumSetup {
+  RingContact contact;
+  Tandem<double> tandem;
+  double c_total = 0;  // tangent vertical stiffness of the static law at the load, N/m
+};
+
+// The residual vertical spring in series with the belt's: 1/c_total = 1/c_bz + 1/c_rz.
+inline double ResidualVerticalStiffness(double c_total, const RingParams<double>& ring) {
+  return 1 / (1 / c_total - 1 / Springs(ring).c_z);
+}
+
+inline DrumSetup MakeDrumSetup(const ParamVector& x, const Switches& sw, double fz0, double camber, double speed,
+                               const LinearSlip& slip = {}) {
+  const TireParams<double> p = Unpack(x.data());
+  const double delta = TravelForLoad(p, sw, LoadCase::Z, 0.0, fz0);
+  const double c_total = p.c_z0 + 2 * p.c_z1 * delta;
+  DrumSetup s;
+  s.c_total = c_total;
+  s.contact.speed = speed;
+  s.contact.radius = p.R0;
+  s.contact.fz0 = fz0;
+  s.contact.camber = camber;
+  s.contact.c_rz = ResidualVerticalStiffness(c_total, RingOf(x));
+  s.contact.c_kappa = slip.kappa_per_fz * fz0;
+  s.contact.c_alpha = slip.alpha_per_fz * fz0;
+  s.contact.c_gamma = slip.gamma_per_fz * fz0;
+  const double a = ContactHalfLength(p, sw, fz0, camber);
+  s.contact.sigma_c = a;  // contact-patch relaxation ~ the half length (sigma_c = a m, m ~ 1 at small slip)
+  s.tandem = MakeTandem(p, a);
+  return s;
+}
+
+}  // namespace mcswift::model
