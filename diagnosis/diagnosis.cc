@@ -366,7 +366,14 @@ std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::Fi
   return out;
 }
 
-Diagnosis Diagnose(const fit::Measurements& m, const Options& o) {
+Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
+  // Drum cleat runs stay out: no catalogued extension is fitted from them in
+  // this version, and a rigid-ring fit in every candidate refit would cost
+  // minutes each (`mcswift fit` fits the ring).
+  fit::Measurements m = campaign;
+  int drum = 0;
+  for (auto& e : m.experiments)
+    if (!e.drum_runs.empty()) e.supported = false, ++drum;
   // Input checks: what the diagnosis needs before it fits anything.
   int fitted = 0, held = 0;
   for (const auto& e : m.experiments) {
@@ -523,6 +530,8 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o) {
 
   // The findings in words.
   auto& f = d.findings;
+  if (drum)
+    f.push_back(std::to_string(drum) + " drum cleat run(s) are left out of the diagnosis; `mcswift fit` fits the rigid ring to them.");
   f.push_back("The baseline (MF-Swift 6.0-like) fitted to " + std::to_string(fitted) +
               " experiments leaves a mean nrmse of " + Num(d.baseline.nrmse_fit) + " (held out: " +
               Num(d.baseline.nrmse_holdout) + ").");

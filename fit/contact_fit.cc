@@ -10,9 +10,9 @@
 #include <set>
 
 #include "fit/covariance.h"
-#include "fit/ring_fit.h"
 #include "fit/enveloping.h"
 #include "fit/relaxation.h"
+#include "fit/ring_fit.h"
 #include "model/contact_patch.h"
 
 namespace mcswift::fit {

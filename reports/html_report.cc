@@ -42,6 +42,7 @@ struct Scale {
 Scale ScaleOf(const std::string& name) {
   if (name == "fz" || name == "fy" || name == "fx") return {1.0, "N"};
   if (name == "mx") return {1.0, "N m"};
+  if (name == "t") return {1e3, "ms"};
   return {1e3, "mm"};  // re, a, b, rise, deflection, axle_height, x
 }
 
