@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
@@ -152,15 +153,31 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
 void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
   const model::Switches sw = model::Switches::From(o.model);
   std::vector<DrumMeasurement> runs;
-  std::vector<std::size_t> index;
+  std::vector<std::size_t> index, unusable;
   for (std::size_t i = 0; i < m.experiments.size(); ++i) {
     const ExperimentData& e = m.experiments[i];
     for (const DrumRunData& d : e.drum_runs) {
       const double record = static_cast<double>(d.fz.size()) / d.fs;
-      if (record - d.arrival < 0.03) {
-        r.experiments[i].note = "not identifiable: the record ends " + std::to_string(1e3 * (record - d.arrival)) +
-                                " ms after the cleat, before the decay";
+      const double f_max = std::max({r.value[model::Idx(model::P::f_xz)], r.value[model::Idx(model::P::f_theta)],
+                                     r.value[model::Idx(model::P::f_gp)], r.value[model::Idx(model::P::f_y)]});
+      std::string why;
+      if (record - d.arrival < 0.03)
+        why = "the record ends " + std::to_string(1e3 * (record - d.arrival)) + " ms after the cleat, before the decay";
+      else if (d.fs < 4 * f_max)
+        why = "the sample rate " + std::to_string(d.fs) + " Hz is below four times the highest ring frequency (" +
+              std::to_string(f_max) + " Hz)";
+      for (const auto* ch : {&d.fx, &d.fy, &d.fz}) {
+        // Clipping: a run of equal samples at the channel's extreme.
+        const auto [lo, hi] = std::minmax_element(ch->begin(), ch->end());
+        std::size_t at_edge = 0;
+        for (double v : *ch) at_edge += (v == *hi || v == *lo) && *hi > *lo;
+        if (why.empty() && at_edge > std::max<std::size_t>(5, ch->size() / 200))
+          why = "a force channel is clipped (" + std::to_string(at_edge) + " samples at its extreme)";
+      }
+      if (!why.empty()) {
+        r.experiments[i].note = "not identifiable: " + why;
         r.experiments[i].fitted = false;
+        unusable.push_back(i);
         continue;
       }
       if (e.holdout) continue;
@@ -239,6 +256,7 @@ void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
     e.note = note;
   }
   Rescore(m, r);
+  for (std::size_t i : unusable) r.experiments[i].fitted = false;
 }
 
 }  // namespace mcswift::fit

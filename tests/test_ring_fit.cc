@@ -107,6 +107,28 @@ TEST(RingFit, SynthDrumCampaignGivesFreqAndDamp) {
       EXPECT_EQ(e.channels.size(), 3u);
     }
   EXPECT_EQ(drum, 18);
+
+  // Bad records are reported, not fitted: a clipped fz, too low a sample
+  // rate, a record that stops at the cleat.
+  Measurements bad = m;
+  std::vector<ExperimentData> drums;
+  for (const ExperimentData& e : bad.experiments)
+    if (!e.drum_runs.empty()) drums.push_back(e);
+  drums.resize(3);
+  for (double& v : drums[0].drum_runs[0].fz) v = std::min(v, 50.0);
+  drums[1].drum_runs[0].fs = 500;
+  drums[2].drum_runs[0].fz.resize(static_cast<std::size_t>(drums[2].drum_runs[0].arrival * 5000) + 20);
+  bad.experiments = drums;
+  FitResult rb;
+  rb.value = r.value;
+  rb.std.fill(NAN);
+  rb.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, NAN);
+  rb.experiments = Score(bad, rb.value, fo.model, {});
+  FitDrumRuns(bad, fo, rb);
+  EXPECT_NE(rb.experiments[0].note.find("clipped"), std::string::npos) << rb.experiments[0].note;
+  EXPECT_NE(rb.experiments[1].note.find("sample rate"), std::string::npos) << rb.experiments[1].note;
+  EXPECT_NE(rb.experiments[2].note.find("before the decay"), std::string::npos) << rb.experiments[2].note;
+  for (const ExperimentScore& e : rb.experiments) EXPECT_FALSE(e.fitted);
 }
 
 }  // namespace
