@@ -47,6 +47,12 @@ struct SumOfModes {
   }
 };
 
+// FFTW's planner is not thread-safe; executing a plan is.
+std::mutex& FftwPlanner() {
+  static std::mutex m;
+  return m;
+}
+
 }  // namespace
 
 std::vector<Mode> HarmonicInversion(const std::vector<double>& y, double fs, double fmin, double fmax, int nf) {
@@ -169,6 +175,37 @@ double RobustNoise(const std::vector<double>& y) {
   return d[k] / 0.6745 / std::sqrt(6.0);
 }
 
+double ObstacleNotch(const std::vector<double>& y, double fs, double f_expected) {
+  const int n = 1 << 16;
+  if (y.empty() || static_cast<int>(y.size()) > n || !(f_expected > 0)) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> in(static_cast<std::size_t>(n), 0.0);
+  std::copy(y.begin(), y.end(), in.begin());
+  const int bins = n / 2 + 1;
+  fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(bins));
+  fftw_plan plan;
+  {
+    const std::lock_guard<std::mutex> lock(FftwPlanner());
+    plan = fftw_plan_dft_r2c_1d(n, in.data(), spec, FFTW_ESTIMATE);
+  }
+  fftw_execute(plan);
+  std::vector<double> a(static_cast<std::size_t>(bins));
+  for (int b = 0; b < bins; ++b) a[b] = std::hypot(spec[b][0], spec[b][1]);
+  {
+    const std::lock_guard<std::mutex> lock(FftwPlanner());
+    fftw_destroy_plan(plan);
+  }
+  fftw_free(spec);
+  const double df = fs / n;
+  const int lo = std::max(1, static_cast<int>(0.6 * f_expected / df)), hi = std::min(bins - 2, static_cast<int>(1.6 * f_expected / df));
+  int best = -1;
+  for (int b = lo; b <= hi; ++b)
+    if (a[b] < a[b - 1] && a[b] < a[b + 1] && (best < 0 || a[b] < a[best])) best = b;
+  if (best < 0) return std::numeric_limits<double>::quiet_NaN();
+  const double den = a[best - 1] - 2 * a[best] + a[best + 1];
+  const double shift = den > 0 ? 0.5 * (a[best - 1] - a[best + 1]) / den : 0.0;
+  return (best + shift) * df;
+}
+
 Psd WelchPsd(const std::vector<double>& y, double fs, int segment) {
   Psd out;
   if (segment < 8 || static_cast<int>(y.size()) < segment) return out;
@@ -179,12 +216,10 @@ Psd WelchPsd(const std::vector<double>& y, double fs, int segment) {
     w[i] = 0.5 - 0.5 * std::cos(2 * kPi * i / segment);  // periodic Hann
     w2 += w[i] * w[i];
   }
-  // FFTW's planner is not thread-safe; execution of a plan is.
-  static std::mutex planner;
   fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(bins));
   fftw_plan plan;
   {
-    const std::lock_guard<std::mutex> lock(planner);
+    const std::lock_guard<std::mutex> lock(FftwPlanner());
     plan = fftw_plan_dft_r2c_1d(segment, in.data(), spec, FFTW_ESTIMATE);
   }
   out.f.resize(static_cast<std::size_t>(bins));
@@ -200,7 +235,7 @@ Psd WelchPsd(const std::vector<double>& y, double fs, int segment) {
     ++count;
   }
   {
-    const std::lock_guard<std::mutex> lock(planner);
+    const std::lock_guard<std::mutex> lock(FftwPlanner());
     fftw_destroy_plan(plan);
   }
   fftw_free(spec);

@@ -53,6 +53,13 @@ ModeBound CramerRaoBound(double f, double zeta, double amplitude, double noise, 
 // points and edges. NaN below 8 samples.
 double RobustNoise(const std::vector<double>& y);
 
+// The obstacle filter's first notch (MODEL.md section 8): averaging the road
+// at two points ls apart has zeros at f = (2k + 1) V / (2 ls). The deepest
+// local minimum of the zero-padded amplitude spectrum of a cleat response
+// within [0.6, 1.6] f_expected, refined by a parabola through the three
+// bins; NaN when there is none.
+double ObstacleNotch(const std::vector<double>& y, double fs, double f_expected);
+
 struct Psd {
   std::vector<double> f, p;  // Hz, units^2/Hz
 };

@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -60,6 +62,50 @@ struct DrumResidual {
 };
 
 bool Cambered(const DrumMeasurement& r) { return std::abs(r.contact.camber) > 1e-3; }
+
+// The obstacle notch of every run and the camber law of the tandem length
+// it gives (linear least squares of ls(g)/ls(0) - 1 on |g| and g^2).
+void NotchEvidence(const std::vector<DrumMeasurement>& runs, const std::vector<std::size_t>& index, FitResult& r) {
+  std::vector<double> ls(runs.size(), NAN);
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const DrumMeasurement& d = runs[j];
+    const double ls_model = d.tandem.ls * d.cleat.drum_factor;
+    const double f = ObstacleNotch(d.fz, d.cleat.fs, d.contact.speed / (2 * ls_model));
+    if (!std::isfinite(f)) continue;
+    ls[j] = d.contact.speed / (2 * f);
+    r.experiments[index[j]].estimates.push_back({"notch_hz", f, NAN, "Hz"});
+    r.experiments[index[j]].estimates.push_back({"tandem_length", ls[j], NAN, "m"});
+  }
+  double ls0 = 0;
+  int n0 = 0;
+  for (std::size_t j = 0; j < runs.size(); ++j)
+    if (std::isfinite(ls[j]) && std::abs(runs[j].contact.camber) < 1e-3) ls0 += ls[j], ++n0;
+  auto& out = r.drum_notch;
+  out.runs = static_cast<int>(std::count_if(ls.begin(), ls.end(), [](double v) { return std::isfinite(v); }));
+  if (n0 == 0) return;
+  out.ls0 = ls0 / n0;
+  Eigen::MatrixXd A(0, 2);
+  Eigen::VectorXd b(0);
+  std::vector<double> cambers;
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    if (!std::isfinite(ls[j])) continue;
+    const double g = std::abs(runs[j].contact.camber);
+    A.conservativeResize(A.rows() + 1, 2);
+    b.conservativeResize(b.size() + 1);
+    A.row(A.rows() - 1) << g, g * g;
+    b(b.size() - 1) = ls[j] / out.ls0 - 1;
+    if (std::none_of(cambers.begin(), cambers.end(), [&](double c) { return std::abs(c - g) < 1e-3; })) cambers.push_back(g);
+  }
+  if (cambers.size() < 3 || A.rows() < 4) return;
+  const Eigen::Vector2d q = A.colPivHouseholderQr().solve(b);
+  const double s2 = (A * q - b).squaredNorm() / static_cast<double>(A.rows() - 2);
+  const Eigen::Matrix2d cov = (A.transpose() * A).inverse() * s2;
+  out.q_ag1 = q(0);
+  out.q_ag2 = q(1);
+  out.q_ag1_std = std::sqrt(cov(0, 0));
+  out.q_ag2_std = std::sqrt(cov(1, 1));
+  out.fitted = true;
+}
 
 }  // namespace
 
@@ -208,6 +254,8 @@ void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
     }
   }
   if (runs.empty()) return;
+  NotchEvidence(runs, index, r);
+  if (!o.fit_ring) return;
   if (o.progress) o.progress("fitting the rigid ring to " + std::to_string(runs.size()) + " drum cleat runs");
   const RingFit f = FitRing(runs, model::RingOf(r.value), o.threads);
   const model::P ring[8] = {model::P::f_xz,    model::P::f_y,    model::P::f_gp,    model::P::f_theta,

@@ -45,6 +45,7 @@ struct FitOptions {
   std::function<void(const std::string&)> progress;  // one line per step, may be empty
   bool verbose = false;  // also report every solver iteration through `progress`
   EnvelopingSearch enveloping;
+  bool fit_ring = true;  // drum runs: fit the rigid ring (else only the notch evidence)
 
   bool IsFixed(model::P p) const { return std::find(fixed.begin(), fixed.end(), p) != fixed.end(); }
 };
@@ -128,6 +129,16 @@ struct FitResult {
     std::string physical_source;       // "base property file" or "PKY1, PKY2 fitted"
     std::string preferred;             // "baseline", "camber_relaxation" or "physical" (least BIC)
   } relaxation;
+  // The tandem length per drum run from the obstacle filter's notch
+  // (f = V / (2 ls)), and its growth with camber fitted as
+  // ls(g) / ls(0) = 1 + q_ag1 |g| + q_ag2 g^2: evidence for
+  // camber_contact_length from drum data alone.
+  struct DrumNotch {
+    int runs = 0;       // runs with a notch
+    double ls0 = 0;     // m, mean over the camber-0 runs (drum length, after the 85 % factor)
+    double q_ag1 = 0, q_ag2 = 0, q_ag1_std = 0, q_ag2_std = 0;
+    bool fitted = false;  // needs three distinct camber magnitudes including 0
+  } drum_notch;
 };
 
 FitResult FitStatic(const Measurements& m, const FitOptions& options);

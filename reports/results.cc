@@ -207,6 +207,14 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
                                          {"PKY1", NumOrNull(r.relaxation.physical_pky1)},
                                          {"PKY2", NumOrNull(r.relaxation.physical_pky2)}}},
                        {"preferred", r.relaxation.preferred}};
+  if (r.drum_notch.runs > 0)
+    j["drum_notch"] = {{"runs", r.drum_notch.runs},
+                       {"tandem_length_camber0_m", NumOrNull(r.drum_notch.ls0)},
+                       {"fitted", r.drum_notch.fitted},
+                       {"q_ag1", NumOrNull(r.drum_notch.q_ag1)},
+                       {"q_ag1_std", NumOrNull(r.drum_notch.q_ag1_std)},
+                       {"q_ag2", NumOrNull(r.drum_notch.q_ag2)},
+                       {"q_ag2_std", NumOrNull(r.drum_notch.q_ag2_std)}};
   return j.dump(2) + "\n";
 }
 
@@ -331,6 +339,11 @@ std::string Summary(const fit::FitResult& r, const RunInfo& info) {
       << " (camber_relaxation) vs " << Fixed(r.relaxation.bic_physical, 1) << " (C_Falpha/c_ch, "
       << r.relaxation.physical_source << "): " << (r.relaxation.preferred.empty() ? "no comparison" : r.relaxation.preferred + " preferred")
       << "\n";
+  if (r.drum_notch.fitted)
+    o << "drum notch: tandem length " << Fixed(1e3 * r.drum_notch.ls0, 1) << " mm at camber 0, growing as 1 + "
+      << Fixed(r.drum_notch.q_ag1, 3) << " |g| + " << Fixed(r.drum_notch.q_ag2, 3) << " g^2 (+- "
+      << Fixed(r.drum_notch.q_ag1_std, 3) << ", " << Fixed(r.drum_notch.q_ag2_std, 3) << ") from " << r.drum_notch.runs
+      << " runs\n";
   const fit::Repeatability& rep = r.footprint_repeatability;
   if (rep.conditions > 0)
     o << "footprint repeatability (" << rep.prints << " prints in " << rep.conditions

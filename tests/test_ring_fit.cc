@@ -131,5 +131,35 @@ TEST(RingFit, SynthDrumCampaignGivesFreqAndDamp) {
   for (const ExperimentScore& e : rb.experiments) EXPECT_FALSE(e.fitted);
 }
 
+// The camber-dependent tandem length from the drum spectra alone: planted
+// through camber_contact_length (no footprints in the campaign), the notch
+// of each run gives ls, and ls(g)/ls(0) gives q_ag1, q_ag2. The effect-free
+// tyre gives a length that does not grow.
+TEST(RingFit, DrumNotchFindsTheCamberDependentTandemLength) {
+  for (const bool planted : {true, false}) {
+    synth::Options o;
+    o.seed = 12;
+    o.effects = model::ExtensionSet::Parse(planted ? "elliptic_contour,cambered_carcass,camber_contact_length"
+                                                   : "elliptic_contour,cambered_carcass");
+    o.truth[model::Idx(model::P::q_ag1)] = planted ? 0.1 : 0.0;
+    o.truth[model::Idx(model::P::q_ag2)] = planted ? 0.54 : 0.0;
+    o.experiments = {"static_load", "drum_cleat"};
+    const Measurements m = FromCampaign(data::LoadCampaign(testing::WriteSynth(o, planted ? "notch" : "flat"), {}));
+    FitOptions fo;
+    fo.model = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
+    fo.fit_ring = false;
+    const FitResult r = FitCampaign(m, fo);
+    ASSERT_TRUE(r.drum_notch.fitted);
+    EXPECT_EQ(r.drum_notch.runs, 18);
+    const double g = 40 * kDeg;
+    const double truth = 1 + o.truth[model::Idx(model::P::q_ag1)] * g + o.truth[model::Idx(model::P::q_ag2)] * g * g;
+    const double found = 1 + r.drum_notch.q_ag1 * g + r.drum_notch.q_ag2 * g * g;
+    std::printf("%s: ls0 %.2f mm, growth at 40 deg %.4f (truth %.4f), q_ag1 %.3f +- %.3f, q_ag2 %.3f +- %.3f\n",
+                planted ? "planted" : "effect-free", 1e3 * r.drum_notch.ls0, found, truth, r.drum_notch.q_ag1,
+                r.drum_notch.q_ag1_std, r.drum_notch.q_ag2, r.drum_notch.q_ag2_std);
+    EXPECT_NEAR(found, truth, 0.02);
+  }
+}
+
 }  // namespace
 }  // namespace mcswift::fit
