@@ -2,6 +2,7 @@
 // 50 km/h, 10 kHz output, CVODE BDF. Goal: >= 50 x real time, i.e. < 4 ms.
 #include <benchmark/benchmark.h>
 
+#include "model/drum_contact.h"
 #include "sim/drum.h"
 
 namespace {
@@ -9,18 +10,10 @@ namespace {
 using namespace mcswift;
 
 void BM_DrumCleatRun(benchmark::State& state) {
-  model::RingContact c;
-  c.speed = 50 / 3.6;
-  c.radius = 0.29;
-  c.fz0 = 1300;
-  c.camber = 0.1745;
-  c.c_rz = 150e3;
-  c.c_kappa = 25e3;
-  c.c_alpha = 15e3;
-  c.c_gamma = 1.2e3;
-  const model::Tandem<double> t{1.8 * 0.299, 1.0 * 0.299, 1.34, 0.74 * 0.104};
+  // The seed tyre at 1300 N and 10 deg (contact from the default parameters).
+  const model::DrumSetup s = model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, 0.1745, 50 / 3.6);
   for (auto _ : state) {
-    const sim::DrumRun r = sim::SimulateDrumCleat(model::SeedRing(), c, t, sim::DrumCleat{});
+    const sim::DrumRun r = sim::SimulateDrumCleat(model::SeedRing(), s.contact, s.tandem, sim::DrumCleat{});
     benchmark::DoNotOptimize(r.fz.data());
   }
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "fit/modal.h"
+#include "model/drum_contact.h"
 #include "model/rigid_ring.h"
 #include "sim/drum.h"
 #include "sim/integrate.h"
@@ -84,24 +85,13 @@ TEST(Ring, UndampedEnergyIsConservedWithAndWithoutSpin) {
   }
 }
 
-model::RingContact DrumContact(double camber) {
-  model::RingContact c;
-  c.speed = 50 / 3.6;
-  c.radius = 0.29;
-  c.fz0 = 1300;
-  c.camber = camber;
-  c.c_rz = 150e3;
-  c.c_kappa = 25e3;
-  c.c_alpha = 15e3;
-  c.c_gamma = 1.2e3;
-  c.sigma_c = 0.05;
-  return c;
+// The seed tyre on the drum at 1300 N and 50 km/h (contact from the defaults).
+model::DrumSetup Drum(double camber) {
+  return model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, camber, 50 / 3.6);
 }
 
-model::Tandem<double> SeedTandem() { return {1.8 * 0.299, 1.0 * 0.299, 1.34, 0.74 * 0.104}; }
-
 TEST(Ring, CamberZeroDecouplesInPlaneFromOutOfPlane) {
-  const sim::DrumRun flat = sim::SimulateDrumCleat(model::SeedRing(), DrumContact(0), SeedTandem(), sim::DrumCleat{});
+  const sim::DrumRun flat = sim::SimulateDrumCleat(model::SeedRing(), Drum(0).contact, Drum(0).tandem, sim::DrumCleat{});
   ASSERT_TRUE(flat.ok) << flat.message;
   double fz = 0, fy = 0, mx = 0, mz = 0;
   for (std::size_t k = 0; k < flat.t.size(); ++k) {
@@ -115,7 +105,7 @@ TEST(Ring, CamberZeroDecouplesInPlaneFromOutOfPlane) {
   EXPECT_EQ(mx, 0.0);
   EXPECT_EQ(mz, 0.0);
   const sim::DrumRun cambered =
-      sim::SimulateDrumCleat(model::SeedRing(), DrumContact(10 * 3.14159265358979323846 / 180), SeedTandem(), sim::DrumCleat{});
+      sim::SimulateDrumCleat(model::SeedRing(), Drum(0.1745).contact, Drum(0.1745).tandem, sim::DrumCleat{});
   double fy10 = 0;
   for (double v : cambered.fy) fy10 = std::max(fy10, std::abs(v));
   EXPECT_GT(fy10, 0.05 * fz);
@@ -127,10 +117,10 @@ TEST(Ring, CamberZeroDecouplesInPlaneFromOutOfPlane) {
 TEST(Ring, LoadedVerticalModeIsNotFreqZ) {
   model::RingParams<double> p = model::SeedRing();
   p.zeta_xz = 0.05;
-  const model::RingContact c = DrumContact(0);
+  const model::RingContact c = Drum(0).contact;
   sim::DrumCleat d;
   d.duration = 0.1;
-  const sim::DrumRun run = sim::SimulateDrumCleat(p, c, SeedTandem(), d);
+  const sim::DrumRun run = sim::SimulateDrumCleat(p, c, Drum(0).tandem, d);
   ASSERT_TRUE(run.ok) << run.message;
   // The free decay: after the road is flat again.
   std::vector<double> tail;
@@ -144,7 +134,7 @@ TEST(Ring, LoadedVerticalModeIsNotFreqZ) {
     if (m.amplitude > best->amplitude) best = &m;
   const model::RingSprings<double> k = model::Springs(p);
   const double loaded = std::sqrt((k.c_z + c.c_rz) / p.m_b) / (2 * 3.14159265358979323846);
-  // The belt is stiff against the contact (c_z = 4.7 MN/m, c_rz = 150 kN/m):
+  // The belt is stiff against the contact (c_z = 4.7 MN/m, c_rz ~ 190 kN/m):
   // the shift is 3 %, and the estimate sits at the loaded value, not at FREQ_Z.
   EXPECT_NEAR(best->f / loaded, 1.0, 0.003) << best->f << " Hz vs " << loaded;
   EXPECT_GT(best->f, p.f_xz + 0.5 * (loaded - p.f_xz));

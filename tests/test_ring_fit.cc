@@ -13,6 +13,7 @@
 #include "fit/contact_fit.h"
 #include "fit/measurements.h"
 #include "fit/ring_fit.h"
+#include "model/drum_contact.h"
 #include "test_util.h"
 
 namespace mcswift::fit {
@@ -37,15 +38,10 @@ TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
     for (double kmh : {30.0, 70.0}) {
       DrumMeasurement r;
       r.id = std::to_string(static_cast<int>(camber)) + "_" + std::to_string(static_cast<int>(kmh));
-      r.contact.speed = kmh / 3.6;
-      r.contact.radius = 0.29;
-      r.contact.fz0 = 1300;
-      r.contact.camber = camber * kDeg;
-      r.contact.c_rz = 150e3;
-      r.contact.c_kappa = 25e3;
-      r.contact.c_alpha = 15e3;
-      r.contact.c_gamma = 1.2e3;
-      r.tandem = {1.8 * 0.299, 1.0 * 0.299, 1.34, 0.74 * 0.104};
+      const model::DrumSetup setup =
+          model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, camber * kDeg, kmh / 3.6);
+      r.contact = setup.contact;
+      r.tandem = setup.tandem;
       r.cleat.duration = 0.1;
       r.cleat.start = -0.06;
       const sim::DrumRun s = sim::SimulateDrumCleat(truth, r.contact, r.tandem, r.cleat);
