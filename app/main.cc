@@ -147,7 +147,7 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
   return 0;
 }
 
-// The footprint outlines for the report, scaled to 480 px wide PNGs.
+// The footprint outlines for the report, scaled to the 360 px they are shown at.
 std::vector<reports::ReportImage> FootprintImages(const data::Campaign& campaign) {
   std::vector<reports::ReportImage> out;
   for (const data::Experiment& ex : campaign.experiments) {
@@ -155,7 +155,7 @@ std::vector<reports::ReportImage> FootprintImages(const data::Campaign& campaign
     const footprints::Footprint f = fit::AnalyseFootprint(ex, true);
     if (f.debug.empty()) continue;
     cv::Mat small;
-    const double k = 480.0 / f.debug.cols;
+    const double k = 360.0 / f.debug.cols;
     cv::resize(f.debug, small, cv::Size(), k, k, cv::INTER_AREA);
     std::vector<unsigned char> png;
     cv::imencode(".png", small, png);
