@@ -238,6 +238,15 @@ std::string ModelName(const model::ExtensionSet& s) {
   return "baseline + " + out;
 }
 
+// Residual structure worth a sentence: a residual above noise_factor times
+// the noise, or a trend with the operating variables in a residual that is
+// itself clearly above the noise (a trend of rms/noise in a residual at the
+// noise level follows the noise estimate, not the model).
+bool Structured(const Discrepancy& x, const Options& o) {
+  if (!(std::isfinite(x.noise_nrmse) && x.noise_nrmse > 0)) return x.trend.p < o.trend_p;
+  return x.nrmse > o.noise_factor * x.noise_nrmse || (x.trend.p < o.trend_p && x.nrmse > 1.5 * x.noise_nrmse);
+}
+
 }  // namespace
 
 double PermutationP(const std::vector<double>& x, const std::vector<double>& y, unsigned seed, int permutations) {
@@ -522,9 +531,7 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   d.final = current;
   d.unexplained.clear();
   for (const Discrepancy& x : Discrepancies(m, current.fit, noise, opt)) {
-    const bool trend = x.trend.p < opt.trend_p;
-    const bool above = std::isfinite(x.noise_nrmse) && x.noise_nrmse > 0 && x.nrmse > opt.noise_factor * x.noise_nrmse;
-    if (trend || above) d.unexplained.push_back(x);
+    if (Structured(x, opt)) d.unexplained.push_back(x);
   }
   d.gain = {d.baseline.nrmse_fit, d.final.nrmse_fit, d.baseline.nrmse_holdout, d.final.nrmse_holdout};
 
@@ -537,7 +544,7 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
               Num(d.baseline.nrmse_holdout) + ").");
   int shown = 0;
   for (const Discrepancy& x : d.discrepancies)
-    if (shown < 4 && (x.trend.p < opt.trend_p || x.nrmse > opt.noise_factor * x.noise_nrmse))
+    if (shown < 4 && Structured(x, opt))
       f.push_back("Where it is wrong: " + x.sentence + "."), ++shown;
   if (d.causes.empty())
     f.push_back("No catalogued mechanism improves the fit significantly: the baseline is kept.");
