@@ -106,13 +106,19 @@ struct FitRun {
   reports::RunInfo info;
 };
 
+reports::RunInfo InfoOf(const data::Campaign& campaign, const std::string& label) {
+  reports::RunInfo info;
+  info.campaign_file = label;
+  info.tire_name = campaign.tire.name;
+  info.nominal_load = campaign.tire.nominal_load;
+  info.width = campaign.tire.width.value_or(0.0);
+  return info;
+}
+
 FitRun RunFit(const data::Campaign& campaign, const fit::FitOptions& options) {
   const fit::Measurements m = fit::FromCampaign(campaign);
   FitRun run;
-  run.info.campaign_file = campaign.file;
-  run.info.tire_name = campaign.tire.name;
-  run.info.nominal_load = campaign.tire.nominal_load;
-  run.info.width = campaign.tire.width.value_or(0.0);
+  run.info = InfoOf(campaign, campaign.file);
   for (const auto& e : m.experiments)
     if (!e.supported)
       std::cerr << "note: experiment '" << e.id << "' (" << data::TypeName(e.type)
@@ -176,11 +182,7 @@ void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campai
   o.source = campaign.file;
   o.progress = [](const std::string& s) { std::cerr << s << "\n"; };
   const diagnosis::Diagnosis d = diagnosis::Diagnose(m, o);
-  reports::RunInfo info;
-  info.campaign_file = campaign_label;
-  info.tire_name = campaign.tire.name;
-  info.nominal_load = campaign.tire.nominal_load;
-  info.width = campaign.tire.width.value_or(0.0);
+  const reports::RunInfo info = InfoOf(campaign, campaign_label);
   reports::ReportInput report;
   report.info = info;
   report.baseline = &d.baseline.fit;

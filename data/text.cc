@@ -1,6 +1,7 @@
 #include "data/text.h"
 
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -31,6 +32,14 @@ std::string ReadFileText(const std::string& path, const std::string& what) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+std::string Significant(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream o;
+  o.precision(digits);
+  o << v;
+  return o.str();
 }
 
 }  // namespace mcswift::data

@@ -12,6 +12,7 @@
 
 #include "data/campaign.h"
 #include "data/error.h"
+#include "data/text.h"
 #include "fit/modal.h"
 
 namespace mcswift::diagnosis {
@@ -22,13 +23,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kCamberShown = 0.5 * kDeg;  // an experiment "at camber"
 
-std::string Num(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream o;
-  o.precision(digits);
-  o << v;
-  return o.str();
-}
+using data::Significant;
 
 double Mean(const std::vector<double>& v) {
   double acc = 0;
@@ -337,7 +332,7 @@ std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::Fi
     d.nrmse = std::sqrt(sq / static_cast<double>(a.nrmse.size()));
     d.noise_nrmse = nn ? std::sqrt(nsq / nn) : kNaN;
     d.bias = a.samples && a.meas_sq > 0 ? (a.bias_num / a.samples) / std::sqrt(a.meas_sq / a.samples) : 0.0;
-    // The strongest trend of the experiments' nrmse against an operating variable.
+    // The strongest trend of the experiments' rms/noise against an operating variable.
     for (const auto& [name, v] : {std::pair<const char*, const std::vector<double>*>{"camber", &a.camber},
                                   {"load", &a.load},
                                   {"load_case", &a.load_case},
@@ -357,13 +352,13 @@ std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::Fi
     }
     // The sentence a tyre engineer reads.
     std::ostringstream s;
-    s << d.experiment << ", " << d.channel << ": nrmse " << Num(d.nrmse) << " (noise alone "
-      << Num(d.noise_nrmse) << ")";
+    s << d.experiment << ", " << d.channel << ": nrmse " << Significant(d.nrmse) << " (noise alone "
+      << Significant(d.noise_nrmse) << ")";
     if (std::abs(d.bias) > 0.5 * d.nrmse && std::abs(d.bias) > 0.01)
       s << "; the model " << (d.bias > 0 ? "over" : "under") << "-predicts |" << d.channel << "|";
     if (d.trend.p < o.trend_p)
       s << "; the error " << (d.trend.slope > 0 ? "grows" : "falls") << " with " << d.trend.variable
-        << " (p = " << Num(d.trend.p, 2) << ")";
+        << " (p = " << Significant(d.trend.p, 2) << ")";
     d.sentence = s.str();
     out.push_back(d);
   }
@@ -420,7 +415,7 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   finish(current);
   d.baseline = current;
   d.discrepancies = Discrepancies(m, current.fit, noise, opt);
-  say("baseline: nrmse " + Num(current.nrmse_fit) + ", held-out " + Num(current.nrmse_holdout));
+  say("baseline: nrmse " + Significant(current.nrmse_fit) + ", held-out " + Significant(current.nrmse_holdout));
 
   // Which extensions this campaign can reveal at all.
   std::vector<model::Extension> pool;
@@ -446,7 +441,9 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   // mechanisms that act on the same channels together (the contour and the
   // cambered carcass both set Fy and the axle height at camber) may each
   // make the fit worse without the other.
-  const auto evaluate = [&](std::vector<std::vector<model::Extension>> groups, int step, int* best_out,
+  // Scores each group of extensions on top of the current model, appends the
+  // candidates and returns the index of the best significant group (-1: none).
+  const auto evaluate = [&](const std::vector<std::vector<model::Extension>>& groups, int step,
                             std::vector<ModelScore>* scores_out) {
     std::vector<model::ExtensionSet> models;
     for (const auto& g : groups) {
@@ -498,29 +495,29 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
       }
       say("  " + cand.extension + ": " +
           (cand.failed ? "FAILED: " + cand.message
-                       : "delta-BIC " + Num(cand.delta_bic, 4) + ", held-out nrmse of the revealing experiments " +
-                             Num(cand.holdout_revealing_before) + " -> " + Num(cand.holdout_revealing_after) +
+                       : "delta-BIC " + Significant(cand.delta_bic, 4) + ", held-out nrmse of the revealing experiments " +
+                             Significant(cand.holdout_revealing_before) + " -> " + Significant(cand.holdout_revealing_after) +
                              (cand.significant ? " (significant)" : "")));
       d.candidates.push_back(cand);
     }
-    *best_out = best < 0 ? -1 : static_cast<int>(d.candidates.size() - groups.size()) + best;
     *scores_out = std::move(scores);
     return best;
   };
   for (int step = 1; !pool.empty(); ++step) {
     std::vector<std::vector<model::Extension>> groups;
     for (model::Extension e : pool) groups.push_back({e});
-    int best_candidate = -1;
     std::vector<ModelScore> scores;
-    int best = evaluate(groups, step, &best_candidate, &scores);
+    int best = evaluate(groups, step, &scores);
     if (best < 0 && pool.size() >= 2) {
       groups.clear();
       for (std::size_t a = 0; a < pool.size(); ++a)
         for (std::size_t c = a + 1; c < pool.size(); ++c)
           if (ShareExperiments(model::Spec(pool[a]), model::Spec(pool[c]))) groups.push_back({pool[a], pool[c]});
-      if (!groups.empty()) best = evaluate(groups, ++step, &best_candidate, &scores);
+      if (!groups.empty()) best = evaluate(groups, ++step, &scores);
     }
     if (best < 0) break;
+    // The groups' candidates are the last ones appended.
+    const int best_candidate = static_cast<int>(d.candidates.size() - groups.size()) + best;
     current = std::move(scores[static_cast<std::size_t>(best)]);
     for (model::Extension e : groups[static_cast<std::size_t>(best)]) {
       d.causes.push_back(std::string(model::Spec(e).name));
@@ -540,8 +537,8 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   if (drum)
     f.push_back(std::to_string(drum) + " drum cleat run(s) are left out of the diagnosis; `mcswift fit` fits the rigid ring to them.");
   f.push_back("The baseline (MF-Swift 6.0-like) fitted to " + std::to_string(fitted) +
-              " experiments leaves a mean nrmse of " + Num(d.baseline.nrmse_fit) + " (held out: " +
-              Num(d.baseline.nrmse_holdout) + ").");
+              " experiments leaves a mean nrmse of " + Significant(d.baseline.nrmse_fit) + " (held out: " +
+              Significant(d.baseline.nrmse_holdout) + ").");
   int shown = 0;
   for (const Discrepancy& x : d.discrepancies)
     if (shown < 4 && Structured(x, opt))
@@ -554,15 +551,15 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
     std::string params;
     for (model::P p : model::Spec(e).params) {
       const std::size_t k = model::Idx(p);
-      params += (params.empty() ? "" : ", ") + std::string(model::Spec(p).name) + " = " + Num(d.final.fit.value[k], 4) +
-                " +- " + Num(d.final.fit.std[k], 2);
+      params += (params.empty() ? "" : ", ") + std::string(model::Spec(p).name) + " = " + Significant(d.final.fit.value[k], 4) +
+                " +- " + Significant(d.final.fit.std[k], 2);
     }
     f.push_back("Cause " + std::to_string(i + 1) + ": " + d.causes[i] + ". " + std::string(model::Spec(e).mechanism) +
                 (c->extension.find('+') != std::string::npos ? " Found together with the other half of " + c->extension + " (neither alone is significant)." : "") +
                 " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
-                Num(c->holdout_revealing_before) + " to " + Num(c->holdout_revealing_after) + " (" +
-                Num(100 * (1 - c->holdout_revealing_after / c->holdout_revealing_before), 3) + " % less), delta-BIC " +
-                Num(c->delta_bic, 4) + " with " + std::to_string(c->delta_k) + " more parameter(s)" +
+                Significant(c->holdout_revealing_before) + " to " + Significant(c->holdout_revealing_after) + " (" +
+                Significant(100 * (1 - c->holdout_revealing_after / c->holdout_revealing_before), 3) + " % less), delta-BIC " +
+                Significant(c->delta_bic, 4) + " with " + std::to_string(c->delta_k) + " more parameter(s)" +
                 (params.empty() ? "." : "; " + params + "."));
   }
   for (const NotIdentifiable& n : d.not_identifiable) f.push_back(n.extension + ": " + n.reason + ".");
@@ -570,9 +567,9 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
     if (c.failed) f.push_back("The refit with " + c.extension + " failed: " + c.message + ".");
   for (const Discrepancy& x : d.unexplained)
     f.push_back("Not explained by any catalogued mechanism: " + x.sentence + ".");
-  f.push_back("Model selected: " + ModelName(d.final.model) + "; mean nrmse " + Num(d.gain.nrmse_before) + " -> " +
-              Num(d.gain.nrmse_after) + ", held out " + Num(d.gain.holdout_before) + " -> " +
-              Num(d.gain.holdout_after) + " (" + d.validation + ").");
+  f.push_back("Model selected: " + ModelName(d.final.model) + "; mean nrmse " + Significant(d.gain.nrmse_before) + " -> " +
+              Significant(d.gain.nrmse_after) + ", held out " + Significant(d.gain.holdout_before) + " -> " +
+              Significant(d.gain.holdout_after) + " (" + d.validation + ").");
   return d;
 }
 

@@ -86,7 +86,6 @@ DrumRunData DrumRunOf(const data::Experiment& ex) {
   d.fz0 = ex.Get("load");
   d.camber = ex.GetOr("camber", 0.0);
   d.speed = ex.Get("speed");
-  d.drum_radius = ex.Get("drum_radius");
   d.cleat_height = ex.Get("cleat.height");
   d.cleat_length = ex.Get("cleat.length");
   const std::size_t n = t.size();

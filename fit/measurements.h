@@ -87,7 +87,7 @@ struct RelaxationRun {
 // A drum cleat run (axle fixed): operating point and axle forces about the
 // static state (the mean of the first 3 % of the record, before the cleat).
 struct DrumRunData {
-  double fz0 = 0, camber = 0, speed = 0, drum_radius = 0;  // N, rad, m/s, m
+  double fz0 = 0, camber = 0, speed = 0;                   // N, rad, m/s
   double cleat_height = 0, cleat_length = 0;               // m
   double fs = 0;                                           // Hz, from the t channel
   double arrival = 0;  // s: first sample where |fz| exceeds 10 times its noise (the cleat's arrival)

@@ -5,10 +5,11 @@
 #include <harminv.h>
 
 #include <Eigen/Dense>
+
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <memory>
 #include <mutex>
 
@@ -47,11 +48,42 @@ struct SumOfModes {
   }
 };
 
-// FFTW's planner is not thread-safe; executing a plan is.
-std::mutex& FftwPlanner() {
-  static std::mutex m;
-  return m;
-}
+// A real-to-complex FFT of n points: fill input(), Run(), read the bins.
+// FFTW's planner is not thread-safe (executing a plan is): plans are made
+// and destroyed under one lock.
+class RealFft {
+ public:
+  explicit RealFft(int n) : n_(n), in_(static_cast<std::size_t>(n), 0.0), out_(fftw_alloc_complex(Bins(n))) {
+    const std::lock_guard<std::mutex> lock(Planner());
+    plan_ = fftw_plan_dft_r2c_1d(n, in_.data(), out_, FFTW_ESTIMATE);
+  }
+  ~RealFft() {
+    {
+      const std::lock_guard<std::mutex> lock(Planner());
+      fftw_destroy_plan(plan_);
+    }
+    fftw_free(out_);
+  }
+  RealFft(const RealFft&) = delete;
+  RealFft& operator=(const RealFft&) = delete;
+
+  int bins() const { return static_cast<int>(Bins(n_)); }
+  std::vector<double>& input() { return in_; }
+  void Run() { fftw_execute(plan_); }
+  double Power(int b) const { return out_[b][0] * out_[b][0] + out_[b][1] * out_[b][1]; }
+  double Amplitude(int b) const { return std::hypot(out_[b][0], out_[b][1]); }
+
+ private:
+  static std::size_t Bins(int n) { return static_cast<std::size_t>(n / 2 + 1); }
+  static std::mutex& Planner() {
+    static std::mutex m;
+    return m;
+  }
+  int n_;
+  std::vector<double> in_;
+  fftw_complex* out_;
+  fftw_plan plan_;
+};
 
 }  // namespace
 
@@ -97,6 +129,13 @@ std::vector<Mode> StableModes(const std::vector<double>& y, double fs, double fm
     if (stable) out.push_back(m);
   }
   return out;
+}
+
+const Mode* StrongestMode(const std::vector<Mode>& modes) {
+  const Mode* best = nullptr;
+  for (const Mode& m : modes)
+    if (!best || m.amplitude > best->amplitude) best = &m;
+  return best;
 }
 
 std::vector<Mode> RefineModes(const std::vector<double>& y, double fs, std::vector<Mode> start) {
@@ -178,23 +217,12 @@ double RobustNoise(const std::vector<double>& y) {
 double ObstacleNotch(const std::vector<double>& y, double fs, double f_expected) {
   const int n = 1 << 16;
   if (y.empty() || static_cast<int>(y.size()) > n || !(f_expected > 0)) return std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> in(static_cast<std::size_t>(n), 0.0);
-  std::copy(y.begin(), y.end(), in.begin());
-  const int bins = n / 2 + 1;
-  fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(bins));
-  fftw_plan plan;
-  {
-    const std::lock_guard<std::mutex> lock(FftwPlanner());
-    plan = fftw_plan_dft_r2c_1d(n, in.data(), spec, FFTW_ESTIMATE);
-  }
-  fftw_execute(plan);
+  RealFft fft(n);
+  std::copy(y.begin(), y.end(), fft.input().begin());
+  fft.Run();
+  const int bins = fft.bins();
   std::vector<double> a(static_cast<std::size_t>(bins));
-  for (int b = 0; b < bins; ++b) a[b] = std::hypot(spec[b][0], spec[b][1]);
-  {
-    const std::lock_guard<std::mutex> lock(FftwPlanner());
-    fftw_destroy_plan(plan);
-  }
-  fftw_free(spec);
+  for (int b = 0; b < bins; ++b) a[b] = fft.Amplitude(b);
   const double df = fs / n;
   const int lo = std::max(1, static_cast<int>(0.6 * f_expected / df)), hi = std::min(bins - 2, static_cast<int>(1.6 * f_expected / df));
   int best = -1;
@@ -210,18 +238,14 @@ Psd WelchPsd(const std::vector<double>& y, double fs, int segment) {
   Psd out;
   if (segment < 8 || static_cast<int>(y.size()) < segment) return out;
   const int bins = segment / 2 + 1;
-  std::vector<double> in(static_cast<std::size_t>(segment)), w(static_cast<std::size_t>(segment));
+  std::vector<double> w(static_cast<std::size_t>(segment));
   double w2 = 0;
   for (int i = 0; i < segment; ++i) {
     w[i] = 0.5 - 0.5 * std::cos(2 * kPi * i / segment);  // periodic Hann
     w2 += w[i] * w[i];
   }
-  fftw_complex* spec = fftw_alloc_complex(static_cast<std::size_t>(bins));
-  fftw_plan plan;
-  {
-    const std::lock_guard<std::mutex> lock(FftwPlanner());
-    plan = fftw_plan_dft_r2c_1d(segment, in.data(), spec, FFTW_ESTIMATE);
-  }
+  RealFft fft(segment);
+  std::vector<double>& in = fft.input();
   out.f.resize(static_cast<std::size_t>(bins));
   out.p.assign(static_cast<std::size_t>(bins), 0.0);
   int count = 0;
@@ -230,15 +254,10 @@ Psd WelchPsd(const std::vector<double>& y, double fs, int segment) {
     for (int i = 0; i < segment; ++i) mean += y[start + i];
     mean /= segment;
     for (int i = 0; i < segment; ++i) in[i] = (y[start + i] - mean) * w[i];
-    fftw_execute(plan);
-    for (int b = 0; b < bins; ++b) out.p[b] += spec[b][0] * spec[b][0] + spec[b][1] * spec[b][1];
+    fft.Run();
+    for (int b = 0; b < bins; ++b) out.p[b] += fft.Power(b);
     ++count;
   }
-  {
-    const std::lock_guard<std::mutex> lock(FftwPlanner());
-    fftw_destroy_plan(plan);
-  }
-  fftw_free(spec);
   for (int b = 0; b < bins; ++b) {
     out.f[b] = b * fs / segment;
     const double one_sided = (b == 0 || (segment % 2 == 0 && b == bins - 1)) ? 1.0 : 2.0;

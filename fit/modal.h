@@ -36,6 +36,9 @@ std::vector<Mode> StableModes(const std::vector<double>& y, double fs, double fm
                               const std::vector<int>& orders = {60, 120, 240}, double rel_f = 0.02,
                               double rel_zeta = 0.3);
 
+// The mode of largest amplitude; null for none.
+const Mode* StrongestMode(const std::vector<Mode>& modes);
+
 // Least-squares refinement of the modes (and a constant offset) on y, with
 // standard deviations from the covariance scaled by the residual variance.
 std::vector<Mode> RefineModes(const std::vector<double>& y, double fs, std::vector<Mode> start);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <tuple>
 
 #include "fit/covariance.h"
@@ -20,16 +21,30 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// The ring parameters the drum runs identify, in the order of the fit's block.
+struct RingField {
+  double model::RingParams<double>::*field;
+  model::P param;
+};
+constexpr RingField kFitted[8] = {
+    {&model::RingParams<double>::f_xz, model::P::f_xz},       {&model::RingParams<double>::f_y, model::P::f_y},
+    {&model::RingParams<double>::f_gp, model::P::f_gp},       {&model::RingParams<double>::f_theta, model::P::f_theta},
+    {&model::RingParams<double>::zeta_xz, model::P::zeta_xz}, {&model::RingParams<double>::zeta_y, model::P::zeta_y},
+    {&model::RingParams<double>::zeta_gp, model::P::zeta_gp}, {&model::RingParams<double>::zeta_theta, model::P::zeta_theta}};
+
 model::RingParams<double> WithQ(model::RingParams<double> p, const double* q) {
-  p.f_xz = q[0];
-  p.f_y = q[1];
-  p.f_gp = q[2];
-  p.f_theta = q[3];
-  p.zeta_xz = q[4];
-  p.zeta_y = q[5];
-  p.zeta_gp = q[6];
-  p.zeta_theta = q[7];
+  for (int k = 0; k < 8; ++k) p.*kFitted[k].field = q[k];
   return p;
+}
+
+// One run simulated with a ring and the cleat's position at t = 0; the
+// residual spring follows the ring's f_xz when the run carries c_total.
+sim::DrumRun Simulate(const DrumMeasurement& run, const model::RingParams<double>& ring, double start) {
+  sim::DrumCleat cleat = run.cleat;
+  cleat.start = start;
+  model::RingContact contact = run.contact;
+  if (run.c_total > 0) contact.c_rz = model::ResidualVerticalStiffness(run.c_total, ring);
+  return sim::SimulateDrumCleat(ring, contact, run.tandem, cleat);
 }
 
 struct Weights {
@@ -43,12 +58,7 @@ struct DrumResidual {
   Weights w;
   bool use_fy;
   bool operator()(const double* q, const double* start, double* r) const {
-    sim::DrumCleat cleat = run->cleat;
-    cleat.start = start[0];
-    const model::RingParams<double> ring = WithQ(base, q);
-    model::RingContact contact = run->contact;
-    if (run->c_total > 0) contact.c_rz = model::ResidualVerticalStiffness(run->c_total, ring);
-    const sim::DrumRun s = sim::SimulateDrumCleat(ring, contact, run->tandem, cleat);
+    const sim::DrumRun s = Simulate(*run, WithQ(base, q), start[0]);
     const std::size_t n = run->fz.size();
     std::size_t k = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -76,25 +86,26 @@ void NotchEvidence(const std::vector<DrumMeasurement>& runs, const std::vector<s
     r.experiments[index[j]].estimates.push_back({"notch_hz", f, NAN, "Hz"});
     r.experiments[index[j]].estimates.push_back({"tandem_length", ls[j], NAN, "m"});
   }
+  std::vector<std::size_t> with;  // runs with a notch
+  std::set<long> cambers;          // their camber magnitudes, to 0.01 deg
   double ls0 = 0;
   int n0 = 0;
-  for (std::size_t j = 0; j < runs.size(); ++j)
-    if (std::isfinite(ls[j]) && std::abs(runs[j].contact.camber) < 1e-3) ls0 += ls[j], ++n0;
-  auto& out = r.drum_notch;
-  out.runs = static_cast<int>(std::count_if(ls.begin(), ls.end(), [](double v) { return std::isfinite(v); }));
-  if (n0 == 0) return;
-  out.ls0 = ls0 / n0;
-  Eigen::MatrixXd A(0, 2);
-  Eigen::VectorXd b(0);
-  std::vector<double> cambers;
   for (std::size_t j = 0; j < runs.size(); ++j) {
     if (!std::isfinite(ls[j])) continue;
-    const double g = std::abs(runs[j].contact.camber);
-    A.conservativeResize(A.rows() + 1, 2);
-    b.conservativeResize(b.size() + 1);
-    A.row(A.rows() - 1) << g, g * g;
-    b(b.size() - 1) = ls[j] / out.ls0 - 1;
-    if (std::none_of(cambers.begin(), cambers.end(), [&](double c) { return std::abs(c - g) < 1e-3; })) cambers.push_back(g);
+    with.push_back(j);
+    cambers.insert(std::lround(std::abs(runs[j].contact.camber) * 180 / kPi * 100));
+    if (std::abs(runs[j].contact.camber) < 1e-3) ls0 += ls[j], ++n0;
+  }
+  auto& out = r.drum_notch;
+  out.runs = static_cast<int>(with.size());
+  if (n0 == 0) return;
+  out.ls0 = ls0 / n0;
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(with.size()), 2);
+  Eigen::VectorXd b(A.rows());
+  for (Eigen::Index k = 0; k < A.rows(); ++k) {
+    const double g = std::abs(runs[with[static_cast<std::size_t>(k)]].contact.camber);
+    A.row(k) << g, g * g;
+    b(k) = ls[with[static_cast<std::size_t>(k)]] / out.ls0 - 1;
   }
   if (cambers.size() < 3 || A.rows() < 4) return;
   const Eigen::Vector2d q = A.colPivHouseholderQr().solve(b);
@@ -128,20 +139,17 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   for (const DrumMeasurement& r : runs) {
     const std::size_t tail = r.fz.size() / 2;
     const std::vector<double> decay(r.fz.begin() + static_cast<std::ptrdiff_t>(tail), r.fz.end());
-    const Mode* best = nullptr;
     const std::vector<Mode> modes = StableModes(decay, r.cleat.fs, 0.75 * predicted, 1.25 * predicted);
-    for (const Mode& m : modes)
-      if (!best || m.amplitude > best->amplitude) best = &m;
-    if (best) f_loaded += best->f, ++seen;
+    if (const Mode* best = StrongestMode(modes)) f_loaded += best->f, ++seen;
   }
   if (seen) {
     f_loaded /= seen;
-    out.loaded_f[0] = f_loaded;
+    out.loaded_vertical_hz = f_loaded;
     const double w2 = std::pow(2 * kPi * f_loaded, 2) - c_rz / start.m_b;
     if (w2 > 0) start.f_xz = std::sqrt(w2) / (2 * kPi);
   }
-  double q[8] = {start.f_xz, start.f_y, start.f_gp, start.f_theta,
-                 start.zeta_xz, start.zeta_y, start.zeta_gp, start.zeta_theta};
+  double q[8];
+  for (int k = 0; k < 8; ++k) q[k] = start.*kFitted[k].field;
   ceres::Problem problem;
   int n_res = 0;
   // Where the cleat was at t = 0 is a nuisance parameter of each run (the
@@ -199,13 +207,13 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
 void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
   const model::Switches sw = model::Switches::From(o.model);
   std::vector<DrumMeasurement> runs;
-  std::vector<std::size_t> index, unusable;
+  std::vector<std::size_t> index;
+  const double f_max = std::max({r.value[model::Idx(model::P::f_xz)], r.value[model::Idx(model::P::f_theta)],
+                                 r.value[model::Idx(model::P::f_gp)], r.value[model::Idx(model::P::f_y)]});
   for (std::size_t i = 0; i < m.experiments.size(); ++i) {
     const ExperimentData& e = m.experiments[i];
     for (const DrumRunData& d : e.drum_runs) {
       const double record = static_cast<double>(d.fz.size()) / d.fs;
-      const double f_max = std::max({r.value[model::Idx(model::P::f_xz)], r.value[model::Idx(model::P::f_theta)],
-                                     r.value[model::Idx(model::P::f_gp)], r.value[model::Idx(model::P::f_y)]});
       std::string why;
       if (record - d.arrival < 0.03)
         why = "the record ends " + std::to_string(1e3 * (record - d.arrival)) + " ms after the cleat, before the decay";
@@ -220,10 +228,9 @@ void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
         if (why.empty() && at_edge > std::max<std::size_t>(5, ch->size() / 200))
           why = "a force channel is clipped (" + std::to_string(at_edge) + " samples at its extreme)";
       }
-      if (!why.empty()) {
+      if (!why.empty()) {  // Score leaves drum runs unfitted; the note says why
         r.experiments[i].note = "not identifiable: " + why;
         r.experiments[i].fitted = false;
-        unusable.push_back(i);
         continue;
       }
       if (e.holdout) continue;
@@ -258,13 +265,9 @@ void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
   if (!o.fit_ring) return;
   if (o.progress) o.progress("fitting the rigid ring to " + std::to_string(runs.size()) + " drum cleat runs");
   const RingFit f = FitRing(runs, model::RingOf(r.value), o.threads);
-  const model::P ring[8] = {model::P::f_xz,    model::P::f_y,    model::P::f_gp,    model::P::f_theta,
-                            model::P::zeta_xz, model::P::zeta_y, model::P::zeta_gp, model::P::zeta_theta};
-  const double value[8] = {f.value.f_xz,    f.value.f_y,    f.value.f_gp,    f.value.f_theta,
-                           f.value.zeta_xz, f.value.zeta_y, f.value.zeta_gp, f.value.zeta_theta};
   for (int k = 0; k < 8; ++k) {
-    const std::size_t j = model::Idx(ring[k]);
-    r.value[j] = value[k];
+    const std::size_t j = model::Idx(kFitted[k].param);
+    r.value[j] = f.value.*kFitted[k].field;
     r.std[j] = f.std[static_cast<std::size_t>(k)];
     r.free[j] = true;
     r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
@@ -272,11 +275,7 @@ void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
   if (o.progress) o.progress("rigid ring: " + f.message + ", " + std::to_string(f.iterations) + " iterations");
   // Scores with the fitted ring and timing.
   for (std::size_t j = 0; j < runs.size(); ++j) {
-    sim::DrumCleat cleat = runs[j].cleat;
-    cleat.start = f.starts[j];
-    model::RingContact contact = runs[j].contact;
-    if (runs[j].c_total > 0) contact.c_rz = model::ResidualVerticalStiffness(runs[j].c_total, f.value);
-    const sim::DrumRun s = sim::SimulateDrumCleat(f.value, contact, runs[j].tandem, cleat);
+    const sim::DrumRun s = Simulate(runs[j], f.value, f.starts[j]);
     ExperimentScore& e = r.experiments[index[j]];
     e.channels.clear();
     for (const auto& [name, meas, simv] : {std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>{
@@ -289,11 +288,9 @@ void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
     }
     e.rms = 0;
     e.rms_unit = "N";
-    double acc = 0;
-    int k = 0;
     for (const ChannelScore& c : e.channels)
-      if (std::isfinite(c.nrmse)) acc += c.nrmse * c.nrmse, ++k, e.rms = std::max(e.rms, c.rms);
-    e.nrmse = k ? std::sqrt(acc / k) : NAN;
+      if (std::isfinite(c.nrmse)) e.rms = std::max(e.rms, c.rms);
+    e.nrmse = CombinedNrmse(e.channels);
     e.n = static_cast<int>(runs[j].fz.size());
     e.fitted = true;
     char note[200];
@@ -304,7 +301,6 @@ void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
     e.note = note;
   }
   Rescore(m, r);
-  for (std::size_t i : unusable) r.experiments[i].fitted = false;
 }
 
 }  // namespace mcswift::fit

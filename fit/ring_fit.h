@@ -42,7 +42,7 @@ struct RingFit {
   double rms = 0;  // N, over the fitted channels
   std::string message;
   std::vector<double> starts;  // fitted cleat position at t = 0 per run (m)
-  std::array<double, 4> loaded_f{};  // harminv's loaded frequencies seen in the decays (Hz, 0 if none)
+  double loaded_vertical_hz = 0;  // the belt's vertical mode on the drum found by harminv (0 if none)
 };
 
 // start: masses and inertias (held) and the start frequencies/damping ratios.

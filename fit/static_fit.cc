@@ -159,12 +159,14 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
   const model::Switches sw = model::Switches::From(ext);
   const model::TireParams<double> p = model::Unpack(x.data());
   std::vector<ExperimentScore> out;
-  std::vector<double> all_a, all_b;  // every print's a and b: the ranges of the footprint channels
+  // The footprint channels' ranges: every print's a and b (one print has none).
+  std::vector<double> all_a, all_b;
   for (const ExperimentData& e : m.experiments)
     for (const FootprintSample& f : e.footprint_samples) {
       all_a.push_back(f.print.a_m);
       all_b.push_back(f.print.b_m);
     }
+  const double range_a = Range(all_a), range_b = Range(all_b);
   for (const ExperimentData& e : m.experiments) {
     ExperimentScore s;
     s.id = e.id;
@@ -248,7 +250,7 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
       s.n = static_cast<int>(run.samples.size());
     }
     if (!e.footprint_samples.empty()) {
-      // nrmse against the campaign's range of a and b (one print has none).
+      // nrmse against the campaign's range of a and b.
       std::vector<double> ra, rb, ma, mb, load;
       for (const FootprintSample& f : e.footprint_samples) {
         ra.push_back(model::ContactHalfLength(p, sw, f.fz, f.camber) - f.print.a_m);
@@ -257,19 +259,13 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
         mb.push_back(f.print.b_m);
         load.push_back(f.fz);
       }
-      s.channels = {MakeChannel("a", ra, all_a, load, "fz"), MakeChannel("b", rb, all_b, load, "fz")};
-      s.channels[0].measured = ma;
-      s.channels[1].measured = mb;
+      s.channels = {MakeChannel("a", ra, ma, load, "fz", range_a), MakeChannel("b", rb, mb, load, "fz", range_b)};
       ra.insert(ra.end(), rb.begin(), rb.end());
       s.rms = Rms(ra);
       s.rms_unit = "m";
       s.n = static_cast<int>(e.footprint_samples.size());
     }
-    double acc = 0;
-    int k = 0;
-    for (const ChannelScore& c : s.channels)
-      if (std::isfinite(c.nrmse)) acc += c.nrmse * c.nrmse, ++k;
-    s.nrmse = k ? std::sqrt(acc / k) : kNaN;
+    s.nrmse = CombinedNrmse(s.channels);
     out.push_back(s);
   }
   return out;
@@ -277,20 +273,26 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
 
 ChannelScore MakeChannel(const std::string& name, const std::vector<double>& residual,
                          const std::vector<double>& measured, const std::vector<double>& abscissa,
-                         const std::string& abscissa_name) {
+                         const std::string& abscissa_name, double range) {
   ChannelScore c;
   c.channel = name;
   c.residual = residual;
+  c.measured = measured;
   c.abscissa = abscissa;
   c.abscissa_name = abscissa_name;
   c.n = static_cast<int>(residual.size());
   c.rms = Rms(residual);
-  const double range = Range(measured);
+  if (std::isnan(range)) range = Range(measured);
   c.nrmse = range > 0 ? c.rms / range : kNaN;
-  // The footprint channels pass the campaign's values for the range; keep
-  // the experiment's own measured values.
-  c.measured = measured.size() == residual.size() ? measured : std::vector<double>{};
   return c;
+}
+
+double CombinedNrmse(const std::vector<ChannelScore>& channels) {
+  double acc = 0;
+  int k = 0;
+  for (const ChannelScore& c : channels)
+    if (std::isfinite(c.nrmse)) acc += c.nrmse * c.nrmse, ++k;
+  return k ? std::sqrt(acc / k) : kNaN;
 }
 
 void Rescore(const Measurements& m, FitResult& r) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -144,10 +145,15 @@ struct FitResult {
 FitResult FitStatic(const Measurements& m, const FitOptions& options);
 
 // A channel's score from its residuals (model - measured) and measured
-// values: rms, and nrmse = rms / range of the measured channel.
+// values: rms, and nrmse = rms / range, the range of the measured channel
+// unless given (footprints: the campaign's range, one print has none).
 ChannelScore MakeChannel(const std::string& name, const std::vector<double>& residual,
                          const std::vector<double>& measured, const std::vector<double>& abscissa = {},
-                         const std::string& abscissa_name = "");
+                         const std::string& abscissa_name = "",
+                         double range = std::numeric_limits<double>::quiet_NaN());
+
+// An experiment's nrmse: the root mean square of its channels' nrmse.
+double CombinedNrmse(const std::vector<ChannelScore>& channels);
 
 // Scores every experiment again with r's parameters, keeping the estimates
 // and notes earlier fits attached, and recomputes r.nrmse.

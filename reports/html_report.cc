@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "data/text.h"
 #include "reports/plots.h"
 
 namespace mcswift::reports {
@@ -26,13 +27,7 @@ std::string Escape(const std::string& s) {
   return o;
 }
 
-std::string Sig(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream o;
-  o.precision(digits);
-  o << v;
-  return o.str();
-}
+using data::Significant;
 
 // Display scale and unit of a channel or abscissa.
 struct Scale {
@@ -141,7 +136,7 @@ std::string HtmlReport(const ReportInput& in) {
     for (const fit::ChannelScore& c : e.channels) {
       if (c.abscissa.empty() || f.panels.size() == 3) continue;
       Panel p;
-      p.title = c.channel + ": nrmse " + Sig(c.nrmse) + " (" + model_label + ")";
+      p.title = c.channel + ": nrmse " + Significant(c.nrmse) + " (" + model_label + ")";
       p.xlabel = c.abscissa_name + " [" + ScaleOf(c.abscissa_name).unit + "]";
       p.ylabel = c.channel + " [" + ScaleOf(c.channel).unit + "]";
       p.series.push_back(Curve(c, nullptr, "measured", Series::Style::measured));
@@ -150,13 +145,13 @@ std::string HtmlReport(const ReportInput& in) {
         if (const fit::ChannelScore* bc = Channel(b->experiments[i], c.channel))
           if (bc->residual.size() == c.residual.size()) {
             p.series.push_back(Curve(c, &bc->residual, "baseline", Series::Style::baseline));
-            p.title += ", baseline " + Sig(bc->nrmse);
+            p.title += ", baseline " + Significant(bc->nrmse);
           }
       f.panels.push_back(std::move(p));
     }
     if (f.panels.empty()) continue;
     figures.push_back(std::move(f));
-    captions.push_back(e.id + " (" + e.type + ", camber " + Sig(e.camber * kRadToDeg) + " deg" +
+    captions.push_back(e.id + " (" + e.type + ", camber " + Significant(e.camber * kRadToDeg) + " deg" +
                        (e.holdout ? ", held out" : "") + ")");
   }
   {
@@ -250,9 +245,9 @@ std::string HtmlReport(const ReportInput& in) {
         h << "<td colspan=\"5\"></td><td class=\"bad\">failed: " << Escape(c.message) << "</td></tr>\n";
         continue;
       }
-      h << "<td>" << Sig(c.delta_bic, 4) << "</td><td>" << c.delta_k << "</td><td>" << Sig(c.nrmse_fit) << "</td><td>"
-        << Sig(c.nrmse_holdout) << "</td><td>" << Sig(c.holdout_revealing_before) << " &rarr; "
-        << Sig(c.holdout_revealing_after) << "</td><td class=\"" << (c.significant ? "ok\">significant" : "\">not significant")
+      h << "<td>" << Significant(c.delta_bic, 4) << "</td><td>" << c.delta_k << "</td><td>" << Significant(c.nrmse_fit) << "</td><td>"
+        << Significant(c.nrmse_holdout) << "</td><td>" << Significant(c.holdout_revealing_before) << " &rarr; "
+        << Significant(c.holdout_revealing_after) << "</td><td class=\"" << (c.significant ? "ok\">significant" : "\">not significant")
         << (c.message.empty() ? "" : ": " + Escape(c.message)) << "</td></tr>\n";
     }
     h << "</table>\n";
@@ -294,8 +289,8 @@ std::string HtmlReport(const ReportInput& in) {
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& e = r.experiments[i];
     h << "<tr><td>" << Escape(e.id) << "</td><td>" << Escape(e.type) << "</td><td>" << Fixed(e.camber * kRadToDeg, 1)
-      << "</td><td>" << e.n << "</td><td>" << Sig(e.nrmse) << "</td>";
-    if (b) h << "<td>" << (i < b->experiments.size() ? Sig(b->experiments[i].nrmse) : "") << "</td>";
+      << "</td><td>" << e.n << "</td><td>" << Significant(e.nrmse) << "</td>";
+    if (b) h << "<td>" << (i < b->experiments.size() ? Significant(b->experiments[i].nrmse) : "") << "</td>";
     h << "<td>" << Escape(e.holdout && e.note.find("held out") == std::string::npos ? "held out; " + e.note : e.note)
       << "</td></tr>\n";
   }

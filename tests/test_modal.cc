@@ -52,9 +52,7 @@ TEST(Modal, SingleModesInWhiteNoiseReachTheBound) {
     for (double& v : y) v += noise(rng);
     std::vector<Mode> modes = StableModes(y, fs, 100, 300);
     if (modes.empty()) continue;
-    const Mode* best = &modes[0];
-    for (const Mode& m : modes)
-      if (m.amplitude > best->amplitude) best = &m;
+    const Mode* best = StrongestMode(modes);
     const Mode r = RefineModes(y, fs, {*best})[0];
     ++found;
     se_f += (r.f - f) * (r.f - f);

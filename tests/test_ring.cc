@@ -53,9 +53,7 @@ TEST(Ring, EachIsolatedDofOscillatesAtItsDeclaredFrequency) {
     for (const auto& y : tr.y) x.push_back(y[c.dof]);
     const std::vector<fit::Mode> modes = fit::HarmonicInversion(x, fs, 10, 500, 50);
     ASSERT_FALSE(modes.empty()) << c.dof;
-    const fit::Mode* best = &modes[0];
-    for (const auto& m : modes)
-      if (m.amplitude > best->amplitude) best = &m;
+    const fit::Mode* best = fit::StrongestMode(modes);
     EXPECT_NEAR(best->f / c.f, 1.0, 1e-4) << "dof " << c.dof;
     // The other DOFs stay at rest.
     for (int k = 0; k < 6; ++k)
@@ -129,9 +127,7 @@ TEST(Ring, LoadedVerticalModeIsNotFreqZ) {
   ASSERT_GT(tail.size(), 200u);
   const std::vector<fit::Mode> modes = fit::StableModes(tail, d.fs, 100, 400);
   ASSERT_FALSE(modes.empty());
-  const fit::Mode* best = &modes[0];
-  for (const auto& m : modes)
-    if (m.amplitude > best->amplitude) best = &m;
+  const fit::Mode* best = fit::StrongestMode(modes);
   const model::RingSprings<double> k = model::Springs(p);
   const double loaded = std::sqrt((k.c_z + c.c_rz) / p.m_b) / (2 * 3.14159265358979323846);
   // The belt is stiff against the contact (c_z = 4.7 MN/m, c_rz ~ 190 kN/m):

@@ -54,7 +54,7 @@ TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
       runs.push_back(r);
     }
   const RingFit f = FitRing(runs, model::SeedRing(), 2);
-  std::printf("ring fit: %d iterations, rms %.3f (noise units), loaded vertical %.1f Hz\n", f.iterations, f.rms, f.loaded_f[0]);
+  std::printf("ring fit: %d iterations, rms %.3f (noise units), loaded vertical %.1f Hz\n", f.iterations, f.rms, f.loaded_vertical_hz);
   EXPECT_TRUE(f.converged) << f.message;
   const double got[8] = {f.value.f_xz, f.value.f_y, f.value.f_gp, f.value.f_theta,
                          f.value.zeta_xz, f.value.zeta_y, f.value.zeta_gp, f.value.zeta_theta};
