@@ -17,7 +17,6 @@
 #include <thread>
 
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "data/campaign.h"
 #include "data/error.h"
@@ -153,22 +152,19 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
   return 0;
 }
 
-// The footprint outlines for the report, scaled to the 360 px they are shown at.
-std::vector<reports::ReportImage> FootprintImages(const data::Campaign& campaign) {
+// The footprint outlines FromCampaign kept, as PNGs for the report.
+std::vector<reports::ReportImage> FootprintImages(const fit::Measurements& m) {
   std::vector<reports::ReportImage> out;
-  for (const data::Experiment& ex : campaign.experiments) {
-    if (ex.type != data::ExperimentType::footprint) continue;
-    const footprints::Footprint f = fit::AnalyseFootprint(ex, true);
-    if (f.debug.empty()) continue;
-    cv::Mat small;
-    const double k = 360.0 / f.debug.cols;
-    cv::resize(f.debug, small, cv::Size(), k, k, cv::INTER_AREA);
-    std::vector<unsigned char> png;
-    cv::imencode(".png", small, png);
-    char caption[200];
-    std::snprintf(caption, sizeof caption, "%s: 2a = %.1f mm, 2b = %.1f mm", ex.id.c_str(), 2e3 * f.a_m, 2e3 * f.b_m);
-    out.push_back({caption, std::string(png.begin(), png.end())});
-  }
+  for (const fit::ExperimentData& e : m.experiments)
+    for (const fit::FootprintSample& f : e.footprint_samples) {
+      if (f.outline.empty()) continue;
+      std::vector<unsigned char> png;
+      cv::imencode(".png", f.outline, png);
+      char caption[200];
+      std::snprintf(caption, sizeof caption, "%s: 2a = %.1f mm, 2b = %.1f mm", e.id.c_str(), 2e3 * f.print.a_m,
+                    2e3 * f.print.b_m);
+      out.push_back({caption, std::string(png.begin(), png.end())});
+    }
   return out;
 }
 
@@ -176,7 +172,7 @@ std::vector<reports::ReportImage> FootprintImages(const data::Campaign& campaign
 // tire.tir of the selected model, fit_baseline.json and index.html.
 void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campaign_label, const std::string& out,
                        int threads) {
-  const fit::Measurements m = fit::FromCampaign(campaign);
+  const fit::Measurements m = fit::FromCampaign(campaign, /*keep_outlines=*/true);
   diagnosis::Options o;
   o.threads = threads;
   o.source = campaign.file;
@@ -188,7 +184,7 @@ void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campai
   report.baseline = &d.baseline.fit;
   report.model = &d.final.fit;
   report.diagnosis = &d;
-  report.footprints = FootprintImages(campaign);
+  report.footprints = FootprintImages(m);
   std::cerr << "drawing the report\n";
   WriteAll(out, {{"diagnosis.json", reports::DiagnosisJson(d)},
                  {"fit.json", reports::FitJson(d.final.fit, info)},

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "data/error.h"
 #include "data/tir.h"
 #include "fit/modal.h"
@@ -18,8 +20,10 @@ model::LoadCase ToModel(data::LoadCaseTag t) {
   }
   return model::LoadCase::Z;
 }
-}  // namespace
-
+// The image of a footprint experiment through footprints/: a scan (scale or
+// dpi), a photograph (checkerboard marker) or a pressure map (pitch; an image
+// in counts of pressure_scale, or a .csv grid), with the outline image when
+// asked. A failed analysis is the user's input error, naming the image.
 footprints::Footprint AnalyseFootprint(const data::Experiment& ex, bool debug_image) {
   footprints::AnalysisOptions o;
   o.debug_image = debug_image;
@@ -35,8 +39,6 @@ footprints::Footprint AnalyseFootprint(const data::Experiment& ex, bool debug_im
     data::Fail(ex.image_file, 0, "", "", std::string(e.what()) + " (experiment '" + ex.id + "')");
   }
 }
-
-namespace {
 
 // Travel channels must increase: the tyre rolls once over the rig.
 const std::vector<double>& IncreasingX(const data::Experiment& ex, const std::string& what,
@@ -121,7 +123,7 @@ DrumRunData DrumRunOf(const data::Experiment& ex) {
 
 }  // namespace
 
-Measurements FromCampaign(const data::Campaign& campaign) {
+Measurements FromCampaign(const data::Campaign& campaign, bool keep_outlines) {
   Measurements m;
   m.tire_name = campaign.tire.name;
   m.nominal_load = campaign.tire.nominal_load;
@@ -185,7 +187,13 @@ Measurements FromCampaign(const data::Campaign& campaign) {
       e.relaxation_runs.push_back(
           {ex.Get("load"), e.camber, x, ch.Get("fy"), ch.Has("fz") ? ch.Get("fz") : std::vector<double>{}});
     } else if (ex.type == data::ExperimentType::footprint) {
-      e.footprint_samples.push_back({ex.Get("load"), e.camber, AnalyseFootprint(ex, false)});
+      FootprintSample f{ex.Get("load"), e.camber, AnalyseFootprint(ex, keep_outlines), {}};
+      if (!f.print.debug.empty()) {
+        const double k = 360.0 / f.print.debug.cols;
+        cv::resize(f.print.debug, f.outline, cv::Size(), k, k, cv::INTER_AREA);
+        f.print.debug.release();  // the full-size image is not kept
+      }
+      e.footprint_samples.push_back(std::move(f));
     } else if (ex.type == data::ExperimentType::drum_cleat) {
       e.drum_runs.push_back(DrumRunOf(ex));
     } else {

@@ -56,6 +56,7 @@ struct RollingSample {
 struct FootprintSample {
   double fz = 0, camber = 0;  // N, rad
   footprints::Footprint print;
+  cv::Mat outline;  // BGR, 360 px wide, for reports; empty unless FromCampaign was asked to keep it
 };
 
 // One row of a step or fixed-axle cleat run over the obstacle (the edge at
@@ -121,13 +122,9 @@ struct Measurements {
   std::vector<double> position_values;  // the recorded value of each index
 };
 
-Measurements FromCampaign(const data::Campaign& campaign);
-
-// The image of a footprint experiment through footprints/: a scan (scale or
-// dpi), a photograph (checkerboard marker) or a pressure map (pitch; an image
-// in counts of pressure_scale, or a .csv grid), with the outline image when
-// asked. A failed analysis throws data::InputError naming the image.
-footprints::Footprint AnalyseFootprint(const data::Experiment& ex, bool debug_image);
+// keep_outlines: every footprint sample keeps a small outline image of its
+// analysis (the report shows them), drawn in the one analysis of the image.
+Measurements FromCampaign(const data::Campaign& campaign, bool keep_outlines = false);
 
 // The static response predicted for a sample: the one code path shared by the
 // residual functor (any scalar) and the scoring of a finished fit (double).
