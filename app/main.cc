@@ -177,7 +177,7 @@ int CmdSimulate(const std::string& campaign_path, const std::string& tir_path, c
   fit::Measurements m = fit::FromCampaign(campaign);
   fit::UseMagicFormulaOf(tir, tir_path, m);  // the simulated file's slip forces, not the base file's
   fit::RequireSlipModel(m, c.linear_slip);
-  reports::TirParams p = reports::ParamsFromTir(tir);
+  reports::TirParams p = reports::ParamsFromTir(tir, campaign.tire.nominal_load);
   if (!p.present[model::Idx(model::P::R0)] && m.unloaded_radius) p.value[model::Idx(model::P::R0)] = *m.unloaded_radius;
   fit::FitOptions o;
   o.model = model::ExtensionSet::Parse(model_text);
@@ -343,6 +343,7 @@ int CmdTirMerge(const std::string& base, const std::string& fit_path, const std:
       r.converged = j.value("converged", false);
       info.campaign_file = j.value("campaign", std::string());
       info.tire_name = j.value("tire", std::string());
+      info.nominal_load = j.value("nominal_load_N", 0.0);
       r.value = model::DefaultParams();
       for (std::size_t i = 0; i < model::kNumParams; ++i) {
         const std::string name(model::kParamSpecs[i].name);
@@ -356,7 +357,9 @@ int CmdTirMerge(const std::string& base, const std::string& fit_path, const std:
     }
   } else {
     // A property file as the fit: its values for the keys mcswift fits.
-    const reports::TirParams src = reports::ParamsFromTir(data::TirFile::Read(fit_path));
+    const data::TirFile fit_tir = data::TirFile::Read(fit_path);
+    const reports::TirParams src = reports::ParamsFromTir(fit_tir);
+    info.nominal_load = fit_tir.Si("VERTICAL", "FNOMIN").value_or(0.0);  // its keys' normalisation
     r.model = model::ExtensionSet::All();
     r.value = src.value;
     r.identified = src.present;

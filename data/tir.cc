@@ -274,6 +274,14 @@ std::optional<double> TirFile::Si(const std::string& section, const std::string&
   return *v * ToSiFactor(key);
 }
 
+std::map<std::string, double> TirFile::SiNumbers() const {
+  std::map<std::string, double> out;
+  for (const TirLine& l : lines_)
+    if (l.kind == TirLine::Kind::entry && !out.count(l.key))
+      if (const std::optional<double> v = Si(l.section, l.key)) out[l.key] = *v;
+  return out;
+}
+
 std::string TirFile::DefaultEol() const {
   for (const TirLine& l : lines_)
     if (l.eol == "\n" || l.eol == "\r\n") return l.eol;

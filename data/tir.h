@@ -6,6 +6,7 @@
 // read and back to the file's own units on write.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,10 @@ class TirFile {
   std::optional<std::string> Text(const std::string& section, const std::string& key) const;
   // The number in SI (converted through [UNITS] when the key's dimension is known).
   std::optional<double> Si(const std::string& section, const std::string& key) const;
+  // Every numeric entry in SI by its upper-case key, the first of a key that
+  // is repeated across sections (MF keys are unique in a file): what an MF
+  // reader (data/mf_reader.h) takes.
+  std::map<std::string, double> SiNumbers() const;
   // Sets a number given in SI, written in the file's units with the shortest
   // text that reads back to the same double. A value that already reads back
   // to the same number leaves its line untouched. A missing key is appended

@@ -85,7 +85,7 @@ inline constexpr std::array<ParamSpec, kNumParams> kParamSpecs{{
     {"R0", "UNLOADED_RADIUS", "DIMENSION", "m", 0.299, 0.10, 1.00,
      "Free tyre radius"},
     {"c_z0", "VERTICAL_STIFFNESS", "VERTICAL", "N/m", 163.0e3, 1.0e3, 2.0e6,
-     "Tyre vertical stiffness (radial law, linear term)"},
+     "Tyre vertical stiffness at FNOMIN, the radial law's tangent (MC_C_Z0: its linear term)"},
     {"c_z1", "Q_FZ2", "VERTICAL", "N/m^2", 1.5e6, -5.0e6, 5.0e8,
      "Radial law quadratic term (Q_FZ2 = c_z1 R0^2 / FNOMIN)"},
     {"c_y", "LATERAL_STIFFNESS", "STRUCTURAL", "N/m", 140.0e3, 1.0e3, 2.0e6,

@@ -208,17 +208,34 @@ T VerticalDeflection(const TireParams<T>& p, const Switches& sw, const T& camber
   return T(2) * fz / (B + sqrt(B * B + T(4) * A * fz));
 }
 
+// MODEL.md section 1: the vertical stiffness Cz of an MF 6.1/6.2 property
+// file (VERTICAL_STIFFNESS) is the tangent of the radial law at the nominal
+// load, not its slope at zero deflection. Readers derive
+// Q_FZ1 = sqrt((Cz R0/Fz0)^2 - 4 Q_FZ2); with Q_FZ1 = c_z0 R0/Fz0 and
+// Q_FZ2 = c_z1 R0^2/Fz0 that is Cz = sqrt(c_z0^2 + 4 c_z1 Fz0), which is
+// dF_r/drho where F_r(rho) = Fz0. The same Cz normalises the effective
+// rolling radius law (section 4) and the contact-patch keys (section 5).
+template <class T>
+T NominalVerticalStiffness(const T& c_z0, const T& c_z1, double fz0) {
+  using std::sqrt;
+  return sqrt(c_z0 * c_z0 + T(4) * c_z1 * T(fz0));
+}
+
 // MODEL.md section 4 (MF 6.1/6.2 form):
 //   r_e = R_omega - (Fz0/Cz)(DREFF atan(BREFF rho_Fz) + FREFF rho_Fz),
-//   rho_Fz = rho_z Cz / Fz0, Cz = c_z0 (VERTICAL_STIFFNESS),
+//   Cz = NominalVerticalStiffness (VERTICAL_STIFFNESS), rho_Fz = Fz/Fz0,
 // R_omega = R0 (baseline) or R0z(g) (elliptic_contour).
+// rho_Fz is the normalised load, as every open MF 6.1/6.2 reader has it
+// (MFeval, Chrono, TyreDyn, MBSim; Besselink et al. 2010 eq. 7). MODEL.md
+// writes rho_z Cz/Fz0, which is the same only for a linear radial law; the
+// readers' form is taken so that the BREFF/DREFF/FREFF a file carries give
+// its readers the radius that was fitted (docs/propertyfile.md).
 template <class T>
 T EffectiveRollingRadius(const TireParams<T>& p, const Switches& sw, const T& camber,
                          const T& fz, double fz0) {
   using std::atan;
-  const T rho_z = VerticalDeflection(p, sw, camber, fz);
-  const T cz = p.c_z0;
-  const T rho_fz = rho_z * cz / T(fz0);
+  const T cz = NominalVerticalStiffness(p.c_z0, p.c_z1, fz0);
+  const T rho_fz = fz / T(fz0);
   const T r_omega = Contour(p, sw, camber).r0z;
   return r_omega - (T(fz0) / cz) * (p.DREFF * atan(p.BREFF * rho_fz) + p.FREFF * rho_fz);
 }

@@ -6,11 +6,35 @@
 
 namespace mcswift::reports {
 
-// Radial law (MODEL.md section 1) and the MF 6.1/6.2 vertical law
-// Fz = Fz0 (Q_FZ1 rho/R0 + Q_FZ2 (rho/R0)^2), Q_FZ1 = Cz R0/Fz0: so
-// c_z0 = VERTICAL_STIFFNESS and c_z1 = Q_FZ2 Fz0 / R0^2.
+// Radial law F_r = c_z1 rho^2 + c_z0 rho (MODEL.md section 1) and the MF
+// 6.1/6.2 vertical law Fz = Fz0 (Q_FZ1 rho/R0 + Q_FZ2 (rho/R0)^2), where every
+// reader (MFeval, MBSim, Simscape) derives Q_FZ1 = sqrt((Cz R0/Fz0)^2 -
+// 4 Q_FZ2) from Cz = VERTICAL_STIFFNESS: so c_z1 = Q_FZ2 Fz0 / R0^2 and
+// VERTICAL_STIFFNESS = sqrt(c_z0^2 + 4 c_z1 Fz0), the law's tangent at FNOMIN
+// (model::NominalVerticalStiffness), not c_z0.
 double QFz2FromCz1(double c_z1, double r0, double fz0);
 double Cz1FromQFz2(double q_fz2, double r0, double fz0);
+double VerticalStiffnessFromLaw(double c_z0, double c_z1, double fz0);
+// c_z0 = sqrt(Cz^2 - 4 c_z1 Fz0); NaN when the file's Cz is below what its
+// own Q_FZ2 allows (a law that never reaches FNOMIN).
+double Cz0FromVerticalStiffness(double cz, double c_z1, double fz0);
+// Q_FZ1 = c_z0 R0 / Fz0 (written only where a base file already has the key).
+double QFz1FromCz0(double c_z0, double r0, double fz0);
+
+// BREFF, DREFF, FREFF and PTY2 are normalised by the nominal load and the
+// vertical stiffness (MODEL.md section 4 as MF readers evaluate it:
+// r_e = R_omega - (Fz0/Cz) DREFF atan(BREFF Fz/Fz0) - FREFF Fz/Cz). A file
+// whose FNOMIN or Cz differs from the normalisation the fit used carries the
+// same law with BREFF' = BREFF Fz0'/Fz0, DREFF' = DREFF (Cz'/Fz0')/(Cz/Fz0),
+// FREFF' = FREFF Cz'/Cz and PTY2' = PTY2 Fz0/Fz0'.
+struct ReffKeys {
+  double breff, dreff, freff;
+};
+struct Normalisation {
+  double fz0, cz;  // N, N/m
+};
+ReffKeys RenormaliseReff(ReffKeys k, Normalisation from, Normalisation to);
+double RenormalisePty2(double pty2, double fz0_from, double fz0_to);
 
 // Contour semi-axes as fractions of WIDTH: b_s = MC_CONTOUR_A * WIDTH (axial),
 // c_s = MC_CONTOUR_B * WIDTH (radial).

@@ -63,9 +63,23 @@ TirKey StandardKey(P p) {
 }
 TirKey ExtensionKey(P p) { return {"MC_EXTENSIONS", "MC_" + Upper(std::string(model::Spec(p).name))}; }
 
+namespace {
+
+// The effective rolling radius and relaxation keys are renormalised when
+// the file's FNOMIN (or Cz) is not the one the fit used.
+bool Renormalised(const TirContext& c) {
+  return c.model_fz0 > 0 && c.model_cz > 0 && c.fz0 > 0 && c.cz > 0 &&
+         (c.model_fz0 != c.fz0 || c.model_cz != c.cz);
+}
+Normalisation OfModel(const TirContext& c) { return {c.model_fz0, c.model_cz}; }
+Normalisation OfFile(const TirContext& c) { return {c.fz0, c.cz}; }
+
+}  // namespace
+
 bool KeyUsable(P p, const TirContext& c) {
   if (model::Spec(p).key.empty()) return false;
   switch (p) {
+    case P::c_z0: return c.fz0 > 0 || c.c_z1 == 0;
     case P::c_z1: return c.fz0 > 0 && c.r0 > 0;
     case P::b_s:
     case P::c_s: return c.width > 0;
@@ -78,12 +92,19 @@ bool KeyUsable(P p, const TirContext& c) {
 }
 
 // The laws convert as pairs; each key depends on one parameter only, so the
-// partner enters as zero.
+// partner enters as zero. VERTICAL_STIFFNESS carries c_z0 together with the
+// context's c_z1 (the tangent at FNOMIN).
 double KeyValue(P p, double v, const TirContext& c) {
+  const bool renorm = Renormalised(c);
   switch (p) {
+    case P::c_z0: return VerticalStiffnessFromLaw(v, c.c_z1, c.fz0);
     case P::c_z1: return QFz2FromCz1(v, c.r0, c.fz0);
     case P::b_s:
     case P::c_s: return ContourFraction(v, c.width);
+    case P::BREFF: return renorm ? RenormaliseReff({v, 0, 0}, OfModel(c), OfFile(c)).breff : v;
+    case P::DREFF: return renorm ? RenormaliseReff({0, v, 0}, OfModel(c), OfFile(c)).dreff : v;
+    case P::FREFF: return renorm ? RenormaliseReff({0, 0, v}, OfModel(c), OfFile(c)).freff : v;
+    case P::PTY2: return renorm ? RenormalisePty2(v, c.model_fz0, c.fz0) : v;
     case P::q_a1: return QRaKeys({v, 0}, c.r0, c.cz).k2;
     case P::q_a2: return QRaKeys({0, v}, c.r0, c.cz).k1;
     case P::q_b1: return QRbKeys({v, 0}, c.width, c.r0, c.cz).k2;
@@ -93,10 +114,16 @@ double KeyValue(P p, double v, const TirContext& c) {
 }
 
 double ParamValue(P p, double k, const TirContext& c) {
+  const bool renorm = Renormalised(c);
   switch (p) {
+    case P::c_z0: return Cz0FromVerticalStiffness(k, c.c_z1, c.fz0);
     case P::c_z1: return Cz1FromQFz2(k, c.r0, c.fz0);
     case P::b_s:
     case P::c_s: return SemiAxisFromFraction(k, c.width);
+    case P::BREFF: return renorm ? RenormaliseReff({k, 0, 0}, OfFile(c), OfModel(c)).breff : k;
+    case P::DREFF: return renorm ? RenormaliseReff({0, k, 0}, OfFile(c), OfModel(c)).dreff : k;
+    case P::FREFF: return renorm ? RenormaliseReff({0, 0, k}, OfFile(c), OfModel(c)).freff : k;
+    case P::PTY2: return renorm ? RenormalisePty2(k, c.fz0, c.model_fz0) : k;
     case P::q_a1: return HalfLengthLaw({0, k}, c.r0, c.cz).q1;
     case P::q_a2: return HalfLengthLaw({k, 0}, c.r0, c.cz).q2;
     case P::q_b1: return HalfWidthLaw({0, k}, c.width, c.r0, c.cz).q1;
@@ -105,23 +132,40 @@ double ParamValue(P p, double k, const TirContext& c) {
   }
 }
 
-TirParams ParamsFromTir(const data::TirFile& tir) {
+TirParams ParamsFromTir(const data::TirFile& tir, double model_fz0) {
   TirParams out;
   TirContext c{model::Spec(P::R0).default_value, tir.Si("VERTICAL", "FNOMIN").value_or(0.0),
                tir.Si("DIMENSION", "WIDTH").value_or(0.0)};
-  for (std::size_t i = 0; i < kNumParams; ++i) {
-    const P p = static_cast<P>(i);
+  c.cz = tir.Si("VERTICAL", "VERTICAL_STIFFNESS").value_or(0.0);
+  const auto read = [&](P p) {
+    const std::size_t i = Idx(p);
     const TirKey std_key = StandardKey(p), ext_key = ExtensionKey(p);
     const std::optional<double> k = std_key.key.empty() ? std::nullopt : tir.Si(std_key.section, std_key.key);
     if (k && KeyUsable(p, c)) {
       out.value[i] = ParamValue(p, *k, c);
-      out.present[i] = true;
+      out.present[i] = std::isfinite(out.value[i]);
+      if (!out.present[i]) out.value[i] = model::Spec(p).default_value;
     } else if (const std::optional<double> raw = tir.Si(ext_key.section, ext_key.key)) {
       out.value[i] = *raw;
       out.present[i] = true;
     }
-    if (out.present[i] && p == P::R0) c.r0 = out.value[i];
-    if (out.present[i] && p == P::c_z0) c.cz = out.value[i];
+  };
+  // R0 and the radial law first: the other keys are normalised by them.
+  read(P::R0);
+  if (out.present[Idx(P::R0)]) c.r0 = out.value[Idx(P::R0)];
+  read(P::c_z1);
+  if (!out.present[Idx(P::c_z1)] && c.cz > 0) out.value[Idx(P::c_z1)] = 0;  // readers take Q_FZ2 = 0
+  c.c_z1 = out.value[Idx(P::c_z1)];
+  read(P::c_z0);
+  const double c_z0 = out.value[Idx(P::c_z0)];
+  if (c.cz <= 0 && out.present[Idx(P::c_z0)]) c.cz = VerticalStiffnessFromLaw(c_z0, c.c_z1, c.fz0);
+  if (model_fz0 > 0) {
+    c.model_fz0 = model_fz0;
+    c.model_cz = VerticalStiffnessFromLaw(c_z0, c.c_z1, model_fz0);
+  }
+  for (std::size_t i = 0; i < kNumParams; ++i) {
+    const P p = static_cast<P>(i);
+    if (p != P::R0 && p != P::c_z0 && p != P::c_z1) read(p);
   }
   return out;
 }
@@ -154,6 +198,7 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
   j["campaign"] = info.campaign_file;
   j["tire"] = info.tire_name;
   j["model"] = r.model.Names();
+  j["nominal_load_N"] = info.nominal_load;  // the Fz0 that BREFF/DREFF/FREFF/PTY2 are normalised by
   j["converged"] = r.converged;
   j["usable"] = r.usable;
   j["message"] = r.message;
@@ -226,6 +271,36 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+// The normalisations a reader of the written file will see: this fit's R0
+// and radial law where it writes them, the base file's where a merge keeps
+// them (a base without Q_FZ2 holds a linear law), and the file's FNOMIN and
+// WIDTH; beside them the fit's own nominal load and Cz there.
+TirContext WrittenContext(const fit::FitResult& r, const data::TirFile* base, double fz0, double width,
+                          double model_fz0) {
+  const auto v = [&](P p) { return r.value[Idx(p)]; };
+  const TirParams kept = base ? ParamsFromTir(*base) : TirParams{};
+  const auto final_value = [&](P p) {
+    return !base || r.identified[Idx(p)] || !kept.present[Idx(p)] ? v(p) : kept.value[Idx(p)];
+  };
+  TirContext c{final_value(P::R0), fz0, width};
+  c.c_z1 = base && !r.identified[Idx(P::c_z1)] && !kept.present[Idx(P::c_z1)] &&
+                   base->Has("VERTICAL", "VERTICAL_STIFFNESS")
+               ? 0.0
+               : final_value(P::c_z1);
+  c.cz = base && !r.identified[Idx(P::c_z0)] && base->Has("VERTICAL", "VERTICAL_STIFFNESS")
+             ? base->Si("VERTICAL", "VERTICAL_STIFFNESS").value_or(0.0)
+             : VerticalStiffnessFromLaw(v(P::c_z0), c.c_z1, fz0 > 0 ? fz0 : model_fz0);
+  if (model_fz0 > 0) {
+    c.model_fz0 = model_fz0;
+    c.model_cz = VerticalStiffnessFromLaw(v(P::c_z0), v(P::c_z1), model_fz0);
+  }
+  return c;
+}
+
+}  // namespace
+
 std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::string& base_path) {
   const auto v = [&](P p) { return r.value[Idx(p)]; };
   const bool contour = r.model.Has(model::Extension::elliptic_contour);
@@ -266,7 +341,7 @@ std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::str
   } else {
     tir.SetSi("VERTICAL", "FNOMIN", fz0, "Nominal wheel load");
   }
-  const TirContext ctx{v(P::R0), fz0, width, v(P::c_z0)};
+  const TirContext ctx = WrittenContext(r, merge ? &tir : nullptr, fz0, width, info.nominal_load);
   for (std::size_t i = 0; i < kNumParams; ++i) {
     const P p = static_cast<P>(i);
     const model::ParamSpec& s = model::Spec(p);
@@ -289,6 +364,12 @@ std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::str
     tir.SetSi(section, key, KeyValue(p, v(p), ctx), what);
   }
   if (!merge && width > 0) tir.SetSi("DIMENSION", "WIDTH", width, "Nominal section width of the tyre");
+  // Q_FZ1 is derived from VERTICAL_STIFFNESS by MF 6.1/6.2 readers and never
+  // written by mcswift; a base file that carries it (for readers that take
+  // it as given) gets the value of the same law.
+  if (merge && tir.Has("VERTICAL", "Q_FZ1") && ctx.fz0 > 0 &&
+      (r.identified[Idx(P::c_z0)] || r.identified[Idx(P::c_z1)] || r.identified[Idx(P::R0)]))
+    tir.SetSi("VERTICAL", "Q_FZ1", QFz1FromCz0(Cz0FromVerticalStiffness(ctx.cz, ctx.c_z1, ctx.fz0), ctx.r0, ctx.fz0));
   if (merge) tir.AppendComment(prov.str());
   return tir.Serialize();
 }

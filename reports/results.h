@@ -51,10 +51,15 @@ struct Display {
 };
 Display DisplayOf(model::P p);
 
-// What a property-file value needs besides its own parameter.
+// What a property-file value needs besides its own parameter: the file's
+// normalisations as a reader of the file sees them, and the fit's own.
 struct TirContext {
-  double r0 = 0, fz0 = 0, width = 0;  // m, N, m
-  double cz = 0;                      // N/m, VERTICAL_STIFFNESS (the Q_RA/Q_RB laws)
+  double r0 = 0, fz0 = 0, width = 0;  // the file's UNLOADED_RADIUS, FNOMIN, WIDTH (m, N, m)
+  double c_z1 = 0;                    // N/m^2, the radial law's quadratic term the file holds
+  double cz = 0;                      // N/m, the file's VERTICAL_STIFFNESS (Q_RA/Q_RB laws, Q_FZ1)
+  // The nominal load the fit normalised BREFF/DREFF/FREFF/PTY2 by (the
+  // campaign's), and the fit's Cz there; 0 when they are the file's own.
+  double model_fz0 = 0, model_cz = 0;
 };
 // Where a parameter lives in a property file: its standard key, or, for a
 // parameter without one (or whose conversion the context does not allow),
@@ -73,11 +78,14 @@ double KeyValue(model::P p, double param_value, const TirContext& c);
 double ParamValue(model::P p, double key_value, const TirContext& c);
 
 // Reads the keys of a property file back into parameters: present[i] says
-// which parameters the file carries (R0 first, so Q_FZ2 converts with it).
+// which parameters the file carries. R0 and the radial law come first (the
+// other keys convert with them); a file with VERTICAL_STIFFNESS but no Q_FZ2
+// holds a linear law (c_z1 = 0), as its readers take it. model_fz0 is the
+// nominal load the parameters are to be normalised by (0: the file's FNOMIN).
 struct TirParams {
   model::ParamVector value = model::DefaultParams();
   std::array<bool, model::kNumParams> present{};
 };
-TirParams ParamsFromTir(const data::TirFile& tir);
+TirParams ParamsFromTir(const data::TirFile& tir, double model_fz0 = 0);
 
 }  // namespace mcswift::reports

@@ -11,6 +11,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "data/mf_reader.h"
+#include "data/tir.h"
 #include "footprints/render.h"
 #include "test_util.h"
 
@@ -186,7 +188,25 @@ TEST(Cli, TirCheckAndMergeAndBaseFile) {
   EXPECT_EQ(tir.rfind("[UNITS]\nLENGTH='mm'\nFORCE='newton'\n[DIMENSION]\nUNLOADED_RADIUS=299 $radius\n", 0), 0u) << tir;
   const auto at = tir.find("VERTICAL_STIFFNESS=");
   ASSERT_NE(at, std::string::npos) << tir;
-  EXPECT_NEAR(std::stod(tir.substr(at + 19)), 163.0, 1.6) << tir;  // written in N/mm, as the file is
+  // Written in N/mm, as the file is, and the tangent of the fitted radial
+  // law at FNOMIN (MODEL.md section 1): about sqrt(163^2 + 4 * 1.5 * 1300)
+  // = 185.4 N/mm for the seed's law, exactly that of fit.json's c_z0, c_z1.
+  const nlohmann::json fj = nlohmann::json::parse(std::ifstream(d / "o" / "fit.json"));
+  const double c_z0 = fj["parameters"]["c_z0"]["value"], c_z1 = fj["parameters"]["c_z1"]["value"];
+  EXPECT_NEAR(std::stod(tir.substr(at + 19)), std::sqrt(c_z0 * c_z0 + 4 * c_z1 * 1300) * 1e-3, 1e-9) << tir;
+  EXPECT_NEAR(std::stod(tir.substr(at + 19)), 185.4, 2.0) << tir;
+  // An independent MF 6.2 reader of this tire.tir computes fit.json's tyre:
+  // vertical force within 0.5 %, contact half-length within 1 %, 300-3000 N.
+  {
+    const data::MfReader reader(data::TirFile::Parse(tir, "tire.tir").SiNumbers());
+    const auto q = [&](const char* n) { return fj["parameters"][n]["value"].get<double>(); };
+    for (double fz = 300; fz <= 3000; fz += 300) {
+      const double rho = 2 * fz / (c_z0 + std::sqrt(c_z0 * c_z0 + 4 * c_z1 * fz));
+      EXPECT_NEAR(reader.VerticalForce(rho), fz, 0.005 * fz) << fz;
+      const double a = q("q_a1") * fz + q("q_a2") * std::sqrt(fz);
+      EXPECT_NEAR(reader.ContactHalfLength(fz), a, 0.01 * a) << fz;
+    }
+  }
   EXPECT_NE(tir.find("[VENDOR]\nX='y'\n"), std::string::npos);
 
   // mcswift tir merge with the fit.json gives the same file.

@@ -16,10 +16,38 @@ TEST(Conversions, VerticalLawBothWays) {
   EXPECT_NEAR(q, 1.5e6 * 0.299 * 0.299 / 1300, 1e-12);
   EXPECT_NEAR(q, 103.155, 1e-3);
   EXPECT_NEAR(Cz1FromQFz2(q, 0.299, 1300), 1.5e6, 1e-6);
-  // Same force either way: Fz0 (Q_FZ1 r + Q_FZ2 r^2), r = rho/R0, Q_FZ1 = Cz R0/Fz0.
-  const double rho = 0.012, r0 = 0.299, fz0 = 1300, cz = 163e3;
-  const double mf = fz0 * ((cz * r0 / fz0) * rho / r0 + q * (rho / r0) * (rho / r0));
-  EXPECT_NEAR(mf, 1.5e6 * rho * rho + cz * rho, 1e-9);
+  // VERTICAL_STIFFNESS is the tangent at FNOMIN: by hand, sqrt(163e3^2 + 4 *
+  // 1.5e6 * 1300) = sqrt(2.6569e10 + 7.8e9) = sqrt(3.4369e10) = 185388.8 N/m,
+  // 13.7 % above the zero-deflection slope c_z0.
+  const double c_z0 = 163e3, c_z1 = 1.5e6, r0 = 0.299, fz0 = 1300;
+  const double cz = VerticalStiffnessFromLaw(c_z0, c_z1, fz0);
+  EXPECT_NEAR(cz, 185388.8, 0.1);
+  EXPECT_NEAR(Cz0FromVerticalStiffness(cz, c_z1, fz0), c_z0, 1e-9);
+  // What an MF 6.1/6.2 reader does with the file: Q_FZ1 derived from Cz and
+  // Q_FZ2, then Fz = Fz0 (Q_FZ1 r + Q_FZ2 r^2), r = rho/R0: the radial law.
+  const double q_fz1 = std::sqrt((cz * r0 / fz0) * (cz * r0 / fz0) - 4 * q);
+  EXPECT_NEAR(q_fz1, QFz1FromCz0(c_z0, r0, fz0), 1e-12);
+  for (double rho : {0.002, 0.007, 0.012}) {
+    const double mf = fz0 * (q_fz1 * rho / r0 + q * (rho / r0) * (rho / r0));
+    EXPECT_NEAR(mf, c_z1 * rho * rho + c_z0 * rho, 1e-9) << rho;
+  }
+}
+
+// A base file with another FNOMIN (and so another Cz) carries the same laws
+// renormalised: the effective rolling radius as MF readers evaluate it,
+// r_e = R - (Fz0/Cz)(D atan(B Fz/Fz0) + F Fz/Fz0), and sigma_y = PTY1 R0
+// sin(2 atan(Fz/(PTY2 Fz0))), are unchanged at every load.
+TEST(Conversions, RenormalisedReffAndPty2KeepTheLaws) {
+  const ReffKeys k{8.4, 0.27, 0.07};
+  const Normalisation n{1300, 185e3}, n2{2000, 190e3};
+  const ReffKeys k2 = RenormaliseReff(k, n, n2);
+  const auto drop = [](ReffKeys q, Normalisation m, double fz) {
+    return (m.fz0 / m.cz) * (q.dreff * std::atan(q.breff * fz / m.fz0) + q.freff * fz / m.fz0);
+  };
+  for (double fz : {300.0, 1300.0, 3000.0}) EXPECT_NEAR(drop(k2, n2, fz), drop(k, n, fz), 1e-15) << fz;
+  const double p2 = RenormalisePty2(1.2, 1300, 2000);
+  for (double fz : {300.0, 1300.0, 3000.0})
+    EXPECT_NEAR(std::sin(2 * std::atan(fz / (p2 * 2000))), std::sin(2 * std::atan(fz / (1.2 * 1300))), 1e-15);
 }
 
 TEST(Conversions, ContourFractionsBothWays) {
@@ -111,10 +139,22 @@ TEST(Tir, WritesStandardKeysAndContourFractions) {
   r.std.fill(std::nan(""));
   r.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, std::nan(""));
   const std::string tir = TirFile(r, {"c.yaml", "t", 1300, 0.12});
-  for (const char* s : {"[DIMENSION]", "UNLOADED_RADIUS", "= 0.299", "[VERTICAL]",
-                        "VERTICAL_STIFFNESS", "= 163000", "LATERAL_STIFFNESS", "= 140000",
-                        "FNOMIN", "MC_CONTOUR_A", "= 0.5833333333333334", "MC_CONTOUR_B", "= 0.5"})
-    EXPECT_NE(tir.find(s), std::string::npos) << s;
+  // Each value read back under its own key (a substring search would let
+  // "= 0.5" match MC_CONTOUR_A's 0.5833).
+  const data::TirFile t = data::TirFile::Parse(tir, "w.tir");
+  const struct {
+    const char* section;
+    const char* key;
+    const char* text;
+  } expected[] = {{"DIMENSION", "UNLOADED_RADIUS", "0.299"},
+                  // sqrt(163000^2 + 4 * 1.5e6 * 1300): the tangent at FNOMIN.
+                  {"VERTICAL", "VERTICAL_STIFFNESS", "185388.7806745597"},
+                  {"VERTICAL", "FNOMIN", "1300"},
+                  {"STRUCTURAL", "LATERAL_STIFFNESS", "140000"},
+                  {"VERTICAL", "MC_CONTOUR_A", "0.5833333333333334"},
+                  {"VERTICAL", "MC_CONTOUR_B", "0.5"}};
+  for (const auto& e : expected) EXPECT_EQ(t.Text(e.section, e.key).value_or("missing"), e.text) << e.key;
+  EXPECT_FALSE(t.Has("VERTICAL", "Q_FZ1"));  // MF 6.2 readers derive it
   r.model = model::ExtensionSet::Baseline();
   EXPECT_NE(TirFile(r, {"c.yaml", "t", 1300, 0.12}).find("MC_CONTOUR_A             = 0 "),
             std::string::npos);
