@@ -451,6 +451,10 @@ int CmdFootprint(const FootprintArgs& a) {
 int main(int argc, char** argv) {
   CLI::App app{"mcswift: identify MC-Swift motorcycle tyre parameters from rig measurements"};
   app.require_subcommand(1);
+  // The common options are accepted after the subcommand too
+  // (`mcswift diagnose CAMPAIGN --threads 2`, as the README shows them):
+  // subcommands inherit this and pass unmatched options up to the app.
+  app.fallthrough();
   Common common;
   app.add_flag("-v,--verbose", common.verbose, "solver progress on stderr");
   app.add_flag("--drop-bad-rows", common.drop_bad_rows, "drop NaN/out-of-range rows with a warning");

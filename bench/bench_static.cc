@@ -7,6 +7,7 @@
 
 #include "data/campaign.h"
 #include "fit/measurements.h"
+#include "fit/manifold.h"
 #include "fit/residuals.h"
 #include "fit/static_fit.h"
 
@@ -44,7 +45,7 @@ BENCHMARK(BM_StaticModelPoint)->Arg(0)->Arg(1)->Arg(2);
 
 // One residual with its full Jacobian (autodiff), as the solver calls it.
 void BM_StaticResidualWithJacobian(benchmark::State& state) {
-  const model::ParamVector x = model::DefaultParams();
+  const fit::StaticBlock x = fit::GatherStatic(model::DefaultParams());
   std::array<double, fit::kPositionBlock> e{};
   std::unique_ptr<ceres::CostFunction> cf(fit::StaticLoadResidual::Create(
       Sample(model::LoadCase::Z), model::Switches::From(model::ExtensionSet::All()), {}, 3));

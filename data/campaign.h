@@ -9,12 +9,13 @@
 #include <vector>
 
 #include "data/channels.h"
+#include "model/experiment_type.h"
 
 namespace mcswift::data {
 
-enum class ExperimentType {
-  static_load, footprint, step, cleat_fixed_axle, relaxation, rolling_radius, drum_cleat
-};
+// The enum is the registry's (model/experiment_type.h, header only); this
+// reader spells it as the campaign files do.
+using model::ExperimentType;
 std::string_view TypeName(ExperimentType t);
 
 enum class LoadCaseTag { Z, R, C };

@@ -76,22 +76,40 @@ std::string GroupOf(const fit::ExperimentData& e) {
   return g;
 }
 
-bool Reveals(const model::ExtensionSpec& spec, const fit::ExperimentData& e) {
-  const std::string type(data::TypeName(e.type));
-  if (std::find(spec.revealed_by.begin(), spec.revealed_by.end(), type) == spec.revealed_by.end()) return false;
-  // Every catalogued mechanism is a camber effect: it shows only at camber.
+bool AtCamber(const fit::ExperimentData& e) {
   if (std::abs(e.camber) >= kCamberShown) return true;
   for (const auto& f : e.footprint_samples)
     if (std::abs(f.camber) >= kCamberShown) return true;
   return false;
 }
 
+// An experiment reveals a mechanism when its type is one the registry names
+// and it has the condition the mechanism shows under (a camber effect at
+// camber; a load or speed effect in any experiment that has a load or a
+// speed, which every one of those types has).
+bool Reveals(const model::ExtensionSpec& spec, const fit::ExperimentData& e) {
+  if (!spec.revealed_by.Has(e.type)) return false;
+  switch (spec.condition) {
+    case model::Condition::camber: return AtCamber(e);
+    case model::Condition::load:
+    case model::Condition::speed: return true;
+  }
+  return false;
+}
+
+const char* ConditionWords(model::Condition c) {
+  switch (c) {
+    case model::Condition::camber: return " experiments at camber";
+    case model::Condition::load: return " experiments";
+    case model::Condition::speed: return " experiments at several speeds";
+  }
+  return "";
+}
+
 // Two mechanisms can only mask each other where they show in the same
 // experiment types.
 bool ShareExperiments(const model::ExtensionSpec& a, const model::ExtensionSpec& b) {
-  for (auto t : a.revealed_by)
-    if (std::find(b.revealed_by.begin(), b.revealed_by.end(), t) != b.revealed_by.end()) return true;
-  return false;
+  return a.revealed_by.Intersects(b.revealed_by);
 }
 
 int FreeIdentified(const fit::FitResult& r) {
@@ -430,10 +448,12 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
       continue;
     }
     std::string types;
-    for (auto t : spec.revealed_by) types += (types.empty() ? "" : ", ") + std::string(t);
-    d.not_identifiable.push_back(
-        {std::string(spec.name), "not identifiable from these experiments: it shows in " + types +
-                                     " experiments at camber, and the campaign fits none"});
+    for (int t = 0; t < model::kNumExperimentTypes; ++t)
+      if (spec.revealed_by.Has(static_cast<model::ExperimentType>(t)))
+        types += (types.empty() ? "" : ", ") + std::string(data::TypeName(static_cast<model::ExperimentType>(t)));
+    d.not_identifiable.push_back({std::string(spec.name), "not identifiable from these experiments: it shows in " +
+                                                              types + ConditionWords(spec.condition) +
+                                                              ", and the campaign fits none"});
   }
 
   // Forward selection. A round refits every remaining extension on top of

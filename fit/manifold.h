@@ -14,6 +14,19 @@
 namespace mcswift::fit {
 
 using model::kNumStaticParams;
+using model::kStaticParams;
+
+// The static fit's parameter block: the static_contact group of the
+// registry, gathered from the model vector in declaration order.
+using StaticBlock = std::array<double, kNumStaticParams>;
+inline StaticBlock GatherStatic(const model::ParamVector& x) {
+  StaticBlock b{};
+  for (std::size_t k = 0; k < kNumStaticParams; ++k) b[k] = x[model::Idx(kStaticParams[k])];
+  return b;
+}
+inline void ScatterStatic(const StaticBlock& b, model::ParamVector& x) {
+  for (std::size_t k = 0; k < kNumStaticParams; ++k) x[model::Idx(kStaticParams[k])] = b[k];
+}
 
 // A subset manifold that also scales: x = x0 + S*delta over the free
 // coordinates only. The tangent space is then dimensionless and well
@@ -22,10 +35,12 @@ using model::kNumStaticParams;
 // back as S C_tangent S^T in SI.
 class ScaledSubsetManifold final : public ceres::Manifold {
  public:
-  // Over the static slice of the parameter vector (the static fit's block).
+  // Over the static fit's block (free and scale are indexed by parameter).
   ScaledSubsetManifold(const std::array<bool, model::kNumParams>& free, const model::ParamVector& scale) {
-    for (std::size_t i = 0; i < kNumStaticParams; ++i)
-      if (free[i]) index_.push_back(i), scale_.push_back(scale[i]);
+    for (std::size_t k = 0; k < kNumStaticParams; ++k) {
+      const std::size_t i = model::Idx(kStaticParams[k]);
+      if (free[i]) index_.push_back(k), scale_.push_back(scale[i]);
+    }
   }
   int AmbientSize() const override { return static_cast<int>(kNumStaticParams); }
   int TangentSize() const override { return static_cast<int>(index_.size()); }

@@ -69,12 +69,13 @@ std::array<bool, kNumParams> Influential(ceres::Problem& problem) {
   double cost = 0;
   if (!problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &jac))
     return used;
-  std::array<double, kNumParams> norm{};
+  std::array<double, kNumStaticParams> norm{};
   for (std::size_t k = 0; k < jac.values.size(); ++k)
     if (jac.cols[k] < static_cast<int>(kNumStaticParams))
       norm[static_cast<std::size_t>(jac.cols[k])] += jac.values[k] * jac.values[k];
   const double top = *std::max_element(norm.begin(), norm.end());
-  for (std::size_t i = 0; i < kNumStaticParams; ++i) used[i] = norm[i] > 1e-20 * top && norm[i] > 0;
+  for (std::size_t k = 0; k < kNumStaticParams; ++k)
+    used[Idx(model::kStaticParams[k])] = norm[k] > 1e-20 * top && norm[k] > 0;
   return used;
 }
 
@@ -106,10 +107,11 @@ Solved SolveOnce(const Measurements& m, const FitOptions& o, const model::Switch
     problem->SetParameterBlockConstant(x);
   } else {
     problem->SetManifold(x, new ScaledSubsetManifold(free, ParamScales()));
-    for (std::size_t i = 0; i < kNumStaticParams; ++i) {
-      if (!free[i]) continue;
-      problem->SetParameterLowerBound(x, static_cast<int>(i), model::kParamSpecs[i].lower);
-      problem->SetParameterUpperBound(x, static_cast<int>(i), model::kParamSpecs[i].upper);
+    for (std::size_t k = 0; k < kNumStaticParams; ++k) {
+      const model::ParamSpec& spec = model::Spec(model::kStaticParams[k]);
+      if (!free[Idx(model::kStaticParams[k])]) continue;
+      problem->SetParameterLowerBound(x, static_cast<int>(k), spec.lower);
+      problem->SetParameterUpperBound(x, static_cast<int>(k), spec.upper);
     }
   }
   ceres::Solver::Options so;
@@ -339,7 +341,7 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   std::array<bool, kNumParams> used{};
   {
     ceres::Problem probe;
-    model::ParamVector xp = x;
+    StaticBlock xp = GatherStatic(x);
     std::array<double, kPositionBlock> ep{};
     if (AddResiduals(probe, xp.data(), ep.data(), m, sw, ChannelScales{}, Loss::none) == 0) {
       res.message = "no experiment in the campaign can be fitted by the static model";
@@ -362,9 +364,11 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   };
   Solved solved;
   std::unique_ptr<ceres::Problem> problem;
+  StaticBlock block = GatherStatic(x);
   for (int pass = 0; pass < 2; ++pass) {
     problem = std::make_unique<ceres::Problem>();
-    solved = SolveOnce(m, o, sw, w, res.free, x.data(), e_pos.data(), problem.get());
+    solved = SolveOnce(m, o, sw, w, res.free, block.data(), e_pos.data(), problem.get());
+    ScatterStatic(block, x);
     if (pass == 0) res.initial_cost = solved.summary.initial_cost;
     if (!solved.summary.IsSolutionUsable()) break;
     if (pass == 0) {
@@ -411,21 +415,23 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
     co.null_space_rank = 0;
     co.min_reciprocal_condition_number = 1e-14;
     ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> blocks{{x.data(), x.data()}};
-    // Covariance is evaluated at the final point held in x.
+    std::vector<std::pair<const double*, const double*>> blocks{{block.data(), block.data()}};
+    // Covariance is evaluated at the final point held in the block.
     if (cov.Compute(blocks, problem.get())) {
       Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
-      cov.GetCovarianceBlock(x.data(), x.data(), c.data());
+      cov.GetCovarianceBlock(block.data(), block.data(), c.data());
       c *= res.sigma_scale * res.sigma_scale;
-      for (std::size_t i = 0; i < kNumStaticParams; ++i) {
-        if (!res.free[i] || !(c(i, i) > 0)) continue;
-        res.std[i] = std::sqrt(c(i, i));
+      const auto at = [](std::size_t k) { return Idx(model::kStaticParams[k]); };
+      for (std::size_t k = 0; k < kNumStaticParams; ++k) {
+        const std::size_t i = at(k);
+        if (!res.free[i] || !(c(k, k) > 0)) continue;
+        res.std[i] = std::sqrt(c(k, k));
         res.identified[i] = true;
       }
-      for (std::size_t i = 0; i < kNumStaticParams; ++i)
-        for (std::size_t j = 0; j < kNumStaticParams; ++j)
-          if (res.identified[i] && res.identified[j])
-            res.correlation(i, j) = c(i, j) / (res.std[i] * res.std[j]);
+      for (std::size_t k = 0; k < kNumStaticParams; ++k)
+        for (std::size_t l = 0; l < kNumStaticParams; ++l)
+          if (res.identified[at(k)] && res.identified[at(l)])
+            res.correlation(at(k), at(l)) = c(k, l) / (res.std[at(k)] * res.std[at(l)]);
     } else {
       res.message += "; covariance rank-deficient: the free parameters are not separately "
                      "identifiable from these experiments";

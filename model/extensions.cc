@@ -4,29 +4,33 @@
 
 namespace mcswift::model {
 
+namespace {
+
+std::vector<P> OwnedBy(Extension e) {
+  std::vector<P> out;
+  for (std::size_t i = 0; i < kNumParams; ++i)
+    if (kParamSpecs[i].owner == e) out.push_back(static_cast<P>(i));
+  return out;
+}
+
+}  // namespace
+
+std::string_view KindName(MechanismKind k) {
+  switch (k) {
+    case MechanismKind::tyre_mechanism: return "tyre mechanism";
+    case MechanismKind::rig_artefact: return "rig artefact";
+    case MechanismKind::parameter_variation: return "parameter variation";
+  }
+  return "?";
+}
+
 const std::array<ExtensionSpec, kNumExtensions>& Catalogue() {
   static const std::array<ExtensionSpec, kNumExtensions> catalogue{{
-      {"elliptic_contour",
-       "The tyre cross-section is an ellipse (semi-axes b_s, c_s): the contact point "
-       "moves across the crown with camber, changing axle height, Mx and rolling radius.",
-       {P::b_s, P::c_s},
-       {"static_load", "rolling_radius"}},
-      {"cambered_carcass",
-       "The axial carcass spring rotates with the wheel and the contact point sticks to "
-       "the road at standstill: a cambered tyre loaded vertically produces a non-lagging "
-       "lateral force set by c_y, and its vertical stiffness falls with camber.",
-       {},
-       {"static_load", "rolling_radius"}},
-      {"camber_contact_length",
-       "The contact patch lengthens with camber as the crown's curvature along the "
-       "cambered contour is flatter: a(Fz, g) = a(Fz, 0) (1 + q_ag1 |g| + q_ag2 g^2).",
-       {P::q_ag1, P::q_ag2},
-       {"footprint", "step", "cleat_fixed_axle", "drum_cleat"}},
-      {"camber_relaxation",
-       "The lateral relaxation length grows with camber (seed table 3.4), which the "
-       "load-only MF law cannot follow: sigma_y(Fz, g) = sigma_y(Fz) (1 + p_tyg |g|).",
-       {P::p_tyg},
-       {"relaxation"}},
+#define MCSWIFT_MECHANISM(name, kind, revealed_by, condition, sentence, ...)                     \
+  {#name, MechanismKind::kind, sentence, OwnedBy(Extension::name), revealed_by, Condition::condition, \
+   {__VA_ARGS__}},
+#include "model/mechanisms.def"
+#undef MCSWIFT_MECHANISM
   }};
   return catalogue;
 }
@@ -39,12 +43,7 @@ std::optional<Extension> ExtensionByName(std::string_view name) {
   return std::nullopt;
 }
 
-std::optional<Extension> ExtensionOf(P p) {
-  for (std::size_t i = 0; i < kNumExtensions; ++i)
-    for (P q : Catalogue()[i].params)
-      if (q == p) return static_cast<Extension>(i);
-  return std::nullopt;
-}
+std::optional<Extension> ExtensionOf(P p) { return Spec(p).owner; }
 
 ExtensionSet ExtensionSet::All() {
   ExtensionSet s;

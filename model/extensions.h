@@ -15,21 +15,32 @@
 
 namespace mcswift::model {
 
-enum class Extension : std::size_t {
-  elliptic_contour,  // elliptical cross-section (b_s, c_s)
-  cambered_carcass,  // axial carcass spring rotates with the wheel
-  camber_contact_length,  // contact (tandem) length grows with camber (q_ag1, q_ag2)
-  camber_relaxation,      // relaxation length grows with camber (p_tyg)
-  kCount
-};
+// Extension and kNumExtensions are generated from model/mechanisms.def in
+// model/params.h.
 
-inline constexpr std::size_t kNumExtensions = static_cast<std::size_t>(Extension::kCount);
+// What a mechanism is: a property of the tyre, of the rig or measurement,
+// or a law found beyond the catalogue (a parameter varying with a condition).
+enum class MechanismKind { tyre_mechanism, rig_artefact, parameter_variation };
+std::string_view KindName(MechanismKind k);
+
+// What an experiment must vary for a mechanism to show in it.
+enum class Condition { camber, load, speed };
+
+// How synth plants a mechanism's size (mechanisms.def).
+struct Plant {
+  P param;
+  double lower, upper;  // the range a random size is drawn from
+  double nominal;       // the size when planted by name with its parameters at zero
+};
 
 struct ExtensionSpec {
   std::string_view name;
-  std::string_view mechanism;                 // one sentence for reports
-  std::vector<P> params;                      // parameters that only exist with it on
-  std::vector<std::string_view> revealed_by;  // experiment types that can show it
+  MechanismKind kind;
+  std::string_view mechanism;  // one sentence for reports
+  std::vector<P> params;       // parameters that only exist with it on (owner in params.def)
+  ExperimentSet revealed_by;   // experiment types that can show it
+  Condition condition;         // what those experiments must vary for it to show
+  std::vector<Plant> plants;   // how synth plants it
 };
 
 const std::array<ExtensionSpec, kNumExtensions>& Catalogue();

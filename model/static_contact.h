@@ -5,6 +5,7 @@
 // diagnosis. No files, no optimiser, no state.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "model/extensions.h"
@@ -12,46 +13,50 @@
 
 namespace mcswift::model {
 
-// The parameters the static model reads, unpacked from the model vector.
+// Every parameter, unpacked from the model vector by name (params.def).
 template <class T>
 struct TireParams {
-  T R0, c_z0, c_z1, c_y, b_s, c_s, BREFF, DREFF, FREFF;
-  T q_a1, q_a2, q_b1, q_b2, q_ag1, q_ag2;
-  T p_ae, p_be, c_e, p_ls;
-  T PTY1, PTY2, p_tyg;
+#define MCSWIFT_PARAM(name, ...) T name{};
+#include "model/params.def"
+#undef MCSWIFT_PARAM
 };
+
+// Each parameter's member, by vector index.
+template <class T>
+inline constexpr std::array<T TireParams<T>::*, kNumParams> kFieldOf{{
+#define MCSWIFT_PARAM(name, ...) &TireParams<T>::name,
+#include "model/params.def"
+#undef MCSWIFT_PARAM
+}};
 
 template <class T>
 TireParams<T> Unpack(const T* x) {
-  return {x[Idx(P::R0)],    x[Idx(P::c_z0)],  x[Idx(P::c_z1)],
-          x[Idx(P::c_y)],   x[Idx(P::b_s)],   x[Idx(P::c_s)],
-          x[Idx(P::BREFF)], x[Idx(P::DREFF)], x[Idx(P::FREFF)],
-          x[Idx(P::q_a1)],  x[Idx(P::q_a2)],  x[Idx(P::q_b1)],
-          x[Idx(P::q_b2)],  x[Idx(P::q_ag1)], x[Idx(P::q_ag2)],
-          x[Idx(P::p_ae)],  x[Idx(P::p_be)],  x[Idx(P::c_e)],
-          x[Idx(P::p_ls)],  x[Idx(P::PTY1)],  x[Idx(P::PTY2)],
-          x[Idx(P::p_tyg)]};
+  TireParams<T> p;
+  for (std::size_t i = 0; i < kNumParams; ++i) p.*kFieldOf<T>[i] = x[i];
+  return p;
 }
 
-// The static slice only (x has kNumStaticParams entries); the contact-patch
-// law coefficients, which no static response uses, are zero.
+// The static fit's block only (x holds kStaticParams in their order); every
+// other parameter, which no static response uses, is zero.
 template <class T>
 TireParams<T> UnpackStatic(const T* x) {
-  static_assert(kNumStaticParams == 9, "UnpackStatic lists the static parameters");
-  return {x[Idx(P::R0)],    x[Idx(P::c_z0)],  x[Idx(P::c_z1)], x[Idx(P::c_y)], x[Idx(P::b_s)],
-          x[Idx(P::c_s)],   x[Idx(P::BREFF)], x[Idx(P::DREFF)], x[Idx(P::FREFF)],
-          T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
+  TireParams<T> p;
+  for (std::size_t k = 0; k < kNumStaticParams; ++k) p.*kFieldOf<T>[Idx(kStaticParams[k])] = x[k];
+  return p;
 }
 
-// Which mechanisms are on, as plain flags for the inner loops.
+// Which mechanisms are on, as plain flags for the inner loops (one per
+// mechanisms.def entry).
 struct Switches {
-  bool elliptic_contour = false;
-  bool cambered_carcass = false;
-  bool camber_contact_length = false;
-  bool camber_relaxation = false;
+#define MCSWIFT_MECHANISM(name, ...) bool name = false;
+#include "model/mechanisms.def"
+#undef MCSWIFT_MECHANISM
   static Switches From(const ExtensionSet& s) {
-    return {s.Has(Extension::elliptic_contour), s.Has(Extension::cambered_carcass),
-            s.Has(Extension::camber_contact_length), s.Has(Extension::camber_relaxation)};
+    Switches sw;
+#define MCSWIFT_MECHANISM(name, ...) sw.name = s.Has(Extension::name);
+#include "model/mechanisms.def"
+#undef MCSWIFT_MECHANISM
+    return sw;
   }
 };
 

@@ -32,31 +32,6 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-Display DisplayOf(P p) {
-  switch (p) {
-    case P::R0:
-    case P::b_s:
-    case P::c_s: return {1e3, "mm", 2};
-    case P::c_z0:
-    case P::c_y: return {1e-3, "N/mm", 2};
-    case P::c_z1: return {1e-6, "N/mm^2", 4};
-    case P::q_a1:
-    case P::q_b1: return {1e6, "mm/kN", 4};
-    case P::q_a2: return {1e3, "mm/N^.5", 5};
-    case P::q_b2: return {1e3, "mm/N^.33", 5};
-    case P::q_ag1: return {1.0, "1/rad", 4};
-    case P::q_ag2: return {1.0, "1/rad^2", 4};
-    case P::f_xz:
-    case P::f_y:
-    case P::f_gp:
-    case P::f_theta: return {1.0, "Hz", 3};
-    case P::m_b: return {1.0, "kg", 3};
-    case P::I_bx:
-    case P::I_by: return {1.0, "kg m^2", 4};
-    default: return {1.0, "-", 4};
-  }
-}
-
 TirKey StandardKey(P p) {
   const model::ParamSpec& s = model::Spec(p);
   return {std::string(s.section), std::string(s.key)};

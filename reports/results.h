@@ -43,13 +43,10 @@ using data::ShortestNumber;
 
 // "n/a" for a value that is not finite, else printf %.*f.
 std::string Fixed(double v, int digits);
-// How a parameter is shown to an engineer: scale from SI, unit, digits.
-struct Display {
-  double factor;
-  const char* unit;
-  int digits;
-};
-Display DisplayOf(model::P p);
+// How a parameter is shown to an engineer: scale from SI, unit, digits
+// (the registry's, model/params.def).
+using model::Display;
+inline Display DisplayOf(model::P p) { return model::Spec(p).display; }
 
 // What a property-file value needs besides its own parameter: the file's
 // normalisations as a reader of the file sees them, and the fit's own.

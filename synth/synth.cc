@@ -297,16 +297,7 @@ FileSet MakeCampaign(const Options& o) {
   };
   const Noise noise = Noise().Scaled(o.noise_level);
   std::mt19937 rng(o.seed);
-  // The truth as planted: an effect asked for with zero size gets the
-  // seed-like size (kPlantedQag1/2).
-  model::ParamVector truth_x = o.truth;
-  if (o.effects.Has(model::Extension::camber_contact_length) && truth_x[model::Idx(model::P::q_ag1)] == 0 &&
-      truth_x[model::Idx(model::P::q_ag2)] == 0) {
-    truth_x[model::Idx(model::P::q_ag1)] = kPlantedQag1;
-    truth_x[model::Idx(model::P::q_ag2)] = kPlantedQag2;
-  }
-  if (o.effects.Has(model::Extension::camber_relaxation) && truth_x[model::Idx(model::P::p_tyg)] == 0)
-    truth_x[model::Idx(model::P::p_tyg)] = kPlantedPtyg;
+  const model::ParamVector truth_x = PlantedTruth(o);
   FileSet files;
   std::ostringstream y;
   y << "# Synthetic campaign written by mcswift synth (seed " << o.seed << ", noise level "
@@ -463,26 +454,27 @@ FileSet MakeCampaign(const Options& o) {
   return files;
 }
 
+model::ParamVector PlantedTruth(const Options& o) {
+  model::ParamVector truth = o.truth;
+  for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
+    const model::ExtensionSpec& spec = model::Catalogue()[k];
+    if (!o.effects.Has(static_cast<model::Extension>(k)) || spec.params.empty()) continue;
+    if (!std::all_of(spec.params.begin(), spec.params.end(), [&](model::P p) { return truth[model::Idx(p)] == 0; }))
+      continue;
+    for (const model::Plant& plant : spec.plants)
+      if (model::Spec(plant.param).owner == static_cast<model::Extension>(k))
+        truth[model::Idx(plant.param)] = plant.nominal;
+  }
+  return truth;
+}
+
 std::vector<model::P> PlantDrawn(model::Extension e, std::mt19937& rng, Options& o) {
   std::uniform_real_distribution<double> u(0, 1);
   o.effects = o.effects.With(e);
   std::vector<model::P> set;
-  const auto draw = [&](model::P q, double lo, double hi) {
-    o.truth[model::Idx(q)] = lo + (hi - lo) * u(rng);
-    set.push_back(q);
-  };
-  switch (e) {
-    case model::Extension::elliptic_contour:
-      draw(model::P::b_s, 0.055, 0.085);
-      draw(model::P::c_s, 0.045, 0.070);
-      break;
-    case model::Extension::cambered_carcass: draw(model::P::c_y, 100e3, 180e3); break;
-    case model::Extension::camber_contact_length:
-      draw(model::P::q_ag1, 0.05, 0.15);
-      draw(model::P::q_ag2, 0.3, 0.8);
-      break;
-    case model::Extension::camber_relaxation: draw(model::P::p_tyg, 8.0, 25.0); break;
-    case model::Extension::kCount: break;
+  for (const model::Plant& plant : model::Spec(e).plants) {
+    o.truth[model::Idx(plant.param)] = plant.lower + (plant.upper - plant.lower) * u(rng);
+    set.push_back(plant.param);
   }
   return set;
 }

@@ -33,12 +33,6 @@ struct Noise {
   Noise Scaled(double level) const;
 };
 
-// The camber_contact_length effect when planted without --set values:
-// 2a 20 % longer at 30 degrees, 3 % at 10 (seed section 6.6, drum PSDs).
-inline constexpr double kPlantedQag1 = 0.1, kPlantedQag2 = 0.54;
-// camber_relaxation planted without --set: sigma_y 1.6 times longer at
-// 10 degrees than at 5 (seed table 3.4).
-inline constexpr double kPlantedPtyg = 17.0;
 
 enum class Format { csv, tdx };  // channel files: CSV or TYDEX 1.3
 
@@ -77,10 +71,14 @@ using FileSet = std::map<std::string, std::string>;
 // Throws std::invalid_argument for an unknown experiment type.
 FileSet MakeCampaign(const Options& options);
 
-// Plants extension e in o with truth values drawn uniformly from plausible
-// ranges (b_s 55-85 mm and c_s 45-70 mm; c_y 100-180 N/mm for the cambered
-// carcass; q_ag1 0.05-0.15, q_ag2 0.3-0.8; p_tyg 8-25 per rad). Returns the
-// parameters it set: the ones a diagnosis must recover.
+// The truth a campaign is made from: o.truth, where each planted effect
+// whose own parameters are all zero gets the registry's nominal size
+// (model/mechanisms.def).
+model::ParamVector PlantedTruth(const Options& o);
+
+// Plants extension e in o with truth values drawn uniformly from the
+// registry's ranges (model/mechanisms.def). Returns the parameters it set:
+// the ones a diagnosis must recover.
 std::vector<model::P> PlantDrawn(model::Extension e, std::mt19937& rng, Options& o);
 
 }  // namespace mcswift::synth

@@ -121,7 +121,11 @@ TEST(Cli, BadInputExitsOneAndWritesNothing) {
 TEST(Cli, DiagnoseRefusesWhatItCannotDiagnose) {
   const fs::path d = ScratchDir("diagnose_bad");
   ASSERT_EQ(Mcswift("synth --experiments rolling_radius --out " + (d / "one").string(), d).status, 0);
-  const CliRun one = Mcswift("diagnose " + (d / "one" / "campaign.yaml").string() + " --out " + (d / "o1").string(), d);
+  // The common options after the subcommand, as README.md and
+  // docs/diagnosis.md write them (refused by the parser before).
+  const CliRun one = Mcswift("diagnose " + (d / "one" / "campaign.yaml").string() + " --out " + (d / "o1").string() +
+                                 " --threads 2 -v",
+                             d);
   EXPECT_EQ(one.status, 1);
   EXPECT_NE(one.err.find("too few experiments for a diagnosis"), std::string::npos) << one.err;
   EXPECT_NE(one.err.find("campaign.yaml"), std::string::npos) << one.err;

@@ -79,9 +79,15 @@ TEST_P(OnePlanted, IsNamedFirstRecoveredAndHalvesTheHeldOutError) {
   EXPECT_LT(d.gain.holdout_after, d.gain.holdout_before);
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, OnePlanted,
-                         ::testing::Values(Extension::elliptic_contour, Extension::cambered_carcass,
-                                           Extension::camber_contact_length, Extension::camber_relaxation),
+// Every mechanism of the registry (model/mechanisms.def), not a hand list:
+// a new entry is planted and must be found without touching this test.
+std::vector<Extension> EveryMechanism() {
+  std::vector<Extension> out;
+  for (std::size_t k = 0; k < model::kNumExtensions; ++k) out.push_back(static_cast<Extension>(k));
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, OnePlanted, ::testing::ValuesIn(EveryMechanism()),
                          [](const auto& p) { return std::string(model::Spec(p.param).name); });
 
 TEST(Diagnosis, TwoPlantedAreBothNamed) {

@@ -9,6 +9,7 @@
 
 #include "data/campaign.h"
 #include "fit/measurements.h"
+#include "fit/manifold.h"
 #include "fit/residuals.h"
 #include "fit/static_fit.h"
 #include "test_util.h"
@@ -44,7 +45,7 @@ double ChannelRms(const FitResult& r, const std::string& channel) {
 }
 
 TEST(GradientChecker, EveryResidualFunctor) {
-  const model::ParamVector x = Perturbed(3, 0.1);
+  const StaticBlock x = GatherStatic(Perturbed(3, 0.1));
   std::array<double, kPositionBlock> e{0.01, -0.02, 0, 0, 0};
   // GradientChecker differentiates by Ridders' extrapolation; its default
   // initial step (1e-2 relative) straddles the no-tension kink of the radial
@@ -105,7 +106,7 @@ TEST(Residuals, NonFiniteIsRejected) {
   StaticLoadResidual f(s, model::Switches::From(model::ExtensionSet::All()), {}, 1);
   std::array<double, kPositionBlock> e{};
   double r[3];
-  EXPECT_FALSE(f(x.data(), e.data(), r));
+  EXPECT_FALSE(f(GatherStatic(x).data(), e.data(), r));
 }
 
 // The acceptance case: both mechanisms planted at the default noise,

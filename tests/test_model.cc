@@ -3,7 +3,9 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "model/extensions.h"
 #include "model/params.h"
@@ -23,22 +25,74 @@ const Switches kBaseline = Switches::From(ExtensionSet::Baseline());
 const Switches kFull = Switches::From(ExtensionSet::All());
 const Switches kCarcass = Switches::From(ExtensionSet::Parse("cambered_carcass"));
 
-TEST(Params, NamesMatchEnumOrder) {
-  EXPECT_EQ(Spec(P::R0).name, "R0");
-  EXPECT_EQ(Spec(P::c_z0).name, "c_z0");
-  EXPECT_EQ(Spec(P::c_z1).name, "c_z1");
-  EXPECT_EQ(Spec(P::c_y).name, "c_y");
-  EXPECT_EQ(Spec(P::b_s).name, "b_s");
-  EXPECT_EQ(Spec(P::c_s).name, "c_s");
-  EXPECT_EQ(Spec(P::BREFF).name, "BREFF");
-  EXPECT_EQ(Spec(P::DREFF).name, "DREFF");
-  EXPECT_EQ(Spec(P::FREFF).name, "FREFF");
-  for (const ParamSpec& s : kParamSpecs) {
+// The registry walked whole (model/params.def): every parameter's name,
+// lookup, bounds, and the field Unpack puts it in.
+TEST(Params, EveryParameterIsDeclaredOnceAndUnpacksToItsField) {
+  std::set<std::string_view> names;
+  for (std::size_t i = 0; i < kNumParams; ++i) {
+    const ParamSpec& s = kParamSpecs[i];
+    EXPECT_TRUE(names.insert(s.name).second) << "declared twice: " << s.name;
+    EXPECT_EQ(ParamByName(s.name), std::optional<P>(static_cast<P>(i))) << s.name;
     EXPECT_LT(s.lower, s.default_value) << s.name;
     EXPECT_GT(s.upper, s.default_value) << s.name;
-    EXPECT_EQ(ParamByName(s.name).has_value(), true);
+    EXPECT_FALSE(s.informed_by.Empty()) << s.name << ": no experiment can inform it";
+    EXPECT_GT(s.display.factor, 0) << s.name;
+    // Unpack puts x[i] in this parameter's field and nowhere else.
+    ParamVector x{};
+    x[i] = 1.0;
+    const TireParams<double> p = Unpack(x.data());
+    for (std::size_t j = 0; j < kNumParams; ++j)
+      EXPECT_EQ(p.*kFieldOf<double>[j], i == j ? 1.0 : 0.0) << s.name << " vs " << kParamSpecs[j].name;
   }
+  EXPECT_EQ(names.size(), kNumParams);
+  EXPECT_EQ(Spec(P::FREFF).name, "FREFF");
   EXPECT_FALSE(ParamByName("nonsense").has_value());
+}
+
+// The static fit's block is the static_contact group, wherever its members
+// sit in the vector: UnpackStatic of the gathered block is Unpack on them and
+// zero elsewhere.
+TEST(Params, StaticBlockIsTheStaticGroup) {
+  ParamVector x{};
+  for (std::size_t i = 0; i < kNumParams; ++i) x[i] = 1.0 + static_cast<double>(i);
+  std::array<double, kNumStaticParams> block{};
+  for (std::size_t k = 0; k < kNumStaticParams; ++k) block[k] = x[Idx(kStaticParams[k])];
+  const TireParams<double> full = Unpack(x.data()), part = UnpackStatic(block.data());
+  std::size_t in_group = 0;
+  for (std::size_t i = 0; i < kNumParams; ++i) {
+    const bool member = kParamSpecs[i].group == ParamGroup::static_contact;
+    in_group += member;
+    EXPECT_EQ(part.*kFieldOf<double>[i], member ? full.*kFieldOf<double>[i] : 0.0) << kParamSpecs[i].name;
+  }
+  EXPECT_EQ(in_group, kNumStaticParams);
+}
+
+// Every mechanism (model/mechanisms.def): a name that parses, experiments
+// that reveal it, plants inside its parameters' bounds, and parameters
+// owned by it.
+TEST(Extensions, EveryMechanismIsDeclaredWhole) {
+  for (std::size_t k = 0; k < kNumExtensions; ++k) {
+    const Extension e = static_cast<Extension>(k);
+    const ExtensionSpec& spec = Spec(e);
+    EXPECT_EQ(ExtensionByName(spec.name), std::optional<Extension>(e));
+    EXPECT_TRUE(ExtensionSet::Parse(std::string(spec.name)).Has(e));
+    EXPECT_FALSE(spec.revealed_by.Empty()) << spec.name;
+    EXPECT_FALSE(spec.mechanism.empty()) << spec.name;
+    EXPECT_FALSE(spec.plants.empty()) << spec.name << ": synth cannot plant it";
+    for (const Plant& plant : spec.plants) {
+      const ParamSpec& ps = Spec(plant.param);
+      EXPECT_LE(ps.lower, plant.lower) << spec.name;
+      EXPECT_LT(plant.lower, plant.upper) << spec.name;
+      EXPECT_LE(plant.upper, ps.upper) << spec.name;
+      EXPECT_TRUE(plant.lower <= plant.nominal && plant.nominal <= plant.upper) << spec.name;
+    }
+    for (P p : spec.params) EXPECT_EQ(ExtensionOf(p), std::optional<Extension>(e)) << spec.name;
+  }
+  for (std::size_t i = 0; i < kNumParams; ++i)
+    if (const auto owner = kParamSpecs[i].owner) {
+      const auto& params = Spec(*owner).params;
+      EXPECT_NE(std::find(params.begin(), params.end(), static_cast<P>(i)), params.end()) << kParamSpecs[i].name;
+    }
 }
 
 TEST(Extensions, ParseNamesAndErrors) {

@@ -35,8 +35,7 @@ TEST(Relaxation, SynthRunsAndLawsRecovered) {
   o.experiments = {"relaxation"};
   const Measurements m = FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "synth"), {}));
   const FitResult r = FitCampaign(m, FitOptions{});
-  model::ParamVector truth = o.truth;
-  truth[Idx(P::p_tyg)] = synth::kPlantedPtyg;
+  const model::ParamVector truth = synth::PlantedTruth(o);
   const model::TireParams<double> t = model::Unpack(truth.data());
   ASSERT_EQ(r.relaxation.runs, 9);
   EXPECT_EQ(r.relaxation.usable, 9);
