@@ -30,6 +30,7 @@
 #include "reports/diagnosis_json.h"
 #include "reports/html_report.h"
 #include "reports/results.h"
+#include "reports/tir_eval.h"
 #include "synth/synth.h"
 
 namespace fs = std::filesystem;
@@ -323,6 +324,14 @@ int CmdTirCheck(const std::string& path) {
   return problems.empty() ? 0 : 1;
 }
 
+// `mcswift tir eval FILE [--fz N,...]`: what an MF reader computes from it.
+int CmdTirEval(const std::string& path, const std::vector<double>& loads) {
+  for (double fz : loads)
+    if (!(fz > 0)) throw UserError("--fz " + std::to_string(fz) + ": loads must be positive (N)");
+  std::cout << reports::TirEvalText(data::TirFile::Read(path), loads);
+  return 0;
+}
+
 // `mcswift tir merge BASE FIT --out FILE`: fitted keys replace, all else untouched.
 int CmdTirMerge(const std::string& base, const std::string& fit_path, const std::string& out) {
   fit::FitResult r;
@@ -528,6 +537,10 @@ int main(int argc, char** argv) {
   std::string tir_file, tir_base, tir_fit, tir_out;
   auto* check = tirc->add_subcommand("check", "parse, validate, report unknown keys");
   check->add_option("file", tir_file, "property file")->required();
+  std::vector<double> eval_loads;
+  auto* eval = tirc->add_subcommand("eval", "what an MF 6.1/6.2 reader computes from a property file");
+  eval->add_option("file", tir_file, "property file")->required();
+  eval->add_option("--fz", eval_loads, "loads in N (default 0.25-2 x FNOMIN)")->delimiter(',');
   auto* merge = tirc->add_subcommand("merge", "fitted keys replace, all else untouched (FIT: fit.json, synth's truth.json or .tir)");
   merge->add_option("base", tir_base, "base property file")->required();
   merge->add_option("fit", tir_fit, "fit.json or a .tir with the fitted values")->required();
@@ -546,6 +559,7 @@ int main(int argc, char** argv) {
     if (*diag) return CmdDiagnose(campaign, out, common, diag_threads);
     if (*fitc) return CmdFit(campaign, model_text, out, free_text, fixed_text, loss, common);
     if (*check) return CmdTirCheck(tir_file);
+    if (*eval) return CmdTirEval(tir_file, eval_loads);
     if (*merge) return CmdTirMerge(tir_base, tir_fit, tir_out);
     if (*syn) return CmdSynth(effects, experiments, seed, noise, sets, holdout, format, out, rig_hz, unevenness_mm);
     if (*simc) return CmdSimulate(campaign, sim_tir, model_text, out, common);

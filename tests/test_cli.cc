@@ -383,3 +383,46 @@ TEST(Cli, FootprintCommandAndCampaignErrors) {
 
 }  // namespace
 }  // namespace mcswift
+
+namespace mcswift {
+namespace {
+
+// `mcswift tir eval` on a file mcswift did not write: the public MF-Swift 6.2
+// car file's contact patch (MODEL.md section 5: 2a = 131.8 mm, 2b = 141.2 mm
+// at 4 kN) in its own units (mm, kN), and the tangent stiffness at FNOMIN
+// equal to VERTICAL_STIFFNESS; a file without VERTICAL_STIFFNESS is refused
+// with its name and the key.
+TEST(Cli, TirEvalPrintsWhatAnMfReaderComputes) {
+  const fs::path d = ScratchDir("eval");
+  WriteFile(d / "car.tir",
+            "[UNITS]\nLENGTH='mm'\nFORCE='kN'\n[MODEL]\nFITTYP=62\n[DIMENSION]\nUNLOADED_RADIUS=313.5\nWIDTH=205\n"
+            "[VERTICAL]\nFNOMIN=4.0\nVERTICAL_STIFFNESS=0.2096515\nQ_FZ2=15\n[CONTACT_PATCH]\nQ_RA1=0.6715\n"
+            "Q_RA2=0.7308\nQ_RB1=1.0588\nQ_RB2=-1.1863\n");
+  const CliRun r = Mcswift("tir eval " + (d / "car.tir").string() + " --fz 4000", d);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Cz [N/mm]"), std::string::npos) << r.out;
+  std::istringstream lines(r.out);
+  std::string line;
+  bool found = false;
+  while (std::getline(lines, line)) {
+    std::istringstream cells(line);
+    std::string fz, rho, cz, rl, re, two_a, two_b;
+    if (!(cells >> fz >> rho >> cz >> rl >> re >> two_a >> two_b) || fz != "4000") continue;
+    found = true;
+    EXPECT_EQ(cz, "209.65");    // the tangent at FNOMIN is the file's Cz
+    EXPECT_EQ(re, "n/a");       // no BREFF/DREFF/FREFF: the reader invents none
+    EXPECT_EQ(two_a, "131.8");  // MODEL.md's golden numbers
+    EXPECT_EQ(two_b, "141.2");
+  }
+  EXPECT_TRUE(found) << r.out;
+  EXPECT_NE(r.out.find("n/a: "), std::string::npos) << r.out;  // says which key is missing
+
+  WriteFile(d / "nocz.tir", "[DIMENSION]\nUNLOADED_RADIUS=0.3\n[VERTICAL]\nFNOMIN=4000\n");
+  const CliRun bad = Mcswift("tir eval " + (d / "nocz.tir").string(), d);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("nocz.tir"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("VERTICAL_STIFFNESS"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace mcswift
