@@ -160,7 +160,7 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
 std::string SimulatedChannelCsv(const fit::ExperimentScore& e, const fit::ChannelScore& c) {
   std::ostringstream f;
   f.precision(9);
-  f << "# mcswift simulate: experiment " << e.id << " (" << e.type << "), channel " << c.channel
+  f << "# mcswift simulate: experiment " << e.id << " (" << data::TypeName(e.type) << "), channel " << c.channel
     << "; SI units\n";
   f << c.abscissa_name << "," << c.channel << "_measured," << c.channel << "_model\n";
   for (std::size_t i = 0; i < c.measured.size(); ++i)

@@ -614,7 +614,7 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
       double acc = 0;
       int k = 0;
       for (const fit::ExperimentScore& e : r.experiments)
-        if (e.type == "drum_cleat" && std::isfinite(e.nrmse) && !e.channels.empty()) acc += e.nrmse, ++k;
+        if (e.type == model::ExperimentType::drum_cleat && std::isfinite(e.nrmse) && !e.channels.empty()) acc += e.nrmse, ++k;
       return k ? acc / k : std::numeric_limits<double>::quiet_NaN();
     };
     f.push_back(std::to_string(drum) +

@@ -172,7 +172,7 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
   for (const ExperimentData& e : m.experiments) {
     ExperimentScore s;
     s.id = e.id;
-    s.type = std::string(data::TypeName(e.type));
+    s.type = e.type;
     s.holdout = e.holdout;
     s.fitted = Fitted(e);
     s.camber = e.camber;
@@ -443,13 +443,14 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   int k = 0;
   for (const ExperimentScore& e : res.experiments) {
     // Footprints, steps and cleats are fitted (and reported) by their own fits.
-    if (!e.fitted || !std::isfinite(e.nrmse) || e.type == "footprint" || e.type == "step" ||
-        e.type == "cleat_fixed_axle" || e.type == "relaxation")
+    using model::ExperimentType;
+    if (!e.fitted || !std::isfinite(e.nrmse) || e.type == ExperimentType::footprint || e.type == ExperimentType::step ||
+        e.type == ExperimentType::cleat_fixed_axle || e.type == ExperimentType::relaxation)
       continue;
     acc += e.nrmse;
     ++k;
     if (o.progress)
-      o.progress("fitted " + e.id + " (" + e.type + "): rms " + std::to_string(e.rms) + " " +
+      o.progress("fitted " + e.id + " (" + std::string(data::TypeName(e.type)) + "): rms " + std::to_string(e.rms) + " " +
                  e.rms_unit + ", nrmse " + std::to_string(e.nrmse));
   }
   res.nrmse = k ? acc / k : kNaN;

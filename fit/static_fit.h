@@ -77,7 +77,7 @@ struct Estimate {
 
 struct ExperimentScore {
   std::string id;
-  std::string type;
+  model::ExperimentType type{};  // spelled by data::TypeName where written
   bool holdout = false;
   bool fitted = false;  // part of the fit (false for holdouts and unsupported types)
   std::string note;     // why it was not fitted

@@ -169,7 +169,7 @@ std::string HtmlReport(const ReportInput& in) {
   std::vector<std::string> captions;
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& e = r.experiments[i];
-    if (e.channels.empty() || e.type == "footprint") continue;
+    if (e.channels.empty() || e.type == model::ExperimentType::footprint) continue;
     Figure f;
     for (const fit::ChannelScore& c : e.channels) {
       if (c.abscissa.empty() || f.panels.size() == 3) continue;
@@ -189,9 +189,9 @@ std::string HtmlReport(const ReportInput& in) {
     }
     if (f.panels.empty()) continue;
     figures.push_back(std::move(f));
-    captions.push_back(e.id + " (" + e.type + ", camber " + Significant(e.camber * kRadToDeg) + " deg" +
+    captions.push_back(e.id + " (" + std::string(data::TypeName(e.type)) + ", camber " + Significant(e.camber * kRadToDeg) + " deg" +
                        (e.holdout ? ", held out" : "") + ")");
-    if (e.type == "drum_cleat") {
+    if (e.type == model::ExperimentType::drum_cleat) {
       Figure psd = DrumSpectra(e, b && i < b->experiments.size() ? &b->experiments[i] : nullptr, model_label);
       if (psd.panels.empty()) continue;
       figures.push_back(std::move(psd));
@@ -212,7 +212,7 @@ std::string HtmlReport(const ReportInput& in) {
           base{{}, {}, "baseline", Series::Style::open_points};
       for (std::size_t i = 0; i < r.experiments.size(); ++i) {
         const fit::ChannelScore* c = Channel(r.experiments[i], ch);
-        if (!c || r.experiments[i].type != "footprint") continue;
+        if (!c || r.experiments[i].type != model::ExperimentType::footprint) continue;
         const fit::ChannelScore* bc = b && i < b->experiments.size() ? Channel(b->experiments[i], ch) : nullptr;
         for (std::size_t k = 0; k < c->measured.size() && k < c->abscissa.size(); ++k) {
           meas.x.push_back(c->abscissa[k]);
@@ -335,7 +335,7 @@ std::string HtmlReport(const ReportInput& in) {
     << Escape(model_label) << "</th>" << (b ? "<th>nrmse baseline</th>" : "") << "<th>note</th></tr>\n";
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& e = r.experiments[i];
-    h << "<tr><td>" << Escape(e.id) << "</td><td>" << Escape(e.type) << "</td><td>" << Fixed(e.camber * kRadToDeg, 1)
+    h << "<tr><td>" << Escape(e.id) << "</td><td>" << Escape(std::string(data::TypeName(e.type))) << "</td><td>" << Fixed(e.camber * kRadToDeg, 1)
       << "</td><td>" << e.n << "</td><td>" << Significant(e.nrmse) << "</td>";
     if (b) h << "<td>" << (i < b->experiments.size() ? Significant(b->experiments[i].nrmse) : "") << "</td>";
     h << "<td>" << Escape(e.holdout && e.note.find("held out") == std::string::npos ? "held out; " + e.note : e.note)

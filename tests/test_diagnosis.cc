@@ -152,7 +152,7 @@ TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
     const Diagnosis d = Diagnose(m, o);
     int drums = 0;
     for (const fit::ExperimentScore& e : d.final.fit.experiments)
-      if (e.type == "drum_cleat") {
+      if (e.type == model::ExperimentType::drum_cleat) {
         ++drums;
         EXPECT_EQ(e.channels.size(), 3u) << e.id << ": " << e.note;
       }

@@ -118,7 +118,7 @@ TEST(FitJson, ShapeAndNulls) {
   r.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, std::nan(""));
   fit::ExperimentScore e;
   e.id = "z";
-  e.type = "static_load";
+  e.type = model::ExperimentType::static_load;
   e.channels.push_back({"fy", 10, 2.0, 0.01, {}, {}, {}, ""});
   r.experiments.push_back(e);
   const nlohmann::json j = nlohmann::json::parse(FitJson(r, {"c.yaml", "t", 1300, 0.12}));

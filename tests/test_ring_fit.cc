@@ -202,7 +202,7 @@ TEST(RingFit, SynthDrumCampaignGivesFreqAndDamp) {
                                model::P::zeta_y, model::P::zeta_gp, model::P::zeta_theta});
   int drum = 0;
   for (const ExperimentScore& e : r.experiments)
-    if (e.type == "drum_cleat") {
+    if (e.type == model::ExperimentType::drum_cleat) {
       ++drum;
       EXPECT_TRUE(e.fitted) << e.id << ": " << e.note;
       EXPECT_EQ(e.channels.size(), 3u);
