@@ -14,6 +14,6 @@ add_custom_command(OUTPUT ${DEMO_CC}
   COMMENT "Embedding the demo campaign" VERBATIM)
 
 add_executable(mcswift main.cc ${DEMO_CC})
-target_link_libraries(mcswift PRIVATE mcswift::fit mcswift::diagnosis mcswift::synth mcswift::reports mcswift::data
+target_link_libraries(mcswift PRIVATE mcswift::pipeline mcswift::fit mcswift::diagnosis mcswift::synth mcswift::reports mcswift::data
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(mcswift PRIVATE -Wall -Wextra)

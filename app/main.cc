@@ -32,6 +32,7 @@
 #include "reports/results.h"
 #include "reports/tir_eval.h"
 #include "synth/synth.h"
+#include "pipeline/campaign.h"
 
 namespace fs = std::filesystem;
 using namespace mcswift;
@@ -117,13 +118,13 @@ reports::RunInfo InfoOf(const data::Campaign& campaign, const std::string& label
 }
 
 FitRun RunFit(const data::Campaign& campaign, const fit::FitOptions& options) {
-  const fit::Measurements m = fit::FromCampaign(campaign);
-  fit::RequireSlipModel(m, options.linear_slip);
+  const fit::Measurements m = pipeline::FromCampaign(campaign);
+  pipeline::RequireSlipModel(m, options.linear_slip);
   FitRun run;
   run.info = InfoOf(campaign, campaign.file);
   for (const auto& e : m.experiments)
     if (!e.supported)
-      std::cerr << "note: experiment '" << e.id << "' (" << data::TypeName(e.type)
+      std::cerr << "note: experiment '" << e.id << "' (" << model::TypeName(e.type)
                 << ") is not used: no model for this type in this version\n";
   run.result = fit::FitCampaign(m, options);
   return run;
@@ -160,7 +161,7 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
 std::string SimulatedChannelCsv(const fit::ExperimentScore& e, const fit::ChannelScore& c) {
   std::ostringstream f;
   f.precision(9);
-  f << "# mcswift simulate: experiment " << e.id << " (" << data::TypeName(e.type) << "), channel " << c.channel
+  f << "# mcswift simulate: experiment " << e.id << " (" << model::TypeName(e.type) << "), channel " << c.channel
     << "; SI units\n";
   f << c.abscissa_name << "," << c.channel << "_measured," << c.channel << "_model\n";
   for (std::size_t i = 0; i < c.measured.size(); ++i)
@@ -175,9 +176,9 @@ int CmdSimulate(const std::string& campaign_path, const std::string& tir_path, c
                 std::string out, const Common& c) {
   const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
   const data::TirFile tir = data::TirFile::Read(tir_path);
-  fit::Measurements m = fit::FromCampaign(campaign);
-  fit::UseMagicFormulaOf(tir, tir_path, m);  // the simulated file's slip forces, not the base file's
-  fit::RequireSlipModel(m, c.linear_slip);
+  fit::Measurements m = pipeline::FromCampaign(campaign);
+  pipeline::UseMagicFormulaOf(tir, tir_path, m);  // the simulated file's slip forces, not the base file's
+  pipeline::RequireSlipModel(m, c.linear_slip);
   reports::TirParams p = reports::ParamsFromTir(tir, campaign.tire.nominal_load);
   if (!p.present[model::Idx(model::P::R0)] && m.unloaded_radius) p.value[model::Idx(model::P::R0)] = *m.unloaded_radius;
   fit::FitOptions o;
@@ -198,28 +199,13 @@ int CmdSimulate(const std::string& campaign_path, const std::string& tir_path, c
   return 0;
 }
 
-// The footprint outlines FromCampaign kept, as PNGs for the report.
-std::vector<reports::ReportImage> FootprintImages(const fit::Measurements& m) {
-  std::vector<reports::ReportImage> out;
-  for (const fit::ExperimentData& e : m.experiments)
-    for (const fit::FootprintSample& f : e.footprint_samples) {
-      if (f.outline.empty()) continue;
-      std::vector<unsigned char> png;
-      cv::imencode(".png", f.outline, png);
-      char caption[200];
-      std::snprintf(caption, sizeof caption, "%s: 2a = %.1f mm, 2b = %.1f mm", e.id.c_str(), 2e3 * f.print.a_m,
-                    2e3 * f.print.b_m);
-      out.push_back({caption, std::string(png.begin(), png.end())});
-    }
-  return out;
-}
-
 // Diagnoses a loaded campaign and writes diagnosis.json, fit.json and
 // tire.tir of the selected model, fit_baseline.json and index.html.
 void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campaign_label, const std::string& out,
                        int threads, bool linear_slip) {
-  const fit::Measurements m = fit::FromCampaign(campaign, /*keep_outlines=*/true);
-  fit::RequireSlipModel(m, linear_slip);
+  std::vector<pipeline::FootprintOutline> outlines;
+  const fit::Measurements m = pipeline::FromCampaign(campaign, &outlines);
+  pipeline::RequireSlipModel(m, linear_slip);
   diagnosis::Options o;
   o.fit.linear_slip = linear_slip;
   o.threads = threads;
@@ -232,7 +218,7 @@ void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campai
   report.baseline = &d.baseline.fit;
   report.model = &d.final.fit;
   report.diagnosis = &d;
-  report.footprints = FootprintImages(m);
+  for (pipeline::FootprintOutline& f : outlines) report.footprints.push_back({f.caption, std::move(f.png)});
   std::cerr << "drawing the report\n";
   WriteAll(out, {{"diagnosis.json", reports::DiagnosisJson(d)},
                  {"fit.json", reports::FitJson(d.final.fit, info)},
@@ -433,10 +419,11 @@ int CmdFootprint(const FootprintArgs& a) {
     reports::FootprintReport r;
     r.image = image;
     try {
-      r.print = footprints::AnalyseFile(image, o, pitch, pscale);
+      const footprints::Footprint print = footprints::AnalyseFile(image, o, pitch, pscale);
+      r.print = print;
       if (o.debug_image) {
         std::vector<uchar> png;
-        cv::imencode(".png", r.print->debug, png);
+        cv::imencode(".png", print.debug, png);
         debug_files[fs::path(image).stem().string() + "_outline.png"] = std::string(png.begin(), png.end());
       }
     } catch (const footprints::FootprintError& e) {

@@ -11,6 +11,7 @@
 #include "model/params.h"
 #include "model/tandem.h"
 #include "synth/synth.h"
+#include "pipeline/campaign.h"
 
 namespace {
 
@@ -44,7 +45,7 @@ void BM_EnvelopingFit(benchmark::State& state) {
     std::filesystem::create_directories((dir / rel).parent_path());
     std::ofstream(dir / rel, std::ios::binary) << content;
   }
-  const fit::Measurements m = fit::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
+  const fit::Measurements m = pipeline::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
   std::filesystem::remove_all(dir);
   for (auto _ : state) {
     fit::FitResult r;

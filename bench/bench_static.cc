@@ -10,6 +10,7 @@
 #include "fit/manifold.h"
 #include "fit/residuals.h"
 #include "fit/static_fit.h"
+#include "pipeline/campaign.h"
 
 namespace {
 
@@ -62,7 +63,7 @@ BENCHMARK(BM_StaticResidualWithJacobian);
 // The full static fit of the demo campaign on one thread (load excluded).
 void BM_FitDemoCampaign(benchmark::State& state) {
   const data::Campaign c = data::LoadCampaign(MCSWIFT_DEMO_CAMPAIGN, {});
-  const fit::Measurements m = fit::FromCampaign(c);
+  const fit::Measurements m = pipeline::FromCampaign(c);
   fit::FitOptions o;
   o.model = state.range(0) ? model::ExtensionSet::All() : model::ExtensionSet::Baseline();
   o.threads = 1;

@@ -24,6 +24,7 @@
 #include "diagnosis/diagnosis.h"
 #include "fit/measurements.h"
 #include "synth/synth.h"
+#include "pipeline/campaign.h"
 
 namespace {
 
@@ -74,7 +75,7 @@ int main(int argc, char** argv) {
           fs::create_directories((dir / rel).parent_path());
           std::ofstream(dir / rel, std::ios::binary) << content;
         }
-        const fit::Measurements m = fit::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
+        const fit::Measurements m = pipeline::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
         diagnosis::Options dopt;
         dopt.threads = threads;
         const auto t0 = std::chrono::steady_clock::now();

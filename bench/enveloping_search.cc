@@ -15,6 +15,7 @@
 #include "fit/enveloping.h"
 #include "fit/measurements.h"
 #include "synth/synth.h"
+#include "pipeline/campaign.h"
 
 using namespace mcswift;
 using model::Idx;
@@ -35,7 +36,7 @@ int main() {
       std::filesystem::create_directories((dir / rel).parent_path());
       std::ofstream(dir / rel, std::ios::binary) << content;
     }
-    campaigns.push_back(fit::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {})));
+    campaigns.push_back(pipeline::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {})));
     truth.push_back(o.truth);
     std::filesystem::remove_all(dir);
   }

@@ -317,18 +317,6 @@ Experiment ParseExperiment(const std::string& file, const YAML::Node& node,
 
 }  // namespace
 
-std::string_view TypeName(ExperimentType t) {
-  switch (t) {
-    case ExperimentType::static_load: return "static_load";
-    case ExperimentType::footprint: return "footprint";
-    case ExperimentType::step: return "step";
-    case ExperimentType::cleat_fixed_axle: return "cleat_fixed_axle";
-    case ExperimentType::relaxation: return "relaxation";
-    case ExperimentType::rolling_radius: return "rolling_radius";
-    case ExperimentType::drum_cleat: return "drum_cleat";
-  }
-  return "?";
-}
 
 double Experiment::Get(const std::string& key) const { return q.at(key); }
 double Experiment::GetOr(const std::string& key, double fallback) const {

@@ -16,7 +16,7 @@ namespace mcswift::data {
 // The enum is the registry's (model/experiment_type.h, header only); this
 // reader spells it as the campaign files do.
 using model::ExperimentType;
-std::string_view TypeName(ExperimentType t);
+using model::TypeName;
 
 enum class LoadCaseTag { Z, R, C };
 

@@ -71,7 +71,7 @@ const char* const kLoadCase[] = {"Z", "R", "C"};
 
 // The group an experiment's channel belongs to in the residual analysis.
 std::string GroupOf(const fit::ExperimentData& e) {
-  std::string g(data::TypeName(e.type));
+  std::string g(model::TypeName(e.type));
   if (!e.static_samples.empty()) g += std::string(" case ") + kLoadCase[static_cast<int>(e.static_samples[0].load_case)];
   return g;
 }
@@ -140,7 +140,7 @@ double TypeMean(const fit::Measurements& m, const std::vector<double>& per_exper
   std::map<std::string, std::vector<double>> by_type;
   for (std::size_t i = 0; i < per_experiment.size(); ++i)
     if (use(i) && std::isfinite(per_experiment[i]))
-      by_type[std::string(data::TypeName(m.experiments[i].type))].push_back(per_experiment[i]);
+      by_type[std::string(model::TypeName(m.experiments[i].type))].push_back(per_experiment[i]);
   std::vector<double> means;
   for (const auto& [t, v] : by_type) means.push_back(Mean(v));
   return Mean(means);
@@ -450,7 +450,7 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
     std::string types;
     for (int t = 0; t < model::kNumExperimentTypes; ++t)
       if (spec.revealed_by.Has(static_cast<model::ExperimentType>(t)))
-        types += (types.empty() ? "" : ", ") + std::string(data::TypeName(static_cast<model::ExperimentType>(t)));
+        types += (types.empty() ? "" : ", ") + std::string(model::TypeName(static_cast<model::ExperimentType>(t)));
     d.not_identifiable.push_back({std::string(spec.name), "not identifiable from these experiments: it shows in " +
                                                               types + ConditionWords(spec.condition) +
                                                               ", and the campaign fits none"});

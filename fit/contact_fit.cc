@@ -199,7 +199,7 @@ void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
   const Repeatability& rep = r.footprint_repeatability;
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     for (const FootprintSample& f : m.experiments[i].footprint_samples) {
-      const footprints::Footprint& p = f.print;
+      const footprints::PrintMeasures& p = f.print;
       const double sa = rep.a, sb = rep.b;  // repeatability of one print, NaN if never repeated
       r.experiments[i].estimates = {
           {"length", p.length_m, sa / std::sqrt(3.14159265358979323846 / 4) * 2, "m"},

@@ -1,15 +1,15 @@
-// Measurements as the fits see them: one struct per sample and experiment type,
-// extracted from a loaded campaign. fit/ knows nothing of files; this is the
-// only place that reads data::Campaign (and, through footprints/, the images
-// of its footprint experiments).
+// Measurements as the fits see them: one struct per sample and experiment
+// type, typed and in SI. fit/ reads no file and sees no image: the pipeline
+// (pipeline/campaign.h) makes these from a campaign's channel files, its
+// footprint images (through footprints/) and its base property file.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "data/campaign.h"
-#include "data/tir.h"
-#include "footprints/footprint.h"
+#include "footprints/measures.h"
+#include "model/experiment_type.h"
 #include "model/magic_formula.h"
 #include "model/relaxation.h"
 #include "model/static_contact.h"
@@ -57,8 +57,7 @@ struct RollingSample {
 // what the image gave (MODEL.md section 5).
 struct FootprintSample {
   double fz = 0, camber = 0;  // N, rad
-  footprints::Footprint print;
-  cv::Mat outline;  // BGR, 360 px wide, for reports; empty unless FromCampaign was asked to keep it
+  footprints::PrintMeasures print;
 };
 
 // One row of a step or fixed-axle cleat run over the obstacle (the edge at
@@ -99,7 +98,7 @@ struct DrumRunData {
 
 struct ExperimentData {
   std::string id;
-  data::ExperimentType type{};
+  model::ExperimentType type{};
   bool holdout = false;
   double camber = 0;  // rad, for reports and trend analysis
   std::vector<StaticSample> static_samples;
@@ -129,19 +128,6 @@ struct Measurements {
   int num_positions = 1;               // distinct circumferential positions
   std::vector<double> position_values;  // the recorded value of each index
 };
-
-// keep_outlines: every footprint sample keeps a small outline image of its
-// analysis (the report shows them), drawn in the one analysis of the image.
-Measurements FromCampaign(const data::Campaign& campaign, bool keep_outlines = false);
-
-// The slip forces of a property file's Magic Formula into m (FromCampaign
-// reads the base property file's; `simulate` the simulated file's).
-void UseMagicFormulaOf(const data::TirFile& tir, const std::string& file, Measurements& m);
-
-// Drum cleat runs need slip forces: with a base property file that lacks a
-// Magic Formula key the slip model needs, a data::InputError naming the file
-// and the keys, unless linear slip stiffnesses were asked for.
-void RequireSlipModel(const Measurements& m, bool linear_slip);
 
 // The static response predicted for a sample: the one code path shared by the
 // residual functor (any scalar) and the scoring of a finished fit (double).

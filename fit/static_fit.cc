@@ -450,7 +450,7 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
     acc += e.nrmse;
     ++k;
     if (o.progress)
-      o.progress("fitted " + e.id + " (" + std::string(data::TypeName(e.type)) + "): rms " + std::to_string(e.rms) + " " +
+      o.progress("fitted " + e.id + " (" + std::string(model::TypeName(e.type)) + "): rms " + std::to_string(e.rms) + " " +
                  e.rms_unit + ", nrmse " + std::to_string(e.nrmse));
   }
   res.nrmse = k ? acc / k : kNaN;

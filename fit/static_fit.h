@@ -77,7 +77,7 @@ struct Estimate {
 
 struct ExperimentScore {
   std::string id;
-  model::ExperimentType type{};  // spelled by data::TypeName where written
+  model::ExperimentType type{};  // spelled by model::TypeName where written
   bool holdout = false;
   bool fitted = false;  // part of the fit (false for holdouts and unsupported types)
   std::string note;     // why it was not fitted

@@ -19,6 +19,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "footprints/measures.h"
+
 namespace mcswift::footprints {
 
 // Why an image gave no footprint. The message is the reason only; callers
@@ -49,18 +51,9 @@ struct AnalysisOptions {
   bool debug_image = false;
 };
 
-struct Footprint {
-  double length_m = 0, width_m = 0;  // L and W of the gross outline
-  double a_m = 0, b_m = 0;           // equivalent rectangle: 2a = L sqrt(pi/4), 2b = W sqrt(pi/4)
-  double gross_area_m2 = 0, net_area_m2 = 0, void_ratio = 0;
-  // Lateral offset of the net centroid (pressure-weighted for maps) from the
-  // middle of the width, positive to the left of the rolling direction.
-  double centroid_offset_m = 0;
-  double heading_deg = 0;      // rolling direction in the (rectified) image
-  double scale_m_per_px = 0;
-  double reprojection_error_m = -1;  // checkerboard rectification, -1 if none
-  double load_n = -1;                // pressure maps: sum(p A), -1 for prints
-  cv::Mat debug;                     // BGR: outline, axes, dimensions (when asked)
+// The measures (footprints/measures.h) and, when asked, the outline image.
+struct Footprint : PrintMeasures {
+  cv::Mat debug;  // BGR: outline, axes, dimensions (when asked)
 };
 
 // Throws FootprintError for an empty image, no print, several prints, a

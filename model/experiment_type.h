@@ -1,9 +1,10 @@
 // The kinds of rig experiment (INTERFACES.md), as the registry names them:
-// which experiments can inform a parameter or reveal a mechanism. The
-// campaign reader (data/) spells them in files; past data/ they are this enum.
+// which experiments can inform a parameter or reveal a mechanism. Past the
+// campaign reader (data/) an experiment's type is this enum, never a string.
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 
 namespace mcswift::model {
 
@@ -11,6 +12,20 @@ enum class ExperimentType : std::uint8_t {
   static_load, footprint, step, cleat_fixed_axle, relaxation, rolling_radius, drum_cleat
 };
 inline constexpr int kNumExperimentTypes = 7;
+
+// The name campaign files and result files spell it with (INTERFACES.md).
+constexpr std::string_view TypeName(ExperimentType t) {
+  switch (t) {
+    case ExperimentType::static_load: return "static_load";
+    case ExperimentType::footprint: return "footprint";
+    case ExperimentType::step: return "step";
+    case ExperimentType::cleat_fixed_axle: return "cleat_fixed_axle";
+    case ExperimentType::relaxation: return "relaxation";
+    case ExperimentType::rolling_radius: return "rolling_radius";
+    case ExperimentType::drum_cleat: return "drum_cleat";
+  }
+  return "?";
+}
 
 // A set of experiment types (a bit mask), written in the registry as
 // `ex::static_load | ex::rolling_radius`.

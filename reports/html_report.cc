@@ -189,7 +189,7 @@ std::string HtmlReport(const ReportInput& in) {
     }
     if (f.panels.empty()) continue;
     figures.push_back(std::move(f));
-    captions.push_back(e.id + " (" + std::string(data::TypeName(e.type)) + ", camber " + Significant(e.camber * kRadToDeg) + " deg" +
+    captions.push_back(e.id + " (" + std::string(model::TypeName(e.type)) + ", camber " + Significant(e.camber * kRadToDeg) + " deg" +
                        (e.holdout ? ", held out" : "") + ")");
     if (e.type == model::ExperimentType::drum_cleat) {
       Figure psd = DrumSpectra(e, b && i < b->experiments.size() ? &b->experiments[i] : nullptr, model_label);
@@ -335,7 +335,7 @@ std::string HtmlReport(const ReportInput& in) {
     << Escape(model_label) << "</th>" << (b ? "<th>nrmse baseline</th>" : "") << "<th>note</th></tr>\n";
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& e = r.experiments[i];
-    h << "<tr><td>" << Escape(e.id) << "</td><td>" << Escape(std::string(data::TypeName(e.type))) << "</td><td>" << Fixed(e.camber * kRadToDeg, 1)
+    h << "<tr><td>" << Escape(e.id) << "</td><td>" << Escape(std::string(model::TypeName(e.type))) << "</td><td>" << Fixed(e.camber * kRadToDeg, 1)
       << "</td><td>" << e.n << "</td><td>" << Significant(e.nrmse) << "</td>";
     if (b) h << "<td>" << (i < b->experiments.size() ? Significant(b->experiments[i].nrmse) : "") << "</td>";
     h << "<td>" << Escape(e.holdout && e.note.find("held out") == std::string::npos ? "held out; " + e.note : e.note)

@@ -148,7 +148,7 @@ TirParams ParamsFromTir(const data::TirFile& tir, double model_fz0) {
 nlohmann::ordered_json ExperimentsJson(const std::vector<fit::ExperimentScore>& experiments) {
   nlohmann::ordered_json ex = nlohmann::ordered_json::array();
   for (const fit::ExperimentScore& e : experiments) {
-    nlohmann::ordered_json o{{"id", e.id},         {"type", data::TypeName(e.type)},
+    nlohmann::ordered_json o{{"id", e.id},         {"type", model::TypeName(e.type)},
                              {"rms", NumOrNull(e.rms)}, {"rms_unit", e.rms_unit},
                              {"nrmse", NumOrNull(e.nrmse)}, {"n", e.n},
                              {"holdout", e.holdout}, {"fitted", e.fitted}};
@@ -373,7 +373,7 @@ std::string Summary(const fit::FitResult& r, const RunInfo& info) {
   o << "\nexperiment            type            n      rms        nrmse\n";
   for (const fit::ExperimentScore& e : r.experiments) {
     char line[120];
-    std::snprintf(line, sizeof line, "%-20s %-15s %4d %10s %-2s %8s ", e.id.c_str(), std::string(data::TypeName(e.type)).c_str(), e.n,
+    std::snprintf(line, sizeof line, "%-20s %-15s %4d %10s %-2s %8s ", e.id.c_str(), std::string(model::TypeName(e.type)).c_str(), e.n,
                   e.rms_unit == "m" ? Fixed(e.rms * 1e3, 3).c_str() : Fixed(e.rms, 2).c_str(),
                   e.rms_unit == "m" ? "mm" : e.rms_unit.c_str(), Fixed(e.nrmse, 4).c_str());
     o << line << e.note << "\n";  // the note whole, however long
@@ -421,7 +421,7 @@ std::string FootprintJson(const std::vector<FootprintReport>& reports) {
     if (!r.print) {
       o["error"] = r.error;
     } else {
-      const footprints::Footprint& f = *r.print;
+      const footprints::PrintMeasures& f = *r.print;
       o["length_mm"] = f.length_m * 1e3;
       o["width_mm"] = f.width_m * 1e3;
       o["a_m"] = f.a_m;
@@ -442,7 +442,7 @@ std::string FootprintJson(const std::vector<FootprintReport>& reports) {
 
 std::string FootprintLine(const FootprintReport& r) {
   if (!r.print) return r.image + ": error: " + r.error;
-  const footprints::Footprint& f = *r.print;
+  const footprints::PrintMeasures& f = *r.print;
   char line[400];
   std::snprintf(line, sizeof line,
                 "%s: L %.1f mm  W %.1f mm  2a %.1f mm  2b %.1f mm  gross %.0f mm^2  net %.0f mm^2  "

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "data/tir.h"
+#include "data/units.h"
+#include "footprints/measures.h"
 #include "reports/conversions.h"
 #include "fit/static_fit.h"
 
@@ -30,7 +32,7 @@ std::string Summary(const fit::FitResult& r, const RunInfo& info);
 // `mcswift footprint`: one analysed image, or the reason it gave none.
 struct FootprintReport {
   std::string image;
-  std::optional<footprints::Footprint> print;
+  std::optional<footprints::PrintMeasures> print;
   std::string error;
 };
 // The JSON of INTERFACES.md (one object per image, lengths in mm, "error"

@@ -18,6 +18,7 @@
 #include "footprints/render.h"
 #include "model/contact_patch.h"
 #include "test_util.h"
+#include "pipeline/campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -79,10 +80,10 @@ TEST(ContactLaws, SeedTablesGiveTheSeedsContactLength) {
     prints.push_back({fz[i], 0, length[i] * 1e-3, width0[i] * 1e-3});
     prints.push_back({fz[i], 10, length[i] * 1e-3, width10[i] * 1e-3});
   }
-  const Measurements m = FromCampaign(data::LoadCampaign(WriteCampaign(prints, "seed", 1), {}));
+  const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteCampaign(prints, "seed", 1), {}));
   for (const ExperimentData& e : m.experiments) {
     ASSERT_EQ(e.footprint_samples.size(), 1u);
-    const footprints::Footprint& f = e.footprint_samples[0].print;
+    const footprints::PrintMeasures& f = e.footprint_samples[0].print;
     for (const Print& p : prints)
       if (p.fz == e.footprint_samples[0].fz && std::abs(p.camber_deg * kDeg - e.camber) < 1e-9) {
         EXPECT_NEAR(f.length_m, p.length_m, 0.5e-3) << e.id;
@@ -125,7 +126,7 @@ TEST(ContactLaws, PlantedCamberEffectIsFound) {
       const double b = model::ContactHalfWidth(t, fz) * (1 + 0.01 * g(rng));
       prints.push_back({fz, c, 2 * a / kRootQuarterPi, 2 * b / kRootQuarterPi});
     }
-  const Measurements m = FromCampaign(data::LoadCampaign(WriteCampaign(prints, "camber", 2), {}));
+  const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteCampaign(prints, "camber", 2), {}));
   FitOptions with;
   with.model = model::ExtensionSet::Baseline().With(model::Extension::camber_contact_length);
   FitResult full = FitCampaign(m, with);
@@ -158,7 +159,7 @@ TEST(ContactLaws, PlantedCamberEffectIsFound) {
 
 TEST(ContactLaws, OneLoadHoldsTheLaws) {
   std::vector<Print> prints{{1300, 0, 0.117, 0.044}, {1300, 0, 0.118, 0.044}};
-  const Measurements m = FromCampaign(data::LoadCampaign(WriteCampaign(prints, "one", 3), {}));
+  const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteCampaign(prints, "one", 3), {}));
   FitResult r;
   r.value = model::DefaultParams();
   r.std.fill(NAN);
@@ -200,7 +201,7 @@ TEST(ContactLaws, PressureMapsInACampaign) {
                      "    pitch: 2.54 mm\n    pressure_scale: 100 Pa\n"
                      "  - id: wrong\n    type: footprint\n    image: map.tif\n    load: 1300 N\n    camber: 0 deg\n"
                      "    pitch: 2.54 mm\n    pressure_scale: 200 Pa\n");
-  const Measurements m = FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
+  const Measurements m = pipeline::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
   FitResult res;
   res.value = model::DefaultParams();
   res.std.fill(NAN);

@@ -17,6 +17,7 @@
 #include "fit/measurements.h"
 #include "reports/html_report.h"
 #include "test_util.h"
+#include "pipeline/campaign.h"
 
 namespace mcswift::diagnosis {
 namespace {
@@ -35,7 +36,7 @@ void Plant(Extension e, std::mt19937& rng, Planted& p) {
 }
 
 Diagnosis DiagnoseSynth(const synth::Options& s, const std::string& name) {
-  const fit::Measurements m = fit::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, name), {}));
+  const fit::Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, name), {}));
   Options o;
   o.threads = 2;
   return Diagnose(m, o);
@@ -142,7 +143,7 @@ TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
     std::mt19937 rng(p.synth.seed);
     if (planted) Plant(Extension::camber_contact_length, rng, p);
     fit::Measurements m =
-        fit::FromCampaign(data::LoadCampaign(testing::WriteSynth(p.synth, planted ? "drum_notch" : "drum_none"), {}));
+        pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(p.synth, planted ? "drum_notch" : "drum_none"), {}));
     std::vector<fit::ExperimentData> kept;
     for (const fit::ExperimentData& e : m.experiments)
       if (e.drum_runs.empty() || e.id.substr(e.id.size() - 3) == "_50") kept.push_back(e);
@@ -190,7 +191,7 @@ TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
 TEST(Diagnosis, RefusesCampaignsItCannotDiagnose) {
   synth::Options s;
   s.experiments = {"rolling_radius"};  // one experiment
-  const fit::Measurements one = fit::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, "one"), {}));
+  const fit::Measurements one = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, "one"), {}));
   Options o;
   o.source = "campaign.yaml";
   try {
@@ -200,7 +201,7 @@ TEST(Diagnosis, RefusesCampaignsItCannotDiagnose) {
     EXPECT_NE(std::string(e.what()).find("too few experiments"), std::string::npos) << e.what();
   }
   s.experiments = {"static_load"};
-  fit::Measurements all = fit::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, "all"), {}));
+  fit::Measurements all = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, "all"), {}));
   for (auto& e : all.experiments) e.holdout = true;
   try {
     Diagnose(all, o);

@@ -13,6 +13,7 @@
 #include "fit/enveloping.h"
 #include "fit/measurements.h"
 #include "test_util.h"
+#include "pipeline/campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -25,7 +26,7 @@ Measurements Campaign(const model::ParamVector& truth, std::uint32_t seed, const
   o.truth = truth;
   o.seed = seed;
   o.experiments = {"step", "cleat_fixed_axle"};
-  return FromCampaign(data::LoadCampaign(testing::WriteSynth(o, name), {}));
+  return pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, name), {}));
 }
 
 double Rms(const FitResult& r, const std::string& channel) {
@@ -99,7 +100,7 @@ TEST(Enveloping, NonMonotonicTravelIsAnInputError) {
                      "    data: s.csv\n");
   testing::WriteFile(dir / "s.csv", "x[m],axle_height[mm],fz[N]\n-0.3,290,1300\n-0.2,290,1300\n-0.25,290,1300\n");
   try {
-    FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
+    pipeline::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
     FAIL();
   } catch (const data::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("s.csv:4: key 'x': value '-0.250000': the axle travel must increase "

@@ -13,6 +13,7 @@
 #include "fit/residuals.h"
 #include "fit/static_fit.h"
 #include "test_util.h"
+#include "pipeline/campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -23,7 +24,7 @@ using model::P;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 Measurements Load(const std::string& path) {
-  return FromCampaign(data::LoadCampaign(path, {}));
+  return pipeline::FromCampaign(data::LoadCampaign(path, {}));
 }
 
 model::ParamVector Perturbed(std::uint32_t seed, double fraction) {

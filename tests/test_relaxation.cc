@@ -13,6 +13,7 @@
 #include "fit/relaxation.h"
 #include "model/relaxation.h"
 #include "test_util.h"
+#include "pipeline/campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -33,7 +34,7 @@ TEST(Relaxation, SynthRunsAndLawsRecovered) {
   o.seed = 12;
   o.effects = model::ExtensionSet::All();
   o.experiments = {"relaxation"};
-  const Measurements m = FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "synth"), {}));
+  const Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "synth"), {}));
   const FitResult r = FitCampaign(m, FitOptions{});
   const model::ParamVector truth = synth::PlantedTruth(o);
   const model::TireParams<double> t = model::Unpack(truth.data());
@@ -94,7 +95,7 @@ TEST(Relaxation, SeedTableIsRecoveredAndCamberLawPreferred) {
   const std::vector<std::array<double, 3>> table{{700, 5, 0.08},  {1300, 5, 0.12},  {2000, 5, 0.13},
                                                  {700, 10, 0.14}, {1300, 10, 0.19}, {2000, 10, 0.21},
                                                  {700, 15, 0.19}};
-  const Measurements m = FromCampaign(data::LoadCampaign(WriteRuns(table, 1.0, "seed"), {}));
+  const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteRuns(table, 1.0, "seed"), {}));
   FitOptions o;
   o.model = model::ExtensionSet::Baseline().With(model::Extension::camber_relaxation);
   const FitResult r = FitCampaign(m, o);
@@ -133,7 +134,7 @@ TEST(Relaxation, PhysicalLawPlantedIsPreferred) {
   const std::string tir = "[VERTICAL]\nFNOMIN = 1300\n[LATERAL_COEFFICIENTS]\nPKY1 = -14\nPKY2 = 1.6\n";
   for (const bool with_file : {true, false}) {
     const Measurements m =
-        FromCampaign(data::LoadCampaign(WriteRuns(runs, 1.2, with_file ? "phys_tir" : "phys", with_file ? tir : ""), {}));
+        pipeline::FromCampaign(data::LoadCampaign(WriteRuns(runs, 1.2, with_file ? "phys_tir" : "phys", with_file ? tir : ""), {}));
     ASSERT_EQ(m.cornering.has_value(), with_file);
     const FitResult r = FitCampaign(m, FitOptions{});
     EXPECT_EQ(r.relaxation.usable, 9);
@@ -148,7 +149,7 @@ TEST(Relaxation, PhysicalLawPlantedIsPreferred) {
 
 TEST(Relaxation, ShortRunIsNotIdentifiable) {
   const Measurements m =
-      FromCampaign(data::LoadCampaign(WriteRuns({{1300, 10, 0.19}, {700, 10, 0.14}}, 0.15, "short"), {}));
+      pipeline::FromCampaign(data::LoadCampaign(WriteRuns({{1300, 10, 0.19}, {700, 10, 0.14}}, 0.15, "short"), {}));
   FitResult r = FitCampaign(m, FitOptions{});
   EXPECT_EQ(r.relaxation.usable, 0);
   for (const ExperimentScore& e : r.experiments) {
@@ -161,7 +162,7 @@ TEST(Relaxation, ShortRunIsNotIdentifiable) {
 // The runs' Fy_nl is a tenth of the camber thrust, unlike the static model
 // of this tyre: the cross-check says so.
 TEST(Relaxation, FyNlMismatchIsReported) {
-  const Measurements m = FromCampaign(data::LoadCampaign(WriteRuns({{1300, 15, 0.19}}, 1.0, "cross"), {}));
+  const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteRuns({{1300, 15, 0.19}}, 1.0, "cross"), {}));
   const FitResult r = FitCampaign(m, FitOptions{});
   EXPECT_NE(r.experiments[0].note.find("disagrees with the static model"), std::string::npos)
       << r.experiments[0].note;

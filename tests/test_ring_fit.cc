@@ -17,6 +17,7 @@
 #include "fit/ring_fit.h"
 #include "model/drum_contact.h"
 #include "test_util.h"
+#include "pipeline/campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -97,7 +98,7 @@ TEST(RingFit, SynthRigResonanceAndDrumUnevennessShowInTheRecords) {
   const auto fz_of = [](synth::Options o, const std::string& name) {
     o.seed = 3;
     o.experiments = {"drum_cleat"};
-    const Measurements m = FromCampaign(data::LoadCampaign(testing::WriteSynth(o, name), {}));
+    const Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, name), {}));
     for (const ExperimentData& e : m.experiments)
       if (e.id == "drum_0_50") return e.drum_runs.at(0);
     ADD_FAILURE() << "no drum_0_50";
@@ -141,7 +142,7 @@ TEST(RingFit, ContactLengthLawFromDrumRunsAloneWithTheRing) {
   o.truth[model::Idx(model::P::zeta_y)] = 0.025;
   o.truth[model::Idx(model::P::q_ag1)] = 0.07;
   o.truth[model::Idx(model::P::q_ag2)] = 0.7;
-  Measurements m = FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "drum_law"), {}));
+  Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "drum_law"), {}));
   std::vector<ExperimentData> kept;
   for (const ExperimentData& e : m.experiments)
     if (e.drum_runs.empty() || e.id.substr(e.id.size() - 3) == "_50") kept.push_back(e);
@@ -193,7 +194,7 @@ TEST(RingFit, SynthDrumCampaignGivesFreqAndDamp) {
   o.truth[model::Idx(model::P::f_y)] = 58;
   o.truth[model::Idx(model::P::f_gp)] = 95;
   o.truth[model::Idx(model::P::zeta_y)] = 0.035;
-  const Measurements m = FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "drum"), {}));
+  const Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "drum"), {}));
   FitOptions fo;
   fo.model = o.effects;
   fo.threads = 2;
@@ -254,7 +255,7 @@ TEST(RingFit, DrumNotchFindsTheCamberDependentTandemLength) {
     o.truth[model::Idx(model::P::q_ag1)] = planted ? 0.1 : 0.0;
     o.truth[model::Idx(model::P::q_ag2)] = planted ? 0.54 : 0.0;
     o.experiments = {"static_load", "drum_cleat"};
-    const Measurements m = FromCampaign(data::LoadCampaign(testing::WriteSynth(o, planted ? "notch" : "flat"), {}));
+    const Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, planted ? "notch" : "flat"), {}));
     FitOptions fo;
     fo.model = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
     fo.fit_ring = false;

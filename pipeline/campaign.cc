@@ -1,15 +1,25 @@
-#include "fit/measurements.h"
+#include "pipeline/campaign.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "data/error.h"
-#include "data/tir.h"
 #include "fit/modal.h"
+#include "footprints/footprint.h"
 
-namespace mcswift::fit {
+namespace mcswift::pipeline {
+
+using fit::DrumRunData;
+using fit::EnvelopeRun;
+using fit::EnvelopeSample;
+using fit::ExperimentData;
+using fit::FootprintSample;
+using fit::Measurements;
+using fit::StaticSample;
 
 namespace {
 model::LoadCase ToModel(data::LoadCaseTag t) {
@@ -38,6 +48,19 @@ footprints::Footprint AnalyseFootprint(const data::Experiment& ex, bool debug_im
   } catch (const footprints::FootprintError& e) {
     data::Fail(ex.image_file, 0, "", "", std::string(e.what()) + " (experiment '" + ex.id + "')");
   }
+}
+
+// The outline image at the 360 px the report shows it, as PNG (the
+// full-size image is not kept).
+FootprintOutline Outline(const std::string& id, const footprints::Footprint& print) {
+  cv::Mat small;
+  const double k = 360.0 / print.debug.cols;
+  cv::resize(print.debug, small, cv::Size(), k, k, cv::INTER_AREA);
+  std::vector<unsigned char> png;
+  cv::imencode(".png", small, png);
+  char caption[200];
+  std::snprintf(caption, sizeof caption, "%s: 2a = %.1f mm, 2b = %.1f mm", id.c_str(), 2e3 * print.a_m, 2e3 * print.b_m);
+  return {caption, std::string(png.begin(), png.end())};
 }
 
 // Travel channels must increase: the tyre rolls once over the rig.
@@ -111,7 +134,7 @@ DrumRunData DrumRunOf(const data::Experiment& ex) {
   }
   // The cleat's arrival: the first sample where fz leaves its noise band
   // (the noise from second differences, blind to the slow signal).
-  const double s = RobustNoise(d.fz);
+  const double s = fit::RobustNoise(d.fz);
   d.arrival = static_cast<double>(n) * dt;
   for (std::size_t i = 0; i < n; ++i)
     if (std::abs(d.fz[i]) > 10 * s + 1e-9) {
@@ -149,7 +172,8 @@ void RequireSlipModel(const Measurements& m, bool linear_slip) {
                                      "--linear-slip for linear slip stiffnesses)"));
 }
 
-Measurements FromCampaign(const data::Campaign& campaign, bool keep_outlines) {
+Measurements FromCampaign(const data::Campaign& campaign, std::vector<FootprintOutline>* outlines) {
+  const bool keep_outlines = outlines != nullptr;
   Measurements m;
   m.tire_name = campaign.tire.name;
   m.nominal_load = campaign.tire.nominal_load;
@@ -191,9 +215,9 @@ Measurements FromCampaign(const data::Campaign& campaign, bool keep_outlines) {
           const double pv = ch.Get("position")[i];
           auto it = std::find(m.position_values.begin(), m.position_values.end(), pv);
           if (it == m.position_values.end()) {
-            if (static_cast<int>(m.position_values.size()) == kMaxPositions)
+            if (static_cast<int>(m.position_values.size()) == fit::kMaxPositions)
               data::Fail(ch.file, ch.lines[i], "position", std::to_string(pv),
-                         "more than " + std::to_string(kMaxPositions) +
+                         "more than " + std::to_string(fit::kMaxPositions) +
                              " circumferential positions in the campaign");
             m.position_values.push_back(pv);
             it = m.position_values.end() - 1;
@@ -214,13 +238,9 @@ Measurements FromCampaign(const data::Campaign& campaign, bool keep_outlines) {
       e.relaxation_runs.push_back(
           {ex.Get("load"), e.camber, x, ch.Get("fy"), ch.Has("fz") ? ch.Get("fz") : std::vector<double>{}});
     } else if (ex.type == data::ExperimentType::footprint) {
-      FootprintSample f{ex.Get("load"), e.camber, AnalyseFootprint(ex, keep_outlines), {}};
-      if (!f.print.debug.empty()) {
-        const double k = 360.0 / f.print.debug.cols;
-        cv::resize(f.print.debug, f.outline, cv::Size(), k, k, cv::INTER_AREA);
-        f.print.debug.release();  // the full-size image is not kept
-      }
-      e.footprint_samples.push_back(std::move(f));
+      const footprints::Footprint print = AnalyseFootprint(ex, keep_outlines);
+      e.footprint_samples.push_back({ex.Get("load"), e.camber, print});  // the measures, not the image
+      if (keep_outlines && !print.debug.empty()) outlines->push_back(Outline(e.id, print));
     } else if (ex.type == data::ExperimentType::drum_cleat) {
       e.drum_runs.push_back(DrumRunOf(ex));
     } else {
@@ -232,4 +252,4 @@ Measurements FromCampaign(const data::Campaign& campaign, bool keep_outlines) {
   return m;
 }
 
-}  // namespace mcswift::fit
+}  // namespace mcswift::pipeline
