@@ -133,6 +133,20 @@ Weights Reestimate(const std::vector<const EnvelopeRun*>& runs, const double* q,
   return out;
 }
 
+// The contact-length law's parameters (MODEL.md section 5).
+constexpr P kContactLength[4] = {P::q_a1, P::q_a2, P::q_ag1, P::q_ag2};
+using HalfLength = ceres::Jet<double, 4>;
+
+// The contact half-length at a run's load and camber and its gradient with
+// respect to kContactLength, through the model's own law (autodiff), so the
+// tandem's uncertainty follows whatever that law is.
+HalfLength HalfLengthWithGradient(const model::ParamVector& x, const model::Switches& sw, double fz, double camber) {
+  std::array<HalfLength, model::kNumParams> xj;
+  for (std::size_t i = 0; i < model::kNumParams; ++i) xj[i] = HalfLength(x[i]);
+  for (int k = 0; k < 4; ++k) xj[Idx(kContactLength[k])].v[k] = 1.0;
+  return model::ContactHalfLength(model::Unpack(xj.data()), sw, HalfLength(fz), HalfLength(camber));
+}
+
 }  // namespace
 
 void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
@@ -246,24 +260,18 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
   // uncertainty (from the footprint laws, when they were identified) adds to
   // p_ls's, in relative terms, as the RMS over the runs.
   if (r.identified[Idx(P::p_ls)]) {
-    const P qa[4] = {P::q_a1, P::q_a2, P::q_ag1, P::q_ag2};
-    const model::TireParams<double> p = model::Unpack(r.value.data());
     double acc = 0;
     for (const EnvelopeRun* run : runs) {
-      const double gm = std::abs(run->camber), fz = run->fz0;
-      const double a0 = p.q_a1 * fz + p.q_a2 * std::sqrt(fz);
-      const double fg = sw.camber_contact_length ? 1 + p.q_ag1 * gm + p.q_ag2 * gm * gm : 1.0;
-      const double jac[4] = {fz * fg, std::sqrt(fz) * fg, sw.camber_contact_length ? a0 * gm : 0.0,
-                             sw.camber_contact_length ? a0 * gm * gm : 0.0};
+      const HalfLength a = HalfLengthWithGradient(r.value, sw, run->fz0, run->camber);
       double var = 0;
       for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j) {
-          const std::size_t ki = Idx(qa[i]), kj = Idx(qa[j]);
+          const std::size_t ki = Idx(kContactLength[i]), kj = Idx(kContactLength[j]);
           if (!r.identified[ki] || !r.identified[kj]) continue;
           const double rho = ki == kj ? 1.0 : r.correlation(static_cast<Eigen::Index>(ki), static_cast<Eigen::Index>(kj));
-          if (std::isfinite(rho)) var += jac[i] * jac[j] * rho * r.std[ki] * r.std[kj];
+          if (std::isfinite(rho)) var += a.v[i] * a.v[j] * rho * r.std[ki] * r.std[kj];
         }
-      acc += var / (a0 * fg * a0 * fg);
+      acc += var / (a.a * a.a);
     }
     const double rel_a = std::sqrt(acc / static_cast<double>(runs.size()));
     const std::size_t k = Idx(P::p_ls);
