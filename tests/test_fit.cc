@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "data/campaign.h"
@@ -251,20 +252,39 @@ TEST(NonConvergence, IsReportedNotThrown) {
   EXPECT_FALSE(r.message.empty());
 }
 
-TEST(Robust, HuberLossSurvivesOutliers) {
+// Load-cell glitches: 2 % of the static rows read Fz 5000 N too high. They
+// pull the least-squares radial law far from the truth (the control: c_z0
+// off by more than 5 standard deviations of the fit of the clean data), and
+// the Huber fit stays within 3 of them, against the truth synth planted.
+// (Glitches in Fy alone do not hurt: the pooled channel weights then let the
+// clean Fz carry c_y.)
+TEST(Robust, HuberLossSurvivesOutliersThatHurtLeastSquares) {
   synth::Options o;
   o.effects = model::ExtensionSet::All();
   o.seed = 8;
-  Measurements m = Load(testing::WriteSynth(o, "o"));
-  // Spike 2 % of the lateral force samples by 300 N (a sensor glitch).
+  const Measurements clean = Load(testing::WriteSynth(o, "o"));
+  Measurements m = clean;
   std::mt19937 rng(1);
+  int spiked = 0;
   for (ExperimentData& e : m.experiments)
     for (StaticSample& s : e.static_samples)
-      if (rng() % 50 == 0) s.fy += 300.0;
+      if (rng() % 50 == 0) s.fz += 5000.0, ++spiked;
+  ASSERT_GT(spiked, 20);
+  const model::ParamVector truth = synth::PlantedTruth(o);
   FitOptions f;
+  f.start = Perturbed(8, 0.1);
+  const FitResult reference = FitStatic(clean, f);
+  const FitResult plain = FitStatic(m, f);
   f.loss = Loss::huber;
-  const FitResult r = FitStatic(m, f);
-  EXPECT_LT(std::abs(r.value[Idx(P::c_y)] / 140e3 - 1.0), 0.03);
+  const FitResult robust = FitStatic(m, f);
+  const std::size_t k = Idx(P::c_z0);
+  ASSERT_TRUE(reference.identified[k] && plain.identified[k] && robust.identified[k]);
+  EXPECT_GT(std::abs(plain.value[k] - truth[k]), 5 * reference.std[k])
+      << "the control: these outliers must hurt least squares: " << plain.value[k] << " against " << truth[k];
+  for (P p : {P::c_z0, P::c_z1, P::c_y})
+    EXPECT_LT(std::abs(robust.value[Idx(p)] - truth[Idx(p)]), 3 * reference.std[Idx(p)])
+        << model::Spec(p).name << ": " << robust.value[Idx(p)] << " against " << truth[Idx(p)] << " (clean fit's std "
+        << reference.std[Idx(p)] << ")";
 }
 
 }  // namespace
