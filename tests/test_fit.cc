@@ -28,14 +28,7 @@ Measurements Load(const std::string& path) {
   return pipeline::FromCampaign(data::LoadCampaign(path, {}));
 }
 
-model::ParamVector Perturbed(std::uint32_t seed, double fraction) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-fraction, fraction);
-  model::ParamVector x = model::DefaultParams();
-  for (std::size_t i = 0; i < model::kNumParams; ++i)
-    if (i != Idx(P::R0)) x[i] *= 1.0 + u(rng);
-  return x;
-}
+model::ParamVector Perturbed(std::uint32_t seed, double fraction) { return testing::PerturbedStart(seed, fraction); }
 
 double ChannelRms(const FitResult& r, const std::string& channel) {
   double acc = 0;
@@ -215,6 +208,8 @@ TEST(Identifiability, R0WhenAsked) {
   m.unloaded_radius = 0.295;  // a poor tape measurement
   FitOptions f;
   f.also_free = {P::R0};
+  f.start = Perturbed(5, 0.1);
+  (*f.start)[Idx(P::R0)] = 0.295;  // the tape measurement is the start
   const FitResult r = FitStatic(m, f);
   ASSERT_TRUE(r.identified[Idx(P::R0)]);
   EXPECT_LT(std::abs(r.value[Idx(P::R0)] - 0.301), 3 * r.std[Idx(P::R0)]);

@@ -35,7 +35,15 @@ TEST(Relaxation, SynthRunsAndLawsRecovered) {
   o.effects = model::ExtensionSet::All();
   o.experiments = {"relaxation"};
   const Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "synth"), {}));
-  const FitResult r = FitCampaign(m, FitOptions{});
+  // The relaxation law starts away from the truth (PTY1, PTY2 at the
+  // defaults synth plants, p_tyg at 17); the carcass, which these runs cannot
+  // identify, is known (the Fy_nl cross-check needs it).
+  FitOptions f;
+  f.start = model::DefaultParams();
+  (*f.start)[Idx(P::PTY1)] *= 1.3;
+  (*f.start)[Idx(P::PTY2)] *= 0.7;
+  (*f.start)[Idx(P::p_tyg)] = 5.0;
+  const FitResult r = FitCampaign(m, f);
   const model::ParamVector truth = synth::PlantedTruth(o);
   const model::TireParams<double> t = model::Unpack(truth.data());
   ASSERT_EQ(r.relaxation.runs, 9);

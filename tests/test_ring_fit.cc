@@ -61,6 +61,10 @@ std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, uns
         r.fy.push_back(s.fy[i] + 3 * g(rng));
         r.fz.push_back(s.fz[i] + 5 * g(rng));
       }
+      // The fit starts the run's timing a few samples of travel off its
+      // truth, as a record's timing against the cleat is never known exactly.
+      const double sample = (kmh / 3.6) / r.cleat.fs;
+      r.cleat.start += (runs.size() % 2 ? 1.0 : -1.0) * (2.0 + static_cast<double>(runs.size() % 3)) * sample;
       runs.push_back(r);
     }
   return runs;

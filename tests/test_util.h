@@ -26,6 +26,18 @@ inline void WriteFile(const std::filesystem::path& p, const std::string& content
   std::ofstream(p, std::ios::binary) << content;
 }
 
+// A fit's start away from synth's default truth: every parameter but R0
+// (held at the campaign's measured radius) scaled by 1 + U(-fraction,
+// fraction), seeded. Recovery tests start here, never at the truth.
+inline model::ParamVector PerturbedStart(std::uint32_t seed, double fraction) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-fraction, fraction);
+  model::ParamVector x = model::DefaultParams();
+  for (std::size_t i = 0; i < model::kNumParams; ++i)
+    if (i != model::Idx(model::P::R0)) x[i] *= 1.0 + u(rng);
+  return x;
+}
+
 // Writes a synthetic campaign and returns the path of its campaign.yaml.
 inline std::string WriteSynth(const synth::Options& o, const std::string& name) {
   const std::filesystem::path dir = ScratchDir(name);
