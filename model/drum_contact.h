@@ -17,12 +17,7 @@
 
 namespace mcswift::model {
 
-inline RingParams<double> RingOf(const ParamVector& x) {
-  return {x[Idx(P::m_b)],     x[Idx(P::I_bx)],    x[Idx(P::I_by)],    x[Idx(P::f_xz)],
-          x[Idx(P::f_y)],     x[Idx(P::f_gp)],    x[Idx(P::f_theta)], x[Idx(P::zeta_xz)],
-          x[Idx(P::zeta_y)],  x[Idx(P::zeta_gp)], x[Idx(P::zeta_theta)], x[Idx(P::q_bv)],
-          x[Idx(P::q_bvt)]};
-}
+inline RingParams<double> RingOf(const ParamVector& x) { return RingOf(Unpack(x.data())); }
 
 // Linear slip stiffnesses when no Magic Formula is at hand: typical
 // motorcycle values per unit load (longitudinal 20, cornering 12, camber

@@ -22,6 +22,7 @@
 #include <optional>
 
 #include "model/magic_formula.h"
+#include "model/static_contact.h"
 
 namespace mcswift::model {
 
@@ -36,9 +37,17 @@ struct RingParams {
   T q_bv = T(0), q_bvt = T(0);
 };
 
-// Seed table 6.3, MC-Swift column.
+// The ring's parameters from the model's (the registry, model/params.def).
+template <class T>
+RingParams<T> RingOf(const TireParams<T>& p) {
+  return {p.m_b,     p.I_bx,   p.I_by,    p.f_xz,       p.f_y, p.f_gp, p.f_theta, p.zeta_xz,
+          p.zeta_y, p.zeta_gp, p.zeta_theta, p.q_bv, p.q_bvt};
+}
+
+// The registry's defaults: seed table 6.3, MC-Swift column.
 inline RingParams<double> SeedRing() {
-  return {3.50, 0.10, 0.20, 185.0, 53.0, 110.0, 188.0, 0.4542, 0.03, 0.04, 0.0147};
+  const ParamVector x = DefaultParams();
+  return RingOf(Unpack(x.data()));
 }
 
 template <class T>
