@@ -261,6 +261,84 @@ bool Structured(const Discrepancy& x, const Options& o) {
   return x.nrmse > o.noise_factor * x.noise_nrmse || (x.trend.p < o.trend_p && x.nrmse > 1.5 * x.noise_nrmse);
 }
 
+// The residuals of one group of experiments (one type, one channel) under a fit.
+struct GroupResidual {
+  std::vector<double> nrmse, noise_nrmse, excess, camber, load, load_case, height;
+  double bias_num = 0, meas_sq = 0;
+  int samples = 0;
+  std::string lone_id;
+};
+
+// The fitted channels' residuals by (experiment group, channel).
+std::map<std::pair<std::string, std::string>, GroupResidual> GroupResiduals(
+    const fit::Measurements& m, const fit::FitResult& r, const std::vector<std::vector<double>>& noise) {
+  std::map<std::pair<std::string, std::string>, GroupResidual> groups;
+  for (std::size_t i = 0; i < m.experiments.size() && i < r.experiments.size(); ++i) {
+    const fit::ExperimentScore& s = r.experiments[i];
+    if (!s.fitted) continue;
+    const Operating op = OperatingOf(m.experiments[i]);
+    for (std::size_t c = 0; c < s.channels.size(); ++c) {
+      const fit::ChannelScore& ch = s.channels[c];
+      if (!std::isfinite(ch.nrmse)) continue;
+      GroupResidual& a = groups[{GroupOf(m.experiments[i]), ch.channel}];
+      a.lone_id = s.id;
+      a.nrmse.push_back(ch.nrmse);
+      const double sigma = c < noise[i].size() ? noise[i][c] : kNaN;
+      a.noise_nrmse.push_back(ch.rms > 0 ? sigma * ch.nrmse / ch.rms : kNaN);
+      // What the trends are tested on: the residual in units of the noise
+      // (nrmse itself falls with the channel's range even for pure noise).
+      a.excess.push_back(sigma > 0 ? ch.rms / sigma : ch.nrmse);
+      a.camber.push_back(op.camber);
+      a.load.push_back(op.load);
+      a.load_case.push_back(op.load_case);
+      a.height.push_back(op.height);
+      for (std::size_t k = 0; k < ch.residual.size() && k < ch.measured.size(); ++k) {
+        a.bias_num += ch.residual[k] * (ch.measured[k] > 0 ? 1.0 : ch.measured[k] < 0 ? -1.0 : 0.0);
+        a.meas_sq += ch.measured[k] * ch.measured[k];
+        ++a.samples;
+      }
+    }
+  }
+  return groups;
+}
+
+// The strongest trend of the group's rms/noise against an operating variable
+// (none: p = 1); each permutation test takes the next seed from *seed.
+Trend StrongestTrend(const GroupResidual& a, unsigned* seed) {
+  Trend trend;
+  for (const auto& [name, v] : {std::pair<const char*, const std::vector<double>*>{"camber", &a.camber},
+                                {"load", &a.load},
+                                {"load_case", &a.load_case},
+                                {"height", &a.height}}) {
+    std::vector<double> x, y;
+    for (std::size_t k = 0; k < v->size(); ++k)
+      if (std::isfinite((*v)[k])) x.push_back((*v)[k]), y.push_back(a.excess[k]);
+    if (x.size() < 4 || *std::max_element(x.begin(), x.end()) - *std::min_element(x.begin(), x.end()) <= 0)
+      continue;
+    const double p = PermutationP(x, y, (*seed)++);
+    if (p < trend.p) {
+      const double mx = Mean(x), my = Mean(y);
+      double sxy = 0, sxx = 0;
+      for (std::size_t k = 0; k < x.size(); ++k) sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
+      trend = {name, sxy / sxx, p};
+    }
+  }
+  return trend;
+}
+
+// The sentence a tyre engineer reads about a discrepancy.
+std::string DiscrepancySentence(const Discrepancy& d, const Options& o) {
+  std::ostringstream s;
+  s << d.experiment << ", " << d.channel << ": nrmse " << Significant(d.nrmse) << " (noise alone "
+    << Significant(d.noise_nrmse) << ")";
+  if (std::abs(d.bias) > 0.5 * d.nrmse && std::abs(d.bias) > 0.01)
+    s << "; the model " << (d.bias > 0 ? "over" : "under") << "-predicts |" << d.channel << "|";
+  if (d.trend.p < o.trend_p)
+    s << "; the error " << (d.trend.slope > 0 ? "grows" : "falls") << " with " << d.trend.variable
+      << " (p = " << Significant(d.trend.p, 2) << ")";
+  return s.str();
+}
+
 }  // namespace
 
 double PermutationP(const std::vector<double>& x, const std::vector<double>& y, unsigned seed, int permutations) {
@@ -302,42 +380,9 @@ std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const f
 
 std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::FitResult& r,
                                        const std::vector<std::vector<double>>& noise, const Options& o) {
-  struct Acc {
-    std::vector<double> nrmse, noise_nrmse, excess, camber, load, load_case, height;
-    double bias_num = 0, meas_sq = 0;
-    int samples = 0;
-    std::string lone_id;
-  };
-  std::map<std::pair<std::string, std::string>, Acc> groups;
-  for (std::size_t i = 0; i < m.experiments.size() && i < r.experiments.size(); ++i) {
-    const fit::ExperimentScore& s = r.experiments[i];
-    if (!s.fitted) continue;
-    const Operating op = OperatingOf(m.experiments[i]);
-    for (std::size_t c = 0; c < s.channels.size(); ++c) {
-      const fit::ChannelScore& ch = s.channels[c];
-      if (!std::isfinite(ch.nrmse)) continue;
-      Acc& a = groups[{GroupOf(m.experiments[i]), ch.channel}];
-      a.lone_id = s.id;
-      a.nrmse.push_back(ch.nrmse);
-      const double sigma = c < noise[i].size() ? noise[i][c] : kNaN;
-      a.noise_nrmse.push_back(ch.rms > 0 ? sigma * ch.nrmse / ch.rms : kNaN);
-      // What the trends are tested on: the residual in units of the noise
-      // (nrmse itself falls with the channel's range even for pure noise).
-      a.excess.push_back(sigma > 0 ? ch.rms / sigma : ch.nrmse);
-      a.camber.push_back(op.camber);
-      a.load.push_back(op.load);
-      a.load_case.push_back(op.load_case);
-      a.height.push_back(op.height);
-      for (std::size_t k = 0; k < ch.residual.size() && k < ch.measured.size(); ++k) {
-        a.bias_num += ch.residual[k] * (ch.measured[k] > 0 ? 1.0 : ch.measured[k] < 0 ? -1.0 : 0.0);
-        a.meas_sq += ch.measured[k] * ch.measured[k];
-        ++a.samples;
-      }
-    }
-  }
   std::vector<Discrepancy> out;
   unsigned seed = o.seed;
-  for (auto& [key, a] : groups) {
+  for (auto& [key, a] : GroupResiduals(m, r, noise)) {
     Discrepancy d;
     d.experiment = a.nrmse.size() == 1 ? a.lone_id : key.first;
     d.channel = key.second;
@@ -351,34 +396,8 @@ std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::Fi
     d.nrmse = std::sqrt(sq / static_cast<double>(a.nrmse.size()));
     d.noise_nrmse = nn ? std::sqrt(nsq / nn) : kNaN;
     d.bias = a.samples && a.meas_sq > 0 ? (a.bias_num / a.samples) / std::sqrt(a.meas_sq / a.samples) : 0.0;
-    // The strongest trend of the experiments' rms/noise against an operating variable.
-    for (const auto& [name, v] : {std::pair<const char*, const std::vector<double>*>{"camber", &a.camber},
-                                  {"load", &a.load},
-                                  {"load_case", &a.load_case},
-                                  {"height", &a.height}}) {
-      std::vector<double> x, y;
-      for (std::size_t k = 0; k < v->size(); ++k)
-        if (std::isfinite((*v)[k])) x.push_back((*v)[k]), y.push_back(a.excess[k]);
-      if (x.size() < 4 || *std::max_element(x.begin(), x.end()) - *std::min_element(x.begin(), x.end()) <= 0)
-        continue;
-      const double p = PermutationP(x, y, seed++);
-      if (p < d.trend.p) {
-        const double mx = Mean(x), my = Mean(y);
-        double sxy = 0, sxx = 0;
-        for (std::size_t k = 0; k < x.size(); ++k) sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
-        d.trend = {name, sxy / sxx, p};
-      }
-    }
-    // The sentence a tyre engineer reads.
-    std::ostringstream s;
-    s << d.experiment << ", " << d.channel << ": nrmse " << Significant(d.nrmse) << " (noise alone "
-      << Significant(d.noise_nrmse) << ")";
-    if (std::abs(d.bias) > 0.5 * d.nrmse && std::abs(d.bias) > 0.01)
-      s << "; the model " << (d.bias > 0 ? "over" : "under") << "-predicts |" << d.channel << "|";
-    if (d.trend.p < o.trend_p)
-      s << "; the error " << (d.trend.slope > 0 ? "grows" : "falls") << " with " << d.trend.variable
-        << " (p = " << Significant(d.trend.p, 2) << ")";
-    d.sentence = s.str();
+    d.trend = StrongestTrend(a, &seed);
+    d.sentence = DiscrepancySentence(d, o);
     out.push_back(d);
   }
   std::sort(out.begin(), out.end(), [](const Discrepancy& a, const Discrepancy& b) {
@@ -389,15 +408,26 @@ std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::Fi
   return out;
 }
 
-Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
-  // Drum cleat runs stay out of the selection: no catalogued extension is
-  // fitted from them in this version, and a rigid-ring fit in every
-  // candidate refit would cost minutes each. They are fitted after it.
+namespace {
+
+// Reports a line of progress when the caller asked for it.
+void Say(const Options& o, const std::string& s) {
+  if (o.progress) o.progress(s);
+}
+
+// The campaign the selection fits: the drum cleat runs switched off and
+// cleared (no ring fit per refit); *drum gets how many there were.
+fit::Measurements WithoutDrumRuns(const fit::Measurements& campaign, int* drum) {
   fit::Measurements m = campaign;
-  int drum = 0;
+  *drum = 0;
   for (auto& e : m.experiments)
-    if (!e.drum_runs.empty()) e.supported = false, e.drum_runs.clear(), ++drum;  // no ring fit per refit
-  // Input checks: what the diagnosis needs before it fits anything.
+    if (!e.drum_runs.empty()) e.supported = false, e.drum_runs.clear(), ++*drum;
+  return m;
+}
+
+// The number of experiments the diagnosis fits. Input checks: throws
+// data::InputError when that leaves too little to diagnose.
+int FittedExperiments(const fit::Measurements& m, const Options& o) {
   int fitted = 0, held = 0;
   for (const auto& e : m.experiments) {
     if (!e.supported) continue;
@@ -408,35 +438,41 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   if (fitted < 2)
     data::Fail(o.source, 0, "experiments", std::to_string(fitted),
                "too few experiments for a diagnosis: it needs at least two that are fitted");
-  Options opt = o;
-  opt.folds = std::max(2, std::min(o.folds, fitted));
-  const auto say = [&](const std::string& s) {
-    if (o.progress) o.progress(s);
-  };
+  return fitted;
+}
 
-  Diagnosis d;
-  const Scorer scorer(m, opt);
-  d.validation = scorer.has_holdout()
-                     ? "held-out nrmse on the campaign's holdout experiments"
-                     : "held-out nrmse by " + std::to_string(opt.folds) +
-                           "-fold cross-validation over the experiments (each experiment scored by a fit that did not see it)";
+// How the held-out nrmse is obtained, in words.
+std::string ValidationWords(const Scorer& scorer, int folds) {
+  return scorer.has_holdout()
+             ? "held-out nrmse on the campaign's holdout experiments"
+             : "held-out nrmse by " + std::to_string(folds) +
+                   "-fold cross-validation over the experiments (each experiment scored by a fit that did not see it)";
+}
 
-  say("diagnose: fitting the baseline (MF-Swift 6.0-like)");
+// Sets the chi^2 and the BIC of a scored model from the measured noise levels.
+void Finish(const std::vector<std::vector<double>>& noise, ModelScore* s) {
+  Chi2(s->fit, noise, &s->chi2, &s->n);
+  s->bic = s->chi2 + s->k * std::log(std::max(1, s->n));
+}
+
+// The baseline's score, chi^2 and BIC included; *noise gets the campaign's
+// noise levels, measured against the baseline's channels.
+ModelScore ScoreBaseline(const fit::Measurements& m, const Options& o, const Scorer& scorer,
+                         std::vector<std::vector<double>>* noise) {
+  Say(o, "diagnose: fitting the baseline (MF-Swift 6.0-like)");
   std::vector<ModelScore> first = scorer.Score({model::ExtensionSet::Baseline()});
-  ModelScore current = std::move(first[0]);
-  if (current.failed)
-    data::Fail(o.source, 0, "model", "baseline", "the baseline fit failed: " + current.message);
-  const std::vector<std::vector<double>> noise = NoiseLevels(m, current.fit);
-  const auto finish = [&](ModelScore& s) {
-    Chi2(s.fit, noise, &s.chi2, &s.n);
-    s.bic = s.chi2 + s.k * std::log(std::max(1, s.n));
-  };
-  finish(current);
-  d.baseline = current;
-  d.discrepancies = Discrepancies(m, current.fit, noise, opt);
-  say("baseline: nrmse " + Significant(current.nrmse_fit) + ", held-out " + Significant(current.nrmse_holdout));
+  ModelScore baseline = std::move(first[0]);
+  if (baseline.failed)
+    data::Fail(o.source, 0, "model", "baseline", "the baseline fit failed: " + baseline.message);
+  *noise = NoiseLevels(m, baseline.fit);
+  Finish(*noise, &baseline);
+  return baseline;
+}
 
-  // Which extensions this campaign can reveal at all.
+// The extensions this campaign can reveal at all; each of the others goes to
+// *not_identifiable with the experiments it would need.
+std::vector<model::Extension> CandidatePool(const fit::Measurements& m,
+                                            std::vector<NotIdentifiable>* not_identifiable) {
   std::vector<model::Extension> pool;
   for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
     const auto ext = static_cast<model::Extension>(k);
@@ -451,130 +487,218 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
     for (int t = 0; t < model::kNumExperimentTypes; ++t)
       if (spec.revealed_by.Has(static_cast<model::ExperimentType>(t)))
         types += (types.empty() ? "" : ", ") + std::string(model::TypeName(static_cast<model::ExperimentType>(t)));
-    d.not_identifiable.push_back({std::string(spec.name), "not identifiable from these experiments: it shows in " +
-                                                              types + ConditionWords(spec.condition) +
-                                                              ", and the campaign fits none"});
+    not_identifiable->push_back({std::string(spec.name), "not identifiable from these experiments: it shows in " +
+                                                             types + ConditionWords(spec.condition) +
+                                                             ", and the campaign fits none"});
   }
+  return pool;
+}
 
-  // Forward selection. A round refits every remaining extension on top of
-  // the current model; when none is significant alone, the pairs that show
-  // in the same experiment types are tried:
-  // mechanisms that act on the same channels together (the contour and the
-  // cambered carcass both set Fy and the axle height at camber) may each
-  // make the fit worse without the other.
-  // Scores each group of extensions on top of the current model, appends the
-  // candidates and returns the index of the best significant group (-1: none).
-  const auto evaluate = [&](const std::vector<std::vector<model::Extension>>& groups, int step,
-                            std::vector<ModelScore>* scores_out) {
-    std::vector<model::ExtensionSet> models;
-    for (const auto& g : groups) {
-      model::ExtensionSet set = current.model;
-      for (model::Extension e : g) set = set.With(e);
-      models.push_back(set);
-    }
-    say("step " + std::to_string(step) + ": refitting " + std::to_string(models.size()) + " candidate(s)" +
-        (groups[0].size() > 1 ? " (pairs: no single extension was significant)" : "") + " on " +
-        std::to_string(opt.threads) + " thread(s)");
-    std::vector<ModelScore> scores = scorer.Score(models);
-    int best = -1;
-    for (std::size_t c = 0; c < groups.size(); ++c) {
-      ModelScore& s = scores[c];
-      Candidate cand;
-      for (model::Extension e : groups[c]) {
-        const model::ExtensionSpec& spec = model::Spec(e);
-        cand.extension += (cand.extension.empty() ? "" : "+") + std::string(spec.name);
-        for (model::P p : spec.params) cand.params.push_back(std::string(model::Spec(p).name));
-      }
-      cand.step = step;
-      cand.failed = s.failed;
-      cand.message = s.message;
-      if (!s.failed) {
-        finish(s);
-        cand.nrmse_fit = s.nrmse_fit;
-        cand.nrmse_holdout = s.nrmse_holdout;
-        cand.delta_chi2 = s.chi2 - current.chi2;
-        cand.delta_k = s.k - current.k;
-        cand.delta_bic = s.bic - current.bic;
-        const auto revealing = [&](std::size_t i) {
-          for (model::Extension e : groups[c])
-            if (Reveals(model::Spec(e), m.experiments[i])) return true;
-          return false;
-        };
-        cand.holdout_revealing_before = TypeMean(m, current.holdout_by_experiment, revealing);
-        cand.holdout_revealing_after = TypeMean(m, s.holdout_by_experiment, revealing);
-        // Its own parameters must be identified: a mechanism the fit cannot
-        // pin down is not a cause.
-        bool identified = true;
-        for (model::Extension e : groups[c])
-          for (model::P p : model::Spec(e).params) identified = identified && s.fit.identified[model::Idx(p)];
-        const bool gains = cand.holdout_revealing_after <
-                           (1 - opt.min_holdout_gain) * cand.holdout_revealing_before;
-        cand.significant = identified && cand.delta_bic < -opt.bic_threshold && gains;
-        if (!identified) cand.message = "its parameters are not identified by this campaign";
-        if (cand.significant && (best < 0 || s.bic < scores[static_cast<std::size_t>(best)].bic))
-          best = static_cast<int>(c);
-      }
-      say("  " + cand.extension + ": " +
-          (cand.failed ? "FAILED: " + cand.message
-                       : "delta-BIC " + Significant(cand.delta_bic, 4) + ", held-out nrmse of the revealing experiments " +
-                             Significant(cand.holdout_revealing_before) + " -> " + Significant(cand.holdout_revealing_after) +
-                             (cand.significant ? " (significant)" : "")));
-      d.candidates.push_back(cand);
-    }
-    *scores_out = std::move(scores);
-    return best;
+// What the rounds of the forward selection share.
+struct SelectionContext {
+  const fit::Measurements& m;  // the campaign without its drum runs
+  const Options& o;            // the caller's options (progress)
+  const Options& opt;          // with the number of folds the campaign allows
+  const Scorer& scorer;
+  const std::vector<std::vector<double>>& noise;  // per experiment and channel
+};
+
+// The candidate row of extension group `g` scored as *s on top of `current`
+// (completes *s's chi^2 and BIC unless its fit failed).
+Candidate JudgeCandidate(const SelectionContext& c, const std::vector<model::Extension>& g, int step,
+                         const ModelScore& current, ModelScore* s) {
+  Candidate cand;
+  for (model::Extension e : g) {
+    const model::ExtensionSpec& spec = model::Spec(e);
+    cand.extension += (cand.extension.empty() ? "" : "+") + std::string(spec.name);
+    for (model::P p : spec.params) cand.params.push_back(std::string(model::Spec(p).name));
+  }
+  cand.step = step;
+  cand.failed = s->failed;
+  cand.message = s->message;
+  if (s->failed) return cand;
+  Finish(c.noise, s);
+  cand.nrmse_fit = s->nrmse_fit;
+  cand.nrmse_holdout = s->nrmse_holdout;
+  cand.delta_chi2 = s->chi2 - current.chi2;
+  cand.delta_k = s->k - current.k;
+  cand.delta_bic = s->bic - current.bic;
+  const auto revealing = [&](std::size_t i) {
+    for (model::Extension e : g)
+      if (Reveals(model::Spec(e), c.m.experiments[i])) return true;
+    return false;
   };
+  cand.holdout_revealing_before = TypeMean(c.m, current.holdout_by_experiment, revealing);
+  cand.holdout_revealing_after = TypeMean(c.m, s->holdout_by_experiment, revealing);
+  // Its own parameters must be identified: a mechanism the fit cannot
+  // pin down is not a cause.
+  bool identified = true;
+  for (model::Extension e : g)
+    for (model::P p : model::Spec(e).params) identified = identified && s->fit.identified[model::Idx(p)];
+  const bool gains = cand.holdout_revealing_after < (1 - c.opt.min_holdout_gain) * cand.holdout_revealing_before;
+  cand.significant = identified && cand.delta_bic < -c.opt.bic_threshold && gains;
+  if (!identified) cand.message = "its parameters are not identified by this campaign";
+  return cand;
+}
+
+// The progress line of a scored candidate.
+std::string CandidateLine(const Candidate& cand) {
+  if (cand.failed) return "  " + cand.extension + ": FAILED: " + cand.message;
+  return "  " + cand.extension + ": delta-BIC " + Significant(cand.delta_bic, 4) +
+         ", held-out nrmse of the revealing experiments " + Significant(cand.holdout_revealing_before) + " -> " +
+         Significant(cand.holdout_revealing_after) + (cand.significant ? " (significant)" : "");
+}
+
+// The index of the best significant group (-1: none), after scoring each
+// group of extensions on top of `current`: the scores go to *scores, the
+// candidates are appended to *candidates.
+int EvaluateGroups(const SelectionContext& c, const std::vector<std::vector<model::Extension>>& groups, int step,
+                   const ModelScore& current, std::vector<ModelScore>* scores, std::vector<Candidate>* candidates) {
+  std::vector<model::ExtensionSet> models;
+  for (const auto& g : groups) {
+    model::ExtensionSet set = current.model;
+    for (model::Extension e : g) set = set.With(e);
+    models.push_back(set);
+  }
+  Say(c.o, "step " + std::to_string(step) + ": refitting " + std::to_string(models.size()) + " candidate(s)" +
+               (groups[0].size() > 1 ? " (pairs: no single extension was significant)" : "") + " on " +
+               std::to_string(c.opt.threads) + " thread(s)");
+  *scores = c.scorer.Score(models);
+  int best = -1;
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    ModelScore& s = (*scores)[k];
+    Candidate cand = JudgeCandidate(c, groups[k], step, current, &s);
+    if (cand.significant && (best < 0 || s.bic < (*scores)[static_cast<std::size_t>(best)].bic))
+      best = static_cast<int>(k);
+    Say(c.o, CandidateLine(cand));
+    candidates->push_back(std::move(cand));
+  }
+  return best;
+}
+
+// The pairs of extensions in the pool that show in the same experiment types.
+std::vector<std::vector<model::Extension>> PairsSharingExperiments(const std::vector<model::Extension>& pool) {
+  std::vector<std::vector<model::Extension>> groups;
+  for (std::size_t a = 0; a < pool.size(); ++a)
+    for (std::size_t c = a + 1; c < pool.size(); ++c)
+      if (ShareExperiments(model::Spec(pool[a]), model::Spec(pool[c]))) groups.push_back({pool[a], pool[c]});
+  return groups;
+}
+
+// The score of the model the forward selection ends with, starting from
+// `current`; the candidates and the causes are appended to *d.
+ModelScore SelectForward(const SelectionContext& c, std::vector<model::Extension> pool, ModelScore current,
+                         Diagnosis* d) {
+  // A round refits every remaining extension on top of the current model;
+  // when none is significant alone, the pairs that show in the same
+  // experiment types are tried: mechanisms that act on the same channels
+  // together (the contour and the cambered carcass both set Fy and the axle
+  // height at camber) may each make the fit worse without the other.
   for (int step = 1; !pool.empty(); ++step) {
     std::vector<std::vector<model::Extension>> groups;
     for (model::Extension e : pool) groups.push_back({e});
     std::vector<ModelScore> scores;
-    int best = evaluate(groups, step, &scores);
+    int best = EvaluateGroups(c, groups, step, current, &scores, &d->candidates);
     if (best < 0 && pool.size() >= 2) {
-      groups.clear();
-      for (std::size_t a = 0; a < pool.size(); ++a)
-        for (std::size_t c = a + 1; c < pool.size(); ++c)
-          if (ShareExperiments(model::Spec(pool[a]), model::Spec(pool[c]))) groups.push_back({pool[a], pool[c]});
-      if (!groups.empty()) best = evaluate(groups, ++step, &scores);
+      groups = PairsSharingExperiments(pool);
+      if (!groups.empty()) best = EvaluateGroups(c, groups, ++step, current, &scores, &d->candidates);
     }
     if (best < 0) break;
     // The groups' candidates are the last ones appended.
-    const int best_candidate = static_cast<int>(d.candidates.size() - groups.size()) + best;
+    const int best_candidate = static_cast<int>(d->candidates.size() - groups.size()) + best;
     current = std::move(scores[static_cast<std::size_t>(best)]);
     for (model::Extension e : groups[static_cast<std::size_t>(best)]) {
-      d.causes.push_back(std::string(model::Spec(e).name));
-      d.cause_candidate.push_back(best_candidate);
+      d->causes.push_back(std::string(model::Spec(e).name));
+      d->cause_candidate.push_back(best_candidate);
       pool.erase(std::find(pool.begin(), pool.end(), e));
     }
   }
-  d.final = current;
-  d.unexplained.clear();
-  for (const Discrepancy& x : Discrepancies(m, current.fit, noise, opt)) {
-    if (Structured(x, opt)) d.unexplained.push_back(x);
-  }
-  d.gain = {d.baseline.nrmse_fit, d.final.nrmse_fit, d.baseline.nrmse_holdout, d.final.nrmse_holdout};
+  return current;
+}
 
-  // The drum runs after the selection: the rigid ring fitted under the
-  // baseline's contact and under the selected model's (the report shows
-  // both beside the measurement), and the obstacle notch as evidence.
-  if (drum && o.drum) {
-    const auto fit_drums = [&](fit::FitResult& r) {
-      fit::FitOptions fo = o.fit;
-      fo.model = r.model;
-      fo.threads = o.threads;
-      fo.progress = o.progress;
-      fit::FitDrumRuns(campaign, fo, r);
-    };
-    fit_drums(d.baseline.fit);
-    if (d.final.fit.model == d.baseline.fit.model)
-      d.final.fit = d.baseline.fit;
-    else
-      fit_drums(d.final.fit);
+// The residual structure fit `r` still shows above the noise.
+std::vector<Discrepancy> Unexplained(const SelectionContext& c, const fit::FitResult& r) {
+  std::vector<Discrepancy> out;
+  for (const Discrepancy& x : Discrepancies(c.m, r, c.noise, c.opt)) {
+    if (Structured(x, c.opt)) out.push_back(x);
   }
+  return out;
+}
 
-  // The findings in words.
-  auto& f = d.findings;
-  if (drum && !o.drum)
-    f.push_back(std::to_string(drum) + " drum cleat run(s) are left out of the diagnosis; `mcswift fit` fits the rigid ring to them.");
+// Fits the rigid ring to the campaign's drum runs under the
+// baseline's contact and under the selected model's (the report shows both
+// beside the measurement, and the obstacle notch as evidence).
+void FitDrums(const fit::Measurements& campaign, const Options& o, Diagnosis* d) {
+  const auto fit_drums = [&](fit::FitResult& r) {
+    fit::FitOptions fo = o.fit;
+    fo.model = r.model;
+    fo.threads = o.threads;
+    fo.progress = o.progress;
+    fit::FitDrumRuns(campaign, fo, r);
+  };
+  fit_drums(d->baseline.fit);
+  if (d->final.fit.model == d->baseline.fit.model)
+    d->final.fit = d->baseline.fit;
+  else
+    fit_drums(d->final.fit);
+}
+
+// The finding on cause i: its mechanism, what switching it on gains, and its fitted parameters.
+std::string CauseSentence(const Diagnosis& d, std::size_t i) {
+  const Candidate* c = &d.candidates[static_cast<std::size_t>(d.cause_candidate[i])];
+  const model::Extension e = *model::ExtensionByName(d.causes[i]);
+  std::string params;
+  for (model::P p : model::Spec(e).params) {
+    const std::size_t k = model::Idx(p);
+    params += (params.empty() ? "" : ", ") + std::string(model::Spec(p).name) + " = " +
+              Significant(d.final.fit.value[k], 4) + " +- " + Significant(d.final.fit.std[k], 2);
+  }
+  return "Cause " + std::to_string(i + 1) + ": " + d.causes[i] + ". " + std::string(model::Spec(e).mechanism) +
+         (c->extension.find('+') != std::string::npos
+              ? " Found together with the other half of " + c->extension + " (neither alone is significant)."
+              : "") +
+         " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
+         Significant(c->holdout_revealing_before) + " to " + Significant(c->holdout_revealing_after) + " (" +
+         Significant(100 * (1 - c->holdout_revealing_after / c->holdout_revealing_before), 3) +
+         " % less), delta-BIC " + Significant(c->delta_bic, 4) + " with " + std::to_string(c->delta_k) +
+         " more parameter(s)" + (params.empty() ? "." : "; " + params + ".");
+}
+
+// The mean nrmse of the drum cleat runs fit `r` scored (NaN: none).
+double DrumNrmse(const fit::FitResult& r) {
+  double acc = 0;
+  int k = 0;
+  for (const fit::ExperimentScore& e : r.experiments)
+    if (e.type == model::ExperimentType::drum_cleat && std::isfinite(e.nrmse) && !e.channels.empty())
+      acc += e.nrmse, ++k;
+  return k ? acc / k : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The finding on what the fitted obstacle notch says about the contact
+// length's camber dependence, against the selected causes.
+std::string DrumNotchSentence(const fit::FitResult::DrumNotch& n, const std::vector<std::string>& causes) {
+  const double g30 = 30 * 3.14159265358979323846 / 180;
+  const double grow = n.q_ag1 * g30 + n.q_ag2 * g30 * g30;
+  const double grow_std = std::hypot(n.q_ag1_std * g30, n.q_ag2_std * g30 * g30);  // correlation ignored: wider
+  const bool selected = std::find(causes.begin(), causes.end(), "camber_contact_length") != causes.end();
+  std::string s = "The obstacle notch in the drum spectra (the tandem's zero at V/(2 ls)) gives a tandem length of " +
+                  Significant(1e3 * n.ls0) + " mm at camber 0 and " + (grow >= 0 ? "+" : "") +
+                  Significant(100 * grow) + " +- " + Significant(100 * grow_std) + " % at 30 deg";
+  if (std::abs(grow) > 3 * grow_std)
+    s += selected ? ", which agrees in kind with the selected camber_contact_length"
+                  : ": drum data alone say the contact length grows with camber (camber_contact_length), "
+                    "which the selection did not take up";
+  else
+    s += ": no camber dependence the drum data can resolve";
+  return s + ".";
+}
+
+// The diagnosis in sentences, from `fitted` experiments and `drum` drum cleat runs.
+std::vector<std::string> Findings(const Diagnosis& d, int fitted, int drum, const Options& opt) {
+  std::vector<std::string> f;
+  if (drum && !opt.drum)
+    f.push_back(std::to_string(drum) +
+                " drum cleat run(s) are left out of the diagnosis; `mcswift fit` fits the rigid ring to them.");
   f.push_back("The baseline (MF-Swift 6.0-like) fitted to " + std::to_string(fitted) +
               " experiments leaves a mean nrmse of " + Significant(d.baseline.nrmse_fit) + " (held out: " +
               Significant(d.baseline.nrmse_holdout) + ").");
@@ -584,62 +708,57 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
       f.push_back("Where it is wrong: " + x.sentence + "."), ++shown;
   if (d.causes.empty())
     f.push_back("No catalogued mechanism improves the fit significantly: the baseline is kept.");
-  for (std::size_t i = 0; i < d.causes.size(); ++i) {
-    const Candidate* c = &d.candidates[static_cast<std::size_t>(d.cause_candidate[i])];
-    const model::Extension e = *model::ExtensionByName(d.causes[i]);
-    std::string params;
-    for (model::P p : model::Spec(e).params) {
-      const std::size_t k = model::Idx(p);
-      params += (params.empty() ? "" : ", ") + std::string(model::Spec(p).name) + " = " + Significant(d.final.fit.value[k], 4) +
-                " +- " + Significant(d.final.fit.std[k], 2);
-    }
-    f.push_back("Cause " + std::to_string(i + 1) + ": " + d.causes[i] + ". " + std::string(model::Spec(e).mechanism) +
-                (c->extension.find('+') != std::string::npos ? " Found together with the other half of " + c->extension + " (neither alone is significant)." : "") +
-                " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
-                Significant(c->holdout_revealing_before) + " to " + Significant(c->holdout_revealing_after) + " (" +
-                Significant(100 * (1 - c->holdout_revealing_after / c->holdout_revealing_before), 3) + " % less), delta-BIC " +
-                Significant(c->delta_bic, 4) + " with " + std::to_string(c->delta_k) + " more parameter(s)" +
-                (params.empty() ? "." : "; " + params + "."));
-  }
+  for (std::size_t i = 0; i < d.causes.size(); ++i) f.push_back(CauseSentence(d, i));
   for (const NotIdentifiable& n : d.not_identifiable) f.push_back(n.extension + ": " + n.reason + ".");
   for (const Candidate& c : d.candidates)
     if (c.failed) f.push_back("The refit with " + c.extension + " failed: " + c.message + ".");
   for (const Discrepancy& x : d.unexplained)
     f.push_back("Not explained by any catalogued mechanism: " + x.sentence + ".");
-  f.push_back("Model selected: " + ModelName(d.final.model) + "; mean nrmse " + Significant(d.gain.nrmse_before) + " -> " +
-              Significant(d.gain.nrmse_after) + ", held out " + Significant(d.gain.holdout_before) + " -> " +
+  f.push_back("Model selected: " + ModelName(d.final.model) + "; mean nrmse " + Significant(d.gain.nrmse_before) +
+              " -> " + Significant(d.gain.nrmse_after) + ", held out " + Significant(d.gain.holdout_before) + " -> " +
               Significant(d.gain.holdout_after) + " (" + d.validation + ").");
-  if (drum && o.drum) {
-    const auto drum_nrmse = [&](const fit::FitResult& r) {
-      double acc = 0;
-      int k = 0;
-      for (const fit::ExperimentScore& e : r.experiments)
-        if (e.type == model::ExperimentType::drum_cleat && std::isfinite(e.nrmse) && !e.channels.empty()) acc += e.nrmse, ++k;
-      return k ? acc / k : std::numeric_limits<double>::quiet_NaN();
-    };
+  if (drum && opt.drum) {
     f.push_back(std::to_string(drum) +
                 " drum cleat run(s) do not take part in the selection (a rigid-ring fit in every candidate refit "
                 "would cost minutes); after it the ring is fitted to them under the baseline's contact (mean nrmse " +
-                Significant(drum_nrmse(d.baseline.fit)) + ") and under the selected model's (" +
-                Significant(drum_nrmse(d.final.fit)) + ").");
-    const auto& n = d.final.fit.drum_notch;
-    if (n.fitted) {
-      const double g30 = 30 * 3.14159265358979323846 / 180;
-      const double grow = n.q_ag1 * g30 + n.q_ag2 * g30 * g30;
-      const double grow_std = std::hypot(n.q_ag1_std * g30, n.q_ag2_std * g30 * g30);  // correlation ignored: wider
-      const bool selected = std::find(d.causes.begin(), d.causes.end(), "camber_contact_length") != d.causes.end();
-      std::string s = "The obstacle notch in the drum spectra (the tandem's zero at V/(2 ls)) gives a tandem length of " +
-                      Significant(1e3 * n.ls0) + " mm at camber 0 and " + (grow >= 0 ? "+" : "") +
-                      Significant(100 * grow) + " +- " + Significant(100 * grow_std) + " % at 30 deg";
-      if (std::abs(grow) > 3 * grow_std)
-        s += selected ? ", which agrees in kind with the selected camber_contact_length"
-                      : ": drum data alone say the contact length grows with camber (camber_contact_length), "
-                        "which the selection did not take up";
-      else
-        s += ": no camber dependence the drum data can resolve";
-      f.push_back(s + ".");
-    }
+                Significant(DrumNrmse(d.baseline.fit)) + ") and under the selected model's (" +
+                Significant(DrumNrmse(d.final.fit)) + ").");
+    if (d.final.fit.drum_notch.fitted) f.push_back(DrumNotchSentence(d.final.fit.drum_notch, d.causes));
   }
+  return f;
+}
+
+}  // namespace
+
+Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
+  // Drum cleat runs stay out of the selection: no catalogued extension is
+  // fitted from them in this version, and a rigid-ring fit in every
+  // candidate refit would cost minutes each. They are fitted after it.
+  int drum = 0;
+  const fit::Measurements m = WithoutDrumRuns(campaign, &drum);
+  const int fitted = FittedExperiments(m, o);
+  Options opt = o;
+  opt.folds = std::max(2, std::min(o.folds, fitted));
+
+  Diagnosis d;
+  const Scorer scorer(m, opt);
+  d.validation = ValidationWords(scorer, opt.folds);
+  std::vector<std::vector<double>> noise;
+  d.baseline = ScoreBaseline(m, o, scorer, &noise);
+  d.discrepancies = Discrepancies(m, d.baseline.fit, noise, opt);
+  Say(o, "baseline: nrmse " + Significant(d.baseline.nrmse_fit) + ", held-out " +
+             Significant(d.baseline.nrmse_holdout));
+
+  const SelectionContext c{m, o, opt, scorer, noise};
+  std::vector<model::Extension> pool = CandidatePool(m, &d.not_identifiable);
+  d.final = SelectForward(c, std::move(pool), d.baseline, &d);
+  d.unexplained = Unexplained(c, d.final.fit);
+  d.gain = {d.baseline.nrmse_fit, d.final.nrmse_fit, d.baseline.nrmse_holdout, d.final.nrmse_holdout};
+
+  // The drum runs after the selection: the rigid ring fitted under the
+  // baseline's contact and under the selected model's.
+  if (drum && o.drum) FitDrums(campaign, o, &d);
+  d.findings = Findings(d, fitted, drum, opt);
   return d;
 }
 

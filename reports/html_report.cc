@@ -156,117 +156,148 @@ Figure DrumSpectra(const fit::ExperimentScore& e, const fit::ExperimentScore* ba
   return f;
 }
 
-}  // namespace
-
-std::string HtmlReport(const ReportInput& in) {
-  const fit::FitResult& r = *in.model;
-  const fit::FitResult* b = in.baseline && !(in.baseline->model == r.model) ? in.baseline : nullptr;
-  const std::string model_label = ModelLabel(r);
-
-  // Figures: one per experiment (its channels side by side), the footprints
-  // together, and the residuals against camber and load.
+// The report's figures and their captions, in page order.
+struct FigureList {
   std::vector<Figure> figures;
   std::vector<std::string> captions;
+};
+
+// The panel of one channel: measured, the model and, where `base` scored the
+// same channel, the baseline.
+Panel ChannelPanel(const fit::ChannelScore& c, const fit::ExperimentScore* base, const std::string& model_label) {
+  Panel p;
+  p.title = c.channel + ": nrmse " + Significant(c.nrmse) + " (" + model_label + ")";
+  p.xlabel = c.abscissa_name + " [" + ScaleOf(c.abscissa_name).unit + "]";
+  p.ylabel = c.channel + " [" + ScaleOf(c.channel).unit + "]";
+  p.series.push_back(Curve(c, nullptr, "measured", Series::Style::measured));
+  p.series.push_back(Curve(c, &c.residual, model_label, Series::Style::model));
+  if (base)
+    if (const fit::ChannelScore* bc = Channel(*base, c.channel))
+      if (bc->residual.size() == c.residual.size()) {
+        p.series.push_back(Curve(c, &bc->residual, "baseline", Series::Style::baseline));
+        p.title += ", baseline " + Significant(bc->nrmse);
+      }
+  return p;
+}
+
+// The figure of one experiment: its first three sampled channels side by side.
+Figure ExperimentFigure(const fit::ExperimentScore& e, const fit::ExperimentScore* base,
+                        const std::string& model_label) {
+  Figure f;
+  for (const fit::ChannelScore& c : e.channels) {
+    if (c.abscissa.empty() || f.panels.size() == 3) continue;
+    f.panels.push_back(ChannelPanel(c, base, model_label));
+  }
+  return f;
+}
+
+// The caption of a drum run's spectra, with the obstacle notch where it was estimated.
+std::string DrumSpectraCaption(const fit::ExperimentScore& e) {
+  std::string caption = e.id + ": Welch PSDs of the axle forces up to 250 Hz";
+  for (const fit::Estimate& est : e.estimates)
+    if (est.name == "notch_hz") caption += "; the obstacle notch at " + Significant(est.value) + " Hz";
+  return caption;
+}
+
+// Adds one figure per experiment (footprints excepted), a drum run's spectra after its own.
+void AddExperimentFigures(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label,
+                          FigureList* out) {
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& e = r.experiments[i];
     if (e.channels.empty() || e.type == model::ExperimentType::footprint) continue;
-    Figure f;
-    for (const fit::ChannelScore& c : e.channels) {
-      if (c.abscissa.empty() || f.panels.size() == 3) continue;
-      Panel p;
-      p.title = c.channel + ": nrmse " + Significant(c.nrmse) + " (" + model_label + ")";
-      p.xlabel = c.abscissa_name + " [" + ScaleOf(c.abscissa_name).unit + "]";
-      p.ylabel = c.channel + " [" + ScaleOf(c.channel).unit + "]";
-      p.series.push_back(Curve(c, nullptr, "measured", Series::Style::measured));
-      p.series.push_back(Curve(c, &c.residual, model_label, Series::Style::model));
-      if (b && i < b->experiments.size())
-        if (const fit::ChannelScore* bc = Channel(b->experiments[i], c.channel))
-          if (bc->residual.size() == c.residual.size()) {
-            p.series.push_back(Curve(c, &bc->residual, "baseline", Series::Style::baseline));
-            p.title += ", baseline " + Significant(bc->nrmse);
-          }
-      f.panels.push_back(std::move(p));
-    }
+    const fit::ExperimentScore* base = b && i < b->experiments.size() ? &b->experiments[i] : nullptr;
+    Figure f = ExperimentFigure(e, base, model_label);
     if (f.panels.empty()) continue;
-    figures.push_back(std::move(f));
-    captions.push_back(e.id + " (" + std::string(model::TypeName(e.type)) + ", camber " + Significant(e.camber * kRadToDeg) + " deg" +
-                       (e.holdout ? ", held out" : "") + ")");
-    if (e.type == model::ExperimentType::drum_cleat) {
-      Figure psd = DrumSpectra(e, b && i < b->experiments.size() ? &b->experiments[i] : nullptr, model_label);
-      if (psd.panels.empty()) continue;
-      figures.push_back(std::move(psd));
-      std::string caption = e.id + ": Welch PSDs of the axle forces up to 250 Hz";
-      for (const fit::Estimate& est : e.estimates)
-        if (est.name == "notch_hz") caption += "; the obstacle notch at " + Significant(est.value) + " Hz";
-      captions.push_back(caption);
-    }
+    out->figures.push_back(std::move(f));
+    out->captions.push_back(e.id + " (" + std::string(model::TypeName(e.type)) + ", camber " +
+                            Significant(e.camber * kRadToDeg) + " deg" + (e.holdout ? ", held out" : "") + ")");
+    if (e.type != model::ExperimentType::drum_cleat) continue;
+    Figure psd = DrumSpectra(e, base, model_label);
+    if (psd.panels.empty()) continue;
+    out->figures.push_back(std::move(psd));
+    out->captions.push_back(DrumSpectraCaption(e));
   }
-  {
-    Figure f;
-    for (const char* ch : {"a", "b"}) {
-      Panel p;
-      p.title = std::string("2") + ch + " against the load";
-      p.xlabel = "Fz [N]";
-      p.ylabel = std::string("2") + ch + " [mm]";
-      Series meas{{}, {}, "measured", Series::Style::points}, mod{{}, {}, model_label, Series::Style::model_points},
-          base{{}, {}, "baseline", Series::Style::open_points};
-      for (std::size_t i = 0; i < r.experiments.size(); ++i) {
-        const fit::ChannelScore* c = Channel(r.experiments[i], ch);
-        if (!c || r.experiments[i].type != model::ExperimentType::footprint) continue;
-        const fit::ChannelScore* bc = b && i < b->experiments.size() ? Channel(b->experiments[i], ch) : nullptr;
-        for (std::size_t k = 0; k < c->measured.size() && k < c->abscissa.size(); ++k) {
-          meas.x.push_back(c->abscissa[k]);
-          meas.y.push_back(2e3 * c->measured[k]);
-          mod.x.push_back(c->abscissa[k]);
-          mod.y.push_back(2e3 * (c->measured[k] + c->residual[k]));
-          if (bc && k < bc->residual.size()) {
-            base.x.push_back(c->abscissa[k]);
-            base.y.push_back(2e3 * (c->measured[k] + bc->residual[k]));
-          }
-        }
-      }
-      if (meas.x.empty()) break;
-      p.series = {meas, mod};
-      if (!base.x.empty()) p.series.push_back(base);
-      f.panels.push_back(std::move(p));
-    }
-    if (!f.panels.empty()) {
-      figures.push_back(std::move(f));
-      captions.push_back("footprints: the contact-patch laws against every print (all cambers)");
-    }
-  }
-  {
-    Figure f;
-    for (const char* var : {"camber", "load"}) {
-      Panel p;
-      p.title = std::string("experiment nrmse against ") + var;
-      p.xlabel = std::string(var) == "camber" ? "|camber| [deg]" : "load [N]";
-      p.ylabel = "nrmse";
-      Series mod{{}, {}, model_label, Series::Style::model_points}, base{{}, {}, "baseline", Series::Style::open_points};
-      for (std::size_t i = 0; i < r.experiments.size(); ++i) {
-        const fit::ExperimentScore& e = r.experiments[i];
-        const double x = std::string(var) == "camber" ? std::abs(e.camber) * kRadToDeg : LoadOf(e);
-        if (!std::isfinite(x) || !std::isfinite(e.nrmse)) continue;
-        mod.x.push_back(x);
-        mod.y.push_back(e.nrmse);
-        if (b && i < b->experiments.size() && std::isfinite(b->experiments[i].nrmse)) {
-          base.x.push_back(x);
-          base.y.push_back(b->experiments[i].nrmse);
-        }
-      }
-      p.series = {mod};
-      if (!base.x.empty()) p.series.push_back(base);
-      f.panels.push_back(std::move(p));
-    }
-    figures.push_back(std::move(f));
-    captions.push_back("residuals: each experiment's nrmse against its camber and load");
-  }
-  const std::vector<std::string> svgs = RenderSvg(figures);
-  const auto img = [&](std::size_t k) {
-    return "<figure><img alt=\"" + Escape(captions[k]) + "\" src=\"data:image/svg+xml;base64," + Base64(svgs[k]) +
-           "\"><figcaption>" + Escape(captions[k]) + "</figcaption></figure>\n";
-  };
+}
 
+// The footprint figure: 2a and 2b against the load over every print (no
+// panels when the campaign has no footprints).
+Figure FootprintFigure(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label) {
+  Figure f;
+  for (const char* ch : {"a", "b"}) {
+    Panel p;
+    p.title = std::string("2") + ch + " against the load";
+    p.xlabel = "Fz [N]";
+    p.ylabel = std::string("2") + ch + " [mm]";
+    Series meas{{}, {}, "measured", Series::Style::points}, mod{{}, {}, model_label, Series::Style::model_points},
+        base{{}, {}, "baseline", Series::Style::open_points};
+    for (std::size_t i = 0; i < r.experiments.size(); ++i) {
+      const fit::ChannelScore* c = Channel(r.experiments[i], ch);
+      if (!c || r.experiments[i].type != model::ExperimentType::footprint) continue;
+      const fit::ChannelScore* bc = b && i < b->experiments.size() ? Channel(b->experiments[i], ch) : nullptr;
+      for (std::size_t k = 0; k < c->measured.size() && k < c->abscissa.size(); ++k) {
+        meas.x.push_back(c->abscissa[k]);
+        meas.y.push_back(2e3 * c->measured[k]);
+        mod.x.push_back(c->abscissa[k]);
+        mod.y.push_back(2e3 * (c->measured[k] + c->residual[k]));
+        if (bc && k < bc->residual.size()) {
+          base.x.push_back(c->abscissa[k]);
+          base.y.push_back(2e3 * (c->measured[k] + bc->residual[k]));
+        }
+      }
+    }
+    if (meas.x.empty()) break;
+    p.series = {meas, mod};
+    if (!base.x.empty()) p.series.push_back(base);
+    f.panels.push_back(std::move(p));
+  }
+  return f;
+}
+
+// The residual figure: each experiment's nrmse against its camber and its load.
+Figure ResidualFigure(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label) {
+  Figure f;
+  for (const char* var : {"camber", "load"}) {
+    Panel p;
+    p.title = std::string("experiment nrmse against ") + var;
+    p.xlabel = std::string(var) == "camber" ? "|camber| [deg]" : "load [N]";
+    p.ylabel = "nrmse";
+    Series mod{{}, {}, model_label, Series::Style::model_points}, base{{}, {}, "baseline", Series::Style::open_points};
+    for (std::size_t i = 0; i < r.experiments.size(); ++i) {
+      const fit::ExperimentScore& e = r.experiments[i];
+      const double x = std::string(var) == "camber" ? std::abs(e.camber) * kRadToDeg : LoadOf(e);
+      if (!std::isfinite(x) || !std::isfinite(e.nrmse)) continue;
+      mod.x.push_back(x);
+      mod.y.push_back(e.nrmse);
+      if (b && i < b->experiments.size() && std::isfinite(b->experiments[i].nrmse)) {
+        base.x.push_back(x);
+        base.y.push_back(b->experiments[i].nrmse);
+      }
+    }
+    p.series = {mod};
+    if (!base.x.empty()) p.series.push_back(base);
+    f.panels.push_back(std::move(p));
+  }
+  return f;
+}
+
+// Every figure of the report with its caption: one per experiment (its
+// channels side by side), the footprints together, and the residuals against
+// camber and load.
+FigureList ReportFigures(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label) {
+  FigureList out;
+  AddExperimentFigures(r, b, model_label, &out);
+  Figure footprints = FootprintFigure(r, b, model_label);
+  if (!footprints.panels.empty()) {
+    out.figures.push_back(std::move(footprints));
+    out.captions.push_back("footprints: the contact-patch laws against every print (all cambers)");
+  }
+  out.figures.push_back(ResidualFigure(r, b, model_label));
+  out.captions.push_back("residuals: each experiment's nrmse against its camber and load");
+  return out;
+}
+
+// The page's head, its title and the paragraph saying what the figures show.
+std::string PageHead(const ReportInput& in, const std::string& model_label, bool with_baseline) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>mcswift report: "
     << Escape(in.info.tire_name) << "</title>\n<style>\n"
@@ -278,28 +309,38 @@ std::string HtmlReport(const ReportInput& in) {
   h << "<h1>mcswift report: " << Escape(in.info.tire_name) << "</h1>\n<p>Campaign: "
     << Escape(in.info.campaign_file) << ". Model: <b>" << Escape(model_label)
     << "</b>. Figures: measurement thick black, " << Escape(model_label) << " red"
-    << (b ? ", baseline (MF-Swift 6.0-like) dotted blue" : "") << ".</p>\n";
+    << (with_baseline ? ", baseline (MF-Swift 6.0-like) dotted blue" : "") << ".</p>\n";
+  return h.str();
+}
 
-  if (const diagnosis::Diagnosis* d = in.diagnosis) {
-    h << "<h2 id=\"diagnosis\">Diagnosis</h2>\n<ol>\n";
-    for (const std::string& s : d->findings) h << "<li>" << Escape(s) << "</li>\n";
-    h << "</ol>\n<p>" << Escape(d->validation) << ".</p>\n";
-    h << "<table><tr><th>step</th><th>candidate</th><th>delta-BIC</th><th>extra parameters</th><th>fit nrmse</th>"
-         "<th>held-out nrmse</th><th>held-out, revealing experiments</th><th>verdict</th></tr>\n";
-    for (const diagnosis::Candidate& c : d->candidates) {
-      h << "<tr><td>" << c.step << "</td><td>" << Escape(c.extension) << "</td>";
-      if (c.failed) {
-        h << "<td colspan=\"5\"></td><td class=\"bad\">failed: " << Escape(c.message) << "</td></tr>\n";
-        continue;
-      }
-      h << "<td>" << Significant(c.delta_bic, 4) << "</td><td>" << c.delta_k << "</td><td>" << Significant(c.nrmse_fit) << "</td><td>"
-        << Significant(c.nrmse_holdout) << "</td><td>" << Significant(c.holdout_revealing_before) << " &rarr; "
-        << Significant(c.holdout_revealing_after) << "</td><td class=\"" << (c.significant ? "ok\">significant" : "\">not significant")
-        << (c.message.empty() ? "" : ": " + Escape(c.message)) << "</td></tr>\n";
+// The diagnosis section: the findings, how the held-out nrmse was obtained,
+// and the table of every candidate scored.
+std::string DiagnosisSection(const diagnosis::Diagnosis& d) {
+  std::ostringstream h;
+  h << "<h2 id=\"diagnosis\">Diagnosis</h2>\n<ol>\n";
+  for (const std::string& s : d.findings) h << "<li>" << Escape(s) << "</li>\n";
+  h << "</ol>\n<p>" << Escape(d.validation) << ".</p>\n";
+  h << "<table><tr><th>step</th><th>candidate</th><th>delta-BIC</th><th>extra parameters</th><th>fit nrmse</th>"
+       "<th>held-out nrmse</th><th>held-out, revealing experiments</th><th>verdict</th></tr>\n";
+  for (const diagnosis::Candidate& c : d.candidates) {
+    h << "<tr><td>" << c.step << "</td><td>" << Escape(c.extension) << "</td>";
+    if (c.failed) {
+      h << "<td colspan=\"5\"></td><td class=\"bad\">failed: " << Escape(c.message) << "</td></tr>\n";
+      continue;
     }
-    h << "</table>\n";
+    h << "<td>" << Significant(c.delta_bic, 4) << "</td><td>" << c.delta_k << "</td><td>" << Significant(c.nrmse_fit)
+      << "</td><td>" << Significant(c.nrmse_holdout) << "</td><td>" << Significant(c.holdout_revealing_before)
+      << " &rarr; " << Significant(c.holdout_revealing_after) << "</td><td class=\""
+      << (c.significant ? "ok\">significant" : "\">not significant")
+      << (c.message.empty() ? "" : ": " + Escape(c.message)) << "</td></tr>\n";
   }
+  h << "</table>\n";
+  return h.str();
+}
 
+// The parameter table: value, std, unit, property-file key and status of every parameter.
+std::string ParameterTable(const fit::FitResult& r) {
+  std::ostringstream h;
   h << "<h2 id=\"parameters\">Parameters</h2>\n<table><tr><th>name</th><th>value</th><th>std</th><th>unit</th>"
        "<th>property-file key</th><th>status</th></tr>\n";
   for (std::size_t i = 0; i < model::kNumParams; ++i) {
@@ -311,6 +352,11 @@ std::string HtmlReport(const ReportInput& in) {
       << (r.identified[i] ? "identified" : r.free[i] ? "free, not identifiable" : "held") << "</td></tr>\n";
   }
   h << "</table>\n";
+  return h.str();
+}
+
+// The paragraph naming the six strongest parameter correlations ("" when there are none).
+std::string StrongestCorrelations(const fit::FitResult& r) {
   struct Corr {
     std::size_t a, c;
     double rho;
@@ -322,42 +368,80 @@ std::string HtmlReport(const ReportInput& in) {
           std::isfinite(r.correlation(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c))))
         corr.push_back({a, c, r.correlation(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(c))});
   std::sort(corr.begin(), corr.end(), [](const Corr& x, const Corr& y) { return std::abs(x.rho) > std::abs(y.rho); });
-  if (!corr.empty()) {
-    h << "<p>Strongest correlations: ";
-    for (std::size_t k = 0; k < corr.size() && k < 6; ++k)
-      h << (k ? ", " : "") << model::kParamSpecs[corr[k].a].name << "&ndash;" << model::kParamSpecs[corr[k].c].name
-        << " " << Fixed(corr[k].rho, 3);
-    h << ".</p>\n";
-  }
+  if (corr.empty()) return "";
+  std::ostringstream h;
+  h << "<p>Strongest correlations: ";
+  for (std::size_t k = 0; k < corr.size() && k < 6; ++k)
+    h << (k ? ", " : "") << model::kParamSpecs[corr[k].a].name << "&ndash;" << model::kParamSpecs[corr[k].c].name
+      << " " << Fixed(corr[k].rho, 3);
+  h << ".</p>\n";
+  return h.str();
+}
 
+// The experiment table: each experiment's nrmse under the model (and the baseline's).
+std::string ExperimentTable(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label) {
+  std::ostringstream h;
   h << "<h2 id=\"experiments\">Experiments</h2>\n<table><tr><th>experiment</th><th>type</th><th>camber [deg]</th>"
        "<th>n</th><th>nrmse "
     << Escape(model_label) << "</th>" << (b ? "<th>nrmse baseline</th>" : "") << "<th>note</th></tr>\n";
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& e = r.experiments[i];
-    h << "<tr><td>" << Escape(e.id) << "</td><td>" << Escape(std::string(model::TypeName(e.type))) << "</td><td>" << Fixed(e.camber * kRadToDeg, 1)
-      << "</td><td>" << e.n << "</td><td>" << Significant(e.nrmse) << "</td>";
+    h << "<tr><td>" << Escape(e.id) << "</td><td>" << Escape(std::string(model::TypeName(e.type))) << "</td><td>"
+      << Fixed(e.camber * kRadToDeg, 1) << "</td><td>" << e.n << "</td><td>" << Significant(e.nrmse) << "</td>";
     if (b) h << "<td>" << (i < b->experiments.size() ? Significant(b->experiments[i].nrmse) : "") << "</td>";
     h << "<td>" << Escape(e.holdout && e.note.find("held out") == std::string::npos ? "held out; " + e.note : e.note)
       << "</td></tr>\n";
   }
-  h << "</table>\n<h2 id=\"figures\">Measured and simulated</h2>\n";
-  for (std::size_t k = 0; k < svgs.size(); ++k) h << img(k);
-  if (!in.footprints.empty()) {
-    h << "<h2 id=\"footprints\">Footprints</h2>\n";
-    for (const ReportImage& im : in.footprints)
-      h << "<figure><img alt=\"" << Escape(im.caption) << "\" src=\"data:image/png;base64," << Base64(im.png)
-        << "\" width=\"360\"><figcaption>" << Escape(im.caption) << "</figcaption></figure>\n";
-  }
-  // A self-check the browser test reads: every image decoded with a size.
-  h << "<pre id=\"selfcheck\"></pre>\n<script>\nwindow.addEventListener('load',function(){"
-       "var im=document.images,bad=0,zero=0;for(var i=0;i<im.length;i++){if(!im[i].complete||im[i].naturalWidth==0)"
-       "bad++;var r=im[i].getBoundingClientRect();if(r.width==0||r.height==0)zero++;}"
-       "var ext=0,all=document.querySelectorAll('[src],[href]');for(var k=0;k<all.length;k++){"
-       "var u=all[k].getAttribute('src')||all[k].getAttribute('href');if(u.indexOf('data:')!=0&&u.charAt(0)!='#')ext++;}"
-       "document.getElementById('selfcheck').textContent='images='+im.length+' broken='+bad+' zero_size='+zero+"
-       "' external='+ext;});"
-       "\n</script>\n</body></html>\n";
+  h << "</table>\n";
+  return h.str();
+}
+
+// The figures section: every figure drawn as SVG and inlined with its caption.
+std::string FigureSection(const FigureList& figures) {
+  const std::vector<std::string> svgs = RenderSvg(figures.figures);
+  std::string h = "<h2 id=\"figures\">Measured and simulated</h2>\n";
+  for (std::size_t k = 0; k < svgs.size(); ++k)
+    h += "<figure><img alt=\"" + Escape(figures.captions[k]) + "\" src=\"data:image/svg+xml;base64," + Base64(svgs[k]) +
+         "\"><figcaption>" + Escape(figures.captions[k]) + "</figcaption></figure>\n";
+  return h;
+}
+
+// The footprints section: the outline images inlined as PNGs ("" when there are none).
+std::string FootprintSection(const std::vector<ReportImage>& footprints) {
+  if (footprints.empty()) return "";
+  std::ostringstream h;
+  h << "<h2 id=\"footprints\">Footprints</h2>\n";
+  for (const ReportImage& im : footprints)
+    h << "<figure><img alt=\"" << Escape(im.caption) << "\" src=\"data:image/png;base64," << Base64(im.png)
+      << "\" width=\"360\"><figcaption>" << Escape(im.caption) << "</figcaption></figure>\n";
+  return h.str();
+}
+
+// The end of the page, with a self-check the browser test reads: every image decoded with a size.
+std::string SelfCheckAndEnd() {
+  return "<pre id=\"selfcheck\"></pre>\n<script>\nwindow.addEventListener('load',function(){"
+         "var im=document.images,bad=0,zero=0;for(var i=0;i<im.length;i++){if(!im[i].complete||im[i].naturalWidth==0)"
+         "bad++;var r=im[i].getBoundingClientRect();if(r.width==0||r.height==0)zero++;}"
+         "var ext=0,all=document.querySelectorAll('[src],[href]');for(var k=0;k<all.length;k++){"
+         "var u=all[k].getAttribute('src')||all[k].getAttribute('href');"
+         "if(u.indexOf('data:')!=0&&u.charAt(0)!='#')ext++;}"
+         "document.getElementById('selfcheck').textContent='images='+im.length+' broken='+bad+' zero_size='+zero+"
+         "' external='+ext;});"
+         "\n</script>\n</body></html>\n";
+}
+
+}  // namespace
+
+std::string HtmlReport(const ReportInput& in) {
+  const fit::FitResult& r = *in.model;
+  const fit::FitResult* b = in.baseline && !(in.baseline->model == r.model) ? in.baseline : nullptr;
+  const std::string model_label = ModelLabel(r);
+  const FigureList figures = ReportFigures(r, b, model_label);
+  std::ostringstream h;
+  h << PageHead(in, model_label, b != nullptr);
+  if (const diagnosis::Diagnosis* d = in.diagnosis) h << DiagnosisSection(*d);
+  h << ParameterTable(r) << StrongestCorrelations(r) << ExperimentTable(r, b, model_label) << FigureSection(figures)
+    << FootprintSection(in.footprints) << SelfCheckAndEnd();
   return h.str();
 }
 

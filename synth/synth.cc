@@ -282,23 +282,43 @@ const std::vector<std::string>& DefaultTypes() {
   return types;
 }
 
-FileSet MakeCampaign(const Options& o) {
-  std::vector<std::string> types = o.experiments.empty() ? DefaultTypes() : o.experiments;
+namespace {
+
+// Throws std::invalid_argument for an experiment type synth cannot write.
+void CheckTypes(const std::vector<std::string>& types) {
   for (const std::string& t : types)
     if (std::find(SupportedTypes().begin(), SupportedTypes().end(), t) == SupportedTypes().end())
       throw std::invalid_argument("synth cannot write experiment type '" + t +
-                                  "' in this version (supported: static_load, rolling_radius, footprint, step, cleat_fixed_axle, "
-                                  "relaxation, drum_cleat)");
-  const auto want = [&](const std::string& t) {
-    return std::find(types.begin(), types.end(), t) != types.end();
-  };
-  const auto held = [&](const std::string& id) {
-    return std::find(o.holdout.begin(), o.holdout.end(), id) != o.holdout.end();
-  };
-  const Noise noise = Noise().Scaled(o.noise_level);
-  std::mt19937 rng(o.seed);
-  const model::ParamVector truth_x = PlantedTruth(o);
-  FileSet files;
+                                  "' in this version (supported: static_load, rolling_radius, footprint, step, "
+                                  "cleat_fixed_axle, relaxation, drum_cleat)");
+}
+
+// What every experiment family needs while it writes its part of the
+// campaign: its channel or image files into `files`, its entries into the
+// campaign.yaml text `yaml`.
+struct CampaignContext {
+  const Options& o;
+  const Noise& noise;
+  const model::ParamVector& truth;  // the planted truth (PlantedTruth)
+  FileSet& files;
+  std::ostringstream& yaml;
+};
+
+// Stores a table as a channel file of the campaign; returns its path.
+std::string AddChannelFile(const CampaignContext& c, const std::string& stem, const std::string& id, const Table& t) {
+  const auto [path, text] = ChannelFile(c.o, stem, id, t);
+  c.files[path] = text;
+  return path;
+}
+
+// Marks experiment `id` as held out in campaign.yaml when the options list it.
+void MarkHoldout(const CampaignContext& c, const std::string& id) {
+  if (std::find(c.o.holdout.begin(), c.o.holdout.end(), id) != c.o.holdout.end()) c.yaml << "    holdout: true\n";
+}
+
+// campaign.yaml up to its experiment list: the tyre (and the base property
+// file when there are drum runs).
+std::string CampaignHeader(const Options& o, bool base_property_file) {
   std::ostringstream y;
   y << "# Synthetic campaign written by mcswift synth (seed " << o.seed << ", noise level "
     << data::ShortestNumber(o.noise_level) << ").\n# The planted truth is in truth.json.\n";
@@ -306,133 +326,142 @@ FileSet MakeCampaign(const Options& o) {
   y << "  unloaded_radius: " << data::ShortestNumber(o.truth[model::Idx(model::P::R0)]) << " m\n";
   y << "  width: " << data::ShortestNumber(o.width) << " m\n  pressure: 250 kPa\n";
   y << "  nominal_load: " << data::ShortestNumber(o.nominal_load) << " N\n";
-  if (want("drum_cleat")) {
-    files["base.tir"] = BasePropertyFile(o);
-    y << "  base_property_file: base.tir\n";
-  }
+  if (base_property_file) y << "  base_property_file: base.tir\n";
   y << "experiments:\n";
-  if (want("static_load")) {
-    for (char lc : o.load_cases) {
-      for (double c : o.cambers_deg) {
-        const std::string id = std::string("static_") + char(std::tolower(lc)) + "_" + data::ShortestNumber(c);
-        const auto [path, text] =
-            ChannelFile(o, "static/" + id, id, StaticTable(o, noise, lc, c * kDeg, rng));
-        files[path] = text;
-        y << "  - id: " << id << "\n    type: static_load\n    load_case: " << lc
-          << "\n    camber: " << data::ShortestNumber(c) << " deg\n    data: " << path << "\n";
-        if (held(id)) y << "    holdout: true\n";
-      }
-    }
-  }
-  if (want("rolling_radius")) {
-    const auto [path, text] = ChannelFile(o, "rolling/re", "re_sweep", RollingTable(o, noise, rng));
-    files[path] = text;
-    y << "  - id: re_sweep\n    type: rolling_radius\n    data: " << path << "\n";
-    if (held("re_sweep")) y << "    holdout: true\n";
-  }
-  if (want("footprint")) {
-    // Scans at 0.2 mm/px (JPEG): four loads at four cambers, and repeated prints of
-    // two conditions for the repeatability. Their own random stream, so the
-    // other experiments do not change when footprints are asked for.
-    std::mt19937 frng(o.seed * 7919u + 17u);
-    std::normal_distribution<double> g(0.0, 1.0);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    const model::TireParams<double> p = model::Unpack(truth_x.data());
-    const model::Switches sw = model::Switches::From(o.effects);
-    const double k = std::sqrt(3.14159265358979323846 / 4);
-    struct Print {
-      double fz, camber_deg;
-      char copy;
-    };
-    std::vector<Print> prints;
-    for (double fz : {700.0, 1300.0, 2000.0, 2600.0})
-      for (double c : {0.0, 15.0, 30.0, 45.0}) prints.push_back({fz, c, 'a'});
-    for (char copy : {'b', 'c'}) prints.push_back({1300, 0, copy});
-    prints.push_back({1300, 30, 'b'});
-    for (const Print& pr : prints) {
-      footprints::PrintStyle s;
-      const double a = model::ContactHalfLength(p, sw, pr.fz, pr.camber_deg * kDeg) * (1 + noise.footprint * g(frng));
-      const double b = model::ContactHalfWidth(p, pr.fz) * (1 + noise.footprint * g(frng));
-      s.length_m = 2 * a / k;
-      s.width_m = 2 * b / k;
-      s.scale_m_per_px = 2e-4;
-      s.groove_width_m = 3e-3;
-      s.heading_deg = -10 + 20 * u(frng);
-      s.void_ratio = 0.22 + 0.16 * u(frng);
-      s.noise = 0.03 * std::max(1.0, o.noise_level);
-      s.blur_px = 0.8;
-      s.seed = static_cast<std::uint32_t>(frng());
-      const std::string id = "fp_" + data::ShortestNumber(pr.fz) + "_" + data::ShortestNumber(pr.camber_deg) +
-                             "_" + std::string(1, pr.copy);
-      // JPEG as a scanner saves it: a tenth of the PNG's size with this noise.
-      std::vector<uchar> jpg;
-      cv::imencode(".jpg", footprints::RenderPrint(s).image, jpg, {cv::IMWRITE_JPEG_QUALITY, 92});
-      const std::string path = "footprints/" + id + ".jpg";
-      files[path] = std::string(jpg.begin(), jpg.end());
-      y << "  - id: " << id << "\n    type: footprint\n    image: " << path << "\n    load: "
-        << data::ShortestNumber(pr.fz) << " N\n    camber: " << data::ShortestNumber(pr.camber_deg)
-        << " deg\n    load_case: Z\n    scale: 0.2 mm/px\n";
-      if (held(id)) y << "    holdout: true\n";
-    }
-  }
-  if (want("step") || want("cleat_fixed_axle")) {
-    // Seed conditions: steps of 10, 20, 30 mm at 700, 1300, 2000 N; a cleat
-    // of 10 x 25 mm at cambers 0-15 deg. Their own random stream.
-    std::mt19937 erng(o.seed * 104729u + 3u);
-    for (double fz0 : {700.0, 1300.0, 2000.0}) {
-      if (want("step"))
-        for (double h_mm : {10.0, 20.0, 30.0}) {
-          const std::string id = "step_" + data::ShortestNumber(h_mm) + "_" + data::ShortestNumber(fz0);
-          const auto [path, text] =
-              ChannelFile(o, "envelope/" + id, id, StepTable(truth_x, o.effects, noise, h_mm * 1e-3, fz0, erng));
-          files[path] = text;
-          y << "  - id: " << id << "\n    type: step\n    height: " << data::ShortestNumber(h_mm)
-            << " mm\n    load: " << data::ShortestNumber(fz0) << " N\n    camber: 0 deg\n    data: " << path << "\n";
-          if (held(id)) y << "    holdout: true\n";
-        }
-      if (want("cleat_fixed_axle"))
-        for (double c : {0.0, 5.0, 10.0, 15.0}) {
-          const std::string id = "cleat_10_" + data::ShortestNumber(fz0) + "_" + data::ShortestNumber(c);
-          const auto [path, text] = ChannelFile(
-              o, "envelope/" + id, id, CleatTable(truth_x, o.effects, noise, 0.01, 0.025, fz0, c * kDeg, erng));
-          files[path] = text;
-          y << "  - id: " << id << "\n    type: cleat_fixed_axle\n    height: 10 mm\n    length: 25 mm\n    load: "
-            << data::ShortestNumber(fz0) << " N\n    camber: " << data::ShortestNumber(c) << " deg\n    data: " << path
-            << "\n";
-          if (held(id)) y << "    holdout: true\n";
-        }
-    }
-  }
-  if (want("relaxation")) {
-    // Seed conditions (table 3.4): cambers 5, 10, 15 deg at 700, 1300, 2000 N.
-    std::mt19937 rrng(o.seed * 15485863u + 11u);
-    for (double c : {5.0, 10.0, 15.0})
-      for (double fz : {700.0, 1300.0, 2000.0}) {
-        const std::string id = "relax_" + data::ShortestNumber(c) + "_" + data::ShortestNumber(fz);
-        const auto [path, text] = ChannelFile(
-            o, "relaxation/" + id, id, RelaxationTable(truth_x, o.effects, noise, fz, c * kDeg, o.nominal_load, rrng));
-        files[path] = text;
-        y << "  - id: " << id << "\n    type: relaxation\n    load: " << data::ShortestNumber(fz)
-          << " N\n    camber: " << data::ShortestNumber(c) << " deg\n    speed: 45 mm/s\n    data: " << path << "\n";
-        if (held(id)) y << "    holdout: true\n";
-      }
-  }
-  if (want("drum_cleat")) {
-    std::mt19937 drng(o.seed * 2654435761u + 17u);
-    for (double c : {0.0, 5.0, 10.0, 15.0, 30.0, 40.0})
-      for (double kmh : {30.0, 50.0, 70.0}) {
-        const std::string id = "drum_" + data::ShortestNumber(c) + "_" + data::ShortestNumber(kmh);
-        const auto [path, text] =
-            ChannelFile(o, "drum/" + id, id, DrumTable(o, truth_x, noise, c * kDeg, kmh / 3.6, drng));
-        files[path] = text;
-        y << "  - id: " << id << "\n    type: drum_cleat\n    load: " << data::ShortestNumber(o.nominal_load)
-          << " N\n    camber: " << data::ShortestNumber(c) << " deg\n    speed: " << data::ShortestNumber(kmh)
-          << " km/h\n    drum_radius: 1.25 m\n    cleat: {height: 6 mm, length: 25 mm}\n    data: " << path << "\n";
-        if (held(id)) y << "    holdout: true\n";
-      }
-  }
-  files["campaign.yaml"] = y.str();
+  return y.str();
+}
 
+// Adds the static loading loops: every load case at every camber.
+void AddStaticLoops(const CampaignContext& c, std::mt19937& rng) {
+  for (char lc : c.o.load_cases) {
+    for (double camber : c.o.cambers_deg) {
+      const std::string id = std::string("static_") + char(std::tolower(lc)) + "_" + data::ShortestNumber(camber);
+      const std::string path =
+          AddChannelFile(c, "static/" + id, id, StaticTable(c.o, c.noise, lc, camber * kDeg, rng));
+      c.yaml << "  - id: " << id << "\n    type: static_load\n    load_case: " << lc
+             << "\n    camber: " << data::ShortestNumber(camber) << " deg\n    data: " << path << "\n";
+      MarkHoldout(c, id);
+    }
+  }
+}
+
+// Adds the rolling radius sweep.
+void AddRollingRadius(const CampaignContext& c, std::mt19937& rng) {
+  const std::string path = AddChannelFile(c, "rolling/re", "re_sweep", RollingTable(c.o, c.noise, rng));
+  c.yaml << "  - id: re_sweep\n    type: rolling_radius\n    data: " << path << "\n";
+  MarkHoldout(c, "re_sweep");
+}
+
+// Adds the footprint scans.
+void AddFootprints(const CampaignContext& c) {
+  // Scans at 0.2 mm/px (JPEG): four loads at four cambers, and repeated prints of
+  // two conditions for the repeatability. Their own random stream, so the
+  // other experiments do not change when footprints are asked for.
+  std::mt19937 frng(c.o.seed * 7919u + 17u);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const model::TireParams<double> p = model::Unpack(c.truth.data());
+  const model::Switches sw = model::Switches::From(c.o.effects);
+  const double k = std::sqrt(3.14159265358979323846 / 4);
+  struct Print {
+    double fz, camber_deg;
+    char copy;
+  };
+  std::vector<Print> prints;
+  for (double fz : {700.0, 1300.0, 2000.0, 2600.0})
+    for (double camber : {0.0, 15.0, 30.0, 45.0}) prints.push_back({fz, camber, 'a'});
+  for (char copy : {'b', 'c'}) prints.push_back({1300, 0, copy});
+  prints.push_back({1300, 30, 'b'});
+  for (const Print& pr : prints) {
+    footprints::PrintStyle s;
+    const double a = model::ContactHalfLength(p, sw, pr.fz, pr.camber_deg * kDeg) * (1 + c.noise.footprint * g(frng));
+    const double b = model::ContactHalfWidth(p, pr.fz) * (1 + c.noise.footprint * g(frng));
+    s.length_m = 2 * a / k;
+    s.width_m = 2 * b / k;
+    s.scale_m_per_px = 2e-4;
+    s.groove_width_m = 3e-3;
+    s.heading_deg = -10 + 20 * u(frng);
+    s.void_ratio = 0.22 + 0.16 * u(frng);
+    s.noise = 0.03 * std::max(1.0, c.o.noise_level);
+    s.blur_px = 0.8;
+    s.seed = static_cast<std::uint32_t>(frng());
+    const std::string id = "fp_" + data::ShortestNumber(pr.fz) + "_" + data::ShortestNumber(pr.camber_deg) +
+                           "_" + std::string(1, pr.copy);
+    // JPEG as a scanner saves it: a tenth of the PNG's size with this noise.
+    std::vector<uchar> jpg;
+    cv::imencode(".jpg", footprints::RenderPrint(s).image, jpg, {cv::IMWRITE_JPEG_QUALITY, 92});
+    const std::string path = "footprints/" + id + ".jpg";
+    c.files[path] = std::string(jpg.begin(), jpg.end());
+    c.yaml << "  - id: " << id << "\n    type: footprint\n    image: " << path << "\n    load: "
+           << data::ShortestNumber(pr.fz) << " N\n    camber: " << data::ShortestNumber(pr.camber_deg)
+           << " deg\n    load_case: Z\n    scale: 0.2 mm/px\n";
+    MarkHoldout(c, id);
+  }
+}
+
+// Adds the steps and the fixed-axle cleats (either or both), load by load.
+void AddStepsAndCleats(const CampaignContext& c, bool steps, bool cleats) {
+  // Seed conditions: steps of 10, 20, 30 mm at 700, 1300, 2000 N; a cleat
+  // of 10 x 25 mm at cambers 0-15 deg. Their own random stream.
+  std::mt19937 erng(c.o.seed * 104729u + 3u);
+  for (double fz0 : {700.0, 1300.0, 2000.0}) {
+    if (steps)
+      for (double h_mm : {10.0, 20.0, 30.0}) {
+        const std::string id = "step_" + data::ShortestNumber(h_mm) + "_" + data::ShortestNumber(fz0);
+        const std::string path = AddChannelFile(c, "envelope/" + id, id,
+                                                StepTable(c.truth, c.o.effects, c.noise, h_mm * 1e-3, fz0, erng));
+        c.yaml << "  - id: " << id << "\n    type: step\n    height: " << data::ShortestNumber(h_mm)
+               << " mm\n    load: " << data::ShortestNumber(fz0) << " N\n    camber: 0 deg\n    data: " << path << "\n";
+        MarkHoldout(c, id);
+      }
+    if (cleats)
+      for (double camber : {0.0, 5.0, 10.0, 15.0}) {
+        const std::string id = "cleat_10_" + data::ShortestNumber(fz0) + "_" + data::ShortestNumber(camber);
+        const std::string path =
+            AddChannelFile(c, "envelope/" + id, id,
+                           CleatTable(c.truth, c.o.effects, c.noise, 0.01, 0.025, fz0, camber * kDeg, erng));
+        c.yaml << "  - id: " << id << "\n    type: cleat_fixed_axle\n    height: 10 mm\n    length: 25 mm\n    load: "
+               << data::ShortestNumber(fz0) << " N\n    camber: " << data::ShortestNumber(camber)
+               << " deg\n    data: " << path << "\n";
+        MarkHoldout(c, id);
+      }
+  }
+}
+
+// Adds the relaxation runs.
+void AddRelaxation(const CampaignContext& c) {
+  // Seed conditions (table 3.4): cambers 5, 10, 15 deg at 700, 1300, 2000 N.
+  std::mt19937 rrng(c.o.seed * 15485863u + 11u);
+  for (double camber : {5.0, 10.0, 15.0})
+    for (double fz : {700.0, 1300.0, 2000.0}) {
+      const std::string id = "relax_" + data::ShortestNumber(camber) + "_" + data::ShortestNumber(fz);
+      const std::string path =
+          AddChannelFile(c, "relaxation/" + id, id,
+                         RelaxationTable(c.truth, c.o.effects, c.noise, fz, camber * kDeg, c.o.nominal_load, rrng));
+      c.yaml << "  - id: " << id << "\n    type: relaxation\n    load: " << data::ShortestNumber(fz)
+             << " N\n    camber: " << data::ShortestNumber(camber) << " deg\n    speed: 45 mm/s\n    data: " << path
+             << "\n";
+      MarkHoldout(c, id);
+    }
+}
+
+// Adds the drum cleat runs.
+void AddDrumRuns(const CampaignContext& c) {
+  std::mt19937 drng(c.o.seed * 2654435761u + 17u);
+  for (double camber : {0.0, 5.0, 10.0, 15.0, 30.0, 40.0})
+    for (double kmh : {30.0, 50.0, 70.0}) {
+      const std::string id = "drum_" + data::ShortestNumber(camber) + "_" + data::ShortestNumber(kmh);
+      const std::string path =
+          AddChannelFile(c, "drum/" + id, id, DrumTable(c.o, c.truth, c.noise, camber * kDeg, kmh / 3.6, drng));
+      c.yaml << "  - id: " << id << "\n    type: drum_cleat\n    load: " << data::ShortestNumber(c.o.nominal_load)
+             << " N\n    camber: " << data::ShortestNumber(camber) << " deg\n    speed: " << data::ShortestNumber(kmh)
+             << " km/h\n    drum_radius: 1.25 m\n    cleat: {height: 6 mm, length: 25 mm}\n    data: " << path << "\n";
+      MarkHoldout(c, id);
+    }
+}
+
+// truth.json: the seed, the planted mechanisms, the planted truth and the noise.
+std::string TruthJson(const Options& o, const model::ParamVector& truth_x, const Noise& noise) {
   nlohmann::ordered_json truth;
   truth["seed"] = o.seed;
   truth["extensions"] = o.effects.Names();
@@ -450,7 +479,35 @@ FileSet MakeCampaign(const Options& o) {
                     {"air_spring_N_per_m", noise.air_spring}, {"air_spring_lag_m", noise.air_spring_lag},
                     {"drum_unevenness_m", o.drum_unevenness}};
   if (o.rig_hz > 0) truth["rig_resonance"] = {{"hz", o.rig_hz}, {"gain", o.rig_gain}, {"zeta", o.rig_zeta}};
-  files["truth.json"] = truth.dump(2) + "\n";
+  return truth.dump(2) + "\n";
+}
+
+}  // namespace
+
+FileSet MakeCampaign(const Options& o) {
+  const std::vector<std::string> types = o.experiments.empty() ? DefaultTypes() : o.experiments;
+  CheckTypes(types);
+  const auto want = [&](const std::string& t) {
+    return std::find(types.begin(), types.end(), t) != types.end();
+  };
+  const Noise noise = Noise().Scaled(o.noise_level);
+  std::mt19937 rng(o.seed);
+  const model::ParamVector truth_x = PlantedTruth(o);
+  FileSet files;
+  std::ostringstream y;
+  y << CampaignHeader(o, want("drum_cleat"));
+  if (want("drum_cleat")) files["base.tir"] = BasePropertyFile(o);
+  const CampaignContext c{o, noise, truth_x, files, y};
+  // The static loops and the rolling radius share the campaign's random
+  // stream (in this order); every other family has its own.
+  if (want("static_load")) AddStaticLoops(c, rng);
+  if (want("rolling_radius")) AddRollingRadius(c, rng);
+  if (want("footprint")) AddFootprints(c);
+  if (want("step") || want("cleat_fixed_axle")) AddStepsAndCleats(c, want("step"), want("cleat_fixed_axle"));
+  if (want("relaxation")) AddRelaxation(c);
+  if (want("drum_cleat")) AddDrumRuns(c);
+  files["campaign.yaml"] = y.str();
+  files["truth.json"] = TruthJson(o, truth_x, noise);
   return files;
 }
 
