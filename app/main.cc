@@ -16,8 +16,6 @@
 #include <string>
 #include <thread>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "data/campaign.h"
 #include "data/error.h"
 #include "data/tir.h"
@@ -28,6 +26,7 @@
 #include "footprints/footprint.h"
 #include "model/extensions.h"
 #include "reports/diagnosis_json.h"
+#include "reports/fit_source.h"
 #include "reports/html_report.h"
 #include "reports/results.h"
 #include "reports/tir_eval.h"
@@ -157,19 +156,6 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
   return 0;
 }
 
-// One channel of a simulated experiment: abscissa, measured, model (SI).
-std::string SimulatedChannelCsv(const fit::ExperimentScore& e, const fit::ChannelScore& c) {
-  std::ostringstream f;
-  f.precision(9);
-  f << "# mcswift simulate: experiment " << e.id << " (" << model::TypeName(e.type) << "), channel " << c.channel
-    << "; SI units\n";
-  f << c.abscissa_name << "," << c.channel << "_measured," << c.channel << "_model\n";
-  for (std::size_t i = 0; i < c.measured.size(); ++i)
-    f << (i < c.abscissa.size() ? c.abscissa[i] : static_cast<double>(i)) << "," << c.measured[i] << ","
-      << c.measured[i] + c.residual[i] << "\n";
-  return f.str();
-}
-
 // `mcswift simulate`: the campaign's experiments through the model with the
 // parameters of a property file; nothing of the tyre is fitted.
 int CmdSimulate(const std::string& campaign_path, const std::string& tir_path, const std::string& model_text,
@@ -191,7 +177,7 @@ int CmdSimulate(const std::string& campaign_path, const std::string& tir_path, c
   std::map<std::string, std::string> files{{"simulation.json", reports::FitJson(r, info)}};
   for (const fit::ExperimentScore& e : r.experiments)
     for (const fit::ChannelScore& ch : e.channels)
-      files["simulated/" + e.id + "_" + ch.channel + ".csv"] = SimulatedChannelCsv(e, ch);
+      files["simulated/" + e.id + "_" + ch.channel + ".csv"] = reports::SimulatedChannelCsv(e, ch);
   if (out.empty()) out = DefaultOut(campaign.tire.name) + "/simulation";
   WriteAll(out, files);
   std::cout << reports::Summary(r, info) << "simulation written to " << out << "/ (simulation.json, "
@@ -320,47 +306,9 @@ int CmdTirEval(const std::string& path, const std::vector<double>& loads) {
 
 // `mcswift tir merge BASE FIT --out FILE`: fitted keys replace, all else untouched.
 int CmdTirMerge(const std::string& base, const std::string& fit_path, const std::string& out) {
-  fit::FitResult r;
-  reports::RunInfo info;
-  const std::string ext = fs::path(fit_path).extension().string();
-  if (ext == ".json") {
-    std::ifstream in(fit_path);
-    if (!in) throw UserError(fit_path + ": cannot open fit result");
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(in);
-      // A fit.json, or synth's truth.json (its "extensions" and every
-      // parameter: all of them are the truth, so all are written).
-      const bool truth = !j.contains("model") && j.contains("extensions");
-      std::string names;
-      for (const auto& n : j.at(truth ? "extensions" : "model")) names += (names.empty() ? "" : ",") + n.get<std::string>();
-      r.model = names.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(names);
-      r.converged = j.value("converged", false);
-      info.campaign_file = j.value("campaign", std::string());
-      info.tire_name = j.value("tire", std::string());
-      info.nominal_load = j.value("nominal_load_N", 0.0);
-      r.value = model::DefaultParams();
-      for (std::size_t i = 0; i < model::kNumParams; ++i) {
-        const std::string name(model::kParamSpecs[i].name);
-        if (!j.at("parameters").contains(name)) continue;
-        const auto& p = j["parameters"][name];
-        r.value[i] = p.at("value").get<double>();
-        r.identified[i] = truth || p.value("identified", false);
-      }
-    } catch (const nlohmann::json::exception& e) {
-      throw UserError(fit_path + ": not a fit.json: " + e.what());
-    }
-  } else {
-    // A property file as the fit: its values for the keys mcswift fits.
-    const data::TirFile fit_tir = data::TirFile::Read(fit_path);
-    const reports::TirParams src = reports::ParamsFromTir(fit_tir);
-    info.nominal_load = fit_tir.Si("VERTICAL", "FNOMIN").value_or(0.0);  // its keys' normalisation
-    r.model = model::ExtensionSet::All();
-    r.value = src.value;
-    r.identified = src.present;
-    info.campaign_file = fit_path;
-    r.converged = true;
-  }
+  const reports::FitSource src = reports::ReadFitSource(fit_path);
+  const fit::FitResult& r = src.result;
+  const reports::RunInfo& info = src.info;
   if (!fs::exists(base)) throw UserError(base + ": property file not found");
   const std::string text = reports::TirFile(r, info, base);
   const fs::path dst(out);
@@ -379,20 +327,9 @@ struct FootprintArgs {
 // JSON (when asked) listing failures with their reason; exit 1 if any failed.
 int CmdFootprint(const FootprintArgs& a) {
   footprints::AnalysisOptions o;
-  const auto quantity = [](std::string text, data::Dimension d, const char* name) {
-    // "0.1mm/px" as well as "0.1 mm/px": a blank before the unit if missing.
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      const char c = text[i];
-      const bool exponent = (c == 'e' || c == 'E') && i + 1 < text.size() &&
-                            (std::isdigit(static_cast<unsigned char>(text[i + 1])) || text[i + 1] == '-' ||
-                             text[i + 1] == '+');
-      if (std::isalpha(static_cast<unsigned char>(c)) && !exponent) {
-        if (i > 0 && text[i - 1] != ' ') text.insert(i, " ");
-        break;
-      }
-    }
+  const auto quantity = [](const std::string& text, data::Dimension d, const char* name) {
     try {
-      return data::ParseQuantity(text, d);
+      return data::ParseQuantityGlued(text, d);
     } catch (const std::invalid_argument& e) {
       throw UserError(std::string(name) + " '" + text + "': " + e.what());
     }
@@ -421,11 +358,7 @@ int CmdFootprint(const FootprintArgs& a) {
     try {
       const footprints::Footprint print = footprints::AnalyseFile(image, o, pitch, pscale);
       r.print = print;
-      if (o.debug_image) {
-        std::vector<uchar> png;
-        cv::imencode(".png", print.debug, png);
-        debug_files[fs::path(image).stem().string() + "_outline.png"] = std::string(png.begin(), png.end());
-      }
+      if (o.debug_image) debug_files[fs::path(image).stem().string() + "_outline.png"] = footprints::EncodePng(print.debug);
     } catch (const footprints::FootprintError& e) {
       r.error = e.what();
       failed = true;
@@ -442,67 +375,78 @@ int CmdFootprint(const FootprintArgs& a) {
   return failed ? 1 : 0;
 }
 
-}  // namespace
+// Every option of every subcommand, and the subcommands themselves.
+struct Args {
+  Common common;
+  std::string out, model_text = "mcswift", campaign, free_text, fixed_text, loss = "none";
+  std::string effects, experiments, format = "csv", holdout;
+  unsigned seed = 1;
+  double noise = 1.0;
+  std::vector<std::string> sets;
+  std::string sim_tir;
+  double rig_hz = 0, unevenness_mm = 0;
+  FootprintArgs fp;
+  std::string tir_file, tir_base, tir_fit, tir_out;
+  std::vector<double> eval_loads;
+  CLI::App *demo = nullptr, *fit = nullptr, *diagnose = nullptr, *simulate = nullptr, *synth = nullptr,
+           *footprint = nullptr, *check = nullptr, *eval = nullptr, *merge = nullptr;
+};
 
-int main(int argc, char** argv) {
-  CLI::App app{"mcswift: identify MC-Swift motorcycle tyre parameters from rig measurements"};
+void AddCommonOptions(CLI::App& app, Common& common) {
   app.require_subcommand(1);
   // The common options are accepted after the subcommand too
   // (`mcswift diagnose CAMPAIGN --threads 2`, as the README shows them):
   // subcommands inherit this and pass unmatched options up to the app.
   app.fallthrough();
-  Common common;
   app.add_flag("-v,--verbose", common.verbose, "solver progress on stderr");
   app.add_flag("--drop-bad-rows", common.drop_bad_rows, "drop NaN/out-of-range rows with a warning");
   app.add_option("--threads", common.threads, "threads for the solver")->check(CLI::PositiveNumber);
   app.add_flag("--linear-slip", common.linear_slip,
                "drum runs: linear slip stiffnesses instead of the property file's Magic Formula");
+}
 
-  std::string out, model_text = "mcswift", campaign, free_text, fixed_text, loss = "none";
-  auto* demo = app.add_subcommand("demo", "fit the embedded default campaign (baseline and mcswift)");
-  demo->add_option("--out", out, "output directory (default reports/demo)");
-
-  auto* fitc = app.add_subcommand("fit", "fit a campaign");
-  fitc->add_option("campaign", campaign, "campaign YAML")->required();
-  fitc->add_option("--model", model_text, "baseline, mcswift or NAME,NAME... (default mcswift)");
-  fitc->add_option("--out", out, "output directory (default reports/<tire name>)");
-  fitc->add_option("--free", free_text, "also free these parameters (e.g. R0)");
-  fitc->add_option("--fix", fixed_text, "hold these parameters at their defaults");
-  fitc->add_option("--loss", loss, "robust loss: none, huber, cauchy")
+// demo, fit, diagnose, simulate: the commands on a campaign.
+void AddCampaignCommands(CLI::App& app, Args& a) {
+  a.demo = app.add_subcommand("demo", "fit the embedded default campaign (baseline and mcswift)");
+  a.demo->add_option("--out", a.out, "output directory (default reports/demo)");
+  a.fit = app.add_subcommand("fit", "fit a campaign");
+  a.fit->add_option("campaign", a.campaign, "campaign YAML")->required();
+  a.fit->add_option("--model", a.model_text, "baseline, mcswift or NAME,NAME... (default mcswift)");
+  a.fit->add_option("--out", a.out, "output directory (default reports/<tire name>)");
+  a.fit->add_option("--free", a.free_text, "also free these parameters (e.g. R0)");
+  a.fit->add_option("--fix", a.fixed_text, "hold these parameters at their defaults");
+  a.fit->add_option("--loss", a.loss, "robust loss: none, huber, cauchy")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
+  a.diagnose = app.add_subcommand("diagnose", "what the baseline gets wrong, why, and the gain");
+  a.diagnose->add_option("campaign", a.campaign, "campaign YAML")->required();
+  a.diagnose->add_option("--out", a.out, "output directory (default reports/<tire name>)");
+  a.simulate = app.add_subcommand("simulate", "the campaign's experiments through the model of a property file");
+  a.simulate->add_option("campaign", a.campaign, "campaign YAML")->required();
+  a.simulate->add_option("--tir", a.sim_tir, "property file with the parameters")->required();
+  a.simulate->add_option("--model", a.model_text, "baseline, mcswift or NAME,NAME... (default mcswift)");
+  a.simulate->add_option("--out", a.out, "output directory (default reports/<tire name>/simulation)");
+}
 
-  std::string effects, experiments, format = "csv", holdout;
-  unsigned seed = 1;
-  double noise = 1.0;
-  std::vector<std::string> sets;
-  auto* diag = app.add_subcommand("diagnose", "what the baseline gets wrong, why, and the gain");
-  diag->add_option("campaign", campaign, "campaign YAML")->required();
-  diag->add_option("--out", out, "output directory (default reports/<tire name>)");
-
-  std::string sim_tir;
-  auto* simc = app.add_subcommand("simulate", "the campaign's experiments through the model of a property file");
-  simc->add_option("campaign", campaign, "campaign YAML")->required();
-  simc->add_option("--tir", sim_tir, "property file with the parameters")->required();
-  simc->add_option("--model", model_text, "baseline, mcswift or NAME,NAME... (default mcswift)");
-  simc->add_option("--out", out, "output directory (default reports/<tire name>/simulation)");
-
-  double rig_hz = 0, unevenness_mm = 0;
-  auto* syn = app.add_subcommand("synth", "write a synthetic campaign from known parameters");
-  syn->add_option("--effect", effects, "planted extensions NAME[,NAME] (default none)");
-  syn->add_option("--experiments", experiments, "experiment types TYPE,... (default all supported)");
-  syn->add_option("--seed", seed, "random seed");
-  syn->add_option("--noise", noise, "noise level, 1 = default rig noise");
-  syn->add_option("--set", sets, "true value NAME=VALUE in SI (repeatable)");
-  syn->add_option("--holdout", holdout, "experiment ids to mark holdout: true");
-  syn->add_option("--format", format, "channel files: csv (default) or tdx (TYDEX 1.3)");
-  syn->add_option("--rig-resonance", rig_hz, "drum runs: a rig mode at this frequency in the forces (Hz)")
+void AddSynthCommand(CLI::App& app, Args& a) {
+  CLI::App* syn = a.synth = app.add_subcommand("synth", "write a synthetic campaign from known parameters");
+  syn->add_option("--effect", a.effects, "planted extensions NAME[,NAME] (default none)");
+  syn->add_option("--experiments", a.experiments, "experiment types TYPE,... (default all supported)");
+  syn->add_option("--seed", a.seed, "random seed");
+  syn->add_option("--noise", a.noise, "noise level, 1 = default rig noise");
+  syn->add_option("--set", a.sets, "true value NAME=VALUE in SI (repeatable)");
+  syn->add_option("--holdout", a.holdout, "experiment ids to mark holdout: true");
+  syn->add_option("--format", a.format, "channel files: csv (default) or tdx (TYDEX 1.3)");
+  syn->add_option("--rig-resonance", a.rig_hz, "drum runs: a rig mode at this frequency in the forces (Hz)")
       ->check(CLI::NonNegativeNumber);
-  syn->add_option("--drum-unevenness", unevenness_mm, "drum runs: rms unevenness of the drum surface (mm)")
+  syn->add_option("--drum-unevenness", a.unevenness_mm, "drum runs: rms unevenness of the drum surface (mm)")
       ->check(CLI::NonNegativeNumber);
-  syn->add_option("--out", out, "output directory")->required();
+  syn->add_option("--out", a.out, "output directory")->required();
+}
 
-  FootprintArgs fp;
-  auto* foot = app.add_subcommand("footprint", "analyse footprint images (scans, photos, pressure maps)");
+void AddFootprintCommand(CLI::App& app, Args& a) {
+  FootprintArgs& fp = a.fp;
+  CLI::App* foot = a.footprint =
+      app.add_subcommand("footprint", "analyse footprint images (scans, photos, pressure maps)");
   foot->add_option("images", fp.images, "images (PNG, JPEG, TIFF) or pressure grids (.csv)")->required();
   foot->add_option("--scale", fp.scale, "scan scale, e.g. 0.1mm/px");
   foot->add_option("--dpi", fp.dpi, "scan resolution in dots per inch")->check(CLI::PositiveNumber);
@@ -515,42 +459,40 @@ int main(int argc, char** argv) {
   foot->add_option("--heading", fp.heading, "rolling direction in the image, deg (default: estimated)");
   foot->add_option("--json", fp.json, "write the results as JSON");
   foot->add_option("--debug", fp.debug, "write an outline image per input into this folder");
+}
 
-  google::InitGoogleLogging(argv[0]);
-  FLAGS_logtostderr = true;
-  FLAGS_minloglevel = 3;  // Ceres' messages off: fits report rank deficiency and failures in their results
-  auto* tirc = app.add_subcommand("tir", "property-file tools");
+void AddTirCommands(CLI::App& app, Args& a) {
+  CLI::App* tirc = app.add_subcommand("tir", "property-file tools");
   tirc->require_subcommand(1);
-  std::string tir_file, tir_base, tir_fit, tir_out;
-  auto* check = tirc->add_subcommand("check", "parse, validate, report unknown keys");
-  check->add_option("file", tir_file, "property file")->required();
-  std::vector<double> eval_loads;
-  auto* eval = tirc->add_subcommand("eval", "what an MF 6.1/6.2 reader computes from a property file");
-  eval->add_option("file", tir_file, "property file")->required();
-  eval->add_option("--fz", eval_loads, "loads in N (default 0.25-2 x FNOMIN)")->delimiter(',');
-  auto* merge = tirc->add_subcommand("merge", "fitted keys replace, all else untouched (FIT: fit.json, synth's truth.json or .tir)");
-  merge->add_option("base", tir_base, "base property file")->required();
-  merge->add_option("fit", tir_fit, "fit.json or a .tir with the fitted values")->required();
-  merge->add_option("--out", tir_out, "merged property file")->required();
+  a.check = tirc->add_subcommand("check", "parse, validate, report unknown keys");
+  a.check->add_option("file", a.tir_file, "property file")->required();
+  a.eval = tirc->add_subcommand("eval", "what an MF 6.1/6.2 reader computes from a property file");
+  a.eval->add_option("file", a.tir_file, "property file")->required();
+  a.eval->add_option("--fz", a.eval_loads, "loads in N (default 0.25-2 x FNOMIN)")->delimiter(',');
+  a.merge = tirc->add_subcommand("merge",
+                                 "fitted keys replace, all else untouched (FIT: fit.json, synth's truth.json or .tir)");
+  a.merge->add_option("base", a.tir_base, "base property file")->required();
+  a.merge->add_option("fit", a.tir_fit, "fit.json or a .tir with the fitted values")->required();
+  a.merge->add_option("--out", a.tir_out, "merged property file")->required();
+}
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 1;
-  }
+// The parsed command, run; its errors as exit status 1 (the user's) or 2.
+int Run(const CLI::App& app, const Args& a) {
   try {
     // The diagnosis refits its candidates in parallel: every core unless --threads says otherwise.
-    const int diag_threads = app.count("--threads") ? common.threads
+    const int diag_threads = app.count("--threads") ? a.common.threads
                                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    if (*demo) return CmdDemo(out, common, diag_threads);
-    if (*diag) return CmdDiagnose(campaign, out, common, diag_threads);
-    if (*fitc) return CmdFit(campaign, model_text, out, free_text, fixed_text, loss, common);
-    if (*check) return CmdTirCheck(tir_file);
-    if (*eval) return CmdTirEval(tir_file, eval_loads);
-    if (*merge) return CmdTirMerge(tir_base, tir_fit, tir_out);
-    if (*syn) return CmdSynth(effects, experiments, seed, noise, sets, holdout, format, out, rig_hz, unevenness_mm);
-    if (*simc) return CmdSimulate(campaign, sim_tir, model_text, out, common);
-    if (*foot) return CmdFootprint(fp);
+    if (*a.demo) return CmdDemo(a.out, a.common, diag_threads);
+    if (*a.diagnose) return CmdDiagnose(a.campaign, a.out, a.common, diag_threads);
+    if (*a.fit) return CmdFit(a.campaign, a.model_text, a.out, a.free_text, a.fixed_text, a.loss, a.common);
+    if (*a.check) return CmdTirCheck(a.tir_file);
+    if (*a.eval) return CmdTirEval(a.tir_file, a.eval_loads);
+    if (*a.merge) return CmdTirMerge(a.tir_base, a.tir_fit, a.tir_out);
+    if (*a.synth)
+      return CmdSynth(a.effects, a.experiments, a.seed, a.noise, a.sets, a.holdout, a.format, a.out, a.rig_hz,
+                      a.unevenness_mm);
+    if (*a.simulate) return CmdSimulate(a.campaign, a.sim_tir, a.model_text, a.out, a.common);
+    if (*a.footprint) return CmdFootprint(a.fp);
   } catch (const data::InputError& e) {
     std::cerr << "mcswift: error: " << e.what() << "\n";
     return 1;
@@ -565,4 +507,25 @@ int main(int argc, char** argv) {
     return 2;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mcswift: identify MC-Swift motorcycle tyre parameters from rig measurements"};
+  Args a;
+  AddCommonOptions(app, a.common);
+  AddCampaignCommands(app, a);
+  AddSynthCommand(app, a);
+  AddFootprintCommand(app, a);
+  AddTirCommands(app, a);
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = 3;  // Ceres' messages off: fits report rank deficiency and failures in their results
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 1;
+  }
+  return Run(app, a);
 }

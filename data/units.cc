@@ -1,5 +1,7 @@
 #include "data/units.h"
 
+#include <cctype>
+
 #include <charconv>
 
 #include <array>
@@ -112,6 +114,20 @@ double ParseQuantity(std::string_view text, Dimension expected) {
                                 std::string(DimensionName(u->dimension)) + ", expected a " +
                                 std::string(DimensionName(expected)));
   return *v * u->to_si;
+}
+
+double ParseQuantityGlued(std::string text, Dimension expected) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    const bool exponent = (c == 'e' || c == 'E') && i + 1 < text.size() &&
+                          (std::isdigit(static_cast<unsigned char>(text[i + 1])) || text[i + 1] == '-' ||
+                           text[i + 1] == '+');
+    if (std::isalpha(static_cast<unsigned char>(c)) && !exponent) {
+      if (i > 0 && text[i - 1] != ' ') text.insert(i, " ");
+      break;
+    }
+  }
+  return ParseQuantity(text, expected);
 }
 
 std::string ShortestNumber(double v) {

@@ -29,6 +29,9 @@ std::optional<Unit> LookUpUnit(std::string_view symbol);
 // std::invalid_argument with a short reason (unknown unit, wrong dimension,
 // not a number); callers add file, line and key.
 double ParseQuantity(std::string_view text, Dimension expected);
+// The same for a command-line value, where the blank before the unit may be
+// missing ("0.1mm/px" as well as "0.1 mm/px"; an exponent is not a unit).
+double ParseQuantityGlued(std::string text, Dimension expected);
 
 // Shortest decimal text that parses back to exactly the same double.
 std::string ShortestNumber(double v);

@@ -555,4 +555,10 @@ cv::Mat LoadPressureCsv(const std::string& path) {
   return m;
 }
 
+std::string EncodePng(const cv::Mat& image) {
+  std::vector<unsigned char> png;
+  cv::imencode(".png", image, png);
+  return std::string(png.begin(), png.end());
+}
+
 }  // namespace mcswift::footprints

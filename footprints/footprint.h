@@ -56,6 +56,9 @@ struct Footprint : PrintMeasures {
   cv::Mat debug;  // BGR: outline, axes, dimensions (when asked)
 };
 
+// An image as the bytes of a PNG file (for reports and --debug outlines).
+std::string EncodePng(const cv::Mat& image);
+
 // Throws FootprintError for an empty image, no print, several prints, a
 // print touching the border, no scale, a failed or inaccurate checkerboard,
 // or an implausible size (2a outside 20-400 mm).

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "data/error.h"
@@ -56,11 +55,9 @@ FootprintOutline Outline(const std::string& id, const footprints::Footprint& pri
   cv::Mat small;
   const double k = 360.0 / print.debug.cols;
   cv::resize(print.debug, small, cv::Size(), k, k, cv::INTER_AREA);
-  std::vector<unsigned char> png;
-  cv::imencode(".png", small, png);
   char caption[200];
   std::snprintf(caption, sizeof caption, "%s: 2a = %.1f mm, 2b = %.1f mm", id.c_str(), 2e3 * print.a_m, 2e3 * print.b_m);
-  return {caption, std::string(png.begin(), png.end())};
+  return {caption, footprints::EncodePng(small)};
 }
 
 // Travel channels must increase: the tyre rolls once over the rig.

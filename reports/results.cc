@@ -414,6 +414,18 @@ std::string Summary(const fit::FitResult& r, const RunInfo& info) {
   return o.str();
 }
 
+std::string SimulatedChannelCsv(const fit::ExperimentScore& e, const fit::ChannelScore& c) {
+  std::ostringstream f;
+  f.precision(9);
+  f << "# mcswift simulate: experiment " << e.id << " (" << model::TypeName(e.type) << "), channel " << c.channel
+    << "; SI units\n";
+  f << c.abscissa_name << "," << c.channel << "_measured," << c.channel << "_model\n";
+  for (std::size_t i = 0; i < c.measured.size(); ++i)
+    f << (i < c.abscissa.size() ? c.abscissa[i] : static_cast<double>(i)) << "," << c.measured[i] << ","
+      << c.measured[i] + c.residual[i] << "\n";
+  return f.str();
+}
+
 std::string FootprintJson(const std::vector<FootprintReport>& reports) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const FootprintReport& r : reports) {

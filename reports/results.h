@@ -28,6 +28,9 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info);
 std::string TirFile(const fit::FitResult& r, const RunInfo& info,
                     const std::string& base_path = "");
 std::string Summary(const fit::FitResult& r, const RunInfo& info);
+// `mcswift simulate`: one channel of an experiment as CSV (abscissa,
+// measured, model; SI).
+std::string SimulatedChannelCsv(const fit::ExperimentScore& e, const fit::ChannelScore& c);
 
 // `mcswift footprint`: one analysed image, or the reason it gave none.
 struct FootprintReport {
