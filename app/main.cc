@@ -285,9 +285,11 @@ int CmdTirCheck(const std::string& path) {
   const data::TirFile tir = data::TirFile::Read(path);
   const std::vector<std::string> problems = data::CheckTir(tir);
   for (const std::string& p : problems) std::cerr << "mcswift: error: " << p << "\n";
+  for (const std::string& w : tir.warnings()) std::cerr << "mcswift: warning: " << w << "\n";
   const std::vector<std::string> unknown = tir.UnknownKeys();
   std::cout << path << ": " << tir.lines().size() << " lines, "
-            << (problems.empty() ? "valid" : std::to_string(problems.size()) + " problem(s)") << "\n";
+            << (problems.empty() ? "valid" : std::to_string(problems.size()) + " error(s)") << ", "
+            << tir.warnings().size() << " warning(s)\n";
   if (!unknown.empty()) {
     std::cout << unknown.size() << " key(s) kept as text (no unit conversion known to mcswift):";
     for (const std::string& k : unknown) std::cout << " " << k;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -131,11 +132,43 @@ std::string FileText(double si, double factor) {
 
 }  // namespace
 
+namespace {
+
+// A row of a table: a {column names} header, or numbers separated by
+// blanks, tabs or commas.
+bool TableRow(const std::string& raw, std::size_t b) {
+  if (raw[b] == '{') return true;
+  std::string token;
+  std::istringstream in(raw.substr(b));
+  bool any = false;
+  while (in >> token) {
+    std::size_t start = 0;
+    while (start <= token.size()) {
+      const std::size_t comma = token.find(',', start);
+      const std::string part = token.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      if (!part.empty()) {
+        if (!ParseNumber(part)) return false;
+        any = true;
+      }
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  return any;
+}
+
+constexpr std::size_t kMaxLine = 64 * 1024;
+
+}  // namespace
+
 TirFile TirFile::Parse(const std::string& text, const std::string& path) {
   TirFile f;
   f.path_ = path;
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    Fail(path, 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n')),
+         "", "", "binary data (a NUL byte): not a property file");
   std::string section;
-  std::set<std::string> seen;  // "SECTION/KEY"
+  std::map<std::string, int> seen;  // "SECTION/KEY" -> line
   std::size_t pos = 0;
   int line_no = 0;
   while (pos < text.size()) {
@@ -150,6 +183,9 @@ TirFile TirFile::Parse(const std::string& text, const std::string& path) {
       l.eol = "\n";
       pos = nl + 1;
     }
+    if (l.raw.size() > kMaxLine)
+      Fail(path, l.line_no, "", l.raw.substr(0, 40) + "...",
+           "line of " + std::to_string(l.raw.size()) + " bytes (at most 64 KiB): not a property file");
     if (!l.raw.empty() && l.raw.back() == '\r') {
       l.raw.pop_back();
       l.eol = "\r" + l.eol;
@@ -167,15 +203,19 @@ TirFile TirFile::Parse(const std::string& text, const std::string& path) {
       section = Upper(l.raw.substr(b + 1, close - b - 1));
       l.kind = TirLine::Kind::section;
       l.section = section;
+    } else if (l.raw.find('=', b) == std::string::npos && TableRow(l.raw, b)) {
+      l.kind = TirLine::Kind::table;
+      l.section = section;
     } else {
       // KEY = value [$ comment]; '$' or '!' inside quotes is not a comment.
       const std::size_t eq = l.raw.find('=', b);
       if (eq == std::string::npos)
-        Fail(path, l.line_no, "", l.raw, "line without '=' outside a comment");
+        Fail(path, l.line_no, "", l.raw, "line without '=' outside a comment (not an entry, a section or a table row)");
       std::size_t ke = eq;
       while (ke > b && Space(l.raw[ke - 1])) --ke;
       l.key = Upper(l.raw.substr(b, ke - b));
       if (l.key.empty()) Fail(path, l.line_no, "", l.raw, "entry without a key");
+      if (section.empty()) Fail(path, l.line_no, l.key, "", "key outside any section");
       std::size_t vb = eq + 1;
       while (vb < l.raw.size() && Space(l.raw[vb])) ++vb;
       std::size_t ve = vb;
@@ -196,12 +236,18 @@ TirFile TirFile::Parse(const std::string& text, const std::string& path) {
       l.section = section;
       l.value_begin = vb;
       l.value_end = ve;
-      if (!seen.insert(section + "/" + l.key).second)
-        Fail(path, l.line_no, l.key, "", "key appears twice in section [" + section + "]");
       const std::string value = l.raw.substr(vb, ve - vb);
+      const auto [at, first] = seen.emplace(section + "/" + l.key, l.line_no);
+      if (!first) {
+        f.warnings_.push_back(Where(path, l.line_no, l.key, value,
+                                    "given twice in [" + section + "] (line " + std::to_string(at->second) +
+                                        " too): this last one is used, as line-by-line readers assign"));
+        at->second = l.line_no;
+      }
       if (section != "UNITS" && section != "MDI_HEADER" && KnownKey(l.key) &&
           !value.empty() && !ParseNumber(value))
-        Fail(path, l.line_no, l.key, value, "not a number");
+        f.warnings_.push_back(
+            Where(path, l.line_no, l.key, value, "not a number: kept as written, not read by mcswift"));
       if (l.key == "FITTYP" && !value.empty()) {
         const std::optional<double> v = ParseNumber(value);
         const std::set<double> known{5, 6, 21, 52, 61, 62};
@@ -234,8 +280,9 @@ std::string TirFile::Serialize() const {
 }
 
 int TirFile::Find(const std::string& section, const std::string& key) const {
+  // The last of a key given twice (Parse warns): what line-by-line readers use.
   const std::string s = Upper(section), k = Upper(key);
-  for (std::size_t i = 0; i < lines_.size(); ++i)
+  for (std::size_t i = lines_.size(); i-- > 0;)
     if (lines_[i].kind == TirLine::Kind::entry && lines_[i].section == s && lines_[i].key == k)
       return static_cast<int>(i);
   return -1;
@@ -274,6 +321,28 @@ std::optional<double> TirFile::Si(const std::string& section, const std::string&
   return *v * ToSiFactor(key);
 }
 
+std::vector<std::vector<double>> TirFile::TableRows(const std::string& section) const {
+  std::vector<std::vector<double>> rows;
+  const std::string s = Upper(section);
+  for (const TirLine& l : lines_) {
+    if (l.kind != TirLine::Kind::table || l.section != s) continue;
+    std::string text = l.raw;
+    std::replace(text.begin(), text.end(), ',', ' ');
+    std::istringstream in(text);
+    std::vector<double> row;
+    std::string token;
+    while (in >> token)
+      if (const std::optional<double> v = ParseNumber(token)) row.push_back(*v);
+    if (!row.empty() && text.find('{') == std::string::npos) rows.push_back(row);
+  }
+  return rows;
+}
+
+double TirFile::UnitToSi(const std::string& quantity) const {
+  const std::optional<std::string> t = Text("UNITS", quantity);
+  return t ? UnitFactor(Upper(quantity), *t).value_or(1.0) : 1.0;
+}
+
 std::map<std::string, double> TirFile::SiNumbers() const {
   std::map<std::string, double> out;
   for (const TirLine& l : lines_)
@@ -299,7 +368,10 @@ void TirFile::SetSi(const std::string& section, const std::string& key, double s
     TirLine& l = lines_[static_cast<std::size_t>(i)];
     const std::string old = l.raw.substr(l.value_begin, l.value_end - l.value_begin);
     const std::optional<double> v = ParseNumber(old);
-    if (v && (*v == in_file || *v * factor == si)) return;  // unchanged: the line keeps its bytes
+    // Unchanged, up to the round-off of a conversion there and back (Q_FZ2
+    // through c_z1, a length through metres): the line keeps its bytes.
+    const double eps = 4 * std::numeric_limits<double>::epsilon();
+    if (v && (*v == in_file || *v * factor == si || std::abs(*v - in_file) <= eps * std::abs(*v))) return;
     const std::string text = FileText(si, factor);
     // Keep a trailing comment where it was when the new text fits in the
     // value's field plus the blanks after it.
@@ -324,7 +396,8 @@ void TirFile::SetSi(const std::string& section, const std::string& key, double s
     if (lines_[k].kind == TirLine::Kind::section) in = lines_[k].section == s;
     // After the section's last entry (or its header): a comment line that
     // follows it belongs to the next section's banner.
-    if (in && (lines_[k].kind == TirLine::Kind::entry || lines_[k].kind == TirLine::Kind::section))
+    if (in && (lines_[k].kind == TirLine::Kind::entry || lines_[k].kind == TirLine::Kind::section ||
+               lines_[k].kind == TirLine::Kind::table))
       last = static_cast<int>(k);
   }
   const std::string eol = DefaultEol();

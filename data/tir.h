@@ -14,7 +14,9 @@
 namespace mcswift::data {
 
 struct TirLine {
-  enum class Kind { blank, comment, section, entry };
+  // table: a row of a section's table ([SHAPE], [DEFLECTION_LOAD_CURVE],
+  // [BOTTOMING_CURVE], ...): numbers, or a {column names} header; kept as is.
+  enum class Kind { blank, comment, section, entry, table };
   Kind kind = Kind::blank;
   std::string raw;      // the line as written, without its terminator
   std::string eol;      // "\n", "\r\n" or "" for a last line without one
@@ -26,21 +28,33 @@ struct TirLine {
 
 class TirFile {
  public:
-  // Throws InputError (file, line, key) on a line without '=' outside
-  // comments, an unterminated section header, a duplicated key in a section,
-  // or a non-numeric value of a key that must be a number.
+  // Throws InputError (file, line, key, value) for what makes the file
+  // unusable: binary data, a line over 64 KiB, a line that is neither an
+  // entry, a comment, a section header nor a table row, a key outside any
+  // section, an unterminated section header, an unknown FITTYP, an unknown
+  // unit in [UNITS]. What a reader can live with is a warning (warnings()):
+  // a key given twice in a section (the last wins, as line-by-line readers
+  // assign), text in a key mcswift reads as a number (kept verbatim).
   static TirFile Parse(const std::string& text, const std::string& path);
   static TirFile Read(const std::string& path);
 
   std::string Serialize() const;
   const std::string& path() const { return path_; }
   const std::vector<TirLine>& lines() const { return lines_; }
+  // "FILE:LINE: key 'K': value 'V': reason", one per problem a reader survives.
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
   bool Has(const std::string& section, const std::string& key) const;
   // The value text as written (quotes kept), without a trailing comment.
   std::optional<std::string> Text(const std::string& section, const std::string& key) const;
   // The number in SI (converted through [UNITS] when the key's dimension is known).
   std::optional<double> Si(const std::string& section, const std::string& key) const;
+  // The numeric rows of a section's table (every table of that name, in
+  // order; the {header} rows left out), in the file's units.
+  std::vector<std::vector<double>> TableRows(const std::string& section) const;
+  // The factor to SI of a [UNITS] quantity ("LENGTH", "FORCE", ...): 1 when
+  // the file gives none (MF files default to SI).
+  double UnitToSi(const std::string& quantity) const;
   // Every numeric entry in SI by its upper-case key, the first of a key that
   // is repeated across sections (MF keys are unique in a file): what an MF
   // reader (data/mf_reader.h) takes.
@@ -64,6 +78,7 @@ class TirFile {
 
   std::string path_;
   std::vector<TirLine> lines_;
+  std::vector<std::string> warnings_;
 };
 
 // Validation for `mcswift tir check`: returns one message per problem

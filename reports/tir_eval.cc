@@ -89,6 +89,22 @@ std::string TirEvalText(const data::TirFile& tir, std::vector<double> loads) {
     o << Row({Cell([&] { return rho; }, 1e3, 2, notes), Cell([&] { return r.VerticalForce(rho); }, 1, 1, notes)});
   }
 
+  // A [DEFLECTION_LOAD_CURVE] is measured data about the tyre: shown
+  // against the file's own MF law, never used to change it.
+  const std::vector<std::vector<double>> curve = tir.TableRows("DEFLECTION_LOAD_CURVE");
+  if (!curve.empty()) {
+    const double to_m = tir.UnitToSi("LENGTH"), to_n = tir.UnitToSi("FORCE");
+    o << "\n[DEFLECTION_LOAD_CURVE] against the vertical law above\n"
+      << Row({"rho [mm]", "table [N]", "law [N]", "law/table"});
+    for (const std::vector<double>& row : curve) {
+      if (row.size() < 2) continue;
+      const double rho = row[0] * to_m, fz = row[1] * to_n;
+      o << Row({Cell([&] { return rho; }, 1e3, 2, notes), Cell([&] { return fz; }, 1, 1, notes),
+                Cell([&] { return r.VerticalForce(rho); }, 1, 1, notes),
+                fz > 0 ? Cell([&] { return r.VerticalForce(rho) / fz; }, 1, 4, notes) : std::string("-")});
+    }
+  }
+
   o << "\nrigid ring (belt against rim, rim fixed)\n";
   try {
     const std::vector<data::RingMode> modes = r.RingModes();

@@ -397,7 +397,7 @@ TEST(Cli, TirEvalPrintsWhatAnMfReaderComputes) {
   WriteFile(d / "car.tir",
             "[UNITS]\nLENGTH='mm'\nFORCE='kN'\n[MODEL]\nFITTYP=62\n[DIMENSION]\nUNLOADED_RADIUS=313.5\nWIDTH=205\n"
             "[VERTICAL]\nFNOMIN=4.0\nVERTICAL_STIFFNESS=0.2096515\nQ_FZ2=15\n[CONTACT_PATCH]\nQ_RA1=0.6715\n"
-            "Q_RA2=0.7308\nQ_RB1=1.0588\nQ_RB2=-1.1863\n");
+            "Q_RA2=0.7308\nQ_RB1=1.0588\nQ_RB2=-1.1863\n[DEFLECTION_LOAD_CURVE]\n{pen\tfz}\n0\t0\n10\t2.2\n");
   const CliRun r = Mcswift("tir eval " + (d / "car.tir").string() + " --fz 4000", d);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("Cz [N/mm]"), std::string::npos) << r.out;
@@ -416,6 +416,12 @@ TEST(Cli, TirEvalPrintsWhatAnMfReaderComputes) {
   }
   EXPECT_TRUE(found) << r.out;
   EXPECT_NE(r.out.find("n/a: "), std::string::npos) << r.out;  // says which key is missing
+  // The file's own load curve against its MF law (Q_FZ2 = 15): by hand,
+  // Q_FZ1 = sqrt((209651.5 * 0.3135 / 4000)^2 - 60) = 14.4910 and at 10 mm
+  // Fz = 4000 (14.4910 * 0.031898 + 15 * 0.031898^2) = 1910.0 N against
+  // the table's 2200 N.
+  EXPECT_NE(r.out.find("law/table"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("      2200.0      1910.0      0.8682"), std::string::npos) << r.out;
 
   WriteFile(d / "nocz.tir", "[DIMENSION]\nUNLOADED_RADIUS=0.3\n[VERTICAL]\nFNOMIN=4000\n");
   const CliRun bad = Mcswift("tir eval " + (d / "nocz.tir").string(), d);

@@ -106,14 +106,31 @@ std::string ErrorOf(const std::string& text) {
 
 TEST(Tir, BadInputNamesFileLineKey) {
   EXPECT_EQ(ErrorOf("[DIMENSION]\nUNLOADED_RADIUS 0.3\n"),
-            "bad.tir:2: value 'UNLOADED_RADIUS 0.3': line without '=' outside a comment");
+            "bad.tir:2: value 'UNLOADED_RADIUS 0.3': line without '=' outside a comment (not an entry, a section or "
+            "a table row)");
   EXPECT_EQ(ErrorOf("[DIMENSION\nWIDTH=1\n"), "bad.tir:1: value '[DIMENSION': unterminated section header");
-  EXPECT_EQ(ErrorOf("[DIMENSION]\nWIDTH=1\nwidth=2\n"),
-            "bad.tir:3: key 'WIDTH': key appears twice in section [DIMENSION]");
-  EXPECT_EQ(ErrorOf("[VERTICAL]\nFNOMIN = four thousand\n"),
-            "bad.tir:2: key 'FNOMIN': value 'four thousand': not a number");
   EXPECT_EQ(ErrorOf("[UNITS]\nLENGTH='furlong'\n"),
             "bad.tir:2: key 'LENGTH': value ''furlong'': unknown unit in [UNITS]");
+  EXPECT_EQ(ErrorOf("FNOMIN = 4000\n[VERTICAL]\n"), "bad.tir:1: key 'FNOMIN': key outside any section");
+  EXPECT_EQ(ErrorOf(std::string("[VERTICAL]\nFNOMIN = 4\0\x01\x02\n", 25)),
+            "bad.tir:2: binary data (a NUL byte): not a property file");
+  EXPECT_NE(ErrorOf("[VERTICAL]\nX = " + std::string(10 << 20, '1') + "\n").find("bad.tir:2: value 'X = 111"),
+            std::string::npos);
+}
+
+// What a reader survives is a warning naming file, line, key and value: a
+// key given twice (the last wins, as line-by-line readers assign) and text
+// in a key mcswift reads as a number (kept verbatim, not read).
+TEST(Tir, DuplicatesAndTextInNumbersAreWarnings) {
+  const TirFile t = TirFile::Parse("[DIMENSION]\nWIDTH=1\nwidth=2\n[INERTIA]\nMASS = kg\n", "w.tir");
+  ASSERT_EQ(t.warnings().size(), 2u);
+  EXPECT_EQ(t.warnings()[0],
+            "w.tir:3: key 'WIDTH': value '2': given twice in [DIMENSION] (line 2 too): this last one is used, as "
+            "line-by-line readers assign");
+  EXPECT_EQ(t.warnings()[1], "w.tir:5: key 'MASS': value 'kg': not a number: kept as written, not read by mcswift");
+  EXPECT_EQ(*t.Si("DIMENSION", "WIDTH"), 2.0);
+  EXPECT_FALSE(t.Si("INERTIA", "MASS").has_value());
+  EXPECT_EQ(*t.Text("INERTIA", "MASS"), "kg");
 }
 
 TEST(Tir, CheckFindsImpossibleValues) {
@@ -230,6 +247,92 @@ TEST(Tir, WrittenParametersReadBack) {
   for (std::size_t i = 0; i < model::kNumParams; ++i) {
     EXPECT_TRUE(back.present[i]) << model::kParamSpecs[i].name;
     EXPECT_NEAR(back.value[i], r.value[i], 1e-12 * std::abs(r.value[i])) << model::kParamSpecs[i].name;
+  }
+}
+
+}  // namespace
+}  // namespace mcswift::data
+
+namespace mcswift::data {
+namespace {
+
+// The forms property files written by other tools take (written here from the
+// format's public descriptions, not copied): a PAC2002-style preamble of '!'
+// lines before [MDI_HEADER], trailing blanks after section names, empty
+// values, text in a numeric key, [SHAPE] with and without its {radial width}
+// header, tab-separated [DEFLECTION_LOAD_CURVE] and [BOTTOMING_CURVE]
+// tables, a table given twice, and a header-less file.
+std::string OtherToolsFile() {
+  std::string t;
+  for (int i = 0; i < 15; ++i) t += "!: COMMENT: line " + std::to_string(i) + " of an exporter's preamble\n";
+  t += "[MDI_HEADER]   \nFILE_TYPE                ='tir'\nFILE_VERSION             =3.0\n"
+       "[UNITS]\nLENGTH                   ='meter'\nFORCE                    ='newton'\nANGLE                    ='radians'\n"
+       "MASS                     ='kg'\nTIME                     ='second'\n"
+       "[MODEL]\nFITTYP                   = 61\nTYRESIDE                 = 'LEFT'\nPROPERTY_FILE_FORMAT     =\n"
+       "[DIMENSION]\nUNLOADED_RADIUS          = 0.3135   $Free tyre radius\nWIDTH                    = 0.205\n"
+       "RIM_RADIUS               = 0.1905\n"
+       "[SHAPE]\n{radial width}\n 1.0    0.0\n 1.0    0.4\n 0.97   0.85\n 0.92   1.0\n"
+       "[INERTIA]\nMASS                     = kg\nIXX                      = 0.4\n"
+       "[VERTICAL]\nFNOMIN                   = 4000\nVERTICAL_STIFFNESS       = 209651.5\nVERTICAL_DAMPING         = 50\n"
+       "Q_FZ2                    = 15\nBREFF                    = 8.386\nDREFF                    = 0.25826\n"
+       "FREFF                    = 0.07394\nBOTTOM_OFFST             = 0.01\n"
+       "[DEFLECTION_LOAD_CURVE]\n{pen\tfz}\n0.000\t0.0\n0.005\t1050.2\n0.010\t2180.7\n0.020\t4600.0\n"
+       "[BOTTOMING_CURVE]\n{pen fz}\n0.0 0.0\n0.01 5e4\n"
+       "[CONTACT_PATCH]\nQ_RA1                    = 0.79\nQ_RA2                    = 0.7308\nQ_RB1                    = 1.0588\n"
+       "Q_RB2                    = -1.1863\n"
+       "[SHAPE]\n 1.0  0.0\n 0.9  1.0\n";
+  return t;
+}
+
+TEST(Tir, FilesOfOtherToolsAreReadAndKept) {
+  const std::string text = OtherToolsFile();
+  for (int variant = 0; variant < 3; ++variant) {
+    std::string v = text;
+    if (variant == 1)  // CRLF
+      for (std::size_t i = v.find('\n'); i != std::string::npos; i = v.find('\n', i + 2)) v.insert(i, "\r");
+    if (variant == 2)  // lower-case keys and sections
+      for (char& c : v)
+        if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+    SCOPED_TRACE(variant);
+    const TirFile t = TirFile::Parse(v, "other.tir");
+    EXPECT_EQ(t.Serialize(), v);  // every byte kept
+    EXPECT_EQ(*t.Si("VERTICAL", "FNOMIN"), 4000.0);
+    EXPECT_EQ(*t.Si("CONTACT_PATCH", "Q_RA1"), 0.79);
+    ASSERT_EQ(t.warnings().size(), 1u);  // MASS = kg
+    EXPECT_NE(t.warnings()[0].find("other.tir:40: key 'MASS'"), std::string::npos) << t.warnings()[0];
+    int table_rows = 0;
+    for (const TirLine& l : t.lines()) table_rows += l.kind == TirLine::Kind::table;
+    EXPECT_EQ(table_rows, 5 + 5 + 3 + 2);
+    EXPECT_TRUE(CheckTir(t).empty());
+  }
+  // Header-less: no [MDI_HEADER], no [UNITS] (SI), just sections.
+  const TirFile bare = TirFile::Parse("[VERTICAL]\nFNOMIN = 4000\n[SHAPE]\n1 0\n1 1\n", "bare.tir");
+  EXPECT_EQ(*bare.Si("VERTICAL", "FNOMIN"), 4000.0);
+}
+
+// A file merged with itself changes no byte but the one provenance line,
+// however its values convert (Q_FZ2 = 15 through c_z1 with R0 0.3135 m and
+// FNOMIN 4000 N comes back as 15.000000000000002, which was written).
+TEST(Tir, SelfMergeKeepsEveryByte) {
+  const auto dir = mcswift::testing::ScratchDir("self");
+  for (int variant = 0; variant < 2; ++variant) {
+    std::string text = OtherToolsFile();
+    if (variant == 1)
+      for (std::size_t i = text.find('\n'); i != std::string::npos; i = text.find('\n', i + 2)) text.insert(i, "\r");
+    mcswift::testing::WriteFile(dir / "f.tir", text);
+    const TirFile t = TirFile::Parse(text, "f.tir");
+    const reports::TirParams p = reports::ParamsFromTir(t);
+    fit::FitResult r;
+    r.model = model::ExtensionSet::All();
+    r.value = p.value;
+    r.identified = p.present;
+    const std::string out =
+        reports::TirFile(r, {"f.tir", "t", *t.Si("VERTICAL", "FNOMIN"), 0}, (dir / "f.tir").string());
+    const std::string eol = variant == 1 ? "\r\n" : "\n";
+    ASSERT_EQ(out.substr(0, text.size()), text) << variant;
+    const std::string tail = out.substr(text.size());
+    EXPECT_EQ(tail.rfind("! mcswift", 0), 0u) << tail;
+    EXPECT_EQ(tail.find(eol), tail.size() - eol.size()) << "one provenance line only: " << tail;
   }
 }
 
