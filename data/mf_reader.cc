@@ -152,24 +152,22 @@ double MfReader::LoadedRadius(double fz) const {
   return FreeRadius() - Deflection(fz);
 }
 
-double MfReader::EffectiveRollingRadius(double fz) const {
-  RequireFiniteLoad(fz, "EffectiveRollingRadius");
+double MfReader::RollingRadiusLaw(double rho_fz) const {
   const double breff = Require("BREFF", "effective rolling radius, low load");
   const double dreff = Require("DREFF", "effective rolling radius, peak");
   const double freff = Require("FREFF", "effective rolling radius, high load");
-  const double rho_fz = fz / fz0_;
   return FreeRadius() -
          fz0_ / cz_ * (dreff * std::atan(breff * rho_fz) + freff * rho_fz);
 }
 
+double MfReader::EffectiveRollingRadius(double fz) const {
+  RequireFiniteLoad(fz, "EffectiveRollingRadius");
+  return RollingRadiusLaw(fz / fz0_);
+}
+
 double MfReader::EffectiveRollingRadiusDeflectionForm(double fz) const {
   RequireFiniteLoad(fz, "EffectiveRollingRadiusDeflectionForm");
-  const double breff = Require("BREFF", "effective rolling radius, low load");
-  const double dreff = Require("DREFF", "effective rolling radius, peak");
-  const double freff = Require("FREFF", "effective rolling radius, high load");
-  const double rho_fz = Deflection(fz) * cz_ / fz0_;
-  return FreeRadius() -
-         fz0_ / cz_ * (dreff * std::atan(breff * rho_fz) + freff * rho_fz);
+  return RollingRadiusLaw(Deflection(fz) * cz_ / fz0_);
 }
 
 double MfReader::ContactHalfLength(double fz) const {

@@ -157,6 +157,8 @@ class MfReader {
   std::vector<RingMode> RingModes() const;
 
  private:
+  // Re = R_Omega - (Fz0/Cz)(DREFF atan(BREFF rho_Fz) + FREFF rho_Fz).
+  double RollingRadiusLaw(double rho_fz) const;
   double Get(const std::string& key, double fallback) const;
   double Require(const std::string& key, const char* what) const;
 
