@@ -20,7 +20,7 @@
 #include "data/error.h"
 #include "data/tir.h"
 #include "data/units.h"
-#include "fit/contact_fit.h"
+#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
 #include "fit/static_fit.h"
 #include "footprints/footprint.h"

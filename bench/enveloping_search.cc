@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "data/campaign.h"
-#include "fit/contact_fit.h"
+#include "fit/campaign_fit.h"
 #include "fit/enveloping.h"
 #include "fit/measurements.h"
 #include "synth/synth.h"

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "fit/contact_fit.h"
+#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
 #include "fit/static_fit.h"
 #include "model/extensions.h"

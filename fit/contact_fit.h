@@ -17,16 +17,6 @@ namespace mcswift::fit {
 // three (q_ag1 and q_ag2) distinct camber magnitudes.
 void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r);
 
-// The whole campaign: FitStatic, FitContactLaws, then FitEnveloping (which
-// uses the radial law and the contact length the first two found).
-FitResult FitCampaign(const Measurements& m, const FitOptions& o);
-
-// The campaign simulated with the parameters x (`mcswift simulate`): every
-// experiment scored against the model, nothing of the tyre fitted (only the
-// runs' own nuisances, see FitOptions::hold_tyre). identified is false
-// throughout: these values were given, not found.
-FitResult SimulateCampaign(const Measurements& m, const model::ParamVector& x, FitOptions o);
-
 Repeatability FootprintRepeatability(const Measurements& m);
 
 }  // namespace mcswift::fit

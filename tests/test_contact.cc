@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 #include "data/campaign.h"
-#include "fit/contact_fit.h"
+#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
 #include "footprints/footprint.h"
 #include "footprints/render.h"

@@ -9,7 +9,7 @@
 
 #include "data/campaign.h"
 #include "data/error.h"
-#include "fit/contact_fit.h"
+#include "fit/campaign_fit.h"
 #include "fit/enveloping.h"
 #include "fit/measurements.h"
 #include "test_util.h"

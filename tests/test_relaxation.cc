@@ -8,7 +8,7 @@
 
 #include "data/campaign.h"
 #include "data/channels.h"
-#include "fit/contact_fit.h"
+#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
 #include "fit/relaxation.h"
 #include "model/relaxation.h"

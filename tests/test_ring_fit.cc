@@ -11,7 +11,7 @@
 #include <random>
 
 #include "data/campaign.h"
-#include "fit/contact_fit.h"
+#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
 #include "fit/modal.h"
 #include "fit/ring_fit.h"
