@@ -139,7 +139,7 @@ namespace {
 bool TableRow(const std::string& raw, std::size_t b) {
   if (raw[b] == '{') return true;
   std::string token;
-  std::istringstream in(raw.substr(b));
+  std::istringstream in(raw.substr(b, raw.find_first_of("$!", b) - b));  // a trailing comment is no cell
   bool any = false;
   while (in >> token) {
     std::size_t start = 0;
@@ -326,7 +326,7 @@ std::vector<std::vector<double>> TirFile::TableRows(const std::string& section) 
   const std::string s = Upper(section);
   for (const TirLine& l : lines_) {
     if (l.kind != TirLine::Kind::table || l.section != s) continue;
-    std::string text = l.raw;
+    std::string text = l.raw.substr(0, l.raw.find_first_of("$!"));
     std::replace(text.begin(), text.end(), ',', ' ');
     std::istringstream in(text);
     std::vector<double> row;

@@ -277,7 +277,7 @@ std::string OtherToolsFile() {
        "Q_FZ2                    = 15\nBREFF                    = 8.386\nDREFF                    = 0.25826\n"
        "FREFF                    = 0.07394\nBOTTOM_OFFST             = 0.01\n"
        "[DEFLECTION_LOAD_CURVE]\n{pen\tfz}\n0.000\t0.0\n0.005\t1050.2\n0.010\t2180.7\n0.020\t4600.0\n"
-       "[BOTTOMING_CURVE]\n{pen fz}\n0.0 0.0\n0.01 5e4\n"
+       "[BOTTOMING_CURVE]\n{pen fz}\n0.0 0.0\n0.01 5e4   $ bottomed\n"
        "[CONTACT_PATCH]\nQ_RA1                    = 0.79\nQ_RA2                    = 0.7308\nQ_RB1                    = 1.0588\n"
        "Q_RB2                    = -1.1863\n"
        "[SHAPE]\n 1.0  0.0\n 0.9  1.0\n";
