@@ -147,38 +147,49 @@ HalfLength HalfLengthWithGradient(const model::ParamVector& x, const model::Swit
   return model::ContactHalfLength(model::Unpack(xj.data()), sw, HalfLength(fz), HalfLength(camber));
 }
 
-}  // namespace
-
-void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
+// The envelope runs of the experiments not held out.
+std::vector<const EnvelopeRun*> FittedRuns(const Measurements& m) {
   std::vector<const EnvelopeRun*> runs;
   for (const ExperimentData& e : m.experiments)
     if (!e.holdout)
       for (const EnvelopeRun& run : e.envelope_runs) runs.push_back(&run);
-  if (runs.empty()) return;
-  const model::Switches sw = model::Switches::From(o.model);
-  const EnvelopingSearch& es = o.enveloping;
-  std::array<double, 4> lo = es.lower, hi = es.upper;
+  return runs;
+}
+
+// The search domain of the tandem parameters; a fixed one spans only its value.
+struct TandemDomain {
+  std::array<double, 4> lo{}, hi{};
   std::array<bool, 4> free{};
+};
+
+// The domain from the options (the parameters' bounds where none is given), fixed ones at x.
+TandemDomain SearchDomain(const FitOptions& o, const model::ParamVector& x) {
+  TandemDomain d;
+  d.lo = o.enveloping.lower;
+  d.hi = o.enveloping.upper;
   for (std::size_t i = 0; i < 4; ++i) {
     const model::ParamSpec& s = model::Spec(kTandem[i]);
-    if (lo[i] == 0 && hi[i] == 0) lo[i] = s.lower, hi[i] = s.upper;
-    free[i] = !o.IsFixed(kTandem[i]);
-    if (!free[i]) lo[i] = hi[i] = r.value[Idx(kTandem[i])];
+    if (d.lo[i] == 0 && d.hi[i] == 0) d.lo[i] = s.lower, d.hi[i] = s.upper;
+    d.free[i] = !o.IsFixed(kTandem[i]);
+    if (!d.free[i]) d.lo[i] = d.hi[i] = x[Idx(kTandem[i])];
   }
-  auto& rep = r.enveloping;
-  rep.fitted = true;
-  rep.algorithm = es.algorithm;
+  return d;
+}
 
-  // Global stage: NLopt over the domain, the exact max, thinned samples.
-  Global g{&runs, &r.value, sw, Weights{}, std::max(1, es.subsample)};
+// The global stage's best point (with no algorithm, x's clamped to the domain); its report into rep.
+// Global stage: NLopt over the domain, the exact max, thinned samples.
+std::vector<double> GlobalSearch(const std::vector<const EnvelopeRun*>& runs, const model::ParamVector& x,
+                                 const model::Switches& sw, const EnvelopingSearch& es, const TandemDomain& d,
+                                 FitResult::Enveloping& rep) {
+  Global g{&runs, &x, sw, Weights{}, std::max(1, es.subsample)};
   std::vector<double> q(4);
-  for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(r.value[Idx(kTandem[i])], lo[i], hi[i]);
+  for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(x[Idx(kTandem[i])], d.lo[i], d.hi[i]);
   const auto t0 = std::chrono::steady_clock::now();
   if (es.algorithm != "none") {
     nlopt::srand(es.seed);
     nlopt::opt opt(Algorithm(es.algorithm), 4);
-    opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
-    opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));
+    opt.set_lower_bounds(std::vector<double>(d.lo.begin(), d.lo.end()));
+    opt.set_upper_bounds(std::vector<double>(d.hi.begin(), d.hi.end()));
     opt.set_min_objective(GlobalCost, &g);
     opt.set_maxeval(es.max_evaluations);
     opt.set_ftol_rel(1e-10);
@@ -192,91 +203,125 @@ void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
   for (std::size_t i = 0; i < 4; ++i) rep.global_point[i] = q[i];
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.evaluations = g.evaluations;
+  return q;
+}
 
-  // Polish: Ceres on every sample with the smooth max, twice (channel
-  // weights re-estimated from the first), bounds = the search domain.
-  Weights w;
-  double qv[4] = {q[0], q[1], q[2], q[3]};
+// The polish's state: Ceres holds a pointer into qv, and the covariance is
+// taken from the last pass's problem.
+struct Polish {
+  double qv[4];
   ceres::Solver::Summary summary;
   std::unique_ptr<ceres::Problem> problem;
   int n_res = 0;
+};
+
+// Fills p with the last pass's problem, summary, residual count and point, started from p.qv.
+// Polish: Ceres on every sample with the smooth max, twice (channel
+// weights re-estimated from the first), bounds = the search domain.
+void PolishTandem(const std::vector<const EnvelopeRun*>& runs, const model::ParamVector& x, const model::Switches& sw,
+                  const TandemDomain& d, double tau, int threads, Polish& p) {
+  Weights w;
   for (int pass = 0; pass < 2; ++pass) {
-    problem = std::make_unique<ceres::Problem>();
-    n_res = 0;
+    p.problem = std::make_unique<ceres::Problem>();
+    p.n_res = 0;
     for (const EnvelopeRun* run : runs) {
       const int nr = NumResiduals(*run, 1);
-      n_res += nr;
-      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<RunCost, ceres::DYNAMIC, 4>(
-                                    new RunCost{run, r.value, sw, w, es.tau}, nr),
-                                nullptr, qv);
+      p.n_res += nr;
+      p.problem->AddResidualBlock(
+          new ceres::AutoDiffCostFunction<RunCost, ceres::DYNAMIC, 4>(new RunCost{run, x, sw, w, tau}, nr), nullptr,
+          p.qv);
     }
     std::vector<int> fixed;
     for (int i = 0; i < 4; ++i) {
-      if (!free[static_cast<std::size_t>(i)]) {
+      if (!d.free[static_cast<std::size_t>(i)]) {
         fixed.push_back(i);
         continue;
       }
-      problem->SetParameterLowerBound(qv, i, lo[static_cast<std::size_t>(i)]);
-      problem->SetParameterUpperBound(qv, i, hi[static_cast<std::size_t>(i)]);
+      p.problem->SetParameterLowerBound(p.qv, i, d.lo[static_cast<std::size_t>(i)]);
+      p.problem->SetParameterUpperBound(p.qv, i, d.hi[static_cast<std::size_t>(i)]);
     }
-    if (fixed.size() == 4) problem->SetParameterBlockConstant(qv);
-    else if (!fixed.empty()) problem->SetManifold(qv, new ceres::SubsetManifold(4, fixed));
+    if (fixed.size() == 4) p.problem->SetParameterBlockConstant(p.qv);
+    else if (!fixed.empty()) p.problem->SetManifold(p.qv, new ceres::SubsetManifold(4, fixed));
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = 100;
-    so.num_threads = std::max(1, o.threads);
-    ceres::Solve(so, problem.get(), &summary);
-    if (pass == 0) w = Reestimate(runs, qv, r.value, sw, w, es.tau);
+    so.num_threads = std::max(1, threads);
+    ceres::Solve(so, p.problem.get(), &p.summary);
+    if (pass == 0) w = Reestimate(runs, p.qv, x, sw, w, tau);
   }
-  if (rep.message.empty()) rep.message = summary.BriefReport();
-  const int n_free = static_cast<int>(std::count(free.begin(), free.end(), true));
+}
+
+// Fills r with the polished tandem, its stds and correlations (where the covariance has them), at_bound.
+void StoreTandem(const Polish& p, const TandemDomain& d, FitResult& r) {
+  const int n_free = static_cast<int>(std::count(d.free.begin(), d.free.end(), true));
   for (std::size_t i = 0; i < 4; ++i) {
     const std::size_t k = Idx(kTandem[i]);
-    r.value[k] = qv[i];
-    r.free[k] = free[i];
+    r.value[k] = p.qv[i];
+    r.free[k] = d.free[i];
     r.identified[k] = false;
     r.std[k] = kNaN;
-    const double span = hi[i] - lo[i];
-    if (free[i] && (qv[i] - lo[i] < 1e-3 * span || hi[i] - qv[i] < 1e-3 * span)) rep.at_bound = true;
+    const double span = d.hi[i] - d.lo[i];
+    if (d.free[i] && (p.qv[i] - d.lo[i] < 1e-3 * span || d.hi[i] - p.qv[i] < 1e-3 * span)) r.enveloping.at_bound = true;
   }
-  if (summary.IsSolutionUsable() && n_free > 0 && n_res > n_free) {
-    const std::vector<double> c = BlockCovariance(*problem, qv, 4);
-    if (!c.empty()) {
-      const double s2 = 2 * summary.final_cost / (n_res - n_free);
-      for (std::size_t i = 0; i < 4; ++i) {
-        const double v = c[i * 4 + i] * s2;
-        if (!free[i] || !(v > 0)) continue;
-        r.std[Idx(kTandem[i])] = std::sqrt(v);
-        r.identified[Idx(kTandem[i])] = true;
+  if (!(p.summary.IsSolutionUsable() && n_free > 0 && p.n_res > n_free)) return;
+  const std::vector<double> c = BlockCovariance(*p.problem, p.qv, 4);
+  if (c.empty()) return;
+  const double s2 = 2 * p.summary.final_cost / (p.n_res - n_free);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double v = c[i * 4 + i] * s2;
+    if (!d.free[i] || !(v > 0)) continue;
+    r.std[Idx(kTandem[i])] = std::sqrt(v);
+    r.identified[Idx(kTandem[i])] = true;
+  }
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t j = 0; j < 4; ++j)
+      if (r.identified[Idx(kTandem[i])] && r.identified[Idx(kTandem[j])])
+        r.correlation(static_cast<Eigen::Index>(Idx(kTandem[i])), static_cast<Eigen::Index>(Idx(kTandem[j]))) =
+            c[i * 4 + j] * s2 / (r.std[Idx(kTandem[i])] * r.std[Idx(kTandem[j])]);
+}
+
+// Adds the contact length's own relative uncertainty to p_ls's std in r.
+// Only ls = p_ls 2a enters the model: the contact length's own
+// uncertainty (from the footprint laws, when they were identified) adds to
+// p_ls's, in relative terms, as the RMS over the runs.
+void AddContactLengthUncertainty(const std::vector<const EnvelopeRun*>& runs, const model::Switches& sw,
+                                 FitResult& r) {
+  double acc = 0;
+  for (const EnvelopeRun* run : runs) {
+    const HalfLength a = HalfLengthWithGradient(r.value, sw, run->fz0, run->camber);
+    double var = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const std::size_t ki = Idx(kContactLength[i]), kj = Idx(kContactLength[j]);
+        if (!r.identified[ki] || !r.identified[kj]) continue;
+        const double rho = ki == kj ? 1.0 : r.correlation(static_cast<Eigen::Index>(ki), static_cast<Eigen::Index>(kj));
+        if (std::isfinite(rho)) var += a.v[i] * a.v[j] * rho * r.std[ki] * r.std[kj];
       }
-      for (std::size_t i = 0; i < 4; ++i)
-        for (std::size_t j = 0; j < 4; ++j)
-          if (r.identified[Idx(kTandem[i])] && r.identified[Idx(kTandem[j])])
-            r.correlation(static_cast<Eigen::Index>(Idx(kTandem[i])), static_cast<Eigen::Index>(Idx(kTandem[j]))) =
-                c[i * 4 + j] * s2 / (r.std[Idx(kTandem[i])] * r.std[Idx(kTandem[j])]);
-    }
+    acc += var / (a.a * a.a);
   }
-  // Only ls = p_ls 2a enters the model: the contact length's own
-  // uncertainty (from the footprint laws, when they were identified) adds to
-  // p_ls's, in relative terms, as the RMS over the runs.
-  if (r.identified[Idx(P::p_ls)]) {
-    double acc = 0;
-    for (const EnvelopeRun* run : runs) {
-      const HalfLength a = HalfLengthWithGradient(r.value, sw, run->fz0, run->camber);
-      double var = 0;
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-          const std::size_t ki = Idx(kContactLength[i]), kj = Idx(kContactLength[j]);
-          if (!r.identified[ki] || !r.identified[kj]) continue;
-          const double rho = ki == kj ? 1.0 : r.correlation(static_cast<Eigen::Index>(ki), static_cast<Eigen::Index>(kj));
-          if (std::isfinite(rho)) var += a.v[i] * a.v[j] * rho * r.std[ki] * r.std[kj];
-        }
-      acc += var / (a.a * a.a);
-    }
-    const double rel_a = std::sqrt(acc / static_cast<double>(runs.size()));
-    const std::size_t k = Idx(P::p_ls);
-    r.std[k] = std::sqrt(r.std[k] * r.std[k] + r.value[k] * r.value[k] * rel_a * rel_a);
-  }
+  const double rel_a = std::sqrt(acc / static_cast<double>(runs.size()));
+  const std::size_t k = Idx(P::p_ls);
+  r.std[k] = std::sqrt(r.std[k] * r.std[k] + r.value[k] * r.value[k] * rel_a * rel_a);
+}
+
+}  // namespace
+
+void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
+  const std::vector<const EnvelopeRun*> runs = FittedRuns(m);
+  if (runs.empty()) return;
+  const model::Switches sw = model::Switches::From(o.model);
+  const EnvelopingSearch& es = o.enveloping;
+  const TandemDomain d = SearchDomain(o, r.value);
+  auto& rep = r.enveloping;
+  rep.fitted = true;
+  rep.algorithm = es.algorithm;
+  const std::vector<double> q = GlobalSearch(runs, r.value, sw, es, d, rep);
+  Polish p;
+  for (std::size_t i = 0; i < 4; ++i) p.qv[i] = q[i];
+  PolishTandem(runs, r.value, sw, d, es.tau, o.threads, p);
+  if (rep.message.empty()) rep.message = p.summary.BriefReport();
+  StoreTandem(p, d, r);
+  if (r.identified[Idx(P::p_ls)]) AddContactLengthUncertainty(runs, sw, r);
   if (o.progress)
     o.progress("fitted the tandem to " + std::to_string(runs.size()) + " step/cleat runs: " + es.algorithm + " " +
                std::to_string(rep.evaluations) + " evaluations in " + std::to_string(rep.seconds) +

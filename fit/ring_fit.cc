@@ -196,30 +196,27 @@ double SeedVerticalFromLoadedMode(const std::vector<DrumMeasurement>& runs, mode
   return f_loaded;
 }
 
-}  // namespace
-
-RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads,
-                bool timing_only, std::array<bool, 3> free_mass, bool fit_contact_length) {
-  RingFit out;
-  out.value = start;
-  if (runs.empty()) {
-    out.message = "no drum runs";
-    return out;
-  }
-  if (!timing_only) out.loaded_vertical_hz = SeedVerticalFromLoadedMode(runs, start);
-  double q[8];
-  for (int k = 0; k < 8; ++k) q[k] = start.*kFitted[k].field;
+// The ring fit's parameter blocks and what is freed after the timing pass
+// (Ceres holds pointers into the blocks: the struct never moves). The
+// covariance orders the blocks by address: law, mass, q ascending, as the
+// stack had them before this struct, keeps the stds to the last bit.
+struct RingBlocks {
+  double law[2];   // q_ag1, q_ag2
   double mass[3];  // held unless asked
-  for (int k = 0; k < 3; ++k) mass[k] = start.*kMasses[k].field;
-  const bool any_mass = !timing_only && (free_mass[0] || free_mass[1] || free_mass[2]);
-  const bool law_free = !timing_only && fit_contact_length;
-  double law[2] = {runs[0].source.x[model::Idx(model::P::q_ag1)], runs[0].source.x[model::Idx(model::P::q_ag2)]};
-  ceres::Problem problem;
+  double q[8];
+  std::vector<double> starts;
+  std::array<bool, 3> free_mass{};
+  bool any_mass = false;
+  bool law_free = false;
+};
+
+// Adds one residual block per run, its start bounded; returns the number of residuals.
+int AddDrumResiduals(const std::vector<DrumMeasurement>& runs, const model::RingParams<double>& start, RingBlocks& b,
+                     ceres::Problem& problem) {
   int n_res = 0;
   // Where the cleat was at t = 0 is a nuisance parameter of each run (the
   // record's timing against the cleat is never known to a sample).
-  std::vector<double> starts;
-  for (const DrumMeasurement& r : runs) starts.push_back(r.cleat.start);
+  for (const DrumMeasurement& r : runs) b.starts.push_back(r.cleat.start);
   for (std::size_t j = 0; j < runs.size(); ++j) {
     const DrumMeasurement& r = runs[j];
     Weights w;
@@ -231,60 +228,52 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
     n_res += m;
     ceres::NumericDiffOptions nd;
     nd.relative_step_size = 1e-4;
-    problem.AddResidualBlock(new ceres::NumericDiffCostFunction<DrumResidual, ceres::CENTRAL, ceres::DYNAMIC, 8, 1, 3, 2>(
-                                 new DrumResidual{&r, start, w, use_fy, law_free}, ceres::TAKE_OWNERSHIP, m, nd),
-                             nullptr, q, &starts[j], mass, law);
+    using Cost = ceres::NumericDiffCostFunction<DrumResidual, ceres::CENTRAL, ceres::DYNAMIC, 8, 1, 3, 2>;
+    problem.AddResidualBlock(new Cost(new DrumResidual{&r, start, w, use_fy, b.law_free}, ceres::TAKE_OWNERSHIP, m, nd),
+                             nullptr, b.q, &b.starts[j], b.mass, b.law);
     const double step = r.contact.speed / r.cleat.fs;  // one sample of travel
-    problem.SetParameterLowerBound(&starts[j], 0, r.cleat.start - 20 * step);
-    problem.SetParameterUpperBound(&starts[j], 0, r.cleat.start + 20 * step);
+    problem.SetParameterLowerBound(&b.starts[j], 0, r.cleat.start - 20 * step);
+    problem.SetParameterUpperBound(&b.starts[j], 0, r.cleat.start + 20 * step);
   }
-  if (any_mass) {
+  return n_res;
+}
+
+// Bounds every block; holds the masses and the law (freed after the timing pass when asked).
+void BoundRingBlocks(RingBlocks& b, ceres::Problem& problem) {
+  if (b.any_mass) {
     std::vector<int> held;
     for (int i = 0; i < 3; ++i)
-      if (!free_mass[static_cast<std::size_t>(i)]) held.push_back(i);
-    if (!held.empty()) problem.SetManifold(mass, new ceres::SubsetManifold(3, held));
+      if (!b.free_mass[static_cast<std::size_t>(i)]) held.push_back(i);
+    if (!held.empty()) problem.SetManifold(b.mass, new ceres::SubsetManifold(3, held));
     for (int i = 0; i < 3; ++i) {
-      problem.SetParameterLowerBound(mass, i, 0.3 * mass[i]);
-      problem.SetParameterUpperBound(mass, i, 3.0 * mass[i]);
+      problem.SetParameterLowerBound(b.mass, i, 0.3 * b.mass[i]);
+      problem.SetParameterUpperBound(b.mass, i, 3.0 * b.mass[i]);
     }
   }
-  problem.SetParameterBlockConstant(mass);
+  problem.SetParameterBlockConstant(b.mass);
   for (int i = 0; i < 2; ++i) {
     const model::ParamSpec& spec = model::Spec(i == 0 ? model::P::q_ag1 : model::P::q_ag2);
-    problem.SetParameterLowerBound(law, i, spec.lower);
-    problem.SetParameterUpperBound(law, i, spec.upper);
+    problem.SetParameterLowerBound(b.law, i, spec.lower);
+    problem.SetParameterUpperBound(b.law, i, spec.upper);
   }
-  problem.SetParameterBlockConstant(law);
+  problem.SetParameterBlockConstant(b.law);
   for (int i = 0; i < 4; ++i) {
-    problem.SetParameterLowerBound(q, i, 0.3 * q[i]);
-    problem.SetParameterUpperBound(q, i, 3.0 * q[i]);
-    problem.SetParameterLowerBound(q, 4 + i, 1e-4);
-    problem.SetParameterUpperBound(q, 4 + i, 0.95);
+    problem.SetParameterLowerBound(b.q, i, 0.3 * b.q[i]);
+    problem.SetParameterUpperBound(b.q, i, 3.0 * b.q[i]);
+    problem.SetParameterLowerBound(b.q, 4 + i, 1e-4);
+    problem.SetParameterUpperBound(b.q, 4 + i, 0.95);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = 50;
-  so.num_threads = threads;
-  ceres::Solver::Summary summary;
-  // First the timing alone, the ring held: a timing error of a few samples
-  // at the start otherwise sends the yaw/camber mode into a wrong basin
-  // (seen: f_gp at its bound, zeta_gp at zero).
-  problem.SetParameterBlockConstant(q);
-  ceres::Solve(so, &problem, &summary);
-  if (timing_only) {
-    out.converged = summary.termination_type == ceres::CONVERGENCE;
-    out.message = summary.message;
-    out.starts = starts;
-    out.std.fill(NAN);
-    return out;
-  }
-  // Then each frequency on a coarse grid about its start, the others held
-  // (coordinate search, cheap: one simulation per run and point): the
-  // yaw/camber mode has a wrong basin at a low, overdamped f_gp that a
-  // start 15 % off can fall into (seen with Magic Formula slip forces).
-  // A second, finer sweep: each frequency's best point depends on where
-  // the others are (seen: f_gp 99 Hz, zeta_gp 0.56 against 120 / 0.04 after
-  // one sweep that left f_y 15 % low).
+}
+
+// Leaves each frequency q[0..3] at the best point of two grids about it.
+// Each frequency on a coarse grid about its start, the others held
+// (coordinate search, cheap: one simulation per run and point): the
+// yaw/camber mode has a wrong basin at a low, overdamped f_gp that a
+// start 15 % off can fall into (seen with Magic Formula slip forces).
+// A second, finer sweep: each frequency's best point depends on where
+// the others are (seen: f_gp 99 Hz, zeta_gp 0.56 against 120 / 0.04 after
+// one sweep that left f_y 15 % low).
+void SweepFrequencies(ceres::Problem& problem, double* q) {
   for (const std::vector<double>& grid : {std::vector<double>{0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4},
                                           std::vector<double>{0.9, 0.95, 1.0, 1.05, 1.1}})
     for (int k = 0; k < 4; ++k) {
@@ -298,30 +287,253 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
       }
       q[k] = best_f;
     }
-  problem.SetParameterBlockVariable(q);
-  if (any_mass) problem.SetParameterBlockVariable(mass);
-  if (law_free) problem.SetParameterBlockVariable(law);
+}
+
+// Fills out's stds of the ring, the free masses and the free contact law (and the law itself).
+void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, const RingBlocks& b, int n_res,
+              RingFit& out) {
+  const std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, b.q, 8) : std::vector<double>{};
+  const double s2 = std::max(1.0, 2 * summary.final_cost / std::max(1, n_res - 8));
+  for (int i = 0; i < 8; ++i) out.std[static_cast<std::size_t>(i)] = c.empty() ? NAN : std::sqrt(c[i * 9] * s2);
+  out.mass_std.fill(NAN);
+  if (b.any_mass && summary.IsSolutionUsable()) {
+    const std::vector<double> cm = BlockCovariance(problem, b.mass, 3);
+    for (std::size_t i = 0; i < 3; ++i)
+      if (b.free_mass[i] && !cm.empty()) out.mass_std[i] = std::sqrt(cm[i * 4] * s2);
+  }
+  out.contact_law = {b.law[0], b.law[1]};
+  out.contact_law_std.fill(NAN);
+  if (b.law_free && summary.IsSolutionUsable()) {
+    const std::vector<double> cl = BlockCovariance(problem, b.law, 2);
+    for (std::size_t i = 0; i < 2 && !cl.empty(); ++i) out.contact_law_std[i] = std::sqrt(cl[i * 3] * s2);
+  }
+}
+
+// What building a campaign's drum runs needs besides the measurements and r.
+struct DrumContext {
+  model::Switches sw;
+  std::optional<model::MagicFormula> mf;
+  double f_max;  // the start's highest ring frequency
+};
+
+// A campaign's drum runs: fitted and held out, with their experiments' indices.
+struct DrumRunSets {
+  std::vector<DrumMeasurement> runs, held;
+  std::vector<std::size_t> index, held_index;
+};
+
+// Why a run cannot identify the ring; empty when it can.
+std::string NotIdentifiable(const DrumRunData& d, double f_max) {
+  const double record = static_cast<double>(d.fz.size()) / d.fs;
+  std::string why;
+  if (record - d.arrival < 0.03)
+    why = "the record ends " + std::to_string(1e3 * (record - d.arrival)) + " ms after the cleat, before the decay";
+  else if (d.fs < 4 * f_max)
+    why = "the sample rate " + std::to_string(d.fs) + " Hz is below four times the highest ring frequency (" +
+          std::to_string(f_max) + " Hz)";
+  for (const auto* ch : {&d.fx, &d.fy, &d.fz}) {
+    // Clipping: a run of equal samples at the channel's extreme.
+    const auto [lo, hi] = std::minmax_element(ch->begin(), ch->end());
+    std::size_t at_edge = 0;
+    for (double v : *ch) at_edge += (v == *hi || v == *lo) && *hi > *lo;
+    if (why.empty() && at_edge > std::max<std::size_t>(5, ch->size() / 200))
+      why = "a force channel is clipped (" + std::to_string(at_edge) + " samples at its extreme)";
+  }
+  return why;
+}
+
+// The run of experiment `id`: its contact from x, the cleat's position at t = 0 from the record's arrival.
+DrumMeasurement MakeDrumMeasurement(const std::string& id, const DrumRunData& d, const model::ParamVector& x,
+                                    const DrumContext& c, double nominal_load) {
+  const model::DrumSetup setup = model::MakeDrumSetup(x, c.sw, d.fz0, d.camber, d.speed, c.mf, {}, nominal_load);
+  DrumMeasurement dm;
+  dm.id = id;
+  dm.source = {x, c.sw, d.fz0, d.speed, nominal_load, c.mf};
+  dm.contact = setup.contact;
+  dm.c_total = setup.c_total;
+  dm.tandem = setup.tandem;
+  dm.cleat.cleat_height = d.cleat_height;
+  dm.cleat.cleat_length = d.cleat_length;
+  dm.cleat.fs = d.fs;
+  dm.cleat.duration = static_cast<double>(d.fz.size() - 1) / d.fs;
+  // Where the road starts to rise under the drum's tandem, and so where
+  // the cleat was at t = 0 for the force to leave its noise at `arrival`.
+  model::Tandem<double> t = setup.tandem;
+  t.ls *= dm.cleat.drum_factor;
+  const model::Road road = model::Road::Cleat(d.cleat_height, d.cleat_length);
+  const double w_threshold = 10 * RobustNoise(d.fz) / std::max(1.0, setup.contact.c_rz);
+  double x_touch = -1.0;
+  while (x_touch < 0.5 && model::TandemEnvelope(t, road, x_touch).w <= w_threshold) x_touch += 2e-4;
+  dm.cleat.start = x_touch - d.speed * d.arrival;
+  dm.fx = d.fx;
+  dm.fy = d.fy;
+  dm.fz = d.fz;
+  return dm;
+}
+
+// The identifiable runs with their contact from r; the others marked unfitted in r, with why.
+DrumRunSets CollectDrumRuns(const Measurements& m, const DrumContext& c, FitResult& r) {
+  DrumRunSets s;
+  for (std::size_t i = 0; i < m.experiments.size(); ++i) {
+    const ExperimentData& e = m.experiments[i];
+    for (const DrumRunData& d : e.drum_runs) {
+      const std::string why = NotIdentifiable(d, c.f_max);
+      if (!why.empty()) {  // Score leaves drum runs unfitted; the note says why
+        r.experiments[i].note = "not identifiable: " + why;
+        r.experiments[i].fitted = false;
+        continue;
+      }
+      (e.holdout ? s.held : s.runs).push_back(MakeDrumMeasurement(e.id, d, r.value, c, m.nominal_load));
+      (e.holdout ? s.held_index : s.index).push_back(i);
+    }
+  }
+  return s;
+}
+
+// Whether the notch's camber law became the contact length's start in r (the notch evidence goes in anyway).
+// With camber_contact_length on and nothing else to identify its law (no
+// footprints), the notch's camber law of the tandem length is the contact
+// length's (ls = p_ls 2a): taken as the start, the contact built again,
+// and fitted with the ring (the notch alone left the ring absorbing the
+// law's error: f_gp 95 Hz, zeta_gp 0.53 against a planted 120 / 0.04).
+bool AdoptNotchLaw(const DrumRunSets& s, const FitOptions& o, const model::Switches& sw, FitResult& r) {
+  NotchEvidence(s.runs, s.index, r);
+  const std::size_t k1 = model::Idx(model::P::q_ag1), k2 = model::Idx(model::P::q_ag2);
+  if (!(sw.camber_contact_length && r.drum_notch.fitted && !r.identified[k1] && !r.identified[k2] &&
+        !o.IsFixed(model::P::q_ag1) && !o.IsFixed(model::P::q_ag2)))
+    return false;
+  r.value[k1] = r.drum_notch.q_ag1;
+  r.value[k2] = r.drum_notch.q_ag2;
+  r.std[k1] = r.drum_notch.q_ag1_std;
+  r.std[k2] = r.drum_notch.q_ag2_std;
+  r.free[k1] = r.free[k2] = r.identified[k1] = r.identified[k2] = true;
+  r.drum_notch.sets_contact_length = true;
+  if (o.progress)
+    o.progress("camber_contact_length: q_ag1, q_ag2 from the drum runs (no footprints identify them): the notch's "
+               "law, then fitted with the ring");
+  return true;
+}
+
+// Fills r with the fitted ring, the free masses and (fit_law) the contact law, with their stds.
+void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_law, FitResult& r) {
+  if (fit_law) {  // the law the whole drum response prefers, the notch's its start
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::size_t j = model::Idx(i == 0 ? model::P::q_ag1 : model::P::q_ag2);
+      r.value[j] = f.contact_law[i];
+      r.std[j] = f.contact_law_std[i];
+      r.identified[j] = std::isfinite(f.contact_law_std[i]);
+    }
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!free_mass[i]) continue;
+    const std::size_t j = model::Idx(kMasses[i].param);
+    r.value[j] = f.value.*kMasses[i].field;
+    r.std[j] = f.mass_std[i];
+    r.free[j] = true;
+    r.identified[j] = std::isfinite(f.mass_std[i]);
+  }
+  for (int k = 0; k < 8; ++k) {
+    const std::size_t j = model::Idx(kFitted[k].param);
+    r.value[j] = f.value.*kFitted[k].field;
+    r.std[j] = f.std[static_cast<std::size_t>(k)];
+    r.free[j] = true;
+    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
+  }
+}
+
+// The ring fitted to the runs (and the masses asked free, and the notch's law), also stored into r.
+RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const FitOptions& o, FitResult& r) {
+  if (o.progress) o.progress("fitting the rigid ring to " + std::to_string(runs.size()) + " drum cleat runs");
+  std::array<bool, 3> free_mass{};
+  for (std::size_t i = 0; i < 3; ++i)
+    free_mass[i] = std::find(o.also_free.begin(), o.also_free.end(), kMasses[i].param) != o.also_free.end();
+  const bool fit_law = r.drum_notch.sets_contact_length;
+  const RingFit f = FitRing(runs, model::RingOf(r.value), o.threads, false, free_mass, fit_law);
+  StoreRing(f, free_mass, fit_law, r);
+  if (o.progress) o.progress("rigid ring: " + f.message + ", " + std::to_string(f.iterations) + " iterations");
+  return f;
+}
+
+// Fills e with the run's channels, modal estimates and note for the ring and the run's fitted start.
+void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& ring, double start, bool fitted,
+                  bool hold_tyre, const std::string& slip, ExperimentScore& e) {
+  const sim::DrumRun s = Simulate(run, ring, start);
+  e.channels.clear();
+  using Channel = std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>;
+  for (const auto& [name, meas, simv] :
+       {Channel{"fx", &run.fx, &s.fx}, {"fy", &run.fy, &s.fy}, {"fz", &run.fz, &s.fz}}) {
+    std::vector<double> res;
+    for (std::size_t i = 0; i < meas->size() && i < simv->size(); ++i) res.push_back((*simv)[i] - (*meas)[i]);
+    e.channels.push_back(MakeChannel(name, res, *meas, s.t, "t"));
+  }
+  ModalEstimates(run, start, e);
+  e.rms = 0;
+  e.rms_unit = "N";
+  for (const ChannelScore& c : e.channels)
+    if (std::isfinite(c.nrmse)) e.rms = std::max(e.rms, c.rms);
+  e.nrmse = CombinedNrmse(e.channels);
+  e.n = static_cast<int>(run.fz.size());
+  e.fitted = fitted;
+  char note[200];
+  std::snprintf(note, sizeof note, "; cleat %.1f mm ahead at t = 0 (fitted; %.1f mm from the record's arrival)",
+                -1e3 * start, -1e3 * run.cleat.start);
+  e.note = (hold_tyre ? "simulated: the ring held, only the timing fitted; "
+            : e.fitted ? ""
+                       : "held out: the fitted ring, only the timing fitted; ") +
+           slip + note;
+}
+
+}  // namespace
+
+RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads,
+                bool timing_only, std::array<bool, 3> free_mass, bool fit_contact_length) {
+  RingFit out;
+  out.value = start;
+  if (runs.empty()) {
+    out.message = "no drum runs";
+    return out;
+  }
+  if (!timing_only) out.loaded_vertical_hz = SeedVerticalFromLoadedMode(runs, start);
+  RingBlocks b;
+  for (int k = 0; k < 8; ++k) b.q[k] = start.*kFitted[k].field;
+  for (int k = 0; k < 3; ++k) b.mass[k] = start.*kMasses[k].field;
+  b.free_mass = free_mass;
+  b.any_mass = !timing_only && (free_mass[0] || free_mass[1] || free_mass[2]);
+  b.law_free = !timing_only && fit_contact_length;
+  b.law[0] = runs[0].source.x[model::Idx(model::P::q_ag1)];
+  b.law[1] = runs[0].source.x[model::Idx(model::P::q_ag2)];
+  ceres::Problem problem;
+  const int n_res = AddDrumResiduals(runs, start, b, problem);
+  BoundRingBlocks(b, problem);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 50;
+  so.num_threads = threads;
+  ceres::Solver::Summary summary;
+  // First the timing alone, the ring held: a timing error of a few samples
+  // at the start otherwise sends the yaw/camber mode into a wrong basin
+  // (seen: f_gp at its bound, zeta_gp at zero).
+  problem.SetParameterBlockConstant(b.q);
+  ceres::Solve(so, &problem, &summary);
+  if (timing_only) {
+    out.converged = summary.termination_type == ceres::CONVERGENCE;
+    out.message = summary.message;
+    out.starts = b.starts;
+    out.std.fill(NAN);
+    return out;
+  }
+  // Then the frequencies by a coordinate search, then everything free together.
+  SweepFrequencies(problem, b.q);
+  problem.SetParameterBlockVariable(b.q);
+  if (b.any_mass) problem.SetParameterBlockVariable(b.mass);
+  if (b.law_free) problem.SetParameterBlockVariable(b.law);
   ceres::Solve(so, &problem, &summary);
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.message = summary.message;
-  out.value = WithMass(WithQ(start, q), mass);
-  out.starts = starts;
-  const std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, q, 8) : std::vector<double>{};
-  const double s2 = std::max(1.0, 2 * summary.final_cost / std::max(1, n_res - 8));
-  for (int i = 0; i < 8; ++i) out.std[static_cast<std::size_t>(i)] = c.empty() ? NAN : std::sqrt(c[i * 9] * s2);
-  out.mass_std.fill(NAN);
-  if (any_mass && summary.IsSolutionUsable()) {
-    const std::vector<double> cm = BlockCovariance(problem, mass, 3);
-    for (std::size_t i = 0; i < 3; ++i)
-      if (free_mass[i] && !cm.empty()) out.mass_std[i] = std::sqrt(cm[i * 4] * s2);
-  }
-  out.contact_law = {law[0], law[1]};
-  out.contact_law_std.fill(NAN);
-  if (law_free && summary.IsSolutionUsable()) {
-    const std::vector<double> cl = BlockCovariance(problem, law, 2);
-    for (std::size_t i = 0; i < 2 && !cl.empty(); ++i) out.contact_law_std[i] = std::sqrt(cl[i * 3] * s2);
-  }
+  out.value = WithMass(WithQ(start, b.q), b.mass);
+  out.starts = b.starts;
+  RingStds(problem, summary, b, n_res, out);
   out.rms = std::sqrt(2 * summary.final_cost / std::max(1, n_res));  // in units of the noise
   return out;
 }
@@ -329,172 +541,44 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
 void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
   const model::Switches sw = model::Switches::From(o.model);
   const std::optional<model::MagicFormula> mf = o.linear_slip ? std::nullopt : m.magic_formula;
-  std::vector<DrumMeasurement> runs, held;
-  std::vector<std::size_t> index, held_index;
   const double f_max = std::max({r.value[model::Idx(model::P::f_xz)], r.value[model::Idx(model::P::f_theta)],
                                  r.value[model::Idx(model::P::f_gp)], r.value[model::Idx(model::P::f_y)]});
+  const DrumContext c{sw, mf, f_max};
   // The runs with their contact from r (built again when the notch sets the
   // camber law of the contact length).
-  const auto collect = [&] {
-  runs.clear(), held.clear(), index.clear(), held_index.clear();
-  for (std::size_t i = 0; i < m.experiments.size(); ++i) {
-    const ExperimentData& e = m.experiments[i];
-    for (const DrumRunData& d : e.drum_runs) {
-      const double record = static_cast<double>(d.fz.size()) / d.fs;
-      std::string why;
-      if (record - d.arrival < 0.03)
-        why = "the record ends " + std::to_string(1e3 * (record - d.arrival)) + " ms after the cleat, before the decay";
-      else if (d.fs < 4 * f_max)
-        why = "the sample rate " + std::to_string(d.fs) + " Hz is below four times the highest ring frequency (" +
-              std::to_string(f_max) + " Hz)";
-      for (const auto* ch : {&d.fx, &d.fy, &d.fz}) {
-        // Clipping: a run of equal samples at the channel's extreme.
-        const auto [lo, hi] = std::minmax_element(ch->begin(), ch->end());
-        std::size_t at_edge = 0;
-        for (double v : *ch) at_edge += (v == *hi || v == *lo) && *hi > *lo;
-        if (why.empty() && at_edge > std::max<std::size_t>(5, ch->size() / 200))
-          why = "a force channel is clipped (" + std::to_string(at_edge) + " samples at its extreme)";
-      }
-      if (!why.empty()) {  // Score leaves drum runs unfitted; the note says why
-        r.experiments[i].note = "not identifiable: " + why;
-        r.experiments[i].fitted = false;
-        continue;
-      }
-      const model::DrumSetup setup = model::MakeDrumSetup(r.value, sw, d.fz0, d.camber, d.speed, mf, {}, m.nominal_load);
-      DrumMeasurement dm;
-      dm.id = e.id;
-      dm.source = {r.value, sw, d.fz0, d.speed, m.nominal_load, mf};
-      dm.contact = setup.contact;
-      dm.c_total = setup.c_total;
-      dm.tandem = setup.tandem;
-      dm.cleat.cleat_height = d.cleat_height;
-      dm.cleat.cleat_length = d.cleat_length;
-      dm.cleat.fs = d.fs;
-      dm.cleat.duration = static_cast<double>(d.fz.size() - 1) / d.fs;
-      // Where the road starts to rise under the drum's tandem, and so where
-      // the cleat was at t = 0 for the force to leave its noise at `arrival`.
-      model::Tandem<double> t = setup.tandem;
-      t.ls *= dm.cleat.drum_factor;
-      const model::Road road = model::Road::Cleat(d.cleat_height, d.cleat_length);
-      const double w_threshold = 10 * RobustNoise(d.fz) / std::max(1.0, setup.contact.c_rz);
-      double x_touch = -1.0;
-      while (x_touch < 0.5 && model::TandemEnvelope(t, road, x_touch).w <= w_threshold) x_touch += 2e-4;
-      dm.cleat.start = x_touch - d.speed * d.arrival;
-      dm.fx = d.fx;
-      dm.fy = d.fy;
-      dm.fz = d.fz;
-      (e.holdout ? held : runs).push_back(std::move(dm));
-      (e.holdout ? held_index : index).push_back(i);
-    }
-  }
-  };
-  collect();
-  // With camber_contact_length on and nothing else to identify its law (no
-  // footprints), the notch's camber law of the tandem length is the contact
-  // length's (ls = p_ls 2a): taken as the start, the contact built again,
-  // and fitted with the ring (the notch alone left the ring absorbing the
-  // law's error: f_gp 95 Hz, zeta_gp 0.53 against a planted 120 / 0.04).
-  if (!runs.empty() && !o.hold_tyre) {
-    NotchEvidence(runs, index, r);
-    const std::size_t k1 = model::Idx(model::P::q_ag1), k2 = model::Idx(model::P::q_ag2);
-    if (sw.camber_contact_length && r.drum_notch.fitted && !r.identified[k1] && !r.identified[k2] &&
-        !o.IsFixed(model::P::q_ag1) && !o.IsFixed(model::P::q_ag2)) {
-      r.value[k1] = r.drum_notch.q_ag1;
-      r.value[k2] = r.drum_notch.q_ag2;
-      r.std[k1] = r.drum_notch.q_ag1_std;
-      r.std[k2] = r.drum_notch.q_ag2_std;
-      r.free[k1] = r.free[k2] = r.identified[k1] = r.identified[k2] = true;
-      r.drum_notch.sets_contact_length = true;
-      if (o.progress)
-        o.progress("camber_contact_length: q_ag1, q_ag2 from the drum runs (no footprints identify them): the notch's "
-                   "law, then fitted with the ring");
-      // The runs again with that contact; the notch estimates stand (they
-      // are read from the records, and the law above was fitted to them).
-      collect();
-    }
-  }
+  DrumRunSets s = CollectDrumRuns(m, c, r);
+  // The runs again with the notch's contact; the notch estimates stand (they
+  // are read from the records, and the law was fitted to them).
+  if (!s.runs.empty() && !o.hold_tyre && AdoptNotchLaw(s, o, sw, r)) s = CollectDrumRuns(m, c, r);
   if (o.hold_tyre) {  // simulation: every run is scored like a held-out one
-    held.insert(held.begin(), runs.begin(), runs.end());
-    held_index.insert(held_index.begin(), index.begin(), index.end());
-    runs.clear();
-    index.clear();
+    s.held.insert(s.held.begin(), s.runs.begin(), s.runs.end());
+    s.held_index.insert(s.held_index.begin(), s.index.begin(), s.index.end());
+    s.runs.clear();
+    s.index.clear();
   }
-  if (!o.fit_ring || (runs.empty() && !o.hold_tyre)) return;
+  if (!o.fit_ring || (s.runs.empty() && !o.hold_tyre)) return;
   RingFit f;
   f.value = model::RingOf(r.value);
-  if (!runs.empty()) {
-    if (o.progress) o.progress("fitting the rigid ring to " + std::to_string(runs.size()) + " drum cleat runs");
-    std::array<bool, 3> free_mass{};
-    for (std::size_t i = 0; i < 3; ++i)
-      free_mass[i] = std::find(o.also_free.begin(), o.also_free.end(), kMasses[i].param) != o.also_free.end();
-    const bool fit_law = r.drum_notch.sets_contact_length;
-    f = FitRing(runs, model::RingOf(r.value), o.threads, false, free_mass, fit_law);
-    if (fit_law) {  // the law the whole drum response prefers, the notch's its start
-      for (std::size_t i = 0; i < 2; ++i) {
-        const std::size_t j = model::Idx(i == 0 ? model::P::q_ag1 : model::P::q_ag2);
-        r.value[j] = f.contact_law[i];
-        r.std[j] = f.contact_law_std[i];
-        r.identified[j] = std::isfinite(f.contact_law_std[i]);
-      }
-    }
-    for (std::size_t i = 0; i < 3; ++i) {
-      if (!free_mass[i]) continue;
-      const std::size_t j = model::Idx(kMasses[i].param);
-      r.value[j] = f.value.*kMasses[i].field;
-      r.std[j] = f.mass_std[i];
-      r.free[j] = true;
-      r.identified[j] = std::isfinite(f.mass_std[i]);
-    }
-    for (int k = 0; k < 8; ++k) {
-      const std::size_t j = model::Idx(kFitted[k].param);
-      r.value[j] = f.value.*kFitted[k].field;
-      r.std[j] = f.std[static_cast<std::size_t>(k)];
-      r.free[j] = true;
-      r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
-    }
-    if (o.progress) o.progress("rigid ring: " + f.message + ", " + std::to_string(f.iterations) + " iterations");
-    if (fit_law) collect();  // every run's contact with the fitted law, for the scores
+  if (!s.runs.empty()) {
+    f = FitAndStoreRing(s.runs, o, r);
+    // Every run's contact with the fitted law, for the scores.
+    if (r.drum_notch.sets_contact_length) s = CollectDrumRuns(m, c, r);
   }
   // The held-out runs: the fitted ring, each run's timing alone fitted.
-  if (!held.empty()) {
-    const RingFit h = FitRing(held, f.value, o.threads, true);
-    for (std::size_t j = 0; j < held.size(); ++j) {
-      runs.push_back(std::move(held[j]));
-      index.push_back(held_index[j]);
+  if (!s.held.empty()) {
+    const RingFit h = FitRing(s.held, f.value, o.threads, true);
+    for (std::size_t j = 0; j < s.held.size(); ++j) {
+      s.runs.push_back(std::move(s.held[j]));
+      s.index.push_back(s.held_index[j]);
       f.starts.push_back(h.starts[j]);
     }
   }
   const std::string slip = mf ? "Magic Formula slip forces of " + m.base_property_file
                               : std::string("linear slip stiffnesses (20, 12, 0.9 per unit load)");
   // Scores with the fitted ring and timing.
-  for (std::size_t j = 0; j < runs.size(); ++j) {
-    const sim::DrumRun s = Simulate(runs[j], f.value, f.starts[j]);
-    ExperimentScore& e = r.experiments[index[j]];
-    e.channels.clear();
-    for (const auto& [name, meas, simv] : {std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>{
-                                               "fx", &runs[j].fx, &s.fx},
-                                           {"fy", &runs[j].fy, &s.fy},
-                                           {"fz", &runs[j].fz, &s.fz}}) {
-      std::vector<double> res;
-      for (std::size_t i = 0; i < meas->size() && i < simv->size(); ++i) res.push_back((*simv)[i] - (*meas)[i]);
-      e.channels.push_back(MakeChannel(name, res, *meas, s.t, "t"));
-    }
-    ModalEstimates(runs[j], f.starts[j], e);
-    e.rms = 0;
-    e.rms_unit = "N";
-    for (const ChannelScore& c : e.channels)
-      if (std::isfinite(c.nrmse)) e.rms = std::max(e.rms, c.rms);
-    e.nrmse = CombinedNrmse(e.channels);
-    e.n = static_cast<int>(runs[j].fz.size());
-    e.fitted = !m.experiments[index[j]].holdout && !o.hold_tyre;
-    char note[200];
-    std::snprintf(note, sizeof note, "; cleat %.1f mm ahead at t = 0 (fitted; %.1f mm from the record's arrival)",
-                  -1e3 * f.starts[j], -1e3 * runs[j].cleat.start);
-    e.note = (o.hold_tyre ? "simulated: the ring held, only the timing fitted; "
-              : e.fitted  ? ""
-                          : "held out: the fitted ring, only the timing fitted; ") +
-             slip + note;
-  }
+  for (std::size_t j = 0; j < s.runs.size(); ++j)
+    ScoreDrumRun(s.runs[j], f.value, f.starts[j], !m.experiments[s.index[j]].holdout && !o.hold_tyre, o.hold_tyre,
+                 slip, r.experiments[s.index[j]]);
   Rescore(m, r);
 }
 

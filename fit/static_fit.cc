@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 namespace mcswift::fit {
 
@@ -152,6 +153,227 @@ double Range(const std::vector<double>& v) {
   return *hi - *lo;
 }
 
+// Fills s with the static samples' fz, fy (and mx) channels against axle height or deflection.
+void ScoreStatic(const ExperimentData& e, const model::TireParams<double>& p, const model::Switches& sw,
+                 const std::vector<double>& position_factors, ExperimentScore& s) {
+  std::vector<double> rz, ry, rmx, mz, my, mmx, forces, ax, axmx;
+  for (const StaticSample& ss : e.static_samples) {
+    const double k = ss.position < static_cast<int>(position_factors.size())
+                         ? position_factors[static_cast<std::size_t>(ss.position)]
+                         : 1.0;
+    const model::StaticResponse<double> y = Predict(p, sw, ss, k);
+    rz.push_back(y.fz - ss.fz);
+    ry.push_back(y.fy - ss.fy);
+    mz.push_back(ss.fz);
+    my.push_back(ss.fy);
+    ax.push_back(ss.axle_height_or_deflection);
+    if (ss.has_mx) {
+      rmx.push_back(y.mx - ss.mx);
+      mmx.push_back(ss.mx);
+      axmx.push_back(ss.axle_height_or_deflection);
+    }
+  }
+  const std::string an = e.static_samples[0].from_axle_height ? "axle_height" : "deflection";
+  s.channels.push_back(MakeChannel("fz", rz, mz, ax, an));
+  s.channels.push_back(MakeChannel("fy", ry, my, ax, an));
+  if (!rmx.empty()) s.channels.push_back(MakeChannel("mx", rmx, mmx, axmx, an));
+  forces = rz;
+  forces.insert(forces.end(), ry.begin(), ry.end());
+  s.rms = Rms(forces);
+  s.rms_unit = "N";
+  s.n = static_cast<int>(e.static_samples.size());
+}
+
+// Fills s with the rolling samples' re channel against load.
+void ScoreRolling(const ExperimentData& e, const model::TireParams<double>& p, const model::Switches& sw,
+                  double nominal_load, ExperimentScore& s) {
+  std::vector<double> r, meas, load;
+  for (const RollingSample& rs : e.rolling_samples) {
+    r.push_back(Predict(p, sw, rs, nominal_load) - rs.re);
+    meas.push_back(rs.re);
+    load.push_back(rs.fz);
+  }
+  s.channels.push_back(MakeChannel("re", r, meas, load, "fz"));
+  s.rms = Rms(r);
+  s.rms_unit = "m";
+  s.n = static_cast<int>(e.rolling_samples.size());
+}
+
+// Fills s with the run's channels against x: the cleat's fz (and fx), or the step's axle rise.
+void ScoreEnvelopeRun(const EnvelopeRun& run, const model::TireParams<double>& p, const model::Switches& sw,
+                      ExperimentScore& s) {
+  const model::Tandem<double> t = model::MakeTandem(p, model::ContactHalfLength(p, sw, run.fz0, run.camber));
+  std::vector<double> r1, m1, r2, m2, r3, m3, xs;
+  for (const EnvelopeSample& es : run.samples) {
+    xs.push_back(es.x);
+    if (run.fixed_axle) {
+      const model::CleatForces<double> f = model::CleatResponse(p, t, run.road, es.x, run.fz0);
+      r1.push_back(f.fz - es.fz);
+      m1.push_back(es.fz);
+      if (run.has_fx) r2.push_back(f.fx - es.fx), m2.push_back(es.fx);
+    } else {
+      r3.push_back(model::StepAxleRise(p, t, run.road, es.x, es.fz, run.fz0) - es.rise);
+      m3.push_back(es.rise);
+    }
+  }
+  if (run.fixed_axle) {
+    s.channels.push_back(MakeChannel("fz", r1, m1, xs, "x"));
+    if (run.has_fx) s.channels.push_back(MakeChannel("fx", r2, m2, xs, "x"));
+    r1.insert(r1.end(), r2.begin(), r2.end());
+    s.rms = Rms(r1);
+    s.rms_unit = "N";
+  } else {
+    s.channels.push_back(MakeChannel("rise", r3, m3, xs, "x"));
+    s.rms = Rms(r3);
+    s.rms_unit = "m";
+  }
+  s.n = static_cast<int>(run.samples.size());
+}
+
+// Sets s's channels to the footprints' a and b against load (nrmse against the campaign's ranges).
+void ScoreFootprints(const ExperimentData& e, const model::TireParams<double>& p, const model::Switches& sw,
+                     double range_a, double range_b, ExperimentScore& s) {
+  std::vector<double> ra, rb, ma, mb, load;
+  for (const FootprintSample& f : e.footprint_samples) {
+    ra.push_back(model::ContactHalfLength(p, sw, f.fz, f.camber) - f.print.a_m);
+    rb.push_back(model::ContactHalfWidth(p, f.fz) - f.print.b_m);
+    ma.push_back(f.print.a_m);
+    mb.push_back(f.print.b_m);
+    load.push_back(f.fz);
+  }
+  s.channels = {MakeChannel("a", ra, ma, load, "fz", range_a), MakeChannel("b", rb, mb, load, "fz", range_b)};
+  ra.insert(ra.end(), rb.begin(), rb.end());
+  s.rms = Rms(ra);
+  s.rms_unit = "m";
+  s.n = static_cast<int>(e.footprint_samples.size());
+}
+
+// The requested free set: everything but R0, adjusted by the options.
+std::array<bool, kNumParams> RequestedFree(const FitOptions& o) {
+  std::array<bool, kNumParams> requested{};
+  requested.fill(true);
+  requested[Idx(P::R0)] = false;
+  for (P p : o.also_free) requested[Idx(p)] = true;
+  for (P p : o.fixed) requested[Idx(p)] = false;
+  return requested;
+}
+
+// Which parameters the data can see at all under this model; nullopt when no experiment can be fitted.
+std::optional<std::array<bool, kNumParams>> Visible(const Measurements& m, const model::Switches& sw,
+                                                    const model::ParamVector& x) {
+  ceres::Problem probe;
+  StaticBlock xp = GatherStatic(x);
+  std::array<double, kPositionBlock> ep{};
+  if (AddResiduals(probe, xp.data(), ep.data(), m, sw, ChannelScales{}, Loss::none) == 0) return std::nullopt;
+  return Influential(probe);
+}
+
+// The load factor of every measuring position for the offsets e_pos.
+std::vector<double> PositionFactors(const std::array<double, kPositionBlock>& e_pos, int num_positions) {
+  std::vector<double> f;
+  for (int q = 0; q < num_positions; ++q) f.push_back(PositionFactor(e_pos.data(), q, num_positions));
+  return f;
+}
+
+// w with each channel's pooled residual RMS over the fitted experiments at x (floored; w's own if none).
+ChannelScales PooledScales(const Measurements& m, const FitOptions& o, const model::ParamVector& x,
+                           const std::vector<double>& factors, ChannelScales w) {
+  std::map<std::string, std::pair<double, int>> sum;  // channel -> (sum of squares, n)
+  for (const ExperimentScore& e : Score(m, x, o.model, factors)) {
+    if (!e.fitted) continue;
+    for (const ChannelScore& c : e.channels) {
+      sum[c.channel].first += c.rms * c.rms * c.n;
+      sum[c.channel].second += c.n;
+    }
+  }
+  const auto pooled = [&](const char* channel, double fallback, double floor) {
+    const auto it = sum.find(channel);
+    if (it == sum.end() || it->second.second == 0) return fallback;
+    return std::max(std::sqrt(it->second.first / it->second.second), floor);
+  };
+  w.fz = pooled("fz", w.fz, 1e-3);
+  w.fy = pooled("fy", w.fy, 1e-3);
+  w.mx = pooled("mx", w.mx, 1e-5);
+  w.re = pooled("re", w.re, 1e-8);
+  return w;
+}
+
+// The two-pass solve's state: Ceres holds pointers into block and e_pos, and
+// the covariance is taken from the last problem (it orders the blocks by
+// address: e_pos below block, as on the stack before this struct).
+struct TwoPass {
+  ChannelScales w;
+  std::array<double, kPositionBlock> e_pos{};
+  StaticBlock block{};
+  std::unique_ptr<ceres::Problem> problem;
+  Solved solved;
+};
+
+// Pass 1's initial cost; s holds the last pass's problem, solution and scales, x its parameters.
+// Pass 1 with nominal channel scales, pass 2 with the scales estimated
+// from the pass-1 residuals, so channels weigh by their real noise.
+double SolveTwoPasses(const Measurements& m, const FitOptions& o, const model::Switches& sw,
+                      const std::array<bool, kNumParams>& free, model::ParamVector& x, TwoPass& s) {
+  double initial_cost = kNaN;
+  for (int pass = 0; pass < 2; ++pass) {
+    s.problem = std::make_unique<ceres::Problem>();
+    s.solved = SolveOnce(m, o, sw, s.w, free, s.block.data(), s.e_pos.data(), s.problem.get());
+    ScatterStatic(s.block, x);
+    if (pass == 0) initial_cost = s.solved.summary.initial_cost;
+    if (!s.solved.summary.IsSolutionUsable()) break;
+    if (pass == 0) s.w = PooledScales(m, o, x, PositionFactors(s.e_pos, m.num_positions), s.w);
+  }
+  return initial_cost;
+}
+
+// Fills res's std, identified and correlation from the covariance, or says in res.message why not.
+void StaticCovariance(ceres::Problem& problem, const StaticBlock& block, FitResult& res) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = 0;
+  co.min_reciprocal_condition_number = 1e-14;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{block.data(), block.data()}};
+  // Covariance is evaluated at the final point held in the block.
+  if (!cov.Compute(blocks, &problem)) {
+    res.message += "; covariance rank-deficient: the free parameters are not separately "
+                   "identifiable from these experiments";
+    return;
+  }
+  Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
+  cov.GetCovarianceBlock(block.data(), block.data(), c.data());
+  c *= res.sigma_scale * res.sigma_scale;
+  const auto at = [](std::size_t k) { return Idx(model::kStaticParams[k]); };
+  for (std::size_t k = 0; k < kNumStaticParams; ++k) {
+    const std::size_t i = at(k);
+    if (!res.free[i] || !(c(k, k) > 0)) continue;
+    res.std[i] = std::sqrt(c(k, k));
+    res.identified[i] = true;
+  }
+  for (std::size_t k = 0; k < kNumStaticParams; ++k)
+    for (std::size_t l = 0; l < kNumStaticParams; ++l)
+      if (res.identified[at(k)] && res.identified[at(l)])
+        res.correlation(at(k), at(l)) = c(k, l) / (res.std[at(k)] * res.std[at(l)]);
+}
+
+// The mean nrmse of the fitted experiments the static fit scores (NaN if none), each one reported.
+double StaticNrmse(const std::vector<ExperimentScore>& experiments, const FitOptions& o) {
+  double acc = 0;
+  int k = 0;
+  for (const ExperimentScore& e : experiments) {
+    // Footprints, steps and cleats are fitted (and reported) by their own fits.
+    using model::ExperimentType;
+    if (!e.fitted || !std::isfinite(e.nrmse) || e.type == ExperimentType::footprint || e.type == ExperimentType::step ||
+        e.type == ExperimentType::cleat_fixed_axle || e.type == ExperimentType::relaxation)
+      continue;
+    acc += e.nrmse;
+    ++k;
+    if (o.progress)
+      o.progress("fitted " + e.id + " (" + std::string(model::TypeName(e.type)) + "): rms " + std::to_string(e.rms) +
+                 " " + e.rms_unit + ", nrmse " + std::to_string(e.nrmse));
+  }
+  return k ? acc / k : kNaN;
+}
 
 }  // namespace
 
@@ -182,91 +404,10 @@ std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVect
       continue;
     }
     if (e.holdout) s.note = "held out: scored, never fitted";
-    std::vector<double> rz, ry, rmx, mz, my, mmx, forces, ax, axmx;
-    for (const StaticSample& ss : e.static_samples) {
-      const double k = ss.position < static_cast<int>(position_factors.size())
-                           ? position_factors[static_cast<std::size_t>(ss.position)]
-                           : 1.0;
-      const model::StaticResponse<double> y = Predict(p, sw, ss, k);
-      rz.push_back(y.fz - ss.fz);
-      ry.push_back(y.fy - ss.fy);
-      mz.push_back(ss.fz);
-      my.push_back(ss.fy);
-      ax.push_back(ss.axle_height_or_deflection);
-      if (ss.has_mx) {
-        rmx.push_back(y.mx - ss.mx);
-        mmx.push_back(ss.mx);
-        axmx.push_back(ss.axle_height_or_deflection);
-      }
-    }
-    if (!e.static_samples.empty()) {
-      const std::string an = e.static_samples[0].from_axle_height ? "axle_height" : "deflection";
-      s.channels.push_back(MakeChannel("fz", rz, mz, ax, an));
-      s.channels.push_back(MakeChannel("fy", ry, my, ax, an));
-      if (!rmx.empty()) s.channels.push_back(MakeChannel("mx", rmx, mmx, axmx, an));
-      forces = rz;
-      forces.insert(forces.end(), ry.begin(), ry.end());
-      s.rms = Rms(forces);
-      s.rms_unit = "N";
-      s.n = static_cast<int>(e.static_samples.size());
-    }
-    if (!e.rolling_samples.empty()) {
-      std::vector<double> r, meas, load;
-      for (const RollingSample& rs : e.rolling_samples) {
-        r.push_back(Predict(p, sw, rs, m.nominal_load) - rs.re);
-        meas.push_back(rs.re);
-        load.push_back(rs.fz);
-      }
-      s.channels.push_back(MakeChannel("re", r, meas, load, "fz"));
-      s.rms = Rms(r);
-      s.rms_unit = "m";
-      s.n = static_cast<int>(e.rolling_samples.size());
-    }
-    for (const EnvelopeRun& run : e.envelope_runs) {
-      const model::Tandem<double> t =
-          model::MakeTandem(p, model::ContactHalfLength(p, sw, run.fz0, run.camber));
-      std::vector<double> r1, m1, r2, m2, r3, m3, xs;
-      for (const EnvelopeSample& es : run.samples) {
-        xs.push_back(es.x);
-        if (run.fixed_axle) {
-          const model::CleatForces<double> f = model::CleatResponse(p, t, run.road, es.x, run.fz0);
-          r1.push_back(f.fz - es.fz);
-          m1.push_back(es.fz);
-          if (run.has_fx) r2.push_back(f.fx - es.fx), m2.push_back(es.fx);
-        } else {
-          r3.push_back(model::StepAxleRise(p, t, run.road, es.x, es.fz, run.fz0) - es.rise);
-          m3.push_back(es.rise);
-        }
-      }
-      if (run.fixed_axle) {
-        s.channels.push_back(MakeChannel("fz", r1, m1, xs, "x"));
-        if (run.has_fx) s.channels.push_back(MakeChannel("fx", r2, m2, xs, "x"));
-        r1.insert(r1.end(), r2.begin(), r2.end());
-        s.rms = Rms(r1);
-        s.rms_unit = "N";
-      } else {
-        s.channels.push_back(MakeChannel("rise", r3, m3, xs, "x"));
-        s.rms = Rms(r3);
-        s.rms_unit = "m";
-      }
-      s.n = static_cast<int>(run.samples.size());
-    }
-    if (!e.footprint_samples.empty()) {
-      // nrmse against the campaign's range of a and b.
-      std::vector<double> ra, rb, ma, mb, load;
-      for (const FootprintSample& f : e.footprint_samples) {
-        ra.push_back(model::ContactHalfLength(p, sw, f.fz, f.camber) - f.print.a_m);
-        rb.push_back(model::ContactHalfWidth(p, f.fz) - f.print.b_m);
-        ma.push_back(f.print.a_m);
-        mb.push_back(f.print.b_m);
-        load.push_back(f.fz);
-      }
-      s.channels = {MakeChannel("a", ra, ma, load, "fz", range_a), MakeChannel("b", rb, mb, load, "fz", range_b)};
-      ra.insert(ra.end(), rb.begin(), rb.end());
-      s.rms = Rms(ra);
-      s.rms_unit = "m";
-      s.n = static_cast<int>(e.footprint_samples.size());
-    }
+    if (!e.static_samples.empty()) ScoreStatic(e, p, sw, position_factors, s);
+    if (!e.rolling_samples.empty()) ScoreRolling(e, p, sw, m.nominal_load, s);
+    for (const EnvelopeRun& run : e.envelope_runs) ScoreEnvelopeRun(run, p, sw, s);
+    if (!e.footprint_samples.empty()) ScoreFootprints(e, p, sw, range_a, range_b, s);
     s.nrmse = CombinedNrmse(s.channels);
     out.push_back(s);
   }
@@ -330,130 +471,39 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   model::ParamVector x = o.start ? *o.start : model::DefaultParams();
   if (!o.start && m.unloaded_radius) x[Idx(P::R0)] = *m.unloaded_radius;
 
-  // Requested free set: everything but R0, adjusted by the options.
-  std::array<bool, kNumParams> requested{};
-  requested.fill(true);
-  requested[Idx(P::R0)] = false;
-  for (P p : o.also_free) requested[Idx(p)] = true;
-  for (P p : o.fixed) requested[Idx(p)] = false;
-
-  // Which parameters the data can see at all under this model.
-  std::array<bool, kNumParams> used{};
-  {
-    ceres::Problem probe;
-    StaticBlock xp = GatherStatic(x);
-    std::array<double, kPositionBlock> ep{};
-    if (AddResiduals(probe, xp.data(), ep.data(), m, sw, ChannelScales{}, Loss::none) == 0) {
-      res.message = "no experiment in the campaign can be fitted by the static model";
-      res.experiments = Score(m, x, o.model, {});
-      res.value = x;
-      return res;
-    }
-    used = Influential(probe);
+  const std::array<bool, kNumParams> requested = RequestedFree(o);
+  const std::optional<std::array<bool, kNumParams>> used = Visible(m, sw, x);
+  if (!used) {
+    res.message = "no experiment in the campaign can be fitted by the static model";
+    res.experiments = Score(m, x, o.model, {});
+    res.value = x;
+    return res;
   }
-  for (std::size_t i = 0; i < kNumParams; ++i) res.free[i] = requested[i] && used[i];
+  for (std::size_t i = 0; i < kNumParams; ++i) res.free[i] = requested[i] && (*used)[i];
 
-  // Pass 1 with nominal channel scales, pass 2 with the scales estimated
-  // from the pass-1 residuals, so channels weigh by their real noise.
-  ChannelScales w;
-  std::array<double, kPositionBlock> e_pos{};
-  const auto factors = [&] {
-    std::vector<double> f;
-    for (int q = 0; q < m.num_positions; ++q) f.push_back(PositionFactor(e_pos.data(), q, m.num_positions));
-    return f;
-  };
-  Solved solved;
-  std::unique_ptr<ceres::Problem> problem;
-  StaticBlock block = GatherStatic(x);
-  for (int pass = 0; pass < 2; ++pass) {
-    problem = std::make_unique<ceres::Problem>();
-    solved = SolveOnce(m, o, sw, w, res.free, block.data(), e_pos.data(), problem.get());
-    ScatterStatic(block, x);
-    if (pass == 0) res.initial_cost = solved.summary.initial_cost;
-    if (!solved.summary.IsSolutionUsable()) break;
-    if (pass == 0) {
-      // Pooled residual RMS per channel over the fitted experiments.
-      std::map<std::string, std::pair<double, int>> sum;  // channel -> (sum of squares, n)
-      for (const ExperimentScore& e : Score(m, x, o.model, factors())) {
-        if (!e.fitted) continue;
-        for (const ChannelScore& c : e.channels) {
-          sum[c.channel].first += c.rms * c.rms * c.n;
-          sum[c.channel].second += c.n;
-        }
-      }
-      const auto pooled = [&](const char* channel, double fallback, double floor) {
-        const auto it = sum.find(channel);
-        if (it == sum.end() || it->second.second == 0) return fallback;
-        return std::max(std::sqrt(it->second.first / it->second.second), floor);
-      };
-      w.fz = pooled("fz", w.fz, 1e-3);
-      w.fy = pooled("fy", w.fy, 1e-3);
-      w.mx = pooled("mx", w.mx, 1e-5);
-      w.re = pooled("re", w.re, 1e-8);
-    }
-  }
-  const ceres::Solver::Summary& sum = solved.summary;
-  res.scales = w;
+  TwoPass s;
+  s.block = GatherStatic(x);
+  res.initial_cost = SolveTwoPasses(m, o, sw, res.free, x, s);
+  const ceres::Solver::Summary& sum = s.solved.summary;
+  res.scales = s.w;
   res.value = x;
   res.final_cost = sum.final_cost;
   res.iterations = static_cast<int>(sum.iterations.size());
-  res.num_residuals = solved.n;
+  res.num_residuals = s.solved.n;
   res.converged = sum.termination_type == ceres::CONVERGENCE;
   res.usable = sum.IsSolutionUsable();
   res.message = sum.message;
 
-  res.position_factors = factors();
+  res.position_factors = PositionFactors(s.e_pos, m.num_positions);
   res.position_values = m.position_values;
   const int p_free = static_cast<int>(std::count(res.free.begin(), res.free.end(), true)) +
                      std::max(0, m.num_positions - 1);
-  const int dof = solved.n - p_free;
+  const int dof = s.solved.n - p_free;
   res.sigma_scale = dof > 0 ? std::sqrt(2.0 * sum.final_cost / dof) : kNaN;
-
-  if (res.usable && p_free > 0 && dof > 0) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = 0;
-    co.min_reciprocal_condition_number = 1e-14;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> blocks{{block.data(), block.data()}};
-    // Covariance is evaluated at the final point held in the block.
-    if (cov.Compute(blocks, problem.get())) {
-      Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
-      cov.GetCovarianceBlock(block.data(), block.data(), c.data());
-      c *= res.sigma_scale * res.sigma_scale;
-      const auto at = [](std::size_t k) { return Idx(model::kStaticParams[k]); };
-      for (std::size_t k = 0; k < kNumStaticParams; ++k) {
-        const std::size_t i = at(k);
-        if (!res.free[i] || !(c(k, k) > 0)) continue;
-        res.std[i] = std::sqrt(c(k, k));
-        res.identified[i] = true;
-      }
-      for (std::size_t k = 0; k < kNumStaticParams; ++k)
-        for (std::size_t l = 0; l < kNumStaticParams; ++l)
-          if (res.identified[at(k)] && res.identified[at(l)])
-            res.correlation(at(k), at(l)) = c(k, l) / (res.std[at(k)] * res.std[at(l)]);
-    } else {
-      res.message += "; covariance rank-deficient: the free parameters are not separately "
-                     "identifiable from these experiments";
-    }
-  }
+  if (res.usable && p_free > 0 && dof > 0) StaticCovariance(*s.problem, s.block, res);
 
   res.experiments = Score(m, x, o.model, res.position_factors);
-  double acc = 0;
-  int k = 0;
-  for (const ExperimentScore& e : res.experiments) {
-    // Footprints, steps and cleats are fitted (and reported) by their own fits.
-    using model::ExperimentType;
-    if (!e.fitted || !std::isfinite(e.nrmse) || e.type == ExperimentType::footprint || e.type == ExperimentType::step ||
-        e.type == ExperimentType::cleat_fixed_axle || e.type == ExperimentType::relaxation)
-      continue;
-    acc += e.nrmse;
-    ++k;
-    if (o.progress)
-      o.progress("fitted " + e.id + " (" + std::string(model::TypeName(e.type)) + "): rms " + std::to_string(e.rms) + " " +
-                 e.rms_unit + ", nrmse " + std::to_string(e.nrmse));
-  }
-  res.nrmse = k ? acc / k : kNaN;
+  res.nrmse = StaticNrmse(res.experiments, o);
   return res;
 }
 
