@@ -520,6 +520,7 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
     out.message = summary.message;
     out.starts = b.starts;
     out.std.fill(NAN);
+    out.rms = std::sqrt(2 * summary.final_cost / std::max(1, n_res));  // in units of the noise
     return out;
   }
   // Then the frequencies by a coordinate search, then everything free together.

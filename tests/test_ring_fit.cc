@@ -94,6 +94,16 @@ TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
     EXPECT_NEAR(got[i] / want[i], 1.0, i < 4 ? 0.02 : 0.10) << names[i] << " " << got[i] << " +- " << f.std[i];
     EXPECT_LT(std::abs(got[i] - want[i]), 3 * f.std[i]) << names[i] << " " << got[i] << " +- " << f.std[i];
   }
+  // The final cost against its expectation: residuals in units of each
+  // channel's estimated noise, so 2 cost / n = rms^2 is 1 within the chi^2
+  // scatter sqrt(2/n) (n = 18 000: 0.011) and that of the 18 noise
+  // estimates (median of second differences, about 0.074 each on 1000
+  // samples in sigma^2, 0.017 averaged): 0.020; 4 of it. The control fits
+  // the timing alone, the ring held at the seed's: far outside.
+  const double band = 4 * std::sqrt(2.0 / 18000 + 0.074 * 0.074 / 18);
+  EXPECT_NEAR(f.rms * f.rms, 1.0, band);
+  const RingFit held = FitRing(runs, model::SeedRing(), 2, /*timing_only=*/true);
+  EXPECT_GT(held.rms * held.rms, 1.0 + band) << "the control: a ring not fitted must not fit to the noise";
 }
 
 // synth's rig behaviour, as the seed's data had: a rig mode at 80 Hz shows
