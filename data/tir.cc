@@ -369,9 +369,12 @@ void TirFile::SetSi(const std::string& section, const std::string& key, double s
     const std::string old = l.raw.substr(l.value_begin, l.value_end - l.value_begin);
     const std::optional<double> v = ParseNumber(old);
     // Unchanged, up to the round-off of a conversion there and back (Q_FZ2
-    // through c_z1, a length through metres): the line keeps its bytes.
-    const double eps = 4 * std::numeric_limits<double>::epsilon();
-    if (v && (*v == in_file || *v * factor == si || std::abs(*v - in_file) <= eps * std::abs(*v))) return;
+    // through c_z1, VERTICAL_STIFFNESS through c_z0 = sqrt(Cz^2 - 4 c_z1
+    // Fz0), whose subtraction can cost a few digits of the last ones; a
+    // length through metres): the line keeps its bytes. 1e-13 is below the
+    // 15 significant digits any file carries, and below any fitted change.
+    constexpr double kUnchanged = 1e-13;
+    if (v && (*v == in_file || *v * factor == si || std::abs(*v - in_file) <= kUnchanged * std::abs(*v))) return;
     const std::string text = FileText(si, factor);
     // Keep a trailing comment where it was when the new text fits in the
     // value's field plus the blanks after it.

@@ -315,10 +315,14 @@ TEST(Tir, FilesOfOtherToolsAreReadAndKept) {
 // FNOMIN 4000 N comes back as 15.000000000000002, which was written).
 TEST(Tir, SelfMergeKeepsEveryByte) {
   const auto dir = mcswift::testing::ScratchDir("self");
-  for (int variant = 0; variant < 2; ++variant) {
+  for (int variant = 0; variant < 3; ++variant) {
     std::string text = OtherToolsFile();
     if (variant == 1)
       for (std::size_t i = text.find('\n'); i != std::string::npos; i = text.find('\n', i + 2)) text.insert(i, "\r");
+    if (variant == 2) {  // a strongly progressive law: c_z0 = sqrt(Cz^2 - 4 c_z1 Fz0) cancels 92 % of Cz^2
+      const std::size_t at = text.find("= 15\n");
+      text.replace(at, 5, "= 62.5\n");
+    }
     mcswift::testing::WriteFile(dir / "f.tir", text);
     const TirFile t = TirFile::Parse(text, "f.tir");
     const reports::TirParams p = reports::ParamsFromTir(t);
