@@ -17,7 +17,7 @@
 
 namespace mcswift::model {
 
-inline RingParams<double> RingOf(const ParamVector& x) { return RingOf(Unpack(x.data())); }
+inline RingParams<double> RingOf(const ParamVector& x) { return RingOf(x.data()); }
 
 // Linear slip stiffnesses when no Magic Formula is at hand: typical
 // motorcycle values per unit load (longitudinal 20, cornering 12, camber

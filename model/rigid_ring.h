@@ -37,17 +37,18 @@ struct RingParams {
   T q_bv = T(0), q_bvt = T(0);
 };
 
-// The ring's parameters from the model's (the registry, model/params.def).
+// The ring's parameters from the model vector (the registry, model/params.def).
 template <class T>
-RingParams<T> RingOf(const TireParams<T>& p) {
-  return {p.m_b,     p.I_bx,   p.I_by,    p.f_xz,       p.f_y, p.f_gp, p.f_theta, p.zeta_xz,
-          p.zeta_y, p.zeta_gp, p.zeta_theta, p.q_bv, p.q_bvt};
+RingParams<T> RingOf(const T* x) {
+  return {x[Idx(P::m_b)],    x[Idx(P::I_bx)],    x[Idx(P::I_by)],       x[Idx(P::f_xz)], x[Idx(P::f_y)],
+          x[Idx(P::f_gp)],   x[Idx(P::f_theta)], x[Idx(P::zeta_xz)],    x[Idx(P::zeta_y)],
+          x[Idx(P::zeta_gp)], x[Idx(P::zeta_theta)], x[Idx(P::q_bv)], x[Idx(P::q_bvt)]};
 }
 
 // The registry's defaults: seed table 6.3, MC-Swift column.
 inline RingParams<double> SeedRing() {
   const ParamVector x = DefaultParams();
-  return RingOf(Unpack(x.data()));
+  return RingOf(x.data());
 }
 
 template <class T>

@@ -7,41 +7,82 @@
 
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "model/extensions.h"
 #include "model/params.h"
 
 namespace mcswift::model {
 
-// Every parameter, unpacked from the model vector by name (params.def).
+// The parameters the static, contact-patch, tandem and relaxation models
+// read, unpacked from the model vector by name (params.def). The ring's are
+// not members (model/rigid_ring.h unpacks them into RingParams): a member
+// costs every Jet residual its zeroing and its copy.
+#define MCSWIFT_MEMBER_static_contact(name) T name{};
+#define MCSWIFT_MEMBER_contact_patch(name) T name{};
+#define MCSWIFT_MEMBER_tandem(name) T name{};
+#define MCSWIFT_MEMBER_relaxation(name) T name{};
+#define MCSWIFT_MEMBER_ring(name)
 template <class T>
 struct TireParams {
-#define MCSWIFT_PARAM(name, ...) T name{};
+#define MCSWIFT_PARAM(name, key, section, unit, def, lo, hi, group, ...) MCSWIFT_MEMBER_##group(name)
 #include "model/params.def"
 #undef MCSWIFT_PARAM
 };
+#undef MCSWIFT_MEMBER_static_contact
+#undef MCSWIFT_MEMBER_contact_patch
+#undef MCSWIFT_MEMBER_tandem
+#undef MCSWIFT_MEMBER_relaxation
+#undef MCSWIFT_MEMBER_ring
 
-// Each parameter's member, by vector index.
+// Each parameter's member, by vector index; null for the ring's.
+#define MCSWIFT_FIELD_static_contact(name) &TireParams<T>::name,
+#define MCSWIFT_FIELD_contact_patch(name) &TireParams<T>::name,
+#define MCSWIFT_FIELD_tandem(name) &TireParams<T>::name,
+#define MCSWIFT_FIELD_relaxation(name) &TireParams<T>::name,
+#define MCSWIFT_FIELD_ring(name) nullptr,
 template <class T>
 inline constexpr std::array<T TireParams<T>::*, kNumParams> kFieldOf{{
-#define MCSWIFT_PARAM(name, ...) &TireParams<T>::name,
+#define MCSWIFT_PARAM(name, key, section, unit, def, lo, hi, group, ...) MCSWIFT_FIELD_##group(name)
 #include "model/params.def"
 #undef MCSWIFT_PARAM
 }};
+#undef MCSWIFT_FIELD_static_contact
+#undef MCSWIFT_FIELD_contact_patch
+#undef MCSWIFT_FIELD_tandem
+#undef MCSWIFT_FIELD_relaxation
+#undef MCSWIFT_FIELD_ring
 
+#define MCSWIFT_SET_static_contact(name) p.name = x[Idx(P::name)];
+#define MCSWIFT_SET_contact_patch(name) p.name = x[Idx(P::name)];
+#define MCSWIFT_SET_tandem(name) p.name = x[Idx(P::name)];
+#define MCSWIFT_SET_relaxation(name) p.name = x[Idx(P::name)];
+#define MCSWIFT_SET_ring(name)
 template <class T>
 TireParams<T> Unpack(const T* x) {
   TireParams<T> p;
-  for (std::size_t i = 0; i < kNumParams; ++i) p.*kFieldOf<T>[i] = x[i];
+#define MCSWIFT_PARAM(name, key, section, unit, def, lo, hi, group, ...) MCSWIFT_SET_##group(name)
+#include "model/params.def"
+#undef MCSWIFT_PARAM
   return p;
 }
+#undef MCSWIFT_SET_static_contact
+#undef MCSWIFT_SET_contact_patch
+#undef MCSWIFT_SET_tandem
+#undef MCSWIFT_SET_relaxation
+#undef MCSWIFT_SET_ring
 
 // The static fit's block only (x holds kStaticParams in their order); every
 // other parameter, which no static response uses, is zero.
+template <class T, std::size_t... K>
+void UnpackStaticInto(TireParams<T>& p, const T* x, std::index_sequence<K...>) {
+  ((p.*kFieldOf<T>[Idx(kStaticParams[K])] = x[K]), ...);
+}
+
 template <class T>
 TireParams<T> UnpackStatic(const T* x) {
   TireParams<T> p;
-  for (std::size_t k = 0; k < kNumStaticParams; ++k) p.*kFieldOf<T>[Idx(kStaticParams[k])] = x[k];
+  UnpackStaticInto(p, x, std::make_index_sequence<kNumStaticParams>{});
   return p;
 }
 

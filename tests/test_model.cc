@@ -37,12 +37,16 @@ TEST(Params, EveryParameterIsDeclaredOnceAndUnpacksToItsField) {
     EXPECT_GT(s.upper, s.default_value) << s.name;
     EXPECT_FALSE(s.informed_by.Empty()) << s.name << ": no experiment can inform it";
     EXPECT_GT(s.display.factor, 0) << s.name;
-    // Unpack puts x[i] in this parameter's field and nowhere else.
+    // Unpack puts x[i] in this parameter's field and nowhere else (the
+    // ring's have none: RingOf unpacks them).
+    EXPECT_EQ(kFieldOf<double>[i] == nullptr, s.group == ParamGroup::ring) << s.name;
     ParamVector x{};
     x[i] = 1.0;
     const TireParams<double> p = Unpack(x.data());
     for (std::size_t j = 0; j < kNumParams; ++j)
-      EXPECT_EQ(p.*kFieldOf<double>[j], i == j ? 1.0 : 0.0) << s.name << " vs " << kParamSpecs[j].name;
+      if (kFieldOf<double>[j] != nullptr) {
+        EXPECT_EQ(p.*kFieldOf<double>[j], i == j ? 1.0 : 0.0) << s.name << " vs " << kParamSpecs[j].name;
+      }
   }
   EXPECT_EQ(names.size(), kNumParams);
   EXPECT_EQ(Spec(P::FREFF).name, "FREFF");
@@ -62,7 +66,9 @@ TEST(Params, StaticBlockIsTheStaticGroup) {
   for (std::size_t i = 0; i < kNumParams; ++i) {
     const bool member = kParamSpecs[i].group == ParamGroup::static_contact;
     in_group += member;
-    EXPECT_EQ(part.*kFieldOf<double>[i], member ? full.*kFieldOf<double>[i] : 0.0) << kParamSpecs[i].name;
+    if (kFieldOf<double>[i] != nullptr) {
+      EXPECT_EQ(part.*kFieldOf<double>[i], member ? full.*kFieldOf<double>[i] : 0.0) << kParamSpecs[i].name;
+    }
   }
   EXPECT_EQ(in_group, kNumStaticParams);
 }

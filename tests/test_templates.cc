@@ -68,7 +68,7 @@ std::vector<T> EveryTemplate(const std::array<T, kNumParams>& x) {
   out.push_back(MagicFormulaFy(mf, p.q_b1 * T(1e4), 20 * kDeg, fz));
   out.push_back(CorneringStiffness(p.PTY1 * T(-80), p.PTY2, 2.0, fz, 1300.0));
   // The rigid ring's springs and energy.
-  const RingParams<T> ring = RingOf(p);
+  const RingParams<T> ring = RingOf(x.data());
   const RingSprings<T> k = Springs(ring, 40.0);
   out.insert(out.end(), {k.c_x, k.c_y, k.c_g, k.c_th, k.k_x, k.k_y, k.k_g, k.k_th});
   std::array<T, kRingStates> s{};
