@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -134,27 +133,27 @@ std::string FileText(double si, double factor) {
 
 namespace {
 
-// A row of a table: a {column names} header, or numbers separated by
-// blanks, tabs or commas.
+// The cells of a table row (numbers separated by blanks, tabs or commas,
+// up to a $ or ! comment); nullopt when a cell is not a number.
+std::optional<std::vector<double>> RowNumbers(const std::string& raw, std::size_t b) {
+  std::string text = raw.substr(b, raw.find_first_of("$!", b) - b);
+  std::replace(text.begin(), text.end(), ',', ' ');
+  std::istringstream in(text);
+  std::vector<double> cells;
+  std::string token;
+  while (in >> token) {
+    const std::optional<double> v = ParseNumber(token);
+    if (!v) return std::nullopt;
+    cells.push_back(*v);
+  }
+  return cells;
+}
+
+// A row of a table: a {column names} header, or numbers.
 bool TableRow(const std::string& raw, std::size_t b) {
   if (raw[b] == '{') return true;
-  std::string token;
-  std::istringstream in(raw.substr(b, raw.find_first_of("$!", b) - b));  // a trailing comment is no cell
-  bool any = false;
-  while (in >> token) {
-    std::size_t start = 0;
-    while (start <= token.size()) {
-      const std::size_t comma = token.find(',', start);
-      const std::string part = token.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      if (!part.empty()) {
-        if (!ParseNumber(part)) return false;
-        any = true;
-      }
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-  }
-  return any;
+  const std::optional<std::vector<double>> cells = RowNumbers(raw, b);
+  return cells && !cells->empty();
 }
 
 constexpr std::size_t kMaxLine = 64 * 1024;
@@ -303,14 +302,9 @@ double TirFile::ToSiFactor(const std::string& key) const {
   auto it = KeyDims().find(Upper(key));
   if (it == KeyDims().end()) return 1.0;
   const Dim d = it->second;
-  const auto unit = [&](const char* q) {
-    const std::optional<std::string> t = Text("UNITS", q);
-    if (!t) return 1.0;  // MF default: SI
-    return UnitFactor(q, *t).value_or(1.0);
-  };
-  return std::pow(unit("LENGTH"), d.L) * std::pow(unit("FORCE"), d.F) *
-         std::pow(unit("ANGLE"), d.A) * std::pow(unit("MASS"), d.M) *
-         std::pow(unit("TIME"), d.T) * std::pow(unit("PRESSURE"), d.P);
+  return std::pow(UnitToSi("LENGTH"), d.L) * std::pow(UnitToSi("FORCE"), d.F) *
+         std::pow(UnitToSi("ANGLE"), d.A) * std::pow(UnitToSi("MASS"), d.M) *
+         std::pow(UnitToSi("TIME"), d.T) * std::pow(UnitToSi("PRESSURE"), d.P);
 }
 
 std::optional<double> TirFile::Si(const std::string& section, const std::string& key) const {
@@ -326,14 +320,9 @@ std::vector<std::vector<double>> TirFile::TableRows(const std::string& section) 
   const std::string s = Upper(section);
   for (const TirLine& l : lines_) {
     if (l.kind != TirLine::Kind::table || l.section != s) continue;
-    std::string text = l.raw.substr(0, l.raw.find_first_of("$!"));
-    std::replace(text.begin(), text.end(), ',', ' ');
-    std::istringstream in(text);
-    std::vector<double> row;
-    std::string token;
-    while (in >> token)
-      if (const std::optional<double> v = ParseNumber(token)) row.push_back(*v);
-    if (!row.empty() && text.find('{') == std::string::npos) rows.push_back(row);
+    const std::size_t b = l.raw.find_first_not_of(" \t");
+    if (l.raw[b] == '{') continue;  // the header
+    if (std::optional<std::vector<double>> cells = RowNumbers(l.raw, b)) rows.push_back(std::move(*cells));
   }
   return rows;
 }

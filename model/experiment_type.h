@@ -47,7 +47,6 @@ class ExperimentSet {
 };
 
 namespace ex {
-inline constexpr ExperimentSet none{};
 inline constexpr ExperimentSet static_load{ExperimentType::static_load};
 inline constexpr ExperimentSet footprint{ExperimentType::footprint};
 inline constexpr ExperimentSet step{ExperimentType::step};

@@ -15,15 +15,6 @@ std::vector<P> OwnedBy(Extension e) {
 
 }  // namespace
 
-std::string_view KindName(MechanismKind k) {
-  switch (k) {
-    case MechanismKind::tyre_mechanism: return "tyre mechanism";
-    case MechanismKind::rig_artefact: return "rig artefact";
-    case MechanismKind::parameter_variation: return "parameter variation";
-  }
-  return "?";
-}
-
 const std::array<ExtensionSpec, kNumExtensions>& Catalogue() {
   static const std::array<ExtensionSpec, kNumExtensions> catalogue{{
 #define MCSWIFT_MECHANISM(name, kind, revealed_by, condition, sentence, ...)                     \

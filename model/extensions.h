@@ -21,7 +21,6 @@ namespace mcswift::model {
 // What a mechanism is: a property of the tyre, of the rig or measurement,
 // or a law found beyond the catalogue (a parameter varying with a condition).
 enum class MechanismKind { tyre_mechanism, rig_artefact, parameter_variation };
-std::string_view KindName(MechanismKind k);
 
 // What an experiment must vary for a mechanism to show in it.
 enum class Condition { camber, load, speed };
