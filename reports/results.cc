@@ -49,6 +49,18 @@ bool Renormalised(const TirContext& c) {
 Normalisation OfModel(const TirContext& c) { return {c.model_fz0, c.model_cz}; }
 Normalisation OfFile(const TirContext& c) { return {c.fz0, c.cz}; }
 
+// BREFF, DREFF, FREFF or PTY2 carried from one normalisation to the other
+// (either way: the fit's to the file's when writing, back when reading).
+double Renormalise(P p, double v, Normalisation from, Normalisation to) {
+  switch (p) {
+    case P::BREFF: return RenormaliseReff({v, 0, 0}, from, to).breff;
+    case P::DREFF: return RenormaliseReff({0, v, 0}, from, to).dreff;
+    case P::FREFF: return RenormaliseReff({0, 0, v}, from, to).freff;
+    case P::PTY2: return RenormalisePty2(v, from.fz0, to.fz0);
+    default: return v;
+  }
+}
+
 }  // namespace
 
 bool KeyUsable(P p, const TirContext& c) {
@@ -70,16 +82,15 @@ bool KeyUsable(P p, const TirContext& c) {
 // partner enters as zero. VERTICAL_STIFFNESS carries c_z0 together with the
 // context's c_z1 (the tangent at FNOMIN).
 double KeyValue(P p, double v, const TirContext& c) {
-  const bool renorm = Renormalised(c);
   switch (p) {
     case P::c_z0: return VerticalStiffnessFromLaw(v, c.c_z1, c.fz0);
     case P::c_z1: return QFz2FromCz1(v, c.r0, c.fz0);
     case P::b_s:
     case P::c_s: return ContourFraction(v, c.width);
-    case P::BREFF: return renorm ? RenormaliseReff({v, 0, 0}, OfModel(c), OfFile(c)).breff : v;
-    case P::DREFF: return renorm ? RenormaliseReff({0, v, 0}, OfModel(c), OfFile(c)).dreff : v;
-    case P::FREFF: return renorm ? RenormaliseReff({0, 0, v}, OfModel(c), OfFile(c)).freff : v;
-    case P::PTY2: return renorm ? RenormalisePty2(v, c.model_fz0, c.fz0) : v;
+    case P::BREFF:
+    case P::DREFF:
+    case P::FREFF:
+    case P::PTY2: return Renormalised(c) ? Renormalise(p, v, OfModel(c), OfFile(c)) : v;
     case P::q_a1: return QRaKeys({v, 0}, c.r0, c.cz).k2;
     case P::q_a2: return QRaKeys({0, v}, c.r0, c.cz).k1;
     case P::q_b1: return QRbKeys({v, 0}, c.width, c.r0, c.cz).k2;
@@ -89,16 +100,15 @@ double KeyValue(P p, double v, const TirContext& c) {
 }
 
 double ParamValue(P p, double k, const TirContext& c) {
-  const bool renorm = Renormalised(c);
   switch (p) {
     case P::c_z0: return Cz0FromVerticalStiffness(k, c.c_z1, c.fz0);
     case P::c_z1: return Cz1FromQFz2(k, c.r0, c.fz0);
     case P::b_s:
     case P::c_s: return SemiAxisFromFraction(k, c.width);
-    case P::BREFF: return renorm ? RenormaliseReff({k, 0, 0}, OfFile(c), OfModel(c)).breff : k;
-    case P::DREFF: return renorm ? RenormaliseReff({0, k, 0}, OfFile(c), OfModel(c)).dreff : k;
-    case P::FREFF: return renorm ? RenormaliseReff({0, 0, k}, OfFile(c), OfModel(c)).freff : k;
-    case P::PTY2: return renorm ? RenormalisePty2(k, c.fz0, c.model_fz0) : k;
+    case P::BREFF:
+    case P::DREFF:
+    case P::FREFF:
+    case P::PTY2: return Renormalised(c) ? Renormalise(p, k, OfFile(c), OfModel(c)) : k;
     case P::q_a1: return HalfLengthLaw({0, k}, c.r0, c.cz).q1;
     case P::q_a2: return HalfLengthLaw({k, 0}, c.r0, c.cz).q2;
     case P::q_b1: return HalfWidthLaw({0, k}, c.width, c.r0, c.cz).q1;
