@@ -10,6 +10,8 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <string_view>
 
 #include "data/error.h"
 #include "data/text.h"
@@ -28,34 +30,52 @@ std::string Unquote(std::string v) {
 }
 
 // Dimension of a key as exponents of length, force, angle, mass, time,
-// pressure. Only keys whose numbers mcswift reads or writes are listed; the
-// rest are kept as text.
+// pressure, from the SI unit data/tir_keys.def declares ("N s/m", "kg m^2").
 struct Dim {
   int L = 0, F = 0, A = 0, M = 0, T = 0, P = 0;
 };
-const std::map<std::string, Dim>& KeyDims() {
-  static const std::map<std::string, Dim> dims{
-      {"UNLOADED_RADIUS", {1}}, {"WIDTH", {1}}, {"ASPECT_RATIO", {}}, {"RIM_RADIUS", {1}},
-      {"RIM_WIDTH", {1}}, {"FNOMIN", {0, 1}}, {"FZMIN", {0, 1}}, {"FZMAX", {0, 1}},
-      {"VERTICAL_STIFFNESS", {-1, 1}}, {"VERTICAL_DAMPING", {-1, 1, 0, 0, 1}},
-      {"LATERAL_STIFFNESS", {-1, 1}}, {"LONGITUDINAL_STIFFNESS", {-1, 1}},
-      {"Q_FZ2", {}}, {"Q_FZ1", {}}, {"BREFF", {}}, {"DREFF", {}}, {"FREFF", {}},
-      {"Q_RE0", {}}, {"Q_V1", {}}, {"Q_V2", {}}, {"MC_CONTOUR_A", {}}, {"MC_CONTOUR_B", {}},
-      {"NOMPRES", {0, 0, 0, 0, 0, 1}}, {"INFLPRES", {0, 0, 0, 0, 0, 1}},
-      {"PRESMIN", {0, 0, 0, 0, 0, 1}}, {"PRESMAX", {0, 0, 0, 0, 0, 1}},
-      {"MASS", {0, 0, 0, 1}}, {"BELT_MASS", {0, 0, 0, 1}}, {"IXX", {2, 0, 0, 1}},
-      {"IYY", {2, 0, 0, 1}}, {"BELT_IXX", {2, 0, 0, 1}}, {"BELT_IYY", {2, 0, 0, 1}},
-      {"FREQ_LONG", {0, 0, 0, 0, -1}}, {"FREQ_LAT", {0, 0, 0, 0, -1}},
-      {"FREQ_YAW", {0, 0, 0, 0, -1}}, {"FREQ_WINDUP", {0, 0, 0, 0, -1}},
-      {"DAMP_LONG", {}}, {"DAMP_LAT", {}}, {"DAMP_YAW", {}}, {"DAMP_WINDUP", {}},
-      {"DAMP_RESIDUAL", {}}, {"DAMP_VLOW", {}}, {"Q_RA1", {}}, {"Q_RA2", {}}, {"Q_RB1", {}},
-      {"Q_RB2", {}}, {"ELLIPS_SHIFT", {}}, {"ELLIPS_LENGTH", {}}, {"ELLIPS_HEIGHT", {}},
-      {"ELLIPS_ORDER", {}}, {"ELLIPS_MAX_STEP", {1}}, {"ELLIPS_NWIDTH", {}},
-      {"ELLIPS_NLENGTH", {}}, {"PTY1", {}}, {"PTY2", {}}, {"FITTYP", {}},
-      {"KPUMIN", {}}, {"KPUMAX", {}}, {"ALPMIN", {0, 0, 1}}, {"ALPMAX", {0, 0, 1}},
-      {"CAMMIN", {0, 0, 1}}, {"CAMMAX", {0, 0, 1}}, {"VXLOW", {1, 0, 0, 0, -1}},
-      {"LONGVL", {1, 0, 0, 0, -1}}};
-  return dims;
+Dim DimOf(std::string_view unit) {
+  Dim d;
+  if (unit == "-") return d;
+  int sign = 1;  // -1 after the '/'
+  std::size_t i = 0;
+  while (i < unit.size()) {
+    if (unit[i] == ' ') { ++i; continue; }
+    if (unit[i] == '/') { sign = -1, ++i; continue; }
+    std::size_t j = unit.find_first_of(" /", i);
+    if (j == std::string_view::npos) j = unit.size();
+    std::string_view token = unit.substr(i, j - i);
+    int power = 1;
+    if (const std::size_t caret = token.find('^'); caret != std::string_view::npos) {
+      power = std::stoi(std::string(token.substr(caret + 1)));
+      token = token.substr(0, caret);
+    }
+    const int e = sign * power;
+    if (token == "m") d.L += e;
+    else if (token == "N") d.F += e;
+    else if (token == "rad") d.A += e;
+    else if (token == "kg") d.M += e;
+    else if (token == "s") d.T += e;
+    else if (token == "Hz") d.T -= e;
+    else if (token == "Pa") d.P += e;
+    else throw std::logic_error("data/tir_keys.def: unit '" + std::string(unit) + "' is not m, N, rad, kg, s, Hz, Pa");
+    i = j;
+  }
+  return d;
+}
+
+enum class Sign { any, positive, non_negative };
+struct KeySpec {
+  Dim dim;
+  Sign sign;
+};
+const std::map<std::string, KeySpec>& KeySpecs() {
+  static const std::map<std::string, KeySpec> specs{
+#define MCSWIFT_TIR_KEY(key, unit, sign) {#key, {DimOf(unit), Sign::sign}},
+#include "data/tir_keys.def"
+#undef MCSWIFT_TIR_KEY
+  };
+  return specs;
 }
 
 // The Magic Formula's coefficients (PCX1, QSZ4, RBY1, SSZ2, PPX1, ...) and
@@ -70,7 +90,7 @@ bool MagicFormulaCoefficient(const std::string& key) {
 }
 
 // Keys whose numbers mcswift knows how to read.
-bool KnownKey(const std::string& key) { return KeyDims().count(key) || MagicFormulaCoefficient(key); }
+bool KnownKey(const std::string& key) { return KeySpecs().count(key) || MagicFormulaCoefficient(key); }
 
 std::optional<double> UnitFactor(const std::string& quantity, const std::string& unit_text) {
   const std::string u = Lower(Unquote(unit_text));
@@ -299,9 +319,9 @@ std::optional<std::string> TirFile::Text(const std::string& section, const std::
 }
 
 double TirFile::ToSiFactor(const std::string& key) const {
-  auto it = KeyDims().find(Upper(key));
-  if (it == KeyDims().end()) return 1.0;
-  const Dim d = it->second;
+  auto it = KeySpecs().find(Upper(key));
+  if (it == KeySpecs().end()) return 1.0;
+  const Dim d = it->second.dim;
   return std::pow(UnitToSi("LENGTH"), d.L) * std::pow(UnitToSi("FORCE"), d.F) *
          std::pow(UnitToSi("ANGLE"), d.A) * std::pow(UnitToSi("MASS"), d.M) *
          std::pow(UnitToSi("TIME"), d.T) * std::pow(UnitToSi("PRESSURE"), d.P);
@@ -453,16 +473,10 @@ std::vector<std::string> TirFile::UnknownKeys() const {
   return out;
 }
 
+bool IsKnownKey(const std::string& key) { return KnownKey(key); }
+
 std::vector<std::string> CheckTir(const TirFile& tir) {
   std::vector<std::string> problems;
-  static const std::set<std::string> kPositive{
-      "UNLOADED_RADIUS", "WIDTH", "RIM_RADIUS", "FNOMIN", "NOMPRES", "VERTICAL_STIFFNESS",
-      "LATERAL_STIFFNESS", "LONGITUDINAL_STIFFNESS", "BELT_MASS", "BELT_IXX", "BELT_IYY",
-      "FREQ_LONG", "FREQ_LAT", "FREQ_YAW", "FREQ_WINDUP", "ELLIPS_LENGTH", "ELLIPS_HEIGHT",
-      "ELLIPS_ORDER", "ELLIPS_SHIFT", "ELLIPS_NWIDTH", "ELLIPS_NLENGTH"};
-  static const std::set<std::string> kNonNegative{
-      "VERTICAL_DAMPING", "DAMP_LONG", "DAMP_LAT", "DAMP_YAW", "DAMP_WINDUP", "DAMP_RESIDUAL",
-      "DAMP_VLOW", "MC_CONTOUR_A", "MC_CONTOUR_B"};
   // Range pairs: the lower bound must be below the upper one, in its section.
   static const std::array<std::pair<const char*, const char*>, 5> kRanges{{
       {"FZMIN", "FZMAX"}, {"PRESMIN", "PRESMAX"}, {"KPUMIN", "KPUMAX"}, {"ALPMIN", "ALPMAX"},
@@ -472,9 +486,11 @@ std::vector<std::string> CheckTir(const TirFile& tir) {
     const std::optional<double> v = tir.Si(l.section, l.key);
     if (!v) continue;
     const std::string text = *tir.Text(l.section, l.key);
-    if (kPositive.count(l.key) && !(*v > 0))
+    const auto spec = KeySpecs().find(l.key);
+    const Sign sign = spec == KeySpecs().end() ? Sign::any : spec->second.sign;
+    if (sign == Sign::positive && !(*v > 0))
       problems.push_back(Where(tir.path(), l.line_no, l.key, text, "must be positive"));
-    if (kNonNegative.count(l.key) && !(*v >= 0))
+    if (sign == Sign::non_negative && !(*v >= 0))
       problems.push_back(Where(tir.path(), l.line_no, l.key, text, "must not be negative"));
     for (const auto& [lo_key, hi_key] : kRanges) {
       if (l.key != hi_key) continue;

@@ -85,4 +85,9 @@ class TirFile {
 // ("FILE:LINE: key 'K': value 'V': reason"); empty when the file is sound.
 std::vector<std::string> CheckTir(const TirFile& tir);
 
+// Whether mcswift reads the key's number (data/tir_keys.def, or a Magic
+// Formula coefficient or scaling factor): only those are converted through
+// [UNITS] and checked.
+bool IsKnownKey(const std::string& key);
+
 }  // namespace mcswift::data

@@ -7,6 +7,7 @@
 
 #include "data/error.h"
 #include "data/tir.h"
+#include "model/params.h"
 #include "reports/results.h"
 #include "test_util.h"
 
@@ -338,6 +339,38 @@ TEST(Tir, SelfMergeKeepsEveryByte) {
     EXPECT_EQ(tail.rfind("! mcswift", 0), 0u) << tail;
     EXPECT_EQ(tail.find(eol), tail.size() - eol.size()) << "one provenance line only: " << tail;
   }
+}
+
+}  // namespace
+}  // namespace mcswift::data
+
+namespace mcswift::data {
+namespace {
+
+// Every key the registry writes is one whose number is read back through
+// [UNITS] (data/tir_keys.def): a registry key missing there would be read
+// as a bare number whatever the file's units.
+TEST(Tir, EveryRegistryKeyIsKnown) {
+  int keys = 0;
+  for (const model::ParamSpec& s : model::kParamSpecs) {
+    if (s.key.empty()) continue;
+    ++keys;
+    EXPECT_TRUE(IsKnownKey(std::string(s.key))) << s.name << ": " << s.key;
+  }
+  EXPECT_GT(keys, 20);
+  EXPECT_FALSE(IsKnownKey("NO_SUCH_KEY"));
+}
+
+// The dimensions data/tir_keys.def declares as SI units scale through
+// [UNITS]: a damping in N s/m read from kN, mm and ms.
+TEST(Tir, KeyUnitsFromTheKeyTable) {
+  const std::string in(
+      "[UNITS]\nLENGTH = 'mm'\nFORCE = 'kN'\nTIME = 'ms'\nMASS = 'g'\n[VERTICAL]\nVERTICAL_DAMPING = 2\n"
+      "[INERTIA]\nBELT_IXX = 3\n[STRUCTURAL]\nFREQ_LONG = 0.09\n");
+  const TirFile tir = TirFile::Parse(in, "u.tir");
+  EXPECT_NEAR(*tir.Si("VERTICAL", "VERTICAL_DAMPING"), 2 * 1e3 * 1e-3 / 1e-3, 1e-9);  // N s/m
+  EXPECT_NEAR(*tir.Si("INERTIA", "BELT_IXX"), 3 * 1e-3 * 1e-6, 1e-15);            // kg m^2
+  EXPECT_NEAR(*tir.Si("STRUCTURAL", "FREQ_LONG"), 90, 1e-9);                      // 1/ms
 }
 
 }  // namespace
