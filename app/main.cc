@@ -26,6 +26,7 @@
 #include "footprints/footprint.h"
 #include "model/extensions.h"
 #include "reports/diagnosis_json.h"
+#include "reports/findings.h"
 #include "reports/fit_source.h"
 #include "reports/html_report.h"
 #include "reports/results.h"
@@ -211,7 +212,7 @@ void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campai
                  {"fit_baseline.json", reports::FitJson(d.baseline.fit, info)},
                  {"tire.tir", reports::TirFile(d.final.fit, info, campaign.tire.base_property_file)},
                  {"index.html", reports::HtmlReport(report)}});
-  for (const std::string& f : d.findings) std::cout << "- " << f << "\n";
+  for (const std::string& f : reports::Findings(d)) std::cout << "- " << f << "\n";
   std::cout << "results written to " << out << "/ (report: " << out << "/index.html)\n";
 }
 

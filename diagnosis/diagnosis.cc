@@ -245,13 +245,6 @@ class Scorer {
   std::vector<int> fold_;
 };
 
-std::string ModelName(const model::ExtensionSet& s) {
-  if (s.Empty()) return "baseline";
-  std::string out;
-  for (const std::string& n : s.Names()) out += (out.empty() ? "" : " + ") + n;
-  return "baseline + " + out;
-}
-
 // Residual structure worth a sentence: a residual above noise_factor times
 // the noise, or a trend with the operating variables in a residual that is
 // itself clearly above the noise (a trend of rms/noise in a residual at the
@@ -326,19 +319,6 @@ Trend StrongestTrend(const GroupResidual& a, unsigned* seed) {
   return trend;
 }
 
-// The sentence a tyre engineer reads about a discrepancy.
-std::string DiscrepancySentence(const Discrepancy& d, const Options& o) {
-  std::ostringstream s;
-  s << d.experiment << ", " << d.channel << ": nrmse " << Significant(d.nrmse) << " (noise alone "
-    << Significant(d.noise_nrmse) << ")";
-  if (std::abs(d.bias) > 0.5 * d.nrmse && std::abs(d.bias) > 0.01)
-    s << "; the model " << (d.bias > 0 ? "over" : "under") << "-predicts |" << d.channel << "|";
-  if (d.trend.p < o.trend_p)
-    s << "; the error " << (d.trend.slope > 0 ? "grows" : "falls") << " with " << d.trend.variable
-      << " (p = " << Significant(d.trend.p, 2) << ")";
-  return s.str();
-}
-
 }  // namespace
 
 double PermutationP(const std::vector<double>& x, const std::vector<double>& y, unsigned seed, int permutations) {
@@ -397,7 +377,8 @@ std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::Fi
     d.noise_nrmse = nn ? std::sqrt(nsq / nn) : kNaN;
     d.bias = a.samples && a.meas_sq > 0 ? (a.bias_num / a.samples) / std::sqrt(a.meas_sq / a.samples) : 0.0;
     d.trend = StrongestTrend(a, &seed);
-    d.sentence = DiscrepancySentence(d, o);
+    d.structured = Structured(d, o);
+    d.trend_significant = d.trend.p < o.trend_p;
     out.push_back(d);
   }
   std::sort(out.begin(), out.end(), [](const Discrepancy& a, const Discrepancy& b) {
@@ -619,9 +600,8 @@ ModelScore SelectForward(const SelectionContext& c, std::vector<model::Extension
 // The residual structure fit `r` still shows above the noise.
 std::vector<Discrepancy> Unexplained(const SelectionContext& c, const fit::FitResult& r) {
   std::vector<Discrepancy> out;
-  for (const Discrepancy& x : Discrepancies(c.m, r, c.noise, c.opt)) {
-    if (Structured(x, c.opt)) out.push_back(x);
-  }
+  for (const Discrepancy& x : Discrepancies(c.m, r, c.noise, c.opt))
+    if (x.structured) out.push_back(x);
   return out;
 }
 
@@ -641,91 +621,6 @@ void FitDrums(const fit::Measurements& campaign, const Options& o, Diagnosis* d)
     d->final.fit = d->baseline.fit;
   else
     fit_drums(d->final.fit);
-}
-
-// The finding on cause i: its mechanism, what switching it on gains, and its fitted parameters.
-std::string CauseSentence(const Diagnosis& d, std::size_t i) {
-  const Candidate* c = &d.candidates[static_cast<std::size_t>(d.cause_candidate[i])];
-  const model::Extension e = *model::ExtensionByName(d.causes[i]);
-  std::string params;
-  for (model::P p : model::Spec(e).params) {
-    const std::size_t k = model::Idx(p);
-    params += (params.empty() ? "" : ", ") + std::string(model::Spec(p).name) + " = " +
-              Significant(d.final.fit.value[k], 4) + " +- " + Significant(d.final.fit.std[k], 2);
-  }
-  return "Cause " + std::to_string(i + 1) + ": " + d.causes[i] + ". " + std::string(model::Spec(e).mechanism) +
-         (c->extension.find('+') != std::string::npos
-              ? " Found together with the other half of " + c->extension + " (neither alone is significant)."
-              : "") +
-         " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
-         Significant(c->holdout_revealing_before) + " to " + Significant(c->holdout_revealing_after) + " (" +
-         Significant(100 * (1 - c->holdout_revealing_after / c->holdout_revealing_before), 3) +
-         " % less), delta-BIC " + Significant(c->delta_bic, 4) + " with " + std::to_string(c->delta_k) +
-         " more parameter(s)" + (params.empty() ? "." : "; " + params + ".");
-}
-
-// The mean nrmse of the drum cleat runs fit `r` scored (NaN: none).
-double DrumNrmse(const fit::FitResult& r) {
-  double acc = 0;
-  int k = 0;
-  for (const fit::ExperimentScore& e : r.experiments)
-    if (e.type == model::ExperimentType::drum_cleat && std::isfinite(e.nrmse) && !e.channels.empty())
-      acc += e.nrmse, ++k;
-  return k ? acc / k : std::numeric_limits<double>::quiet_NaN();
-}
-
-// The finding on what the fitted obstacle notch says about the contact
-// length's camber dependence, against the selected causes.
-std::string DrumNotchSentence(const fit::FitResult::DrumNotch& n, const std::vector<std::string>& causes) {
-  const double g30 = 30 * 3.14159265358979323846 / 180;
-  const double grow = n.q_ag1 * g30 + n.q_ag2 * g30 * g30;
-  const double grow_std = std::hypot(n.q_ag1_std * g30, n.q_ag2_std * g30 * g30);  // correlation ignored: wider
-  const bool selected = std::find(causes.begin(), causes.end(), "camber_contact_length") != causes.end();
-  std::string s = "The obstacle notch in the drum spectra (the tandem's zero at V/(2 ls)) gives a tandem length of " +
-                  Significant(1e3 * n.ls0) + " mm at camber 0 and " + (grow >= 0 ? "+" : "") +
-                  Significant(100 * grow) + " +- " + Significant(100 * grow_std) + " % at 30 deg";
-  if (std::abs(grow) > 3 * grow_std)
-    s += selected ? ", which agrees in kind with the selected camber_contact_length"
-                  : ": drum data alone say the contact length grows with camber (camber_contact_length), "
-                    "which the selection did not take up";
-  else
-    s += ": no camber dependence the drum data can resolve";
-  return s + ".";
-}
-
-// The diagnosis in sentences, from `fitted` experiments and `drum` drum cleat runs.
-std::vector<std::string> Findings(const Diagnosis& d, int fitted, int drum, const Options& opt) {
-  std::vector<std::string> f;
-  if (drum && !opt.drum)
-    f.push_back(std::to_string(drum) +
-                " drum cleat run(s) are left out of the diagnosis; `mcswift fit` fits the rigid ring to them.");
-  f.push_back("The baseline (MF-Swift 6.0-like) fitted to " + std::to_string(fitted) +
-              " experiments leaves a mean nrmse of " + Significant(d.baseline.nrmse_fit) + " (held out: " +
-              Significant(d.baseline.nrmse_holdout) + ").");
-  int shown = 0;
-  for (const Discrepancy& x : d.discrepancies)
-    if (shown < 4 && Structured(x, opt))
-      f.push_back("Where it is wrong: " + x.sentence + "."), ++shown;
-  if (d.causes.empty())
-    f.push_back("No catalogued mechanism improves the fit significantly: the baseline is kept.");
-  for (std::size_t i = 0; i < d.causes.size(); ++i) f.push_back(CauseSentence(d, i));
-  for (const NotIdentifiable& n : d.not_identifiable) f.push_back(n.extension + ": " + n.reason + ".");
-  for (const Candidate& c : d.candidates)
-    if (c.failed) f.push_back("The refit with " + c.extension + " failed: " + c.message + ".");
-  for (const Discrepancy& x : d.unexplained)
-    f.push_back("Not explained by any catalogued mechanism: " + x.sentence + ".");
-  f.push_back("Model selected: " + ModelName(d.final.model) + "; mean nrmse " + Significant(d.gain.nrmse_before) +
-              " -> " + Significant(d.gain.nrmse_after) + ", held out " + Significant(d.gain.holdout_before) + " -> " +
-              Significant(d.gain.holdout_after) + " (" + d.validation + ").");
-  if (drum && opt.drum) {
-    f.push_back(std::to_string(drum) +
-                " drum cleat run(s) do not take part in the selection (a rigid-ring fit in every candidate refit "
-                "would cost minutes); after it the ring is fitted to them under the baseline's contact (mean nrmse " +
-                Significant(DrumNrmse(d.baseline.fit)) + ") and under the selected model's (" +
-                Significant(DrumNrmse(d.final.fit)) + ").");
-    if (d.final.fit.drum_notch.fitted) f.push_back(DrumNotchSentence(d.final.fit.drum_notch, d.causes));
-  }
-  return f;
 }
 
 }  // namespace
@@ -758,7 +653,9 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   // The drum runs after the selection: the rigid ring fitted under the
   // baseline's contact and under the selected model's.
   if (drum && o.drum) FitDrums(campaign, o, &d);
-  d.findings = Findings(d, fitted, drum, opt);
+  d.fitted_experiments = fitted;
+  d.drum_runs = drum;
+  d.drum_fitted = drum && o.drum;
   return d;
 }
 

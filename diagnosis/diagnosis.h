@@ -21,6 +21,7 @@
 // 4. What remains: trends and residuals above the noise that the selected
 //    model still shows ("unexplained"), and the extensions the campaign
 //    cannot reveal ("not identifiable"), never a guessed cause.
+// The findings' words are the report's (reports/findings.h).
 #pragma once
 
 #include <functional>
@@ -65,7 +66,11 @@ struct Discrepancy {
   double bias = 0;         // mean of residual * sign(measured) / rms(measured): > 0 over-predicts |y|
   int experiments = 0;
   Trend trend;
-  std::string sentence;
+  bool trend_significant = false;  // trend.p < Options::trend_p
+  // Worth a finding: above noise_factor times the noise, or a significant
+  // trend in a residual clearly above it (reports::DiscrepancySentence
+  // says it in words).
+  bool structured = false;
 };
 
 struct ModelScore {
@@ -110,8 +115,11 @@ struct Diagnosis {
   std::vector<int> cause_candidate;  // per cause, the candidate that selected it (a pair selects two)
   std::vector<NotIdentifiable> not_identifiable;
   Gain gain;
-  std::string validation;             // how the held-out nrmse was obtained
-  std::vector<std::string> findings;  // the diagnosis in sentences
+  std::string validation;  // how the held-out nrmse was obtained
+  int fitted_experiments = 0;  // in the selection
+  int drum_runs = 0;           // left out of the selection
+  bool drum_fitted = false;    // the ring fitted to them after it (Options::drum)
+  // The diagnosis in sentences: reports::Findings.
 };
 
 // Throws data::InputError for a campaign that cannot be diagnosed: fewer

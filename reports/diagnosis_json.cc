@@ -1,5 +1,6 @@
 #include "reports/diagnosis_json.h"
 
+#include "reports/findings.h"
 #include "reports/json.h"
 
 namespace mcswift::reports {
@@ -19,7 +20,7 @@ nlohmann::ordered_json DiscrepanciesJson(const std::vector<diagnosis::Discrepanc
                  {"bias", NumOrNull(d.bias)},
                  {"experiments", d.experiments},
                  {"trend", trend},
-                 {"sentence", d.sentence}});
+                 {"sentence", DiscrepancySentence(d)}});
   }
   return a;
 }
@@ -70,7 +71,7 @@ std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
                {"holdout_after", NumOrNull(d.gain.holdout_after)}};
   j["validation"] = d.validation;
   j["final"] = ModelJson(d.final);
-  j["findings"] = d.findings;
+  j["findings"] = Findings(d);
   return j.dump(2) + "\n";
 }
 

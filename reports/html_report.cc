@@ -6,6 +6,7 @@
 
 #include "data/text.h"
 #include "fit/modal.h"
+#include "reports/findings.h"
 #include "reports/plots.h"
 
 namespace mcswift::reports {
@@ -318,7 +319,7 @@ std::string PageHead(const ReportInput& in, const std::string& model_label, bool
 std::string DiagnosisSection(const diagnosis::Diagnosis& d) {
   std::ostringstream h;
   h << "<h2 id=\"diagnosis\">Diagnosis</h2>\n<ol>\n";
-  for (const std::string& s : d.findings) h << "<li>" << Escape(s) << "</li>\n";
+  for (const std::string& s : Findings(d)) h << "<li>" << Escape(s) << "</li>\n";
   h << "</ol>\n<p>" << Escape(d.validation) << ".</p>\n";
   h << "<table><tr><th>step</th><th>candidate</th><th>delta-BIC</th><th>extra parameters</th><th>fit nrmse</th>"
        "<th>held-out nrmse</th><th>held-out, revealing experiments</th><th>verdict</th></tr>\n";

@@ -15,6 +15,7 @@
 #include "data/error.h"
 #include "diagnosis/diagnosis.h"
 #include "fit/measurements.h"
+#include "reports/findings.h"
 #include "reports/html_report.h"
 #include "test_util.h"
 #include "pipeline/campaign.h"
@@ -167,7 +168,7 @@ TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
     EXPECT_LT(std::abs(grow - truth), 3 * std::hypot(n.q_ag1_std * g30, n.q_ag2_std * g30 * g30) + 0.01)
         << grow << " vs " << truth;
     std::string notch;
-    for (const std::string& f : d.findings)
+    for (const std::string& f : reports::Findings(d))
       if (f.find("obstacle notch") != std::string::npos) notch = f;
     EXPECT_NE(notch.find(planted ? "drum data alone say the contact length grows with camber"
                                  : "no camber dependence the drum data can resolve"),
