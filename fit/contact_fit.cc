@@ -10,7 +10,7 @@
 #include <set>
 
 #include "fit/covariance.h"
-#include "model/contact_patch.h"
+#include "fit/residuals.h"
 
 namespace mcswift::fit {
 
@@ -21,35 +21,6 @@ using model::P;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-// One print against the length law; q = {q_a1, q_a2, q_ag1, q_ag2}.
-struct LengthResidual {
-  double fz, camber, a;
-  model::Switches sw;
-  template <class T>
-  bool operator()(const T* q, T* r) const {
-    model::TireParams<T> p{};
-    p.q_a1 = q[0];
-    p.q_a2 = q[1];
-    p.q_ag1 = q[2];
-    p.q_ag2 = q[3];
-    r[0] = model::ContactHalfLength(p, sw, fz, camber) - T(a);
-    return true;
-  }
-};
-
-// One print against the width law; q = {q_b1, q_b2}.
-struct WidthResidual {
-  double fz, b;
-  template <class T>
-  bool operator()(const T* q, T* r) const {
-    model::TireParams<T> p{};
-    p.q_b1 = q[0];
-    p.q_b2 = q[1];
-    r[0] = model::ContactHalfWidth(p, fz) - T(b);
-    return true;
-  }
-};
 
 template <std::size_t N>
 struct LawFit {
@@ -62,21 +33,21 @@ struct LawFit {
 // One law as its own least-squares problem: residuals in metres, unit
 // weights, then the covariance scaled by the residual variance
 // s^2 = 2 cost / (n - p) (the prints' scatter sets the noise level).
-template <std::size_t N, class Functor>
-LawFit<N> SolveLaw(const std::vector<Functor>& residuals, const std::array<P, N>& params,
+// make(f): the law's cost function for print f (fit/residuals.h).
+template <std::size_t N, class MakeCost>
+LawFit<N> SolveLaw(const std::vector<const FootprintSample*>& prints, MakeCost make, const std::array<P, N>& params,
                    const std::array<bool, N>& free, const model::ParamVector& start) {
   LawFit<N> out;
   for (int i = 0; i < int(N); ++i) out.value[std::size_t(i)] = start[Idx(params[std::size_t(i)])];
   out.std.fill(kNaN);
   int n_free = 0;
   for (bool f : free) n_free += f;
-  const int n = static_cast<int>(residuals.size());
+  const int n = static_cast<int>(prints.size());
   if (n_free == 0 || n == 0) return out;
   ceres::Problem problem;
   double* x = out.value.data();
   problem.AddParameterBlock(x, int(N));
-  for (const Functor& f : residuals)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Functor, 1, int(N)>(new Functor(f)), nullptr, x);
+  for (const FootprintSample* f : prints) problem.AddResidualBlock(make(*f), nullptr, x);
   std::vector<int> fixed;
   for (int i = 0; i < int(N); ++i) {
     if (!free[std::size_t(i)]) {
@@ -162,32 +133,31 @@ Repeatability FootprintRepeatability(const Measurements& m) {
 
 void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
   const model::Switches sw = model::Switches::From(o.model);
-  std::vector<LengthResidual> length;
-  std::vector<WidthResidual> width;
+  std::vector<const FootprintSample*> prints;
   std::set<long> loads, cambers;
   for (const ExperimentData& e : m.experiments) {
     if (e.holdout) continue;
     for (const FootprintSample& f : e.footprint_samples) {
-      length.push_back({f.fz, f.camber, f.print.a_m, sw});
-      width.push_back({f.fz, f.print.b_m});
+      prints.push_back(&f);
       loads.insert(Condition(f).first);
       cambers.insert(std::abs(Condition(f).second));
     }
   }
-  if (!length.empty()) {
+  if (!prints.empty()) {
     const bool two_loads = loads.size() >= 2;
     const std::array<P, 4> lp{P::q_a1, P::q_a2, P::q_ag1, P::q_ag2};
     const std::array<bool, 4> lf{two_loads && !o.IsFixed(P::q_a1), two_loads && !o.IsFixed(P::q_a2),
                                  sw.camber_contact_length && cambers.size() >= 2 && !o.IsFixed(P::q_ag1),
                                  sw.camber_contact_length && cambers.size() >= 3 && !o.IsFixed(P::q_ag2)};
-    const LawFit<4> a = SolveLaw<4>(length, lp, lf, r.value);
+    const auto length = [&](const FootprintSample& f) { return ContactLengthResidual::Create(f, sw); };
+    const LawFit<4> a = SolveLaw<4>(prints, length, lp, lf, r.value);
     Store(a, lp, lf, r);
     const std::array<P, 2> wp{P::q_b1, P::q_b2};
     const std::array<bool, 2> wf{two_loads && !o.IsFixed(P::q_b1), two_loads && !o.IsFixed(P::q_b2)};
-    const LawFit<2> b = SolveLaw<2>(width, wp, wf, r.value);
+    const LawFit<2> b = SolveLaw<2>(prints, ContactWidthResidual::Create, wp, wf, r.value);
     Store(b, wp, wf, r);
     if (o.progress)
-      o.progress("fitted the contact-patch laws to " + std::to_string(length.size()) + " footprints: a rms " +
+      o.progress("fitted the contact-patch laws to " + std::to_string(prints.size()) + " footprints: a rms " +
                  std::to_string(a.rms * 1e3) + " mm, b rms " + std::to_string(b.rms * 1e3) + " mm" +
                  (two_loads ? "" : " (one load only: laws held)"));
   }

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "fit/covariance.h"
+#include "fit/enveloping_residual.h"
 #include "model/contact_patch.h"
 #include "model/tandem.h"
 
@@ -23,69 +24,11 @@ using model::P;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::array<P, 4> kTandem{P::p_ae, P::p_be, P::c_e, P::p_ls};
 
-struct Weights {
-  double rise = 5e-5, fz = 5.0, fx = 5.0;  // m, N, N: nominal, then re-estimated
-};
-
-// The tandem at run `run` for parameters q (the other parameters from x).
-template <class T>
-model::Tandem<T> TandemOf(const T* q, const model::ParamVector& x, const model::Switches& sw,
-                          const EnvelopeRun& run) {
-  const model::TireParams<double> p = model::Unpack(x.data());
-  const double a = model::ContactHalfLength(p, sw, run.fz0, run.camber);
-  return {q[0] * p.R0, q[1] * p.R0, q[2], q[3] * T(2 * a)};
-}
-
-// All residuals of one run, weighted: the step's axle rise, or the cleat's Fz
-// (and Fx when measured). `stride` thins the samples for the global stage.
-template <class T>
-void RunResiduals(const T* q, const model::ParamVector& x, const model::Switches& sw, const EnvelopeRun& run,
-                  const Weights& w, double tau, int stride, T* r) {
-  const model::TireParams<double> pd = model::Unpack(x.data());
-  model::TireParams<T> p{};
-  p.R0 = T(pd.R0);
-  p.c_z0 = T(pd.c_z0);
-  p.c_z1 = T(pd.c_z1);
-  const model::Tandem<T> t = TandemOf(q, x, sw, run);
-  int k = 0;
-  for (std::size_t i = 0; i < run.samples.size(); i += static_cast<std::size_t>(stride)) {
-    const EnvelopeSample& s = run.samples[i];
-    if (run.fixed_axle) {
-      const model::CleatForces<T> f = model::CleatResponse(p, t, run.road, s.x, run.fz0, tau);
-      r[k++] = (f.fz - s.fz) / w.fz;
-      if (run.has_fx) r[k++] = (f.fx - s.fx) / w.fx;
-    } else {
-      r[k++] = (model::StepAxleRise(p, t, run.road, s.x, s.fz, run.fz0, tau) - s.rise) / w.rise;
-    }
-  }
-}
-
-int NumResiduals(const EnvelopeRun& run, int stride) {
-  const int n = static_cast<int>((run.samples.size() + static_cast<std::size_t>(stride) - 1) /
-                                 static_cast<std::size_t>(stride));
-  return run.fixed_axle && run.has_fx ? 2 * n : n;
-}
-
-struct RunCost {
-  const EnvelopeRun* run;
-  model::ParamVector x;
-  model::Switches sw;
-  Weights w;
-  double tau;
-  template <class T>
-  bool operator()(const T* q, T* r) const {
-    RunResiduals(q, x, sw, *run, w, tau, 1, r);
-    for (int i = 0; i < NumResiduals(*run, 1); ++i)
-      if (!ceres::isfinite(r[i])) return false;
-    return true;
-  }
-};
-
 struct Global {
   const std::vector<const EnvelopeRun*>* runs;
   const model::ParamVector* x;
   model::Switches sw;
-  Weights w;
+  EnvelopeWeights w;
   int stride;
   int evaluations = 0;
 };
@@ -113,8 +56,9 @@ nlopt::algorithm Algorithm(const std::string& name) {
 }
 
 // Pooled rms per channel of the weighted residuals, as new weights.
-Weights Reestimate(const std::vector<const EnvelopeRun*>& runs, const double* q, const model::ParamVector& x,
-                   const model::Switches& sw, const Weights& w, double tau) {
+EnvelopeWeights Reestimate(const std::vector<const EnvelopeRun*>& runs, const double* q,
+                           const model::ParamVector& x, const model::Switches& sw, const EnvelopeWeights& w,
+                           double tau) {
   double ss[3] = {0, 0, 0};
   int n[3] = {0, 0, 0};
   for (const EnvelopeRun* run : runs) {
@@ -126,7 +70,7 @@ Weights Reestimate(const std::vector<const EnvelopeRun*>& runs, const double* q,
       ++n[c];
     }
   }
-  Weights out = w;
+  EnvelopeWeights out = w;
   if (n[0]) out.rise *= std::sqrt(ss[0] / n[0]);
   if (n[1]) out.fz *= std::sqrt(ss[1] / n[1]);
   if (n[2]) out.fx *= std::sqrt(ss[2] / n[2]);
@@ -181,7 +125,7 @@ TandemDomain SearchDomain(const FitOptions& o, const model::ParamVector& x) {
 std::vector<double> GlobalSearch(const std::vector<const EnvelopeRun*>& runs, const model::ParamVector& x,
                                  const model::Switches& sw, const EnvelopingSearch& es, const TandemDomain& d,
                                  FitResult::Enveloping& rep) {
-  Global g{&runs, &x, sw, Weights{}, std::max(1, es.subsample)};
+  Global g{&runs, &x, sw, EnvelopeWeights{}, std::max(1, es.subsample)};
   std::vector<double> q(4);
   for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(x[Idx(kTandem[i])], d.lo[i], d.hi[i]);
   const auto t0 = std::chrono::steady_clock::now();
@@ -220,16 +164,13 @@ struct Polish {
 // weights re-estimated from the first), bounds = the search domain.
 void PolishTandem(const std::vector<const EnvelopeRun*>& runs, const model::ParamVector& x, const model::Switches& sw,
                   const TandemDomain& d, double tau, int threads, Polish& p) {
-  Weights w;
+  EnvelopeWeights w;
   for (int pass = 0; pass < 2; ++pass) {
     p.problem = std::make_unique<ceres::Problem>();
     p.n_res = 0;
     for (const EnvelopeRun* run : runs) {
-      const int nr = NumResiduals(*run, 1);
-      p.n_res += nr;
-      p.problem->AddResidualBlock(
-          new ceres::AutoDiffCostFunction<RunCost, ceres::DYNAMIC, 4>(new RunCost{run, x, sw, w, tau}, nr), nullptr,
-          p.qv);
+      p.n_res += NumResiduals(*run, 1);
+      p.problem->AddResidualBlock(EnvelopeRunResidual::Create(*run, x, sw, w, tau), nullptr, p.qv);
     }
     std::vector<int> fixed;
     for (int i = 0; i < 4; ++i) {

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "fit/covariance.h"
+#include "fit/relaxation_residuals.h"
 #include "model/relaxation.h"
 
 namespace mcswift::fit {
@@ -26,16 +27,6 @@ struct RunFit {
   double rms = kNaN;
   bool identifiable = false;
   std::string why;
-};
-
-struct RunResidual {
-  const RelaxationRun* run;
-  template <class T>
-  bool operator()(const T* q, T* r) const {
-    for (std::size_t i = 0; i < run->x.size(); ++i)
-      r[i] = model::RelaxationFy(q[0], q[1], q[2], q[3], run->x[i]) - T(run->fy[i]);
-    return true;
-  }
 };
 
 RunFit FitRun(const RelaxationRun& run) {
@@ -56,9 +47,7 @@ RunFit FitRun(const RelaxationRun& run) {
   }
   double q[4] = {b / nb, a / na, run.x.front(), 0.2 * span};
   ceres::Problem problem;
-  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RunResidual, ceres::DYNAMIC, 4>(
-                               new RunResidual{&run}, static_cast<int>(n)),
-                           nullptr, q);
+  problem.AddResidualBlock(RelaxationRunResidual::Create(run), nullptr, q);
   problem.SetParameterLowerBound(q, 2, run.x.front() - 0.1 * span);
   problem.SetParameterUpperBound(q, 2, run.x.back());
   problem.SetParameterLowerBound(q, 3, 1e-4);
@@ -101,21 +90,10 @@ double MeanOver(const RelaxationRun& run, const std::vector<double>& v, double l
   return n ? acc / n : kNaN;
 }
 
-struct LawResidual {
-  double fz, camber, sigma, sigma_std, fz0;
-  model::ParamVector x;
-  model::Switches sw;
-  template <class T>
-  bool operator()(const T* q, T* r) const {
-    model::TireParams<T> p{};
-    p.R0 = T(x[Idx(P::R0)]);
-    p.PTY1 = q[0];
-    p.PTY2 = q[1];
-    p.p_tyg = q[2];
-    r[0] = (model::RelaxationLength(p, sw, fz, camber, fz0) - T(sigma)) / T(sigma_std);
-    return true;
-  }
-};
+// What the length laws see of a run and its fit.
+RelaxationLengthSample LengthSample(const RelaxationRun& run, const RunFit& fit) {
+  return {run.fz, run.camber, fit.sigma, fit.std[3]};
+}
 
 struct LawFit {
   double q[3] = {0, 0, 0}, std[3] = {kNaN, kNaN, kNaN};
@@ -133,9 +111,7 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   int n = 0;
   for (const auto& [run, fit] : runs) {
     if (!fit.identifiable) continue;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LawResidual, 1, 3>(
-                                 new LawResidual{run->fz, run->camber, fit.sigma, fit.std[3], fz0, x, sw}),
-                             nullptr, out.q);
+    problem.AddResidualBlock(RelaxationLawResidual::Create(LengthSample(*run, fit), fz0, x, sw), nullptr, out.q);
     ++n;
   }
   const int k = camber ? 3 : 2;
@@ -165,19 +141,6 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   return out;
 }
 
-// The physical law sigma_y = C_Falpha(Fz)/c_ch(g): with the base property
-// file's C_Falpha nothing is free (k = 0); without one, PKY1 and PKY2 are
-// fitted (k = 2) and only the camber dependence through c_ch sets it apart
-// from the PTY1/PTY2 law.
-struct PhysicalLawResidual {
-  double fz, c_ch, sigma, sigma_std, fz0, pky4;  // c_ch: lateral stiffness at the run's load and camber
-  template <class T>
-  bool operator()(const T* q, T* r) const {
-    r[0] = (model::CorneringStiffness(q[0], q[1], pky4, fz, fz0) / T(c_ch) - T(sigma)) / T(sigma_std);
-    return true;
-  }
-};
-
 struct PhysicalLawFit {
   double pky1 = kNaN, pky2 = kNaN, bic = kNaN;
   bool fitted = false;  // PKY1, PKY2 fitted (no base property file)
@@ -189,13 +152,13 @@ PhysicalLawFit FitPhysicalLaw(const std::vector<std::pair<const RelaxationRun*, 
   PhysicalLawFit out;
   const model::TireParams<double> p = model::Unpack(x.data());
   const model::CorneringStiffnessLaw law = known.value_or(model::CorneringStiffnessLaw{0, 2, 2, fz0});
-  std::vector<PhysicalLawResidual> rs;
+  std::vector<std::pair<RelaxationLengthSample, double>> rs;  // each identifiable run with its c_ch
   std::vector<double> k_guess;
   for (const auto& [run, fit] : runs) {
     if (!fit.identifiable) continue;
     const double delta = model::TravelForLoad(p, sw, model::LoadCase::Z, run->camber, run->fz);
     const double c_ch = model::LateralStiffness(p, run->camber, delta);
-    rs.push_back({run->fz, c_ch, fit.sigma, fit.std[3], law.fz0, law.pky4});
+    rs.emplace_back(LengthSample(*run, fit), c_ch);
     k_guess.push_back(fit.sigma * c_ch / model::CorneringStiffness(1.0, law.pky2, law.pky4, run->fz, law.fz0));
   }
   const int n = static_cast<int>(rs.size());
@@ -207,9 +170,7 @@ PhysicalLawFit FitPhysicalLaw(const std::vector<std::pair<const RelaxationRun*, 
     std::nth_element(k_guess.begin(), k_guess.begin() + n / 2, k_guess.end());
     q[0] = k_guess[n / 2];
     ceres::Problem problem;
-    for (const PhysicalLawResidual& r : rs)
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PhysicalLawResidual, 1, 2>(new PhysicalLawResidual(r)),
-                               nullptr, q);
+    for (const auto& [s, c_ch] : rs) problem.AddResidualBlock(PhysicalLawResidual::Create(s, c_ch, law), nullptr, q);
     problem.SetParameterLowerBound(q, 0, 1e-3);
     problem.SetParameterUpperBound(q, 0, 1e3);
     problem.SetParameterLowerBound(q, 1, 0.05);
@@ -222,9 +183,9 @@ PhysicalLawFit FitPhysicalLaw(const std::vector<std::pair<const RelaxationRun*, 
     if (!summary.IsSolutionUsable()) return out;
   }
   double chi2 = 0;
-  for (const PhysicalLawResidual& r : rs) {
+  for (const auto& [s, c_ch] : rs) {
     double e;
-    r(q, &e);
+    PhysicalLawResidual(s, c_ch, law)(q, &e);
     chi2 += e * e;
   }
   out.pky1 = q[0], out.pky2 = q[1];

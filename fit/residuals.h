@@ -1,6 +1,9 @@
 // One residual functor per measurement type (STYLE.md item 5). Each holds one
 // measured sample and the channel scales, calls the shared model in a templated
-// operator() and returns false on a non-finite prediction.
+// operator() and returns false on a non-finite prediction. The static and
+// contact-patch functors are here; the tandem's is in enveloping_residual.h,
+// the relaxation runs' and laws' in relaxation_residuals.h and the drum's
+// (double only, through the simulation) in drum_residual.h.
 #pragma once
 
 #include <ceres/ceres.h>
@@ -8,6 +11,7 @@
 #include <cmath>
 
 #include "fit/measurements.h"
+#include "model/contact_patch.h"
 
 namespace mcswift::fit {
 
@@ -87,6 +91,61 @@ class RollingRadiusResidual {
   const model::Switches sw_;
   const ChannelScales w_;
   const double fz0_;
+};
+
+// One footprint against the contact half-length law (MODEL.md section 5);
+// q = {q_a1, q_a2, q_ag1, q_ag2}. Residual in metres, unit weight (the law's
+// fit scales the covariance by the prints' scatter).
+class ContactLengthResidual {
+ public:
+  static constexpr int kResiduals = 1;
+  static constexpr int kParams = 4;
+  ContactLengthResidual(const FootprintSample& f, const model::Switches& sw)
+      : fz_n_(f.fz), camber_rad_(f.camber), a_m_(f.print.a_m), sw_(sw) {}
+
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    model::TireParams<T> p{};
+    p.q_a1 = q[0];
+    p.q_a2 = q[1];
+    p.q_ag1 = q[2];
+    p.q_ag2 = q[3];
+    r[0] = model::ContactHalfLength(p, sw_, fz_n_, camber_rad_) - T(a_m_);
+    return AllFinite(r, kResiduals);
+  }
+
+  static ceres::CostFunction* Create(const FootprintSample& f, const model::Switches& sw) {
+    return new ceres::AutoDiffCostFunction<ContactLengthResidual, kResiduals, kParams>(
+        new ContactLengthResidual(f, sw));
+  }
+
+ private:
+  const double fz_n_, camber_rad_, a_m_;
+  const model::Switches sw_;
+};
+
+// One footprint against the contact half-width law; q = {q_b1, q_b2}.
+class ContactWidthResidual {
+ public:
+  static constexpr int kResiduals = 1;
+  static constexpr int kParams = 2;
+  explicit ContactWidthResidual(const FootprintSample& f) : fz_n_(f.fz), b_m_(f.print.b_m) {}
+
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    model::TireParams<T> p{};
+    p.q_b1 = q[0];
+    p.q_b2 = q[1];
+    r[0] = model::ContactHalfWidth(p, fz_n_) - T(b_m_);
+    return AllFinite(r, kResiduals);
+  }
+
+  static ceres::CostFunction* Create(const FootprintSample& f) {
+    return new ceres::AutoDiffCostFunction<ContactWidthResidual, kResiduals, kParams>(new ContactWidthResidual(f));
+  }
+
+ private:
+  const double fz_n_, b_m_;
 };
 
 }  // namespace mcswift::fit

@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "fit/covariance.h"
+#include "fit/drum_residual.h"
 #include "fit/modal.h"
 #include "fit/static_fit.h"
 #include "model/drum_contact.h"
@@ -22,81 +23,6 @@ namespace mcswift::fit {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// The ring parameters the drum runs identify, in the order of the fit's block.
-struct RingField {
-  double model::RingParams<double>::*field;
-  model::P param;
-};
-constexpr RingField kFitted[8] = {
-    {&model::RingParams<double>::f_xz, model::P::f_xz},       {&model::RingParams<double>::f_y, model::P::f_y},
-    {&model::RingParams<double>::f_gp, model::P::f_gp},       {&model::RingParams<double>::f_theta, model::P::f_theta},
-    {&model::RingParams<double>::zeta_xz, model::P::zeta_xz}, {&model::RingParams<double>::zeta_y, model::P::zeta_y},
-    {&model::RingParams<double>::zeta_gp, model::P::zeta_gp}, {&model::RingParams<double>::zeta_theta, model::P::zeta_theta}};
-
-model::RingParams<double> WithQ(model::RingParams<double> p, const double* q) {
-  for (int k = 0; k < 8; ++k) p.*kFitted[k].field = q[k];
-  return p;
-}
-
-// The belt's mass and inertias: held unless asked, a block of their own.
-constexpr RingField kMasses[3] = {{&model::RingParams<double>::m_b, model::P::m_b},
-                                  {&model::RingParams<double>::I_bx, model::P::I_bx},
-                                  {&model::RingParams<double>::I_by, model::P::I_by}};
-
-model::RingParams<double> WithMass(model::RingParams<double> p, const double* mass) {
-  for (int k = 0; k < 3; ++k) p.*kMasses[k].field = mass[k];
-  return p;
-}
-
-// One run simulated with a ring and the cleat's position at t = 0; the
-// residual spring follows the ring's f_xz when the run carries c_total.
-// law (q_ag1, q_ag2), when given: the contact built again with it.
-sim::DrumRun Simulate(const DrumMeasurement& run, const model::RingParams<double>& ring, double start,
-                      const double* law = nullptr) {
-  sim::DrumCleat cleat = run.cleat;
-  cleat.start = start;
-  model::RingContact contact = run.contact;
-  model::Tandem<double> tandem = run.tandem;
-  double c_total = run.c_total;
-  if (law) {
-    model::ParamVector x = run.source.x;
-    x[model::Idx(model::P::q_ag1)] = law[0];
-    x[model::Idx(model::P::q_ag2)] = law[1];
-    const model::DrumSetup setup = model::MakeDrumSetup(x, run.source.sw, run.source.fz0, run.contact.camber,
-                                                        run.source.speed, run.source.mf, {}, run.source.fz_nominal);
-    contact = setup.contact;
-    tandem = setup.tandem;
-    c_total = setup.c_total;
-  }
-  if (c_total > 0) contact.c_rz = model::ResidualVerticalStiffness(c_total, ring);
-  return sim::SimulateDrumCleat(ring, contact, tandem, cleat);
-}
-
-struct Weights {
-  double fx = 1, fy = 1, fz = 1;  // 1 / noise
-};
-
-// Residuals of one run: (simulated - measured) / noise for fx, fy, fz.
-struct DrumResidual {
-  const DrumMeasurement* run;
-  model::RingParams<double> base;
-  Weights w;
-  bool use_fy;
-  bool law_free;  // the contact length's camber law is fitted: build the contact from it
-  bool operator()(const double* q, const double* start, const double* mass, const double* law, double* r) const {
-    const sim::DrumRun s = Simulate(*run, WithMass(WithQ(base, q), mass), start[0], law_free ? law : nullptr);
-    const std::size_t n = run->fz.size();
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool have = s.ok && i < s.fz.size();
-      r[k++] = have ? (s.fx[i] - run->fx[i]) * w.fx : 1e3;
-      r[k++] = have ? (s.fz[i] - run->fz[i]) * w.fz : 1e3;
-      if (use_fy) r[k++] = have ? (s.fy[i] - run->fy[i]) * w.fy : 1e3;
-    }
-    return true;
-  }
-};
 
 bool Cambered(const DrumMeasurement& r) { return std::abs(r.contact.camber) > 1e-3; }
 
@@ -219,18 +145,14 @@ int AddDrumResiduals(const std::vector<DrumMeasurement>& runs, const model::Ring
   for (const DrumMeasurement& r : runs) b.starts.push_back(r.cleat.start);
   for (std::size_t j = 0; j < runs.size(); ++j) {
     const DrumMeasurement& r = runs[j];
-    Weights w;
+    DrumWeights w;
     w.fx = 1 / std::max(RobustNoise(r.fx), 1e-6);
     w.fz = 1 / std::max(RobustNoise(r.fz), 1e-6);
     w.fy = 1 / std::max(RobustNoise(r.fy), 1e-6);
     const bool use_fy = Cambered(r);
-    const int m = static_cast<int>(r.fz.size()) * (use_fy ? 3 : 2);
-    n_res += m;
-    ceres::NumericDiffOptions nd;
-    nd.relative_step_size = 1e-4;
-    using Cost = ceres::NumericDiffCostFunction<DrumResidual, ceres::CENTRAL, ceres::DYNAMIC, 8, 1, 3, 2>;
-    problem.AddResidualBlock(new Cost(new DrumResidual{&r, start, w, use_fy, b.law_free}, ceres::TAKE_OWNERSHIP, m, nd),
-                             nullptr, b.q, &b.starts[j], b.mass, b.law);
+    n_res += DrumResidual::NumResiduals(r, use_fy);
+    problem.AddResidualBlock(DrumResidual::Create(r, start, w, use_fy, b.law_free), nullptr, b.q, &b.starts[j],
+                             b.mass, b.law);
     const double step = r.contact.speed / r.cleat.fs;  // one sample of travel
     problem.SetParameterLowerBound(&b.starts[j], 0, r.cleat.start - 20 * step);
     problem.SetParameterUpperBound(&b.starts[j], 0, r.cleat.start + 20 * step);
@@ -426,15 +348,15 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
   }
   for (std::size_t i = 0; i < 3; ++i) {
     if (!free_mass[i]) continue;
-    const std::size_t j = model::Idx(kMasses[i].param);
-    r.value[j] = f.value.*kMasses[i].field;
+    const std::size_t j = model::Idx(kRingMasses[i].param);
+    r.value[j] = f.value.*kRingMasses[i].field;
     r.std[j] = f.mass_std[i];
     r.free[j] = true;
     r.identified[j] = std::isfinite(f.mass_std[i]);
   }
   for (int k = 0; k < 8; ++k) {
-    const std::size_t j = model::Idx(kFitted[k].param);
-    r.value[j] = f.value.*kFitted[k].field;
+    const std::size_t j = model::Idx(kRingFitted[k].param);
+    r.value[j] = f.value.*kRingFitted[k].field;
     r.std[j] = f.std[static_cast<std::size_t>(k)];
     r.free[j] = true;
     r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
@@ -446,7 +368,7 @@ RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const FitOptio
   if (o.progress) o.progress("fitting the rigid ring to " + std::to_string(runs.size()) + " drum cleat runs");
   std::array<bool, 3> free_mass{};
   for (std::size_t i = 0; i < 3; ++i)
-    free_mass[i] = std::find(o.also_free.begin(), o.also_free.end(), kMasses[i].param) != o.also_free.end();
+    free_mass[i] = std::find(o.also_free.begin(), o.also_free.end(), kRingMasses[i].param) != o.also_free.end();
   const bool fit_law = r.drum_notch.sets_contact_length;
   const RingFit f = FitRing(runs, model::RingOf(r.value), o.threads, false, free_mass, fit_law);
   StoreRing(f, free_mass, fit_law, r);
@@ -457,7 +379,7 @@ RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const FitOptio
 // Fills e with the run's channels, modal estimates and note for the ring and the run's fitted start.
 void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& ring, double start, bool fitted,
                   bool hold_tyre, const std::string& slip, ExperimentScore& e) {
-  const sim::DrumRun s = Simulate(run, ring, start);
+  const sim::DrumRun s = SimulateDrumRun(run, ring, start);
   e.channels.clear();
   using Channel = std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>;
   for (const auto& [name, meas, simv] :
@@ -495,8 +417,8 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   }
   if (!timing_only) out.loaded_vertical_hz = SeedVerticalFromLoadedMode(runs, start);
   RingBlocks b;
-  for (int k = 0; k < 8; ++k) b.q[k] = start.*kFitted[k].field;
-  for (int k = 0; k < 3; ++k) b.mass[k] = start.*kMasses[k].field;
+  for (int k = 0; k < 8; ++k) b.q[k] = start.*kRingFitted[k].field;
+  for (int k = 0; k < 3; ++k) b.mass[k] = start.*kRingMasses[k].field;
   b.free_mass = free_mass;
   b.any_mass = !timing_only && (free_mass[0] || free_mass[1] || free_mass[2]);
   b.law_free = !timing_only && fit_contact_length;
@@ -532,7 +454,7 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.message = summary.message;
-  out.value = WithMass(WithQ(start, b.q), b.mass);
+  out.value = WithRingMasses(WithRingQ(start, b.q), b.mass);
   out.starts = b.starts;
   RingStds(problem, summary, b, n_res, out);
   out.rms = std::sqrt(2 * summary.final_cost / std::max(1, n_res));  // in units of the noise

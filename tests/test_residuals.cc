@@ -1,0 +1,361 @@
+// The residual functors of the contact-patch, enveloping, relaxation and drum
+// fits (the static ones are checked in test_fit.cc): ceres::GradientChecker on
+// every templated functor, at realistic samples and runs made from the
+// default parameters with seeded noise; the drum's numeric one evaluated with
+// its Jacobian; and a non-finite input rejected by every functor.
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fit/drum_residual.h"
+#include "fit/enveloping_residual.h"
+#include "fit/measurements.h"
+#include "fit/relaxation_residuals.h"
+#include "fit/residuals.h"
+#include "model/contact_patch.h"
+#include "model/drum_contact.h"
+#include "model/relaxation.h"
+#include "model/tandem.h"
+
+namespace mcswift::fit {
+namespace {
+
+using model::Idx;
+using model::P;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The autodiff Jacobian against GradientChecker's numeric one, as in
+// test_fit.cc: Ridders' extrapolation from a relative step of 1e-4 (its
+// default 1e-2 straddles kinks of the laws), and each column scaled by its
+// parameter's magnitude, since the checker's own verdict divides by the
+// larger entry and flags round-off on entries that are zero by construction.
+void ExpectJacobiansAgree(const ceres::CostFunction& cf, const std::vector<const double*>& params,
+                          const std::string& what) {
+  SCOPED_TRACE(what);
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 1e-4;
+  ceres::GradientChecker checker(&cf, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults results;
+  checker.Probe(params.data(), 1e-6, &results);
+  ASSERT_TRUE(results.return_value);
+  for (std::size_t b = 0; b < params.size(); ++b) {
+    const Eigen::MatrixXd& ja = results.jacobians[b];
+    const Eigen::MatrixXd& jn = results.numeric_jacobians[b];
+    for (Eigen::Index i = 0; i < ja.rows(); ++i)
+      for (Eigen::Index j = 0; j < ja.cols(); ++j) {
+        const double scale = std::max(std::abs(params[b][j]), 1e-2);
+        EXPECT_NEAR(ja(i, j) * scale, jn(i, j) * scale, 1e-7 + 1e-6 * std::abs(jn(i, j) * scale))
+            << what << ": block " << b << " residual " << i << " parameter " << j;
+      }
+  }
+}
+
+// A footprint at 1300 N and 20 deg, 3 % longer and 2 % narrower than the
+// default laws give (as a print's scatter would).
+FootprintSample Footprint(const model::Switches& sw) {
+  const model::TireParams<double> p = model::Unpack(model::DefaultParams().data());
+  FootprintSample f;
+  f.fz = 1300;
+  f.camber = 20 * kDeg;
+  f.print.a_m = 1.03 * model::ContactHalfLength(p, sw, f.fz, f.camber);
+  f.print.b_m = 0.98 * model::ContactHalfWidth(p, f.fz);
+  return f;
+}
+
+// The contact-length law's parameters with a camber effect (the defaults have none).
+std::array<double, 4> LengthLaw() {
+  const model::ParamVector x = model::DefaultParams();
+  return {x[Idx(P::q_a1)], x[Idx(P::q_a2)], 0.3, -0.2};
+}
+
+TEST(GradientChecker, ContactLawFunctors) {
+  const model::ParamVector x = model::DefaultParams();
+  const std::array<double, 4> qa = LengthLaw();
+  const std::array<double, 2> qb{x[Idx(P::q_b1)], x[Idx(P::q_b2)]};
+  for (const model::ExtensionSet& ext : {model::ExtensionSet::Baseline(), model::ExtensionSet::All()}) {
+    const model::Switches sw = model::Switches::From(ext);
+    const FootprintSample f = Footprint(sw);
+    std::unique_ptr<ceres::CostFunction> length(ContactLengthResidual::Create(f, sw));
+    ExpectJacobiansAgree(*length, {qa.data()}, "ContactLengthResidual");
+    std::unique_ptr<ceres::CostFunction> width(ContactWidthResidual::Create(f));
+    ExpectJacobiansAgree(*width, {qb.data()}, "ContactWidthResidual");
+  }
+}
+
+TEST(Residuals, ContactLawsRejectNaN) {
+  const model::Switches sw = model::Switches::From(model::ExtensionSet::All());
+  FootprintSample f = Footprint(sw);
+  std::array<double, 4> qa = LengthLaw();
+  qa[0] = kNaN;
+  double r = 0;
+  EXPECT_FALSE(ContactLengthResidual(f, sw)(qa.data(), &r));
+  f.print.b_m = kNaN;  // a sample the image analysis could not measure
+  const model::ParamVector x = model::DefaultParams();
+  const std::array<double, 2> qb{x[Idx(P::q_b1)], x[Idx(P::q_b2)]};
+  EXPECT_FALSE(ContactWidthResidual(f)(qb.data(), &r));
+}
+
+// The tandem of the default parameters at the run's load and camber.
+model::Tandem<double> DefaultTandem(const model::Switches& sw, double fz0, double camber) {
+  const model::TireParams<double> p = model::Unpack(model::DefaultParams().data());
+  return model::MakeTandem(p, model::ContactHalfLength(p, sw, fz0, camber));
+}
+
+// A 20 mm step at 1300 N as synth writes one (air spring: the load follows
+// the rise a little), every 2 cm of travel, the rise with 50 um of noise.
+EnvelopeRun StepRun(const model::Switches& sw, std::mt19937& rng) {
+  std::normal_distribution<double> g(0, 1);
+  const model::TireParams<double> p = model::Unpack(model::DefaultParams().data());
+  EnvelopeRun run;
+  run.road = model::Road::Step(0.02);
+  run.fz0 = 1300;
+  const model::Tandem<double> t = DefaultTandem(sw, run.fz0, 0.0);
+  for (double x = -0.35; x <= 0.45; x += 0.02) {
+    EnvelopeSample s;
+    s.x = x;
+    s.fz = run.fz0 + 2000 * model::TandemEnvelope(t, run.road, x).w + 5 * g(rng);
+    s.rise = model::StepAxleRise(p, t, run.road, x, s.fz, run.fz0) + 5e-5 * g(rng);
+    run.samples.push_back(s);
+  }
+  return run;
+}
+
+// A 10 x 25 mm cleat at 1300 N and 10 deg, fixed axle, Fz and Fx with 5 N of noise, every cm.
+EnvelopeRun CleatRun(const model::Switches& sw, std::mt19937& rng) {
+  std::normal_distribution<double> g(0, 1);
+  const model::TireParams<double> p = model::Unpack(model::DefaultParams().data());
+  EnvelopeRun run;
+  run.fixed_axle = true;
+  run.has_fx = true;
+  run.road = model::Road::Cleat(0.01, 0.025);
+  run.fz0 = 1300;
+  run.camber = 10 * kDeg;
+  const model::Tandem<double> t = DefaultTandem(sw, run.fz0, run.camber);
+  for (double x = -0.3; x <= 0.35; x += 0.01) {
+    const model::CleatForces<double> f = model::CleatResponse(p, t, run.road, x, run.fz0);
+    run.samples.push_back({x, f.fz + 5 * g(rng), 0.0, f.fx + 5 * g(rng)});
+  }
+  return run;
+}
+
+// The tandem parameters 3 % off the defaults the runs were made with.
+std::array<double, 4> TandemGuess() {
+  const model::ParamVector x = model::DefaultParams();
+  return {1.03 * x[Idx(P::p_ae)], 0.97 * x[Idx(P::p_be)], 1.03 * x[Idx(P::c_e)], 0.97 * x[Idx(P::p_ls)]};
+}
+
+TEST(GradientChecker, EnvelopeRunFunctor) {
+  std::mt19937 rng(3);
+  const model::ParamVector x = model::DefaultParams();
+  const std::array<double, 4> q = TandemGuess();
+  const double tau = 2e-5;  // the polish's smooth max (EnvelopingSearch::tau)
+  for (const model::ExtensionSet& ext : {model::ExtensionSet::Baseline(), model::ExtensionSet::All()}) {
+    const model::Switches sw = model::Switches::From(ext);
+    const EnvelopeWeights w;
+    std::unique_ptr<ceres::CostFunction> step(EnvelopeRunResidual::Create(StepRun(sw, rng), x, sw, w, tau));
+    ExpectJacobiansAgree(*step, {q.data()}, "EnvelopeRunResidual, step");
+    std::unique_ptr<ceres::CostFunction> cleat(EnvelopeRunResidual::Create(CleatRun(sw, rng), x, sw, w, tau));
+    ExpectJacobiansAgree(*cleat, {q.data()}, "EnvelopeRunResidual, cleat");
+  }
+}
+
+TEST(Residuals, EnvelopeRunRejectsNaN) {
+  std::mt19937 rng(4);
+  const model::ParamVector x = model::DefaultParams();
+  const model::Switches sw;
+  std::array<double, 4> q = TandemGuess();
+  const EnvelopeRun cleat = CleatRun(sw, rng);
+  std::vector<double> r(static_cast<std::size_t>(NumResiduals(cleat, 1)));
+  EXPECT_TRUE(EnvelopeRunResidual(cleat, x, sw, {}, 2e-5)(q.data(), r.data()));
+  q[1] = kNaN;  // p_be
+  EXPECT_FALSE(EnvelopeRunResidual(cleat, x, sw, {}, 2e-5)(q.data(), r.data()));
+  EnvelopeRun step = StepRun(sw, rng);
+  step.samples[7].rise = kNaN;
+  r.assign(static_cast<std::size_t>(NumResiduals(step, 1)), 0.0);
+  EXPECT_FALSE(EnvelopeRunResidual(step, x, sw, {}, 2e-5)(TandemGuess().data(), r.data()));
+}
+
+// A relaxation run as the Flatplank records it: Fy from Fy_nl = -60 N relaxing
+// to -150 N over sigma_y = 0.12 m from x0 = 21.3 mm, every 5 mm over 0.8 m, 2 N of noise.
+RelaxationRun RelaxRun() {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0, 1);
+  RelaxationRun run;
+  run.fz = 1300;
+  run.camber = 20 * kDeg;
+  for (int i = 0; i <= 160; ++i) {
+    run.x.push_back(0.005 * i);
+    run.fy.push_back(model::RelaxationFy(-150.0, -60.0, 0.0213, 0.12, run.x.back()) + 2 * g(rng));
+  }
+  return run;
+}
+
+// One run's sigma_y, 5 % above the default law, +- 4 mm.
+RelaxationLengthSample LengthSampleOf(const model::Switches& sw) {
+  const model::TireParams<double> p = model::Unpack(model::DefaultParams().data());
+  RelaxationLengthSample s;
+  s.fz = 1700;
+  s.camber = 30 * kDeg;
+  s.sigma = 1.05 * model::RelaxationLength(p, sw, s.fz, s.camber, 1300.0);
+  s.sigma_std = 0.004;
+  return s;
+}
+
+// The lateral stiffness at the sample's load and camber, at a 20 mm deflection.
+double LateralStiffnessOf(const RelaxationLengthSample& s) {
+  const model::TireParams<double> p = model::Unpack(model::DefaultParams().data());
+  return model::LateralStiffness(p, s.camber, 0.02);
+}
+
+TEST(GradientChecker, RelaxationFunctors) {
+  // Fy_ss, Fy_nl, x0, sigma_y; x0 off the 5 mm grid: at a sample, Fy has a
+  // kink in x0 (the tyre starts rolling there) that no derivative matches.
+  const std::array<double, 4> q_run{-140.0, -65.0, 0.0187, 0.11};
+  std::unique_ptr<ceres::CostFunction> run(RelaxationRunResidual::Create(RelaxRun()));
+  ExpectJacobiansAgree(*run, {q_run.data()}, "RelaxationRunResidual");
+  const model::ParamVector x = model::DefaultParams();
+  const std::array<double, 3> q_law{x[Idx(P::PTY1)], x[Idx(P::PTY2)], 0.4};
+  for (const model::ExtensionSet& ext : {model::ExtensionSet::Baseline(), model::ExtensionSet::All()}) {
+    const model::Switches sw = model::Switches::From(ext);
+    std::unique_ptr<ceres::CostFunction> law(RelaxationLawResidual::Create(LengthSampleOf(sw), 1300.0, x, sw));
+    ExpectJacobiansAgree(*law, {q_law.data()}, "RelaxationLawResidual");
+  }
+  const RelaxationLengthSample s = LengthSampleOf(model::Switches{});
+  const model::CorneringStiffnessLaw known{0, 0, 2, 1300};  // PKY4, FNOMIN; PKY1, PKY2 fitted
+  const std::array<double, 2> q_phys{18.0, 1.7};
+  std::unique_ptr<ceres::CostFunction> phys(PhysicalLawResidual::Create(s, LateralStiffnessOf(s), known));
+  ExpectJacobiansAgree(*phys, {q_phys.data()}, "PhysicalLawResidual");
+}
+
+TEST(Residuals, RelaxationFunctorsRejectNaN) {
+  RelaxationRun bad = RelaxRun();
+  bad.fy[40] = kNaN;
+  const std::array<double, 4> q_run{-140.0, -65.0, 0.0187, 0.11};
+  std::vector<double> r(bad.x.size());
+  EXPECT_TRUE(RelaxationRunResidual(RelaxRun())(q_run.data(), r.data()));
+  EXPECT_FALSE(RelaxationRunResidual(bad)(q_run.data(), r.data()));
+
+  const model::ParamVector x = model::DefaultParams();
+  const model::Switches sw = model::Switches::From(model::ExtensionSet::All());
+  const std::array<double, 3> q_law{x[Idx(P::PTY1)], kNaN, 0.4};
+  double e = 0;
+  EXPECT_FALSE(RelaxationLawResidual(LengthSampleOf(sw), 1300.0, x, sw)(q_law.data(), &e));
+
+  const RelaxationLengthSample s = LengthSampleOf(model::Switches{});
+  const std::array<double, 2> q_phys{kNaN, 1.7};
+  EXPECT_FALSE(PhysicalLawResidual(s, LateralStiffnessOf(s), {0, 0, 2, 1300})(q_phys.data(), &e));
+}
+
+// The drum fit's blocks at the seed ring: q (kRingFitted), the cleat's
+// start, the masses (kRingMasses), the contact length's camber law.
+struct DrumBlocks {
+  double q[8], start[1], mass[3], law[2];
+  explicit DrumBlocks(const DrumMeasurement& run) : start{run.cleat.start}, law{0.0, 0.0} {
+    const model::RingParams<double> seed = model::SeedRing();
+    for (int k = 0; k < 8; ++k) q[k] = seed.*kRingFitted[k].field;
+    for (int k = 0; k < 3; ++k) mass[k] = seed.*kRingMasses[k].field;
+  }
+  std::vector<const double*> Pointers() const { return {q, start, mass, law}; }
+};
+
+// A short drum cleat run at 30 km/h and 10 deg (fx, fy and fz fitted), 40 ms
+// at 10 kHz, measured on a ring 5 % stiffer than the seed's, 3 N of noise.
+DrumMeasurement MakeDrumRun() {
+  const model::ParamVector x = model::DefaultParams();
+  const model::Switches sw = model::Switches::From(model::ExtensionSet::All());
+  const double speed = 30 / 3.6, camber = 10 * kDeg;
+  const model::DrumSetup setup = model::MakeDrumSetup(x, sw, 1300, camber, speed);
+  DrumMeasurement run;
+  run.id = "drum";
+  run.contact = setup.contact;
+  run.tandem = setup.tandem;
+  run.c_total = setup.c_total;
+  run.source = {x, sw, 1300, speed, 0, std::nullopt};
+  run.cleat.duration = 0.04;
+  run.cleat.start = -0.06;
+  model::RingParams<double> truth = model::SeedRing();
+  truth.f_xz *= 1.05;
+  truth.f_y *= 1.05;
+  const sim::DrumRun s = SimulateDrumRun(run, truth, run.cleat.start);
+  EXPECT_TRUE(s.ok) << s.message;
+  std::mt19937 rng(6);
+  std::normal_distribution<double> g(0, 1);
+  for (std::size_t i = 0; i < s.t.size(); ++i) {
+    run.fx.push_back(s.fx[i] + 3 * g(rng));
+    run.fy.push_back(s.fy[i] + 3 * g(rng));
+    run.fz.push_back(s.fz[i] + 3 * g(rng));
+  }
+  return run;
+}
+
+DrumWeights DrumWeightsOf() {
+  DrumWeights w;
+  w.fx = w.fy = w.fz = 1 / 3.0;
+  return w;
+}
+
+// The drum residual is double only (central differences through the
+// simulation): its cost function evaluates, and its Jacobian is finite and
+// sees the ring, the timing and (with law_free) the contact length's law.
+TEST(DrumResidual, CreateEvaluatesWithAFiniteNumericJacobian) {
+  const DrumMeasurement run = MakeDrumRun();
+  const DrumBlocks b(run);
+  std::unique_ptr<ceres::CostFunction> cf(DrumResidual::Create(run, model::SeedRing(), DrumWeightsOf(), true, true));
+  const int m = DrumResidual::NumResiduals(run, true);
+  ASSERT_EQ(cf->num_residuals(), m);
+  ASSERT_EQ(m, 3 * static_cast<int>(run.fz.size()));
+  std::vector<double> r(static_cast<std::size_t>(m));
+  const std::vector<int> sizes{8, 1, 3, 2};
+  std::vector<std::vector<double>> jac;
+  std::vector<double*> jp;
+  for (int n : sizes) jac.emplace_back(static_cast<std::size_t>(m * n), kNaN);
+  for (std::vector<double>& j : jac) jp.push_back(j.data());
+  ASSERT_TRUE(cf->Evaluate(b.Pointers().data(), r.data(), jp.data()));
+  double ss = 0;
+  for (double v : r) ss += v * v;
+  EXPECT_TRUE(std::isfinite(ss));
+  EXPECT_GT(ss / m, 1.5) << "the seed ring should miss a ring 5 % stiffer by more than the noise";
+  for (std::size_t k = 0; k < jac.size(); ++k) {
+    double norm = 0;
+    for (double v : jac[k]) {
+      ASSERT_TRUE(std::isfinite(v)) << "block " << k;
+      norm += v * v;
+    }
+    EXPECT_GT(norm, 0) << "block " << k << " does not move the residuals";
+  }
+}
+
+// A ring the simulation cannot follow (RK4 at 20 kHz goes unstable for a
+// 1 MHz belt mode) or a NaN ring parameter: sim::SimulateDrumCleat reports
+// ok = false, and the functor returns true with every residual 1e3 (in noise
+// units) -- a large, finite cost, not a NaN and not a failed evaluation. A
+// NaN in the measured record, with a simulation that runs, is rejected.
+TEST(DrumResidual, FailedSimulationIsPenalisedNotNaN) {
+  const DrumMeasurement run = MakeDrumRun();
+  const DrumResidual f(run, model::SeedRing(), DrumWeightsOf(), true, false);
+  std::vector<double> r(static_cast<std::size_t>(DrumResidual::NumResiduals(run, true)));
+  for (double f_xz : {1e6, kNaN}) {
+    DrumBlocks b(run);
+    b.q[0] = f_xz;
+    const model::RingParams<double> ring = WithRingMasses(WithRingQ(model::SeedRing(), b.q), b.mass);
+    EXPECT_FALSE(SimulateDrumRun(run, ring, b.start[0]).ok) << "f_xz " << f_xz;
+    ASSERT_TRUE(f(b.q, b.start, b.mass, b.law, r.data())) << "f_xz " << f_xz;
+    for (double v : r) ASSERT_EQ(v, 1e3) << "f_xz " << f_xz;
+  }
+  DrumMeasurement bad = run;
+  bad.fz[100] = kNaN;
+  const DrumBlocks b(bad);
+  EXPECT_FALSE(DrumResidual(bad, model::SeedRing(), DrumWeightsOf(), true, false)(b.q, b.start, b.mass, b.law,
+                                                                                    r.data()));
+}
+
+}  // namespace
+}  // namespace mcswift::fit
