@@ -490,7 +490,7 @@ FileSet MakeCampaign(const Options& o) {
   const auto want = [&](const std::string& t) {
     return std::find(types.begin(), types.end(), t) != types.end();
   };
-  const Noise noise = Noise().Scaled(o.noise_level);
+  const Noise noise = o.noise.Scaled(o.noise_level);
   std::mt19937 rng(o.seed);
   const model::ParamVector truth_x = PlantedTruth(o);
   FileSet files;

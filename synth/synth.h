@@ -41,7 +41,8 @@ struct Options {
   model::ExtensionSet effects;           // planted mechanisms (default: none)
   std::vector<std::string> experiments;  // types to write; empty = every supported type
   std::uint32_t seed = 1;
-  double noise_level = 1.0;  // multiplies every entry of Noise
+  Noise noise;               // the rig's noise and artefacts
+  double noise_level = 1.0;  // multiplies every entry of noise
   double nominal_load = 1300.0;
   double width = 0.120;
   std::vector<double> cambers_deg{0, 5, 10, 15, 30, 45};

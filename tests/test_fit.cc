@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <random>
 
 #include "data/campaign.h"
@@ -143,6 +144,55 @@ TEST(Recovery, FullModelRecoversPlantedParameters) {
     EXPECT_NEAR(r.position_factors[0], 0.985, 0.002);
     EXPECT_NEAR(r.position_factors[2], 1.015, 0.002);
   }
+}
+
+// The final cost against its expectation. The fit weighs each channel by
+// the scatter of its own first-pass residuals, so its cost is n/2 whatever
+// the model; the test weighs by the noise synth planted instead. With the
+// artefacts the model has no term for switched off (hysteresis, noise in
+// the loading coordinate), chi^2 = sum (r / sigma)^2 of a right model is
+// n - p within the chi^2 scatter sqrt(2 n); 4 of it. The control: the
+// baseline on the same data, far outside.
+double Chi2(const FitResult& r, const synth::Noise& noise, int* n) {
+  const std::map<std::string, double> sigma{{"fz", noise.fz}, {"fy", noise.fy}, {"mx", noise.mx}, {"re", noise.re}};
+  double chi2 = 0;
+  *n = 0;
+  for (const ExperimentScore& e : r.experiments) {
+    if (!e.fitted) continue;
+    for (const ChannelScore& c : e.channels) {
+      const auto s = sigma.find(c.channel);
+      if (s == sigma.end()) continue;
+      for (double v : c.residual) chi2 += (v / s->second) * (v / s->second), ++*n;
+    }
+  }
+  return chi2;
+}
+
+TEST(Recovery, FinalCostMatchesThePlantedNoise) {
+  synth::Options o;
+  o.effects = model::ExtensionSet::All();
+  o.seed = 31;
+  o.noise.hysteresis = 0;
+  o.noise.axle_height = 0;
+  o.experiments = {"static_load", "rolling_radius"};
+  const Measurements m = Load(testing::WriteSynth(o, "chi2"));
+  FitOptions f;
+  f.model = model::ExtensionSet::All();
+  f.start = Perturbed(31, 0.25);
+  const FitResult full = FitStatic(m, f);
+  ASSERT_TRUE(full.converged) << full.message;
+  int n = 0, p = 0;
+  const double chi2 = Chi2(full, o.noise, &n);
+  for (bool free : full.free) p += free;
+  p += m.num_positions - 1;  // the circumferential position factors
+  ASSERT_GT(n, 1000);
+  const double band = 4 * std::sqrt(2.0 * n);
+  EXPECT_NEAR(chi2, n - p, band) << "n " << n << " p " << p;
+  std::printf("chi2 %.1f n %d p %d band %.1f\n", chi2, n, p, band);
+  f.model = model::ExtensionSet::Baseline();
+  const FitResult base = FitStatic(m, f);
+  int nb = 0;
+  EXPECT_GT(Chi2(base, o.noise, &nb), n - p + band) << "the control: the baseline must not fit to the noise";
 }
 
 // Fitting the same data with the baseline leaves the non-lagging lateral

@@ -105,7 +105,13 @@ TEST(Ring, CamberedCarcassAddsTheNonLaggingLateralForce) {
   const model::TireParams<double> p = model::Unpack(x.data());
   const double d = model::TravelForLoad(p, cambered, model::LoadCase::Z, camber, 1300);
   const double c_r = p.c_z0 + 2 * p.c_z1 * d * std::cos(camber), sg = std::sin(camber), cg = std::cos(camber);
-  EXPECT_NEAR(cc.contact.fy_per_fz, (-c_r + p.c_y) * sg * cg / (c_r * cg * cg + p.c_y * sg * sg), 0.02);
+  // MakeDrumSetup differentiates the static model by central differences
+  // (h = 10 um); case Z's forces are quadratic in the travel (quadratic
+  // radial law, linear c_y), so the difference is exact up to round-off:
+  // eps Fz / (h dFz/dd) ~ 1e-16 * 1300 / (1e-5 * 1.6e5) ~ 1e-13; 1e-9 of the
+  // value leaves room (a 0.5 % error in the law shows).
+  const double closed = (-c_r + p.c_y) * sg * cg / (c_r * cg * cg + p.c_y * sg * sg);
+  EXPECT_NEAR(cc.contact.fy_per_fz, closed, 1e-9 * std::abs(closed));
   EXPECT_LT(cc.contact.fy_per_fz, 0.0);  // the seed's sign: negative for positive camber
   // Standstill: fy_slip holds the non-lagging force, with nothing relaxed.
   model::RingContact still = cc.contact;
