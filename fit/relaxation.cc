@@ -171,10 +171,11 @@ PhysicalLawFit FitPhysicalLaw(const std::vector<std::pair<const RelaxationRun*, 
     q[0] = k_guess[n / 2];
     ceres::Problem problem;
     for (const auto& [s, c_ch] : rs) problem.AddResidualBlock(PhysicalLawResidual::Create(s, c_ch, law), nullptr, q);
-    problem.SetParameterLowerBound(q, 0, 1e-3);
-    problem.SetParameterUpperBound(q, 0, 1e3);
-    problem.SetParameterLowerBound(q, 1, 0.05);
-    problem.SetParameterUpperBound(q, 1, 100);
+    using Law = model::CorneringStiffnessLaw;
+    problem.SetParameterLowerBound(q, 0, Law::kPky1Lower);
+    problem.SetParameterUpperBound(q, 0, Law::kPky1Upper);
+    problem.SetParameterLowerBound(q, 1, Law::kPky2Lower);
+    problem.SetParameterUpperBound(q, 1, Law::kPky2Upper);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = 200;

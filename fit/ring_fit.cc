@@ -160,6 +160,22 @@ int AddDrumResiduals(const std::vector<DrumMeasurement>& runs, const model::Ring
   return n_res;
 }
 
+// The frequencies and masses are searched within a window about their
+// start (the modal estimates or the seed's), a trust region against the
+// other loaded modes, inside the registry's bounds.
+constexpr double kStartWindowLow = 0.3, kStartWindowHigh = 3.0;
+
+void BoundWithinWindow(ceres::Problem& problem, double* block, int i, model::P p) {
+  const model::ParamSpec& spec = model::Spec(p);
+  problem.SetParameterLowerBound(block, i, std::max(spec.lower, kStartWindowLow * block[i]));
+  problem.SetParameterUpperBound(block, i, std::min(spec.upper, kStartWindowHigh * block[i]));
+}
+
+void BoundByRegistry(ceres::Problem& problem, double* block, int i, model::P p) {
+  problem.SetParameterLowerBound(block, i, model::Spec(p).lower);
+  problem.SetParameterUpperBound(block, i, model::Spec(p).upper);
+}
+
 // Bounds every block; holds the masses and the law (freed after the timing pass when asked).
 void BoundRingBlocks(RingBlocks& b, ceres::Problem& problem) {
   if (b.any_mass) {
@@ -167,23 +183,15 @@ void BoundRingBlocks(RingBlocks& b, ceres::Problem& problem) {
     for (int i = 0; i < 3; ++i)
       if (!b.free_mass[static_cast<std::size_t>(i)]) held.push_back(i);
     if (!held.empty()) problem.SetManifold(b.mass, new ceres::SubsetManifold(3, held));
-    for (int i = 0; i < 3; ++i) {
-      problem.SetParameterLowerBound(b.mass, i, 0.3 * b.mass[i]);
-      problem.SetParameterUpperBound(b.mass, i, 3.0 * b.mass[i]);
-    }
+    for (int i = 0; i < 3; ++i) BoundWithinWindow(problem, b.mass, i, kRingMasses[i].param);
   }
   problem.SetParameterBlockConstant(b.mass);
-  for (int i = 0; i < 2; ++i) {
-    const model::ParamSpec& spec = model::Spec(i == 0 ? model::P::q_ag1 : model::P::q_ag2);
-    problem.SetParameterLowerBound(b.law, i, spec.lower);
-    problem.SetParameterUpperBound(b.law, i, spec.upper);
-  }
+  BoundByRegistry(problem, b.law, 0, model::P::q_ag1);
+  BoundByRegistry(problem, b.law, 1, model::P::q_ag2);
   problem.SetParameterBlockConstant(b.law);
   for (int i = 0; i < 4; ++i) {
-    problem.SetParameterLowerBound(b.q, i, 0.3 * b.q[i]);
-    problem.SetParameterUpperBound(b.q, i, 3.0 * b.q[i]);
-    problem.SetParameterLowerBound(b.q, 4 + i, 1e-4);
-    problem.SetParameterUpperBound(b.q, 4 + i, 0.95);
+    BoundWithinWindow(problem, b.q, i, kRingFitted[i].param);
+    BoundByRegistry(problem, b.q, 4 + i, kRingFitted[4 + i].param);
   }
 }
 

@@ -38,6 +38,10 @@ T RelaxationLength(const TireParams<T>& p, const Switches& sw, double fz, double
 // drum's Magic Formula).
 struct CorneringStiffnessLaw {
   double pky1 = 0, pky2 = 0, pky4 = 2, fz0 = 0;
+  // The domain a fit of PKY1, PKY2 searches when no property file gives
+  // them (MF files carry PKY1 about 10-30, PKY2 about 1-5): wide, positive.
+  static constexpr double kPky1Lower = 1e-3, kPky1Upper = 1e3;
+  static constexpr double kPky2Lower = 0.05, kPky2Upper = 100;
 };
 
 
