@@ -9,7 +9,7 @@ packages=(
   g++ cmake make pkg-config
   libceres-dev libeigen3-dev libnlopt-cxx-dev libopencv-dev libyaml-cpp-dev
   libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox chromium libsundials-dev libfftw3-dev libharminv-dev
+  gnuplot-nox chromium libsundials-dev libfftw3-dev libharminv-dev python3
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -32,3 +32,7 @@ mcswift_test(test_mf_reader mcswift::data)
 mcswift_test(test_propertyfile mcswift::reports mcswift::data mcswift::synth)
 mcswift_test(test_templates mcswift::model Ceres::ceres)
 mcswift_test(test_residuals mcswift::fit)
+# Every command quoted in docs/ is tied to the figures it claims (or marked
+# a timing or a synopsis): scripts/check-docs.py re-runs the tied ones.
+add_test(NAME Docs.EveryQuotedCommandIsTiedOrMarked
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check-docs.py --list)
