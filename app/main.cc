@@ -20,7 +20,6 @@
 #include "data/error.h"
 #include "data/tir.h"
 #include "data/units.h"
-#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
 #include "fit/static_fit.h"
 #include "footprints/footprint.h"
@@ -33,6 +32,7 @@
 #include "reports/tir_eval.h"
 #include "synth/synth.h"
 #include "pipeline/campaign.h"
+#include "pipeline/fit_campaign.h"
 
 namespace fs = std::filesystem;
 using namespace mcswift;
@@ -104,7 +104,7 @@ std::vector<model::P> ParamList(const std::string& text) {
 }
 
 struct FitRun {
-  fit::FitResult result;
+  pipeline::CampaignFit result;
   reports::RunInfo info;
 };
 
@@ -117,7 +117,7 @@ reports::RunInfo InfoOf(const data::Campaign& campaign, const std::string& label
   return info;
 }
 
-FitRun RunFit(const data::Campaign& campaign, const fit::FitOptions& options) {
+FitRun RunFit(const data::Campaign& campaign, const pipeline::CampaignOptions& options) {
   const fit::Measurements m = pipeline::FromCampaign(campaign);
   pipeline::RequireSlipModel(m, options.linear_slip);
   FitRun run;
@@ -126,7 +126,7 @@ FitRun RunFit(const data::Campaign& campaign, const fit::FitOptions& options) {
     if (!e.supported)
       std::cerr << "note: experiment '" << e.id << "' (" << model::TypeName(e.type)
                 << ") is not used: no model for this type in this version\n";
-  run.result = fit::FitCampaign(m, options);
+  run.result = pipeline::FitCampaign(m, options);
   return run;
 }
 
@@ -139,15 +139,16 @@ std::string DefaultOut(const std::string& name) {
 int CmdFit(const std::string& campaign_path, const std::string& model_text, std::string out,
            const std::string& free_text, const std::string& fixed_text, const std::string& loss,
            const Common& c) {
-  fit::FitOptions o;
-  o.model = model::ExtensionSet::Parse(model_text);
-  o.also_free = ParamList(free_text);
-  o.fixed = ParamList(fixed_text);
-  o.loss = loss == "huber" ? fit::Loss::huber : loss == "cauchy" ? fit::Loss::cauchy : fit::Loss::none;
-  o.threads = c.threads;
-  o.verbose = c.verbose;
+  pipeline::CampaignOptions o;
+  fit::StaticOptions& so = o.static_fit;
+  so.model = model::ExtensionSet::Parse(model_text);
+  so.also_free = ParamList(free_text);
+  so.fixed = ParamList(fixed_text);
+  so.loss = loss == "huber" ? fit::Loss::huber : loss == "cauchy" ? fit::Loss::cauchy : fit::Loss::none;
+  so.threads = c.threads;
+  so.verbose = c.verbose;
+  so.progress = [](const std::string& m) { std::cerr << m << "\n"; };
   o.linear_slip = c.linear_slip;
-  o.progress = [](const std::string& m) { std::cerr << m << "\n"; };
   const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
   const FitRun run = RunFit(campaign, o);
   if (out.empty()) out = DefaultOut(campaign.tire.name);
@@ -168,12 +169,12 @@ int CmdSimulate(const std::string& campaign_path, const std::string& tir_path, c
   pipeline::RequireSlipModel(m, c.linear_slip);
   reports::TirParams p = reports::ParamsFromTir(tir, campaign.tire.nominal_load);
   if (!p.present[model::Idx(model::P::R0)] && m.unloaded_radius) p.value[model::Idx(model::P::R0)] = *m.unloaded_radius;
-  fit::FitOptions o;
-  o.model = model::ExtensionSet::Parse(model_text);
+  pipeline::CampaignOptions o;
+  o.static_fit.model = model::ExtensionSet::Parse(model_text);
+  o.static_fit.threads = c.threads;
+  o.static_fit.progress = [](const std::string& s) { std::cerr << s << "\n"; };
   o.linear_slip = c.linear_slip;
-  o.threads = c.threads;
-  o.progress = [](const std::string& s) { std::cerr << s << "\n"; };
-  const fit::FitResult r = fit::SimulateCampaign(m, p.value, o);
+  const pipeline::CampaignFit r = pipeline::SimulateCampaign(m, p.value, o);
   reports::RunInfo info = InfoOf(campaign, campaign.file);
   std::map<std::string, std::string> files{{"simulation.json", reports::FitJson(r, info)}};
   for (const fit::ExperimentScore& e : r.experiments)
@@ -310,7 +311,7 @@ int CmdTirEval(const std::string& path, const std::vector<double>& loads) {
 // `mcswift tir merge BASE FIT --out FILE`: fitted keys replace, all else untouched.
 int CmdTirMerge(const std::string& base, const std::string& fit_path, const std::string& out) {
   const reports::FitSource src = reports::ReadFitSource(fit_path);
-  const fit::FitResult& r = src.result;
+  const pipeline::CampaignFit& r = src.result;
   const reports::RunInfo& info = src.info;
   if (!fs::exists(base)) throw UserError(base + ": property file not found");
   const std::string text = reports::TirFile(r, info, base);

@@ -48,12 +48,13 @@ void BM_EnvelopingFit(benchmark::State& state) {
   const fit::Measurements m = pipeline::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
   std::filesystem::remove_all(dir);
   for (auto _ : state) {
-    fit::FitResult r;
-    r.value = model::DefaultParams();
-    r.std.fill(0);
-    r.correlation = Eigen::MatrixXd::Zero(model::kNumParams, model::kNumParams);
-    fit::FitEnveloping(m, fit::FitOptions{}, r);
-    benchmark::DoNotOptimize(r.value);
+    fit::ParameterState s;
+    s.model = model::ExtensionSet::All();
+    s.value = model::DefaultParams();
+    s.std.fill(0);
+    s.correlation = Eigen::MatrixXd::Zero(model::kNumParams, model::kNumParams);
+    const fit::EnvelopingFit f = fit::FitEnveloping(m, fit::EnvelopingOptions{}, s);
+    benchmark::DoNotOptimize(f.params);
   }
 }
 BENCHMARK(BM_EnvelopingFit)->Unit(benchmark::kMillisecond);

@@ -64,12 +64,12 @@ BENCHMARK(BM_StaticResidualWithJacobian);
 void BM_FitDemoCampaign(benchmark::State& state) {
   const data::Campaign c = data::LoadCampaign(MCSWIFT_DEMO_CAMPAIGN, {});
   const fit::Measurements m = pipeline::FromCampaign(c);
-  fit::FitOptions o;
+  fit::StaticOptions o;
   o.model = state.range(0) ? model::ExtensionSet::All() : model::ExtensionSet::Baseline();
   o.threads = 1;
   for (auto _ : state) {
-    const fit::FitResult r = fit::FitStatic(m, o);
-    benchmark::DoNotOptimize(r.final_cost);
+    const fit::StaticFit r = fit::FitStatic(m, o);
+    benchmark::DoNotOptimize(r.report.final_cost);
   }
   rusage u{};
   getrusage(RUSAGE_SELF, &u);

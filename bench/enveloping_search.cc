@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "data/campaign.h"
-#include "fit/campaign_fit.h"
 #include "fit/enveloping.h"
 #include "fit/measurements.h"
 #include "synth/synth.h"
@@ -55,10 +54,11 @@ int main() {
       int ok = 0, evals = 0, global_ok = 0;
       std::string detail;
       for (std::size_t c = 0; c < campaigns.size(); ++c) {
-        fit::FitOptions o;
-        o.enveloping.algorithm = algorithm;
-        o.enveloping.max_evaluations = budget;
-        fit::FitResult r;
+        fit::EnvelopingOptions o;
+        o.search.algorithm = algorithm;
+        o.search.max_evaluations = budget;
+        fit::ParameterState r;
+        r.model = model::ExtensionSet::All();
         r.value = model::DefaultParams();
         // Every search starts from the car values, not from a truth.
         r.value[Idx(P::p_ae)] = starts[start][0];
@@ -67,7 +67,8 @@ int main() {
         r.value[Idx(P::p_ls)] = starts[start][3];
         r.std.fill(NAN);
         r.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, NAN);
-        fit::FitEnveloping(campaigns[c], o, r);
+        const fit::EnvelopingFit f = fit::FitEnveloping(campaigns[c], o, r);
+        fit::Write(f.params, f.correlations, r);
         bool good = std::abs(r.value[Idx(P::p_ls)] / truth[c][Idx(P::p_ls)] - 1) < 0.01;
         for (P p : {P::p_ae, P::p_be, P::c_e, P::p_ls})
           good = good && r.identified[Idx(p)] && std::abs(r.value[Idx(p)] - truth[c][Idx(p)]) < 3 * r.std[Idx(p)];
@@ -76,13 +77,13 @@ int main() {
         double worst = 0;
         for (int k = 0; k < 4; ++k) {
           const P p = std::array<P, 4>{P::p_ae, P::p_be, P::c_e, P::p_ls}[k];
-          worst = std::max(worst, std::abs(r.enveloping.global_point[k] / truth[c][Idx(p)] - 1));
+          worst = std::max(worst, std::abs(f.report.global_point[k] / truth[c][Idx(p)] - 1));
         }
         global_ok += worst < 0.05;
-        evals += r.enveloping.evaluations;
-        seconds.push_back(r.enveloping.seconds);
+        evals += f.report.evaluations;
+        seconds.push_back(f.report.seconds);
         char buf[48];
-        std::snprintf(buf, sizeof buf, " %.2f%s%.0f%%", r.enveloping.seconds, good ? "+" : "-", 100 * worst);
+        std::snprintf(buf, sizeof buf, " %.2f%s%.0f%%", f.report.seconds, good ? "+" : "-", 100 * worst);
         detail += buf;
       }
       std::sort(seconds.begin(), seconds.end());

@@ -1,5 +1,5 @@
 find_package(Threads REQUIRED)
 add_library(mcswift_diagnosis diagnosis.cc)
 target_include_directories(mcswift_diagnosis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mcswift_diagnosis PUBLIC mcswift::fit PRIVATE Threads::Threads mcswift_warnings)
+target_link_libraries(mcswift_diagnosis PUBLIC mcswift::pipeline mcswift::fit PRIVATE Threads::Threads mcswift_warnings)
 add_library(mcswift::diagnosis ALIAS mcswift_diagnosis)

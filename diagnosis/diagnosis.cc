@@ -112,7 +112,7 @@ bool ShareExperiments(const model::ExtensionSpec& a, const model::ExtensionSpec&
   return a.revealed_by.Intersects(b.revealed_by);
 }
 
-int FreeIdentified(const fit::FitResult& r) {
+int FreeIdentified(const pipeline::CampaignFit& r) {
   int k = 0;
   for (std::size_t i = 0; i < model::kNumParams; ++i) k += r.free[i] && r.identified[i];
   return k;
@@ -120,7 +120,7 @@ int FreeIdentified(const fit::FitResult& r) {
 
 // chi^2 of the fitted experiments with the measured noise levels; channels
 // whose noise is unknown stay out.
-void Chi2(const fit::FitResult& r, const std::vector<std::vector<double>>& noise, double* chi2, int* n) {
+void Chi2(const pipeline::CampaignFit& r, const std::vector<std::vector<double>>& noise, double* chi2, int* n) {
   *chi2 = 0;
   *n = 0;
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
@@ -178,23 +178,23 @@ class Scorer {
   // Fits the models; each gets the full fit and its held-out scores.
   std::vector<ModelScore> Score(const std::vector<model::ExtensionSet>& models) const {
     const int per_model = has_holdout_ ? 1 : 1 + o_.folds;
-    std::vector<fit::FitResult> fits(models.size() * static_cast<std::size_t>(per_model));
+    std::vector<pipeline::CampaignFit> fits(models.size() * static_cast<std::size_t>(per_model));
     std::vector<std::string> errors(fits.size());
     Parallel(fits.size(), o_.threads, [&](std::size_t j) {
       const std::size_t mi = j / static_cast<std::size_t>(per_model);
       const int fold = static_cast<int>(j % static_cast<std::size_t>(per_model)) - 1;
-      fit::FitOptions fo = o_.fit;
-      fo.model = models[mi];
-      fo.progress = nullptr;
-      fo.threads = 1;
+      pipeline::CampaignOptions fo = o_.fit;
+      fo.static_fit.model = models[mi];
+      fo.static_fit.progress = nullptr;
+      fo.static_fit.threads = 1;
       try {
         if (fold < 0) {
-          fits[j] = fit::FitCampaign(m_, fo);
+          fits[j] = pipeline::FitCampaign(m_, fo);
         } else {
           fit::Measurements mf = m_;
           for (std::size_t i = 0; i < mf.experiments.size(); ++i)
             if (fold_[i] == fold) mf.experiments[i].holdout = true;
-          fits[j] = fit::FitCampaign(mf, fo);
+          fits[j] = pipeline::FitCampaign(mf, fo);
         }
       } catch (const std::exception& ex) {
         errors[j] = ex.what();
@@ -215,9 +215,9 @@ class Scorer {
         continue;
       }
       s.fit = std::move(fits[base]);
-      if (!s.fit.usable) {
+      if (!s.fit.static_fit.usable) {
         s.failed = true;
-        s.message = "the fit did not give a usable solution: " + s.fit.message;
+        s.message = "the fit did not give a usable solution: " + s.fit.static_fit.message;
       }
       s.holdout_by_experiment.assign(m_.experiments.size(), kNaN);
       if (has_holdout_) {
@@ -225,7 +225,7 @@ class Scorer {
           if (m_.experiments[i].holdout) s.holdout_by_experiment[i] = s.fit.experiments[i].nrmse;
       } else {
         for (int f = 0; f < o_.folds; ++f) {
-          const fit::FitResult& rf = fits[base + 1 + static_cast<std::size_t>(f)];
+          const pipeline::CampaignFit& rf = fits[base + 1 + static_cast<std::size_t>(f)];
           for (std::size_t i = 0; i < m_.experiments.size(); ++i)
             if (fold_[i] == f && i < rf.experiments.size()) s.holdout_by_experiment[i] = rf.experiments[i].nrmse;
         }
@@ -264,7 +264,7 @@ struct GroupResidual {
 
 // The fitted channels' residuals by (experiment group, channel).
 std::map<std::pair<std::string, std::string>, GroupResidual> GroupResiduals(
-    const fit::Measurements& m, const fit::FitResult& r, const std::vector<std::vector<double>>& noise) {
+    const fit::Measurements& m, const pipeline::CampaignFit& r, const std::vector<std::vector<double>>& noise) {
   std::map<std::pair<std::string, std::string>, GroupResidual> groups;
   for (std::size_t i = 0; i < m.experiments.size() && i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& s = r.experiments[i];
@@ -347,7 +347,7 @@ double PermutationP(const std::vector<double>& x, const std::vector<double>& y, 
   return (hits + 1.0) / (permutations + 1.0);
 }
 
-std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const fit::FitResult& any_fit) {
+std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const pipeline::CampaignFit& any_fit) {
   const fit::Repeatability rep = fit::FootprintRepeatability(m);
   std::vector<std::vector<double>> out(m.experiments.size());
   for (std::size_t i = 0; i < m.experiments.size() && i < any_fit.experiments.size(); ++i)
@@ -358,7 +358,7 @@ std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const f
   return out;
 }
 
-std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::FitResult& r,
+std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const pipeline::CampaignFit& r,
                                        const std::vector<std::vector<double>>& noise, const Options& o) {
   std::vector<Discrepancy> out;
   unsigned seed = o.seed;
@@ -598,7 +598,7 @@ ModelScore SelectForward(const SelectionContext& c, std::vector<model::Extension
 }
 
 // The residual structure fit `r` still shows above the noise.
-std::vector<Discrepancy> Unexplained(const SelectionContext& c, const fit::FitResult& r) {
+std::vector<Discrepancy> Unexplained(const SelectionContext& c, const pipeline::CampaignFit& r) {
   std::vector<Discrepancy> out;
   for (const Discrepancy& x : Discrepancies(c.m, r, c.noise, c.opt))
     if (x.structured) out.push_back(x);
@@ -609,12 +609,12 @@ std::vector<Discrepancy> Unexplained(const SelectionContext& c, const fit::FitRe
 // baseline's contact and under the selected model's (the report shows both
 // beside the measurement, and the obstacle notch as evidence).
 void FitDrums(const fit::Measurements& campaign, const Options& o, Diagnosis* d) {
-  const auto fit_drums = [&](fit::FitResult& r) {
-    fit::FitOptions fo = o.fit;
-    fo.model = r.model;
-    fo.threads = o.threads;
-    fo.progress = o.progress;
-    fit::FitDrumRuns(campaign, fo, r);
+  const auto fit_drums = [&](pipeline::CampaignFit& r) {
+    // The drum stage on the fit without drum runs; its model is the fit's.
+    pipeline::CampaignOptions fo = o.fit;
+    fo.static_fit.threads = o.threads;
+    fo.static_fit.progress = o.progress;
+    pipeline::Apply(campaign, fit::FitDrumRuns(campaign, pipeline::DrumOptionsOf(fo), r), r);
   };
   fit_drums(d->baseline.fit);
   if (d->final.fit.model == d->baseline.fit.model)

@@ -28,15 +28,14 @@
 #include <string>
 #include <vector>
 
-#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
-#include "fit/static_fit.h"
 #include "model/extensions.h"
+#include "pipeline/fit_campaign.h"
 
 namespace mcswift::diagnosis {
 
 struct Options {
-  fit::FitOptions fit;  // settings of every refit; its `model` is ignored
+  pipeline::CampaignOptions fit;  // settings of every refit; its `static_fit.model` is ignored
   int threads = 2;      // candidate refits run in parallel
   int folds = 3;        // k-fold over the experiments when none is held out
   double bic_threshold = 10.0;    // "very strong" evidence (Kass & Raftery)
@@ -75,7 +74,7 @@ struct Discrepancy {
 
 struct ModelScore {
   model::ExtensionSet model;
-  fit::FitResult fit;          // on the non-holdout experiments
+  pipeline::CampaignFit fit;   // on the non-holdout experiments
   double chi2 = 0;             // noise-normalised, over the fitted experiments
   int n = 0, k = 0;            // residuals in chi2, free identified parameters
   double bic = 0;
@@ -127,12 +126,12 @@ struct Diagnosis {
 Diagnosis Diagnose(const fit::Measurements& m, const Options& o);
 
 // Residual structure of a fit (used for the baseline and the final model).
-std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const fit::FitResult& r,
+std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const pipeline::CampaignFit& r,
                                        const std::vector<std::vector<double>>& noise, const Options& o);
 
 // Noise level per experiment and channel (same order as fit::Score's
 // channels), estimated from the measurements alone; NaN where they cannot say.
-std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const fit::FitResult& any_fit);
+std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const pipeline::CampaignFit& any_fit);
 
 // Two-sided permutation p-value of the Pearson correlation of x and y.
 double PermutationP(const std::vector<double>& x, const std::vector<double>& y, unsigned seed,

@@ -84,23 +84,51 @@ LawFit<N> SolveLaw(const std::vector<const FootprintSample*>& prints, MakeCost m
   return out;
 }
 
+// Adds a law's parameters and their correlations within the law to out.
 template <std::size_t N>
 void Store(const LawFit<N>& fit, const std::array<P, N>& params, const std::array<bool, N>& free,
-           FitResult& r) {
+           ContactLawFit& out) {
   for (int i = 0; i < int(N); ++i) {
-    const std::size_t u = std::size_t(i), k = Idx(params[u]);
-    r.value[k] = fit.value[u];
-    r.std[k] = fit.std[u];
-    r.free[k] = free[u];
-    r.identified[k] = fit.identified[u];
+    const std::size_t u = std::size_t(i);
+    out.params.push_back({params[u], fit.value[u], fit.std[u], free[u], fit.identified[u]});
     for (int j = 0; j < int(N); ++j)
-      r.correlation(Eigen::Index(k), Eigen::Index(Idx(params[std::size_t(j)]))) = fit.correlation(i, j);
+      out.correlations.push_back({params[u], params[std::size_t(j)], fit.correlation(i, j)});
   }
 }
 
 // Conditions of a print: load to 1 N and camber to 0.01 degree.
 std::pair<long, long> Condition(const FootprintSample& f) {
   return {std::lround(f.fz), std::lround(f.camber * kRadToDeg * 100)};
+}
+
+// The footprint estimates of experiment e (with rep as the std of one
+// print's a and b), and a pressure map's sum(p A) against the rig's load;
+// the last print of an experiment gives them.
+ExperimentFinding PrintFinding(const ExperimentData& e, std::size_t index, const Repeatability& rep) {
+  ExperimentFinding out;
+  out.index = index;
+  for (const FootprintSample& f : e.footprint_samples) {
+    const footprints::PrintMeasures& p = f.print;
+    const double sa = rep.a, sb = rep.b;  // repeatability of one print, NaN if never repeated
+    out.estimates = {{"length", p.length_m, sa / std::sqrt(3.14159265358979323846 / 4) * 2, "m"},
+                     {"width", p.width_m, sb / std::sqrt(3.14159265358979323846 / 4) * 2, "m"},
+                     {"a", p.a_m, sa, "m"},
+                     {"b", p.b_m, sb, "m"},
+                     {"gross_area", p.gross_area_m2, kNaN, "m^2"},
+                     {"net_area", p.net_area_m2, kNaN, "m^2"},
+                     {"void_ratio", p.void_ratio, kNaN, "-"},
+                     {"centroid_offset", p.centroid_offset_m, kNaN, "m"},
+                     {"heading", p.heading_deg, kNaN, "deg"}};
+    if (p.load_n >= 0) {
+      // A pressure map carries its own load: sum(p A) against the rig's.
+      out.estimates.push_back({"pressure_load", p.load_n, kNaN, "N"});
+      if (std::abs(p.load_n / f.fz - 1) > 0.1)
+        out.note = "sum(p A) = " + std::to_string(static_cast<int>(std::lround(p.load_n))) + " N against a load of " +
+                   std::to_string(static_cast<int>(std::lround(f.fz))) +
+                   " N: check pressure_scale or the mat's calibration";
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -131,8 +159,9 @@ Repeatability FootprintRepeatability(const Measurements& m) {
   return out;
 }
 
-void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
-  const model::Switches sw = model::Switches::From(o.model);
+ContactLawFit FitContactLaws(const Measurements& m, const ContactOptions& o, const ParameterState& state) {
+  ContactLawFit out;
+  const model::Switches sw = model::Switches::From(state.model);
   std::vector<const FootprintSample*> prints;
   std::set<long> loads, cambers;
   for (const ExperimentData& e : m.experiments) {
@@ -150,44 +179,23 @@ void FitContactLaws(const Measurements& m, const FitOptions& o, FitResult& r) {
                                  sw.camber_contact_length && cambers.size() >= 2 && !o.IsFixed(P::q_ag1),
                                  sw.camber_contact_length && cambers.size() >= 3 && !o.IsFixed(P::q_ag2)};
     const auto length = [&](const FootprintSample& f) { return ContactLengthResidual::Create(f, sw); };
-    const LawFit<4> a = SolveLaw<4>(prints, length, lp, lf, r.value);
-    Store(a, lp, lf, r);
+    const LawFit<4> a = SolveLaw<4>(prints, length, lp, lf, state.value);
+    Store(a, lp, lf, out);
     const std::array<P, 2> wp{P::q_b1, P::q_b2};
     const std::array<bool, 2> wf{two_loads && !o.IsFixed(P::q_b1), two_loads && !o.IsFixed(P::q_b2)};
-    const LawFit<2> b = SolveLaw<2>(prints, ContactWidthResidual::Create, wp, wf, r.value);
-    Store(b, wp, wf, r);
+    const LawFit<2> b = SolveLaw<2>(prints, ContactWidthResidual::Create, wp, wf, state.value);
+    Store(b, wp, wf, out);
     if (o.progress)
       o.progress("fitted the contact-patch laws to " + std::to_string(prints.size()) + " footprints: a rms " +
                  std::to_string(a.rms * 1e3) + " mm, b rms " + std::to_string(b.rms * 1e3) + " mm" +
                  (two_loads ? "" : " (one load only: laws held)"));
   }
-  r.footprint_repeatability = FootprintRepeatability(m);
-  Rescore(m, r);
-  const Repeatability& rep = r.footprint_repeatability;
-  for (std::size_t i = 0; i < r.experiments.size(); ++i) {
-    for (const FootprintSample& f : m.experiments[i].footprint_samples) {
-      const footprints::PrintMeasures& p = f.print;
-      const double sa = rep.a, sb = rep.b;  // repeatability of one print, NaN if never repeated
-      r.experiments[i].estimates = {
-          {"length", p.length_m, sa / std::sqrt(3.14159265358979323846 / 4) * 2, "m"},
-          {"width", p.width_m, sb / std::sqrt(3.14159265358979323846 / 4) * 2, "m"},
-          {"a", p.a_m, sa, "m"},
-          {"b", p.b_m, sb, "m"},
-          {"gross_area", p.gross_area_m2, kNaN, "m^2"},
-          {"net_area", p.net_area_m2, kNaN, "m^2"},
-          {"void_ratio", p.void_ratio, kNaN, "-"},
-          {"centroid_offset", p.centroid_offset_m, kNaN, "m"},
-          {"heading", p.heading_deg, kNaN, "deg"}};
-      if (p.load_n >= 0) {
-        // A pressure map carries its own load: sum(p A) against the rig's.
-        r.experiments[i].estimates.push_back({"pressure_load", p.load_n, kNaN, "N"});
-        if (std::abs(p.load_n / f.fz - 1) > 0.1)
-          r.experiments[i].note = "sum(p A) = " + std::to_string(static_cast<int>(std::lround(p.load_n))) +
-                                  " N against a load of " + std::to_string(static_cast<int>(std::lround(f.fz))) +
-                                  " N: check pressure_scale or the mat's calibration";
-      }
-    }
-  }
+  out.repeatability = FootprintRepeatability(m);
+  for (std::size_t i = 0; i < m.experiments.size(); ++i)
+    if (!m.experiments[i].footprint_samples.empty())
+      out.experiments.push_back(PrintFinding(m.experiments[i], i, out.repeatability));
+  out.rescoring = StageOutput::Rescoring::before_findings;
+  return out;
 }
 
 }  // namespace mcswift::fit

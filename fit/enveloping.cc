@@ -107,10 +107,10 @@ struct TandemDomain {
 };
 
 // The domain from the options (the parameters' bounds where none is given), fixed ones at x.
-TandemDomain SearchDomain(const FitOptions& o, const model::ParamVector& x) {
+TandemDomain SearchDomain(const EnvelopingOptions& o, const model::ParamVector& x) {
   TandemDomain d;
-  d.lo = o.enveloping.lower;
-  d.hi = o.enveloping.upper;
+  d.lo = o.search.lower;
+  d.hi = o.search.upper;
   for (std::size_t i = 0; i < 4; ++i) {
     const model::ParamSpec& s = model::Spec(kTandem[i]);
     if (d.lo[i] == 0 && d.hi[i] == 0) d.lo[i] = s.lower, d.hi[i] = s.upper;
@@ -124,7 +124,7 @@ TandemDomain SearchDomain(const FitOptions& o, const model::ParamVector& x) {
 // Global stage: NLopt over the domain, the exact max, thinned samples.
 std::vector<double> GlobalSearch(const std::vector<const EnvelopeRun*>& runs, const model::ParamVector& x,
                                  const model::Switches& sw, const EnvelopingSearch& es, const TandemDomain& d,
-                                 FitResult::Enveloping& rep) {
+                                 EnvelopingReport& rep) {
   Global g{&runs, &x, sw, EnvelopeWeights{}, std::max(1, es.subsample)};
   std::vector<double> q(4);
   for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(x[Idx(kTandem[i])], d.lo[i], d.hi[i]);
@@ -192,82 +192,84 @@ void PolishTandem(const std::vector<const EnvelopeRun*>& runs, const model::Para
   }
 }
 
-// Fills r with the polished tandem, its stds and correlations (where the covariance has them), at_bound.
-void StoreTandem(const Polish& p, const TandemDomain& d, FitResult& r) {
+// Fills out with the polished tandem, its stds and correlations (where the covariance has them), at_bound.
+void StoreTandem(const Polish& p, const TandemDomain& d, EnvelopingFit& out) {
   const int n_free = static_cast<int>(std::count(d.free.begin(), d.free.end(), true));
   for (std::size_t i = 0; i < 4; ++i) {
-    const std::size_t k = Idx(kTandem[i]);
-    r.value[k] = p.qv[i];
-    r.free[k] = d.free[i];
-    r.identified[k] = false;
-    r.std[k] = kNaN;
+    out.params.push_back({kTandem[i], p.qv[i], kNaN, d.free[i], false});
     const double span = d.hi[i] - d.lo[i];
-    if (d.free[i] && (p.qv[i] - d.lo[i] < 1e-3 * span || d.hi[i] - p.qv[i] < 1e-3 * span)) r.enveloping.at_bound = true;
+    if (d.free[i] && (p.qv[i] - d.lo[i] < 1e-3 * span || d.hi[i] - p.qv[i] < 1e-3 * span)) out.report.at_bound = true;
   }
   if (!(p.summary.IsSolutionUsable() && n_free > 0 && p.n_res > n_free)) return;
   const std::vector<double> c = BlockCovariance(*p.problem, p.qv, 4);
   if (c.empty()) return;
   const double s2 = 2 * p.summary.final_cost / (p.n_res - n_free);
+  std::vector<ParamEstimate>& e = out.params;
   for (std::size_t i = 0; i < 4; ++i) {
     const double v = c[i * 4 + i] * s2;
     if (!d.free[i] || !(v > 0)) continue;
-    r.std[Idx(kTandem[i])] = std::sqrt(v);
-    r.identified[Idx(kTandem[i])] = true;
+    e[i].std = std::sqrt(v);
+    e[i].identified = true;
   }
   for (std::size_t i = 0; i < 4; ++i)
     for (std::size_t j = 0; j < 4; ++j)
-      if (r.identified[Idx(kTandem[i])] && r.identified[Idx(kTandem[j])])
-        r.correlation(static_cast<Eigen::Index>(Idx(kTandem[i])), static_cast<Eigen::Index>(Idx(kTandem[j]))) =
-            c[i * 4 + j] * s2 / (r.std[Idx(kTandem[i])] * r.std[Idx(kTandem[j])]);
+      if (e[i].identified && e[j].identified)
+        out.correlations.push_back({kTandem[i], kTandem[j], c[i * 4 + j] * s2 / (e[i].std * e[j].std)});
 }
 
-// Adds the contact length's own relative uncertainty to p_ls's std in r.
+// p_ls's std in s with the contact length's own relative uncertainty added.
 // Only ls = p_ls 2a enters the model: the contact length's own
 // uncertainty (from the footprint laws, when they were identified) adds to
 // p_ls's, in relative terms, as the RMS over the runs.
-void AddContactLengthUncertainty(const std::vector<const EnvelopeRun*>& runs, const model::Switches& sw,
-                                 FitResult& r) {
+double WithContactLengthUncertainty(const std::vector<const EnvelopeRun*>& runs, const model::Switches& sw,
+                                    const ParameterState& s) {
   double acc = 0;
   for (const EnvelopeRun* run : runs) {
-    const HalfLength a = HalfLengthWithGradient(r.value, sw, run->fz0, run->camber);
+    const HalfLength a = HalfLengthWithGradient(s.value, sw, run->fz0, run->camber);
     double var = 0;
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) {
         const std::size_t ki = Idx(kContactLength[i]), kj = Idx(kContactLength[j]);
-        if (!r.identified[ki] || !r.identified[kj]) continue;
-        const double rho = ki == kj ? 1.0 : r.correlation(static_cast<Eigen::Index>(ki), static_cast<Eigen::Index>(kj));
-        if (std::isfinite(rho)) var += a.v[i] * a.v[j] * rho * r.std[ki] * r.std[kj];
+        if (!s.identified[ki] || !s.identified[kj]) continue;
+        const double rho = ki == kj ? 1.0 : s.correlation(static_cast<Eigen::Index>(ki), static_cast<Eigen::Index>(kj));
+        if (std::isfinite(rho)) var += a.v[i] * a.v[j] * rho * s.std[ki] * s.std[kj];
       }
     acc += var / (a.a * a.a);
   }
   const double rel_a = std::sqrt(acc / static_cast<double>(runs.size()));
   const std::size_t k = Idx(P::p_ls);
-  r.std[k] = std::sqrt(r.std[k] * r.std[k] + r.value[k] * r.value[k] * rel_a * rel_a);
+  return std::sqrt(s.std[k] * s.std[k] + s.value[k] * s.value[k] * rel_a * rel_a);
 }
 
 }  // namespace
 
-void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r) {
+EnvelopingFit FitEnveloping(const Measurements& m, const EnvelopingOptions& o, const ParameterState& state) {
+  EnvelopingFit out;
   const std::vector<const EnvelopeRun*> runs = FittedRuns(m);
-  if (runs.empty()) return;
-  const model::Switches sw = model::Switches::From(o.model);
-  const EnvelopingSearch& es = o.enveloping;
-  const TandemDomain d = SearchDomain(o, r.value);
-  auto& rep = r.enveloping;
+  if (runs.empty()) return out;
+  const model::Switches sw = model::Switches::From(state.model);
+  const EnvelopingSearch& es = o.search;
+  const TandemDomain d = SearchDomain(o, state.value);
+  EnvelopingReport& rep = out.report;
   rep.fitted = true;
   rep.algorithm = es.algorithm;
-  const std::vector<double> q = GlobalSearch(runs, r.value, sw, es, d, rep);
+  const std::vector<double> q = GlobalSearch(runs, state.value, sw, es, d, rep);
   Polish p;
   for (std::size_t i = 0; i < 4; ++i) p.qv[i] = q[i];
-  PolishTandem(runs, r.value, sw, d, es.tau, o.threads, p);
+  PolishTandem(runs, state.value, sw, d, es.tau, o.threads, p);
   if (rep.message.empty()) rep.message = p.summary.BriefReport();
-  StoreTandem(p, d, r);
-  if (r.identified[Idx(P::p_ls)]) AddContactLengthUncertainty(runs, sw, r);
+  StoreTandem(p, d, out);
+  if (out.params[3].identified) {  // p_ls
+    ParameterState s = state;
+    Write(out.params, out.correlations, s);
+    out.params[3].std = WithContactLengthUncertainty(runs, sw, s);
+  }
   if (o.progress)
     o.progress("fitted the tandem to " + std::to_string(runs.size()) + " step/cleat runs: " + es.algorithm + " " +
                std::to_string(rep.evaluations) + " evaluations in " + std::to_string(rep.seconds) +
                " s, then Ceres" + (rep.at_bound ? " (a parameter is at the edge of the search domain)" : ""));
-  Rescore(m, r);
+  out.rescoring = StageOutput::Rescoring::after_findings;
+  return out;
 }
 
 }  // namespace mcswift::fit

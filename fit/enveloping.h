@@ -10,13 +10,56 @@
 // covariance, when identified). docs/enveloping.md says why each choice.
 #pragma once
 
-#include "fit/static_fit.h"
+#include <array>
+#include <string>
+#include <vector>
+
+#include "fit/measurements.h"
+#include "fit/stage.h"
+#include "model/params.h"
 
 namespace mcswift::fit {
 
-// Fits into r (value, std, identified of the four tandem parameters),
-// reports the search in r.enveloping and scores every experiment again.
-// Campaigns without steps or cleats leave r unchanged.
-void FitEnveloping(const Measurements& m, const FitOptions& o, FitResult& r);
+// The global stage's search: the domain of p_ae, p_be, c_e, p_ls (default:
+// the parameters' bounds, the motorcycle domain) and the NLopt algorithm
+// ("crs2", "direct", "isres", "esch"; "none" skips the global stage and
+// polishes from the start values).
+struct EnvelopingSearch {
+  std::array<double, 4> lower{}, upper{};  // all zero: the parameters' bounds
+  std::string algorithm = "crs2";
+  int max_evaluations = 500;
+  int subsample = 4;      // the global stage uses every k-th sample
+  unsigned seed = 1;      // NLopt's random stream
+  double tau = 2e-5;      // m: width of the smooth max in the polish
+};
+
+struct EnvelopingOptions {
+  EnvelopingSearch search;
+  std::vector<model::P> fixed;  // tandem parameters held at their value in the state
+  int threads = 1;
+  Progress progress;
+
+  bool IsFixed(model::P p) const { return Listed(fixed, p); }
+};
+
+struct EnvelopingReport {
+  bool fitted = false;
+  std::string algorithm;
+  int evaluations = 0;
+  double seconds = 0;                    // global stage
+  std::array<double, 4> global_point{};  // where the global stage ended
+  bool at_bound = false;  // a tandem parameter ended on the search domain's edge
+  std::string message;
+};
+
+// The four tandem parameters (value, std, identified) and their correlations.
+struct EnvelopingFit : StageOutput {
+  EnvelopingReport report;
+};
+
+// On the radial law and the contact-length law of `state` (the static and
+// contact-patch fits). Campaigns without steps or cleats give nothing (the
+// report's `fitted` false).
+EnvelopingFit FitEnveloping(const Measurements& m, const EnvelopingOptions& o, const ParameterState& state);
 
 }  // namespace mcswift::fit

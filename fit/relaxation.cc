@@ -10,6 +10,7 @@
 
 #include "fit/covariance.h"
 #include "fit/relaxation_residuals.h"
+#include "fit/static_fit.h"
 #include "model/relaxation.h"
 
 namespace mcswift::fit {
@@ -194,28 +195,13 @@ PhysicalLawFit FitPhysicalLaw(const std::vector<std::pair<const RelaxationRun*, 
   return out;
 }
 
-}  // namespace
+using RunFits = std::vector<std::pair<const RelaxationRun*, RunFit>>;
 
-void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
-  const model::Switches sw = model::Switches::From(o.model);
-  std::vector<std::pair<const RelaxationRun*, RunFit>> fits;
-  std::vector<std::size_t> index;
-  for (std::size_t i = 0; i < m.experiments.size(); ++i)
-    for (const RelaxationRun& run : m.experiments[i].relaxation_runs) {
-      fits.emplace_back(&run, FitRun(run));
-      index.push_back(i);
-    }
-  if (fits.empty()) return;
-  const double fz0 = m.nominal_load > 0 ? m.nominal_load : 1300.0;
-  // Laws over the runs that are not held out.
-  std::vector<std::pair<const RelaxationRun*, RunFit>> fitted;
-  for (std::size_t k = 0; k < fits.size(); ++k)
-    if (!m.experiments[index[k]].holdout) fitted.push_back(fits[k]);
-  const LawFit base = FitLaw(fitted, r.value, false, fz0);
-  const LawFit cam = FitLaw(fitted, r.value, true, fz0);
-  const PhysicalLawFit phys = FitPhysicalLaw(fitted, r.value, sw, m.cornering, fz0);
-  auto& rep = r.relaxation;
-  rep.runs = static_cast<int>(fits.size());
+// The report of the three length laws fitted to the runs not held out.
+RelaxationReport LawReport(std::size_t runs, const RunFits& fitted, const LawFit& base, const LawFit& cam,
+                           const PhysicalLawFit& phys) {
+  RelaxationReport rep;
+  rep.runs = static_cast<int>(runs);
   rep.usable = static_cast<int>(std::count_if(fitted.begin(), fitted.end(), [](const auto& f) {
     return f.second.identifiable;
   }));
@@ -230,67 +216,97 @@ void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r) {
   for (const auto& [name, bic] : {std::pair<const char*, double>{"baseline", base.bic}, {"camber_relaxation", cam.bic},
                                   {"physical", phys.bic}})
     if (std::isfinite(bic) && bic < best) best = bic, rep.preferred = name;
+  return rep;
+}
+
+// Into the run's finding: its estimates, the cross-check with the static
+// model, and the score of the law: the run with its own Fy_ss, Fy_nl, x0
+// and the law's sigma_y (x: the parameters with the chosen law).
+void RunFinding(const RelaxationRun& run, const RunFit& f, const model::ParamVector& x, const model::Switches& sw,
+                double fz0, bool holdout, ExperimentFinding& s) {
+  const model::TireParams<double> p = model::Unpack(x.data());
+  const double fy_static = StaticFy(x, sw, run.fz, run.camber);
+  s.estimates = {{"sigma_y", f.sigma, f.std[3], "m"},
+                 {"fy_ss", f.fy_ss, f.std[0], "N"},
+                 {"fy_nl", f.fy_nl, f.std[1], "N"},
+                 {"x0", f.x0, f.std[2], "m"},
+                 {"fy_nl_static", fy_static, kNaN, "N"}};
+  if (!f.identifiable) s.note = f.why;
+  if (!run.fz_measured.empty()) {
+    // Fz at the fixed axle from standstill to the end of the run: measured
+    // (first 2 cm against the last 10 % of the travel) and as the model
+    // predicts it from the fitted Fy curve.
+    const double span = run.x.back() - run.x.front();
+    const double measured = MeanOver(run, run.fz_measured, run.x.back() - 0.1 * span, run.x.back()) -
+                            MeanOver(run, run.fz_measured, run.x.front(), run.x.front() + 0.02);
+    const double delta = model::TravelForLoad(p, sw, model::LoadCase::Z, run.camber, run.fz);
+    const double fy_end = model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, f.sigma, run.x.back());
+    const double predicted =
+        model::FixedAxleFz(p, sw, run.camber, delta, fy_end) - model::FixedAxleFz(p, sw, run.camber, delta, f.fy_nl);
+    s.estimates.push_back({"fz_change", measured, kNaN, "N"});
+    s.estimates.push_back({"fz_change_model", predicted, kNaN, "N"});
+  }
+  const double tol = 3 * (std::isfinite(f.std[1]) ? f.std[1] : 0) + 0.1 * std::max(std::abs(fy_static), 10.0);
+  if (std::abs(f.fy_nl - fy_static) > tol) {
+    const std::string msg = "Fy_nl " + std::to_string(static_cast<int>(std::lround(f.fy_nl))) +
+                            " N disagrees with the static model's " +
+                            std::to_string(static_cast<int>(std::lround(fy_static))) + " N at this load and camber";
+    s.note = s.note.empty() ? msg : s.note + "; " + msg;
+  }
+  const double sigma_law = model::RelaxationLength(p, sw, run.fz, run.camber, fz0);
+  std::vector<double> res;
+  for (std::size_t i = 0; i < run.x.size(); ++i)
+    res.push_back(model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, sigma_law, run.x[i]) - run.fy[i]);
+  const ChannelScore c = MakeChannel("fy", res, run.fy, run.x, "x");
+  ExperimentScore score;
+  score.channels = {c};
+  score.rms = c.rms;
+  score.rms_unit = "N";
+  score.nrmse = c.nrmse;
+  score.n = c.n;
+  score.fitted = !holdout && f.identifiable;
+  s.score = score;
+}
+
+}  // namespace
+
+RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, const ParameterState& state) {
+  RelaxationFit out;
+  const model::Switches sw = model::Switches::From(state.model);
+  RunFits fits;
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < m.experiments.size(); ++i)
+    for (const RelaxationRun& run : m.experiments[i].relaxation_runs) {
+      fits.emplace_back(&run, FitRun(run));
+      index.push_back(i);
+    }
+  if (fits.empty()) return out;
+  const double fz0 = m.nominal_load > 0 ? m.nominal_load : 1300.0;
+  // Laws over the runs that are not held out.
+  RunFits fitted;
+  for (std::size_t k = 0; k < fits.size(); ++k)
+    if (!m.experiments[index[k]].holdout) fitted.push_back(fits[k]);
+  const LawFit base = FitLaw(fitted, state.value, false, fz0);
+  const LawFit cam = FitLaw(fitted, state.value, true, fz0);
+  const PhysicalLawFit phys = FitPhysicalLaw(fitted, state.value, sw, m.cornering, fz0);
+  out.report = LawReport(fits.size(), fitted, base, cam, phys);
   const LawFit& chosen = sw.camber_relaxation ? cam : base;
   const P law[3] = {P::PTY1, P::PTY2, P::p_tyg};
+  model::ParamVector x = state.value;  // with the chosen law
   for (int i = 0; i < (sw.camber_relaxation ? 3 : 2); ++i) {
     if (!chosen.usable || o.hold_tyre) break;
-    r.value[Idx(law[i])] = chosen.q[i];
-    r.std[Idx(law[i])] = chosen.std[i];
-    r.free[Idx(law[i])] = true;
-    r.identified[Idx(law[i])] = std::isfinite(chosen.std[i]);
+    out.params.push_back({law[i], chosen.q[i], chosen.std[i], true, std::isfinite(chosen.std[i])});
+    x[Idx(law[i])] = chosen.q[i];
   }
   if (o.progress)
-    o.progress("fitted " + std::to_string(rep.usable) + " of " + std::to_string(rep.runs) +
+    o.progress("fitted " + std::to_string(out.report.usable) + " of " + std::to_string(out.report.runs) +
                " relaxation runs; BIC baseline law " + std::to_string(base.bic) + ", camber_relaxation " +
                std::to_string(cam.bic) + ", physical C_Falpha/c_ch " + std::to_string(phys.bic));
-
-  // Per-run estimates, the cross-check with the static model, and the score
-  // of the law: each run with its own Fy_ss, Fy_nl, x0 and the law's sigma_y.
-  const model::TireParams<double> p = model::Unpack(r.value.data());
-  for (std::size_t k = 0; k < fits.size(); ++k) {
-    const auto& [run, f] = fits[k];
-    ExperimentScore& s = r.experiments[index[k]];
-    const double fy_static = StaticFy(r.value, sw, run->fz, run->camber);
-    s.estimates = {{"sigma_y", f.sigma, f.std[3], "m"},
-                   {"fy_ss", f.fy_ss, f.std[0], "N"},
-                   {"fy_nl", f.fy_nl, f.std[1], "N"},
-                   {"x0", f.x0, f.std[2], "m"},
-                   {"fy_nl_static", fy_static, kNaN, "N"}};
-    if (!f.identifiable) s.note = f.why;
-    if (!run->fz_measured.empty()) {
-      // Fz at the fixed axle from standstill to the end of the run: measured
-      // (first 2 cm against the last 10 % of the travel) and as the model
-      // predicts it from the fitted Fy curve.
-      const double span = run->x.back() - run->x.front();
-      const double measured = MeanOver(*run, run->fz_measured, run->x.back() - 0.1 * span, run->x.back()) -
-                              MeanOver(*run, run->fz_measured, run->x.front(), run->x.front() + 0.02);
-      const double delta = model::TravelForLoad(p, sw, model::LoadCase::Z, run->camber, run->fz);
-      const double fy_end = model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, f.sigma, run->x.back());
-      const double predicted = model::FixedAxleFz(p, sw, run->camber, delta, fy_end) -
-                               model::FixedAxleFz(p, sw, run->camber, delta, f.fy_nl);
-      s.estimates.push_back({"fz_change", measured, kNaN, "N"});
-      s.estimates.push_back({"fz_change_model", predicted, kNaN, "N"});
-    }
-    const double tol = 3 * (std::isfinite(f.std[1]) ? f.std[1] : 0) + 0.1 * std::max(std::abs(fy_static), 10.0);
-    if (std::abs(f.fy_nl - fy_static) > tol) {
-      const std::string msg = "Fy_nl " + std::to_string(static_cast<int>(std::lround(f.fy_nl))) +
-                              " N disagrees with the static model's " +
-                              std::to_string(static_cast<int>(std::lround(fy_static))) + " N at this load and camber";
-      s.note = s.note.empty() ? msg : s.note + "; " + msg;
-    }
-    const double sigma_law = model::RelaxationLength(p, sw, run->fz, run->camber, fz0);
-    std::vector<double> res;
-    for (std::size_t i = 0; i < run->x.size(); ++i)
-      res.push_back(model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, sigma_law, run->x[i]) - run->fy[i]);
-    const ChannelScore c = MakeChannel("fy", res, run->fy, run->x, "x");
-    s.channels = {c};
-    s.rms = c.rms;
-    s.rms_unit = "N";
-    s.nrmse = c.nrmse;
-    s.n = c.n;
-    s.fitted = !m.experiments[index[k]].holdout && f.identifiable;
-  }
-  Rescore(m, r);
+  for (std::size_t k = 0; k < fits.size(); ++k)
+    RunFinding(*fits[k].first, fits[k].second, x, sw, fz0, m.experiments[index[k]].holdout,
+               FindingOf(out.experiments, index[k]));
+  out.rescoring = StageOutput::Rescoring::after_findings;
+  return out;
 }
 
 }  // namespace mcswift::fit

@@ -9,10 +9,36 @@
 // the run's load and camber (load case Z); a mismatch is noted.
 #pragma once
 
-#include "fit/static_fit.h"
+#include <string>
+
+#include "fit/measurements.h"
+#include "fit/stage.h"
 
 namespace mcswift::fit {
 
-void FitRelaxation(const Measurements& m, const FitOptions& o, FitResult& r);
+struct RelaxationOptions {
+  // Simulation: PTY1, PTY2, p_tyg stay at the state's values; each run's
+  // own Fy_ss, Fy_nl, x0 and sigma_y are still fitted and the law scored.
+  bool hold_tyre = false;
+  Progress progress;
+};
+
+struct RelaxationReport {
+  int runs = 0, usable = 0;                 // runs, and runs whose sigma_y is identifiable
+  double bic_baseline = 0, bic_camber = 0;  // BIC of the PTY1/PTY2 and camber_relaxation laws
+  double bic_physical = 0;                  // BIC of sigma_y = C_Falpha/c_ch(g)
+  double physical_pky1 = 0, physical_pky2 = 0;  // its C_Falpha coefficients
+  std::string physical_source;  // "base property file" or "PKY1, PKY2 fitted"
+  std::string preferred;        // "baseline", "camber_relaxation" or "physical" (least BIC)
+};
+
+// The law of the state's model (PTY1, PTY2 and, with camber_relaxation,
+// p_tyg), each run's estimates, notes and score against the law. Campaigns
+// without relaxation runs give nothing.
+struct RelaxationFit : StageOutput {
+  RelaxationReport report;
+};
+
+RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, const ParameterState& state);
 
 }  // namespace mcswift::fit

@@ -26,11 +26,24 @@ constexpr double kPi = 3.14159265358979323846;
 
 bool Cambered(const DrumMeasurement& r) { return std::abs(r.contact.camber) > 1e-3; }
 
+// The drum stage while it runs: the parameter state with what the stage has
+// determined so far (the runs' contacts are built from it), which
+// parameters those are, and the result it returns.
+struct DrumWork {
+  ParameterState state;
+  std::vector<model::P> determined;
+  DrumFit out;
+
+  void Determine(model::P p) {
+    if (!Listed(determined, p)) determined.push_back(p);
+  }
+};
+
 // Per channel, the strongest stable mode of the free decay (from when the
 // tandem's rear cam has left the cleat) between 20 and 300 Hz, refined,
 // with its std: the loaded tyre's modes on the drum, which are not FREQ_*
 // (MODEL.md section 8). start: the cleat's fitted position at t = 0.
-void ModalEstimates(const DrumMeasurement& run, double start, ExperimentScore& e) {
+void ModalEstimates(const DrumMeasurement& run, double start, std::vector<Estimate>& estimates) {
   const double ls = run.tandem.ls * run.cleat.drum_factor;
   const double t_free = (run.cleat.cleat_length + 0.5 * ls + run.tandem.a_e - start) / run.contact.speed;
   const auto first = static_cast<std::size_t>(std::max(0.0, std::ceil(t_free * run.cleat.fs)));
@@ -49,14 +62,14 @@ void ModalEstimates(const DrumMeasurement& run, double start, ExperimentScore& e
     // Only modes the record resolves: the refinement's stds well inside the
     // values (noise alone gives harminv "modes" with zeta ~ 0 +- zeta).
     if (!(m.f > 20 && m.f < 300) || !(m.f_std < 0.02 * m.f) || !(m.zeta_std < 0.5 * m.zeta)) continue;
-    e.estimates.push_back({std::string(name) + "_loaded_mode_f", m.f, m.f_std, "Hz"});
-    e.estimates.push_back({std::string(name) + "_loaded_mode_zeta", m.zeta, m.zeta_std, "-"});
+    estimates.push_back({std::string(name) + "_loaded_mode_f", m.f, m.f_std, "Hz"});
+    estimates.push_back({std::string(name) + "_loaded_mode_zeta", m.zeta, m.zeta_std, "-"});
   }
 }
 
 // The obstacle notch of every run and the camber law of the tandem length
 // it gives (linear least squares of ls(g)/ls(0) - 1 on |g| and g^2).
-void NotchEvidence(const std::vector<DrumMeasurement>& runs, const std::vector<std::size_t>& index, FitResult& r) {
+void NotchEvidence(const std::vector<DrumMeasurement>& runs, const std::vector<std::size_t>& index, DrumWork& w) {
   std::vector<double> ls(runs.size(), NAN);
   for (std::size_t j = 0; j < runs.size(); ++j) {
     const DrumMeasurement& d = runs[j];
@@ -64,8 +77,9 @@ void NotchEvidence(const std::vector<DrumMeasurement>& runs, const std::vector<s
     const double f = ObstacleNotch(d.fz, d.cleat.fs, d.contact.speed / (2 * ls_model));
     if (!std::isfinite(f)) continue;
     ls[j] = d.contact.speed / (2 * f);
-    r.experiments[index[j]].estimates.push_back({"notch_hz", f, NAN, "Hz"});
-    r.experiments[index[j]].estimates.push_back({"tandem_length", ls[j], NAN, "m"});
+    std::vector<Estimate>& estimates = FindingOf(w.out.experiments, index[j]).estimates;
+    estimates.push_back({"notch_hz", f, NAN, "Hz"});
+    estimates.push_back({"tandem_length", ls[j], NAN, "m"});
   }
   std::vector<std::size_t> with;  // runs with a notch
   std::set<long> cambers;          // their camber magnitudes, to 0.01 deg
@@ -77,7 +91,7 @@ void NotchEvidence(const std::vector<DrumMeasurement>& runs, const std::vector<s
     cambers.insert(std::lround(std::abs(runs[j].contact.camber) * 180 / kPi * 100));
     if (std::abs(runs[j].contact.camber) < 1e-3) ls0 += ls[j], ++n0;
   }
-  auto& out = r.drum_notch;
+  DrumNotch& out = w.out.report;
   out.runs = static_cast<int>(with.size());
   if (n0 == 0) return;
   out.ls0 = ls0 / n0;
@@ -301,57 +315,63 @@ DrumMeasurement MakeDrumMeasurement(const std::string& id, const DrumRunData& d,
   return dm;
 }
 
-// The identifiable runs with their contact from r; the others marked unfitted in r, with why.
-DrumRunSets CollectDrumRuns(const Measurements& m, const DrumContext& c, FitResult& r) {
+// The identifiable runs with their contact from w's state; the others' experiments noted with why.
+DrumRunSets CollectDrumRuns(const Measurements& m, const DrumContext& c, DrumWork& w) {
   DrumRunSets s;
   for (std::size_t i = 0; i < m.experiments.size(); ++i) {
     const ExperimentData& e = m.experiments[i];
     for (const DrumRunData& d : e.drum_runs) {
       const std::string why = NotIdentifiable(d, c.f_max);
       if (!why.empty()) {  // Score leaves drum runs unfitted; the note says why
-        r.experiments[i].note = "not identifiable: " + why;
-        r.experiments[i].fitted = false;
+        FindingOf(w.out.experiments, i).note = "not identifiable: " + why;
         continue;
       }
-      (e.holdout ? s.held : s.runs).push_back(MakeDrumMeasurement(e.id, d, r.value, c, m.nominal_load));
+      (e.holdout ? s.held : s.runs).push_back(MakeDrumMeasurement(e.id, d, w.state.value, c, m.nominal_load));
       (e.holdout ? s.held_index : s.index).push_back(i);
     }
   }
   return s;
 }
 
-// Whether the notch's camber law became the contact length's start in r (the notch evidence goes in anyway).
+// Whether the notch's camber law became the contact length's start in w (the notch evidence goes in anyway).
 // With camber_contact_length on and nothing else to identify its law (no
 // footprints), the notch's camber law of the tandem length is the contact
 // length's (ls = p_ls 2a): taken as the start, the contact built again,
 // and fitted with the ring (the notch alone left the ring absorbing the
 // law's error: f_gp 95 Hz, zeta_gp 0.53 against a planted 120 / 0.04).
-bool AdoptNotchLaw(const DrumRunSets& s, const FitOptions& o, const model::Switches& sw, FitResult& r) {
-  NotchEvidence(s.runs, s.index, r);
+bool AdoptNotchLaw(const DrumRunSets& s, const DrumOptions& o, const model::Switches& sw, DrumWork& w) {
+  NotchEvidence(s.runs, s.index, w);
+  ParameterState& r = w.state;
+  DrumNotch& notch = w.out.report;
   const std::size_t k1 = model::Idx(model::P::q_ag1), k2 = model::Idx(model::P::q_ag2);
-  if (!(sw.camber_contact_length && r.drum_notch.fitted && !r.identified[k1] && !r.identified[k2] &&
+  if (!(sw.camber_contact_length && notch.fitted && !r.identified[k1] && !r.identified[k2] &&
         !o.IsFixed(model::P::q_ag1) && !o.IsFixed(model::P::q_ag2)))
     return false;
-  r.value[k1] = r.drum_notch.q_ag1;
-  r.value[k2] = r.drum_notch.q_ag2;
-  r.std[k1] = r.drum_notch.q_ag1_std;
-  r.std[k2] = r.drum_notch.q_ag2_std;
+  r.value[k1] = notch.q_ag1;
+  r.value[k2] = notch.q_ag2;
+  r.std[k1] = notch.q_ag1_std;
+  r.std[k2] = notch.q_ag2_std;
   r.free[k1] = r.free[k2] = r.identified[k1] = r.identified[k2] = true;
-  r.drum_notch.sets_contact_length = true;
+  w.Determine(model::P::q_ag1);
+  w.Determine(model::P::q_ag2);
+  notch.sets_contact_length = true;
   if (o.progress)
     o.progress("camber_contact_length: q_ag1, q_ag2 from the drum runs (no footprints identify them): the notch's "
                "law, then fitted with the ring");
   return true;
 }
 
-// Fills r with the fitted ring, the free masses and (fit_law) the contact law, with their stds.
-void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_law, FitResult& r) {
+// Fills w's state with the fitted ring, the free masses and (fit_law) the contact law, with their stds.
+void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_law, DrumWork& w) {
+  ParameterState& r = w.state;
   if (fit_law) {  // the law the whole drum response prefers, the notch's its start
     for (std::size_t i = 0; i < 2; ++i) {
-      const std::size_t j = model::Idx(i == 0 ? model::P::q_ag1 : model::P::q_ag2);
+      const model::P q = i == 0 ? model::P::q_ag1 : model::P::q_ag2;
+      const std::size_t j = model::Idx(q);
       r.value[j] = f.contact_law[i];
       r.std[j] = f.contact_law_std[i];
       r.identified[j] = std::isfinite(f.contact_law_std[i]);
+      w.Determine(q);
     }
   }
   for (std::size_t i = 0; i < 3; ++i) {
@@ -361,6 +381,7 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
     r.std[j] = f.mass_std[i];
     r.free[j] = true;
     r.identified[j] = std::isfinite(f.mass_std[i]);
+    w.Determine(kRingMasses[i].param);
   }
   for (int k = 0; k < 8; ++k) {
     const std::size_t j = model::Idx(kRingFitted[k].param);
@@ -368,27 +389,28 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
     r.std[j] = f.std[static_cast<std::size_t>(k)];
     r.free[j] = true;
     r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
+    w.Determine(kRingFitted[k].param);
   }
 }
 
-// The ring fitted to the runs (and the masses asked free, and the notch's law), also stored into r.
-RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const FitOptions& o, FitResult& r) {
+// The ring fitted to the runs (and the masses asked free, and the notch's law), also stored into w.
+RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const DrumOptions& o, DrumWork& w) {
   if (o.progress) o.progress("fitting the rigid ring to " + std::to_string(runs.size()) + " drum cleat runs");
   std::array<bool, 3> free_mass{};
   for (std::size_t i = 0; i < 3; ++i)
-    free_mass[i] = std::find(o.also_free.begin(), o.also_free.end(), kRingMasses[i].param) != o.also_free.end();
-  const bool fit_law = r.drum_notch.sets_contact_length;
-  const RingFit f = FitRing(runs, model::RingOf(r.value), o.threads, false, free_mass, fit_law);
-  StoreRing(f, free_mass, fit_law, r);
+    free_mass[i] = Listed(o.also_free, kRingMasses[i].param);
+  const bool fit_law = w.out.report.sets_contact_length;
+  const RingFit f = FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law);
+  StoreRing(f, free_mass, fit_law, w);
   if (o.progress) o.progress("rigid ring: " + f.message + ", " + std::to_string(f.iterations) + " iterations");
   return f;
 }
 
-// Fills e with the run's channels, modal estimates and note for the ring and the run's fitted start.
+// Fills f with the run's score, modal estimates and note for the ring and the run's fitted start.
 void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& ring, double start, bool fitted,
-                  bool hold_tyre, const std::string& slip, ExperimentScore& e) {
+                  bool hold_tyre, const std::string& slip, ExperimentFinding& f) {
   const sim::DrumRun s = SimulateDrumRun(run, ring, start);
-  e.channels.clear();
+  ExperimentScore e;
   using Channel = std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>;
   for (const auto& [name, meas, simv] :
        {Channel{"fx", &run.fx, &s.fx}, {"fy", &run.fy, &s.fy}, {"fz", &run.fz, &s.fz}}) {
@@ -396,7 +418,7 @@ void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& r
     for (std::size_t i = 0; i < meas->size() && i < simv->size(); ++i) res.push_back((*simv)[i] - (*meas)[i]);
     e.channels.push_back(MakeChannel(name, res, *meas, s.t, "t"));
   }
-  ModalEstimates(run, start, e);
+  ModalEstimates(run, start, f.estimates);
   e.rms = 0;
   e.rms_unit = "N";
   for (const ChannelScore& c : e.channels)
@@ -407,10 +429,18 @@ void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& r
   char note[200];
   std::snprintf(note, sizeof note, "; cleat %.1f mm ahead at t = 0 (fitted; %.1f mm from the record's arrival)",
                 -1e3 * start, -1e3 * run.cleat.start);
-  e.note = (hold_tyre ? "simulated: the ring held, only the timing fitted; "
+  f.note = (hold_tyre ? "simulated: the ring held, only the timing fitted; "
             : e.fitted ? ""
                        : "held out: the fitted ring, only the timing fitted; ") +
            slip + note;
+  f.score = std::move(e);
+}
+
+// The stage's result: what w determined, rescored when the stage ran to the end.
+DrumFit Finish(DrumWork& w, bool ran) {
+  for (model::P p : w.determined) w.out.params.push_back(EstimateOf(w.state, p));
+  w.out.rescoring = ran ? StageOutput::Rescoring::after_findings : StageOutput::Rescoring::none;
+  return std::move(w.out);
 }
 
 }  // namespace
@@ -469,31 +499,32 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   return out;
 }
 
-void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
-  const model::Switches sw = model::Switches::From(o.model);
+DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const ParameterState& state) {
+  DrumWork w{state, {}, {}};
+  const model::Switches sw = model::Switches::From(state.model);
   const std::optional<model::MagicFormula> mf = o.linear_slip ? std::nullopt : m.magic_formula;
-  const double f_max = std::max({r.value[model::Idx(model::P::f_xz)], r.value[model::Idx(model::P::f_theta)],
-                                 r.value[model::Idx(model::P::f_gp)], r.value[model::Idx(model::P::f_y)]});
+  const double f_max = std::max({state.value[model::Idx(model::P::f_xz)], state.value[model::Idx(model::P::f_theta)],
+                                 state.value[model::Idx(model::P::f_gp)], state.value[model::Idx(model::P::f_y)]});
   const DrumContext c{sw, mf, f_max};
-  // The runs with their contact from r (built again when the notch sets the
-  // camber law of the contact length).
-  DrumRunSets s = CollectDrumRuns(m, c, r);
+  // The runs with their contact from the state (built again when the notch
+  // sets the camber law of the contact length).
+  DrumRunSets s = CollectDrumRuns(m, c, w);
   // The runs again with the notch's contact; the notch estimates stand (they
   // are read from the records, and the law was fitted to them).
-  if (!s.runs.empty() && !o.hold_tyre && AdoptNotchLaw(s, o, sw, r)) s = CollectDrumRuns(m, c, r);
+  if (!s.runs.empty() && !o.hold_tyre && AdoptNotchLaw(s, o, sw, w)) s = CollectDrumRuns(m, c, w);
   if (o.hold_tyre) {  // simulation: every run is scored like a held-out one
     s.held.insert(s.held.begin(), s.runs.begin(), s.runs.end());
     s.held_index.insert(s.held_index.begin(), s.index.begin(), s.index.end());
     s.runs.clear();
     s.index.clear();
   }
-  if (!o.fit_ring || (s.runs.empty() && !o.hold_tyre)) return;
+  if (!o.fit_ring || (s.runs.empty() && !o.hold_tyre)) return Finish(w, false);
   RingFit f;
-  f.value = model::RingOf(r.value);
+  f.value = model::RingOf(w.state.value);
   if (!s.runs.empty()) {
-    f = FitAndStoreRing(s.runs, o, r);
+    f = FitAndStoreRing(s.runs, o, w);
     // Every run's contact with the fitted law, for the scores.
-    if (r.drum_notch.sets_contact_length) s = CollectDrumRuns(m, c, r);
+    if (w.out.report.sets_contact_length) s = CollectDrumRuns(m, c, w);
   }
   // The held-out runs: the fitted ring, each run's timing alone fitted.
   if (!s.held.empty()) {
@@ -509,8 +540,8 @@ void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r) {
   // Scores with the fitted ring and timing.
   for (std::size_t j = 0; j < s.runs.size(); ++j)
     ScoreDrumRun(s.runs[j], f.value, f.starts[j], !m.experiments[s.index[j]].holdout && !o.hold_tyre, o.hold_tyre,
-                 slip, r.experiments[s.index[j]]);
-  Rescore(m, r);
+                 slip, FindingOf(w.out.experiments, s.index[j]));
+  return Finish(w, true);
 }
 
 }  // namespace mcswift::fit

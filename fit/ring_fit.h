@@ -14,16 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "fit/measurements.h"
+#include "fit/stage.h"
 #include "model/drum_contact.h"
+#include "model/params.h"
 #include "model/rigid_ring.h"
 #include "model/tandem.h"
 #include "sim/drum.h"
-
-namespace mcswift::fit {
-struct Measurements;
-struct FitOptions;
-struct FitResult;
-}  // namespace mcswift::fit
 
 namespace mcswift::fit {
 
@@ -61,7 +58,7 @@ struct RingFit {
 // timing_only: the ring is held at start and only each run's timing is
 // fitted (held-out runs are scored so: their timing is the record's, not
 // the tyre's).
-// free_mass: also fit m_b, I_bx, I_by (FitOptions::also_free in a campaign
+// free_mass: also fit m_b, I_bx, I_by (DrumOptions::also_free in a campaign
 // fit); a fixed axle sees them only through the loaded modes, where the
 // contact's stiffnesses join the belt's.
 // fit_contact_length: also fit q_ag1, q_ag2 (camber_contact_length), the
@@ -71,13 +68,46 @@ struct RingFit {
 RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads = 1,
                 bool timing_only = false, std::array<bool, 3> free_mass = {}, bool fit_contact_length = false);
 
-// The campaign's drum cleat runs (FitCampaign's last stage): contact from
-// the static fit (model::MakeDrumSetup, the base file's Magic Formula or
+struct DrumOptions {
+  bool fit_ring = true;      // fit the rigid ring (else only the notch evidence)
+  bool linear_slip = false;  // linear slip stiffnesses even with a base file's Magic Formula
+  // Simulation: the ring and the contact held at the state's values; only
+  // each run's timing is fitted, every run scored like a held-out one.
+  bool hold_tyre = false;
+  std::vector<model::P> fixed;      // q_ag1, q_ag2 listed: the notch's law is not taken as their start
+  std::vector<model::P> also_free;  // m_b, I_bx, I_by listed: fitted with the ring
+  int threads = 1;
+  Progress progress;
+
+  bool IsFixed(model::P p) const { return Listed(fixed, p); }
+};
+
+// The tandem length per drum run from the obstacle filter's notch
+// (f = V / (2 ls)), and its growth with camber fitted as
+// ls(g) / ls(0) = 1 + q_ag1 |g| + q_ag2 g^2: evidence for
+// camber_contact_length from drum data alone.
+struct DrumNotch {
+  int runs = 0;       // runs with a notch
+  double ls0 = 0;     // m, mean over the camber-0 runs (drum length, after the 85 % factor)
+  double q_ag1 = 0, q_ag2 = 0, q_ag1_std = 0, q_ag2_std = 0;
+  bool fitted = false;  // needs three distinct camber magnitudes including 0
+  bool sets_contact_length = false;  // q_ag1/q_ag2 started from it and fitted with the ring (no footprints)
+};
+
+// The ring's frequencies and damping ratios (and the masses asked free, and
+// q_ag1, q_ag2 when the notch's law set them), every run's score, modal and
+// notch estimates and note, and the notch evidence as the report.
+struct DrumFit : StageOutput {
+  DrumNotch report;
+};
+
+// The campaign's drum cleat runs (a campaign fit's last stage): contact from
+// the state (model::MakeDrumSetup, the base file's Magic Formula or
 // linear slip stiffnesses), the cleat's timing from each record, FitRing on
-// the runs not held out, then f_*/zeta_* into r with their stds and every
+// the runs not held out, then f_*/zeta_* with their stds and every
 // run scored (fx, fy, fz against time; held-out runs with the fitted ring,
 // only their timing fitted). A run whose record ends
 // before its decay (less than 30 ms after the cleat) is not identifiable.
-void FitDrumRuns(const Measurements& m, const FitOptions& o, FitResult& r);
+DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const ParameterState& state);
 
 }  // namespace mcswift::fit

@@ -85,7 +85,7 @@ struct Solved {
   int n = 0;
 };
 
-Solved SolveOnce(const Measurements& m, const FitOptions& o, const model::Switches& sw,
+Solved SolveOnce(const Measurements& m, const StaticOptions& o, const model::Switches& sw,
                  const ChannelScales& w, const std::array<bool, kNumParams>& free, double* x,
                  double* e_pos, ceres::Problem* problem) {
   Solved out;
@@ -249,7 +249,7 @@ void ScoreFootprints(const ExperimentData& e, const model::TireParams<double>& p
 }
 
 // The requested free set: everything but R0, adjusted by the options.
-std::array<bool, kNumParams> RequestedFree(const FitOptions& o) {
+std::array<bool, kNumParams> RequestedFree(const StaticOptions& o) {
   std::array<bool, kNumParams> requested{};
   requested.fill(true);
   requested[Idx(P::R0)] = false;
@@ -276,7 +276,7 @@ std::vector<double> PositionFactors(const std::array<double, kPositionBlock>& e_
 }
 
 // w with each channel's pooled residual RMS over the fitted experiments at x (floored; w's own if none).
-ChannelScales PooledScales(const Measurements& m, const FitOptions& o, const model::ParamVector& x,
+ChannelScales PooledScales(const Measurements& m, const StaticOptions& o, const model::ParamVector& x,
                            const std::vector<double>& factors, ChannelScales w) {
   std::map<std::string, std::pair<double, int>> sum;  // channel -> (sum of squares, n)
   for (const ExperimentScore& e : Score(m, x, o.model, factors)) {
@@ -312,7 +312,7 @@ struct TwoPass {
 // Pass 1's initial cost; s holds the last pass's problem, solution and scales, x its parameters.
 // Pass 1 with nominal channel scales, pass 2 with the scales estimated
 // from the pass-1 residuals, so channels weigh by their real noise.
-double SolveTwoPasses(const Measurements& m, const FitOptions& o, const model::Switches& sw,
+double SolveTwoPasses(const Measurements& m, const StaticOptions& o, const model::Switches& sw,
                       const std::array<bool, kNumParams>& free, model::ParamVector& x, TwoPass& s) {
   double initial_cost = kNaN;
   for (int pass = 0; pass < 2; ++pass) {
@@ -326,8 +326,10 @@ double SolveTwoPasses(const Measurements& m, const FitOptions& o, const model::S
   return initial_cost;
 }
 
-// Fills res's std, identified and correlation from the covariance, or says in res.message why not.
-void StaticCovariance(ceres::Problem& problem, const StaticBlock& block, FitResult& res) {
+// Fills s's std, identified and correlation from the covariance scaled by
+// sigma_scale^2, or says in message why not.
+void StaticCovariance(ceres::Problem& problem, const StaticBlock& block, double sigma_scale, ParameterState& s,
+                      std::string& message) {
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = 0;
@@ -336,28 +338,28 @@ void StaticCovariance(ceres::Problem& problem, const StaticBlock& block, FitResu
   std::vector<std::pair<const double*, const double*>> blocks{{block.data(), block.data()}};
   // Covariance is evaluated at the final point held in the block.
   if (!cov.Compute(blocks, &problem)) {
-    res.message += "; covariance rank-deficient: the free parameters are not separately "
-                   "identifiable from these experiments";
+    message += "; covariance rank-deficient: the free parameters are not separately "
+               "identifiable from these experiments";
     return;
   }
   Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
   cov.GetCovarianceBlock(block.data(), block.data(), c.data());
-  c *= res.sigma_scale * res.sigma_scale;
+  c *= sigma_scale * sigma_scale;
   const auto at = [](std::size_t k) { return Idx(model::kStaticParams[k]); };
   for (std::size_t k = 0; k < kNumStaticParams; ++k) {
     const std::size_t i = at(k);
-    if (!res.free[i] || !(c(k, k) > 0)) continue;
-    res.std[i] = std::sqrt(c(k, k));
-    res.identified[i] = true;
+    if (!s.free[i] || !(c(k, k) > 0)) continue;
+    s.std[i] = std::sqrt(c(k, k));
+    s.identified[i] = true;
   }
   for (std::size_t k = 0; k < kNumStaticParams; ++k)
     for (std::size_t l = 0; l < kNumStaticParams; ++l)
-      if (res.identified[at(k)] && res.identified[at(l)])
-        res.correlation(at(k), at(l)) = c(k, l) / (res.std[at(k)] * res.std[at(l)]);
+      if (s.identified[at(k)] && s.identified[at(l)])
+        s.correlation(at(k), at(l)) = c(k, l) / (s.std[at(k)] * s.std[at(l)]);
 }
 
 // The mean nrmse of the fitted experiments the static fit scores (NaN if none), each one reported.
-double StaticNrmse(const std::vector<ExperimentScore>& experiments, const FitOptions& o) {
+double StaticNrmse(const std::vector<ExperimentScore>& experiments, const StaticOptions& o) {
   double acc = 0;
   int k = 0;
   for (const ExperimentScore& e : experiments) {
@@ -438,34 +440,13 @@ double CombinedNrmse(const std::vector<ChannelScore>& channels) {
   return k ? std::sqrt(acc / k) : kNaN;
 }
 
-void Rescore(const Measurements& m, FitResult& r) {
-  std::vector<ExperimentScore> scores = Score(m, r.value, r.model, r.position_factors);
-  for (std::size_t i = 0; i < scores.size() && i < r.experiments.size(); ++i) {
-    scores[i].estimates = r.experiments[i].estimates;
-    if (scores[i].note.empty()) scores[i].note = r.experiments[i].note;
-    // Experiments scored by their own fit (relaxation runs) keep those scores.
-    if (scores[i].channels.empty() && !r.experiments[i].channels.empty()) {
-      scores[i].channels = r.experiments[i].channels;
-      scores[i].rms = r.experiments[i].rms;
-      scores[i].rms_unit = r.experiments[i].rms_unit;
-      scores[i].nrmse = r.experiments[i].nrmse;
-      scores[i].n = r.experiments[i].n;
-      scores[i].fitted = r.experiments[i].fitted;
-    }
-  }
-  r.experiments = std::move(scores);
-  double acc = 0;
-  int k = 0;
-  for (const ExperimentScore& e : r.experiments)
-    if (e.fitted && std::isfinite(e.nrmse)) acc += e.nrmse, ++k;
-  r.nrmse = k ? acc / k : kNaN;
-}
-
-FitResult FitStatic(const Measurements& m, const FitOptions& o) {
-  FitResult res;
-  res.model = o.model;
-  res.std.fill(kNaN);
-  res.correlation = Eigen::MatrixXd::Constant(kNumParams, kNumParams, kNaN);
+StaticFit FitStatic(const Measurements& m, const StaticOptions& o) {
+  StaticFit res;
+  ParameterState& st = res.state;
+  StaticReport& rep = res.report;
+  st.model = o.model;
+  st.std.fill(kNaN);
+  st.correlation = Eigen::MatrixXd::Constant(kNumParams, kNumParams, kNaN);
   const model::Switches sw = model::Switches::From(o.model);
 
   model::ParamVector x = o.start ? *o.start : model::DefaultParams();
@@ -474,35 +455,35 @@ FitResult FitStatic(const Measurements& m, const FitOptions& o) {
   const std::array<bool, kNumParams> requested = RequestedFree(o);
   const std::optional<std::array<bool, kNumParams>> used = Visible(m, sw, x);
   if (!used) {
-    res.message = "no experiment in the campaign can be fitted by the static model";
+    rep.message = "no experiment in the campaign can be fitted by the static model";
     res.experiments = Score(m, x, o.model, {});
-    res.value = x;
+    st.value = x;
     return res;
   }
-  for (std::size_t i = 0; i < kNumParams; ++i) res.free[i] = requested[i] && (*used)[i];
+  for (std::size_t i = 0; i < kNumParams; ++i) st.free[i] = requested[i] && (*used)[i];
 
   TwoPass s;
   s.block = GatherStatic(x);
-  res.initial_cost = SolveTwoPasses(m, o, sw, res.free, x, s);
+  rep.initial_cost = SolveTwoPasses(m, o, sw, st.free, x, s);
   const ceres::Solver::Summary& sum = s.solved.summary;
-  res.scales = s.w;
-  res.value = x;
-  res.final_cost = sum.final_cost;
-  res.iterations = static_cast<int>(sum.iterations.size());
-  res.num_residuals = s.solved.n;
-  res.converged = sum.termination_type == ceres::CONVERGENCE;
-  res.usable = sum.IsSolutionUsable();
-  res.message = sum.message;
+  rep.scales = s.w;
+  st.value = x;
+  rep.final_cost = sum.final_cost;
+  rep.iterations = static_cast<int>(sum.iterations.size());
+  rep.num_residuals = s.solved.n;
+  rep.converged = sum.termination_type == ceres::CONVERGENCE;
+  rep.usable = sum.IsSolutionUsable();
+  rep.message = sum.message;
 
-  res.position_factors = PositionFactors(s.e_pos, m.num_positions);
-  res.position_values = m.position_values;
-  const int p_free = static_cast<int>(std::count(res.free.begin(), res.free.end(), true)) +
+  rep.position_factors = PositionFactors(s.e_pos, m.num_positions);
+  rep.position_values = m.position_values;
+  const int p_free = static_cast<int>(std::count(st.free.begin(), st.free.end(), true)) +
                      std::max(0, m.num_positions - 1);
   const int dof = s.solved.n - p_free;
-  res.sigma_scale = dof > 0 ? std::sqrt(2.0 * sum.final_cost / dof) : kNaN;
-  if (res.usable && p_free > 0 && dof > 0) StaticCovariance(*s.problem, s.block, res);
+  rep.sigma_scale = dof > 0 ? std::sqrt(2.0 * sum.final_cost / dof) : kNaN;
+  if (rep.usable && p_free > 0 && dof > 0) StaticCovariance(*s.problem, s.block, rep.sigma_scale, st, rep.message);
 
-  res.experiments = Score(m, x, o.model, res.position_factors);
+  res.experiments = Score(m, x, o.model, rep.position_factors);
   res.nrmse = StaticNrmse(res.experiments, o);
   return res;
 }

@@ -37,7 +37,7 @@ std::string CauseSentence(const diagnosis::Diagnosis& d, std::size_t i) {
 
 
 // The mean nrmse of the drum cleat runs fit `r` scored (NaN: none).
-double DrumNrmse(const fit::FitResult& r) {
+double DrumNrmse(const pipeline::CampaignFit& r) {
   double acc = 0;
   int k = 0;
   for (const fit::ExperimentScore& e : r.experiments)
@@ -48,7 +48,7 @@ double DrumNrmse(const fit::FitResult& r) {
 
 // The finding on what the fitted obstacle notch says about the contact
 // length's camber dependence, against the selected causes.
-std::string DrumNotchSentence(const fit::FitResult::DrumNotch& n, const std::vector<std::string>& causes) {
+std::string DrumNotchSentence(const fit::DrumNotch& n, const std::vector<std::string>& causes) {
   const double g30 = 30 * 3.14159265358979323846 / 180;
   const double grow = n.q_ag1 * g30 + n.q_ag2 * g30 * g30;
   const double grow_std = std::hypot(n.q_ag1_std * g30, n.q_ag2_std * g30 * g30);  // correlation ignored: wider

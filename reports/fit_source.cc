@@ -13,12 +13,12 @@ namespace {
 
 FitSource FromJson(const nlohmann::json& j) {
   FitSource src;
-  fit::FitResult& r = src.result;
+  pipeline::CampaignFit& r = src.result;
   const bool truth = !j.contains("model") && j.contains("extensions");
   std::string names;
   for (const auto& n : j.at(truth ? "extensions" : "model")) names += (names.empty() ? "" : ",") + n.get<std::string>();
   r.model = names.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(names);
-  r.converged = j.value("converged", false);
+  r.static_fit.converged = j.value("converged", false);
   src.info.campaign_file = j.value("campaign", std::string());
   src.info.tire_name = j.value("tire", std::string());
   src.info.nominal_load = j.value("nominal_load_N", 0.0);
@@ -54,7 +54,7 @@ FitSource ReadFitSource(const std::string& path) {
   src.result.model = model::ExtensionSet::All();
   src.result.value = params.value;
   src.result.identified = params.present;
-  src.result.converged = true;
+  src.result.static_fit.converged = true;
   return src;
 }
 

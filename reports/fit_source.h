@@ -6,13 +6,13 @@
 
 #include <string>
 
-#include "fit/static_fit.h"
+#include "pipeline/fit_campaign.h"
 #include "reports/results.h"
 
 namespace mcswift::reports {
 
 struct FitSource {
-  fit::FitResult result;  // model, values, which were identified, converged
+  pipeline::CampaignFit result;  // model, values, which were identified, converged
   RunInfo info;           // campaign, tyre and the nominal load the keys are normalised by
 };
 

@@ -30,6 +30,7 @@ std::string Escape(const std::string& s) {
 }
 
 using data::Significant;
+using pipeline::CampaignFit;
 
 // Display scale and unit of a channel or abscissa.
 struct Scale {
@@ -87,7 +88,7 @@ double LoadOf(const fit::ExperimentScore& e) {
   return NAN;
 }
 
-std::string ModelLabel(const fit::FitResult& r) {
+std::string ModelLabel(const CampaignFit& r) {
   if (r.model.Empty()) return "baseline";
   const auto names = r.model.Names();
   if (names.size() == model::kNumExtensions) return "MC-Swift";
@@ -201,8 +202,7 @@ std::string DrumSpectraCaption(const fit::ExperimentScore& e) {
 }
 
 // Adds one figure per experiment (footprints excepted), a drum run's spectra after its own.
-void AddExperimentFigures(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label,
-                          FigureList* out) {
+void AddExperimentFigures(const CampaignFit& r, const CampaignFit* b, const std::string& model_label, FigureList* out) {
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& e = r.experiments[i];
     if (e.channels.empty() || e.type == model::ExperimentType::footprint) continue;
@@ -222,7 +222,7 @@ void AddExperimentFigures(const fit::FitResult& r, const fit::FitResult* b, cons
 
 // The footprint figure: 2a and 2b against the load over every print (no
 // panels when the campaign has no footprints).
-Figure FootprintFigure(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label) {
+Figure FootprintFigure(const CampaignFit& r, const CampaignFit* b, const std::string& model_label) {
   Figure f;
   for (const char* ch : {"a", "b"}) {
     Panel p;
@@ -255,7 +255,7 @@ Figure FootprintFigure(const fit::FitResult& r, const fit::FitResult* b, const s
 }
 
 // The residual figure: each experiment's nrmse against its camber and its load.
-Figure ResidualFigure(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label) {
+Figure ResidualFigure(const CampaignFit& r, const CampaignFit* b, const std::string& model_label) {
   Figure f;
   for (const char* var : {"camber", "load"}) {
     Panel p;
@@ -284,7 +284,7 @@ Figure ResidualFigure(const fit::FitResult& r, const fit::FitResult* b, const st
 // Every figure of the report with its caption: one per experiment (its
 // channels side by side), the footprints together, and the residuals against
 // camber and load.
-FigureList ReportFigures(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label) {
+FigureList ReportFigures(const CampaignFit& r, const CampaignFit* b, const std::string& model_label) {
   FigureList out;
   AddExperimentFigures(r, b, model_label, &out);
   Figure footprints = FootprintFigure(r, b, model_label);
@@ -340,7 +340,7 @@ std::string DiagnosisSection(const diagnosis::Diagnosis& d) {
 }
 
 // The parameter table: value, std, unit, property-file key and status of every parameter.
-std::string ParameterTable(const fit::FitResult& r) {
+std::string ParameterTable(const CampaignFit& r) {
   std::ostringstream h;
   h << "<h2 id=\"parameters\">Parameters</h2>\n<table><tr><th>name</th><th>value</th><th>std</th><th>unit</th>"
        "<th>property-file key</th><th>status</th></tr>\n";
@@ -357,7 +357,7 @@ std::string ParameterTable(const fit::FitResult& r) {
 }
 
 // The paragraph naming the six strongest parameter correlations ("" when there are none).
-std::string StrongestCorrelations(const fit::FitResult& r) {
+std::string StrongestCorrelations(const CampaignFit& r) {
   struct Corr {
     std::size_t a, c;
     double rho;
@@ -380,7 +380,7 @@ std::string StrongestCorrelations(const fit::FitResult& r) {
 }
 
 // The experiment table: each experiment's nrmse under the model (and the baseline's).
-std::string ExperimentTable(const fit::FitResult& r, const fit::FitResult* b, const std::string& model_label) {
+std::string ExperimentTable(const CampaignFit& r, const CampaignFit* b, const std::string& model_label) {
   std::ostringstream h;
   h << "<h2 id=\"experiments\">Experiments</h2>\n<table><tr><th>experiment</th><th>type</th><th>camber [deg]</th>"
        "<th>n</th><th>nrmse "
@@ -434,8 +434,8 @@ std::string SelfCheckAndEnd() {
 }  // namespace
 
 std::string HtmlReport(const ReportInput& in) {
-  const fit::FitResult& r = *in.model;
-  const fit::FitResult* b = in.baseline && !(in.baseline->model == r.model) ? in.baseline : nullptr;
+  const CampaignFit& r = *in.model;
+  const CampaignFit* b = in.baseline && !(in.baseline->model == r.model) ? in.baseline : nullptr;
   const std::string model_label = ModelLabel(r);
   const FigureList figures = ReportFigures(r, b, model_label);
   std::ostringstream h;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "diagnosis/diagnosis.h"
-#include "fit/static_fit.h"
+#include "pipeline/fit_campaign.h"
 #include "reports/results.h"
 
 namespace mcswift::reports {
@@ -20,8 +20,8 @@ struct ReportImage {
 
 struct ReportInput {
   RunInfo info;
-  const fit::FitResult* baseline = nullptr;  // dotted line (may be null)
-  const fit::FitResult* model = nullptr;     // the selected/extended model, required
+  const pipeline::CampaignFit* baseline = nullptr;  // dotted line (may be null)
+  const pipeline::CampaignFit* model = nullptr;     // the selected/extended model, required
   const diagnosis::Diagnosis* diagnosis = nullptr;  // may be null
   std::vector<ReportImage> footprints;
 };

@@ -178,21 +178,21 @@ nlohmann::ordered_json ExperimentsJson(const std::vector<fit::ExperimentScore>& 
   return ex;
 }
 
-std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
+std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
   nlohmann::ordered_json j;
   j["campaign"] = info.campaign_file;
   j["tire"] = info.tire_name;
   j["model"] = r.model.Names();
   j["nominal_load_N"] = info.nominal_load;  // the Fz0 that BREFF/DREFF/FREFF/PTY2 are normalised by
-  j["converged"] = r.converged;
-  j["usable"] = r.usable;
-  j["message"] = r.message;
-  j["cost"] = {{"initial", r.initial_cost}, {"final", r.final_cost}};
-  j["iterations"] = r.iterations;
-  j["residuals"] = r.num_residuals;
-  j["sigma_scale"] = NumOrNull(r.sigma_scale);
-  j["channel_sigma"] = {{"fz_N", r.scales.fz}, {"fy_N", r.scales.fy}, {"mx_Nm", r.scales.mx},
-                        {"re_m", r.scales.re}};
+  j["converged"] = r.static_fit.converged;
+  j["usable"] = r.static_fit.usable;
+  j["message"] = r.static_fit.message;
+  j["cost"] = {{"initial", r.static_fit.initial_cost}, {"final", r.static_fit.final_cost}};
+  j["iterations"] = r.static_fit.iterations;
+  j["residuals"] = r.static_fit.num_residuals;
+  j["sigma_scale"] = NumOrNull(r.static_fit.sigma_scale);
+  const fit::ChannelScales& w = r.static_fit.scales;
+  j["channel_sigma"] = {{"fz_N", w.fz}, {"fy_N", w.fy}, {"mx_Nm", w.mx}, {"re_m", w.re}};
   nlohmann::ordered_json params;
   for (std::size_t i = 0; i < kNumParams; ++i) {
     const model::ParamSpec& s = model::kParamSpecs[i];
@@ -205,9 +205,10 @@ std::string FitJson(const fit::FitResult& r, const RunInfo& info) {
   }
   j["parameters"] = params;
   nlohmann::ordered_json pos = nlohmann::ordered_json::array();
-  for (std::size_t q = 0; q < r.position_factors.size(); ++q)
-    pos.push_back({{"position", q < r.position_values.size() ? r.position_values[q] : 0.0},
-                   {"stiffness_factor", r.position_factors[q]}});
+  const std::vector<double>& factors = r.static_fit.position_factors;
+  const std::vector<double>& positions = r.static_fit.position_values;
+  for (std::size_t q = 0; q < factors.size(); ++q)
+    pos.push_back({{"position", q < positions.size() ? positions[q] : 0.0}, {"stiffness_factor", factors[q]}});
   j["circumferential_positions"] = pos;
   struct Corr {
     std::string a, b;
@@ -262,7 +263,7 @@ namespace {
 // and radial law where it writes them, the base file's where a merge keeps
 // them (a base without Q_FZ2 holds a linear law), and the file's FNOMIN and
 // WIDTH; beside them the fit's own nominal load and Cz there.
-TirContext WrittenContext(const fit::FitResult& r, const data::TirFile* base, double fz0, double width,
+TirContext WrittenContext(const pipeline::CampaignFit& r, const data::TirFile* base, double fz0, double width,
                           double model_fz0) {
   const auto v = [&](P p) { return r.value[Idx(p)]; };
   const TirParams kept = base ? ParamsFromTir(*base) : TirParams{};
@@ -286,7 +287,7 @@ TirContext WrittenContext(const fit::FitResult& r, const data::TirFile* base, do
 
 }  // namespace
 
-std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::string& base_path) {
+std::string TirFile(const pipeline::CampaignFit& r, const RunInfo& info, const std::string& base_path) {
   const auto v = [&](P p) { return r.value[Idx(p)]; };
   const bool contour = r.model.Has(model::Extension::elliptic_contour);
   std::string names;
@@ -294,7 +295,7 @@ std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::str
   std::ostringstream prov;
   prov << "! mcswift " MCSWIFT_VERSION ": campaign '" << info.campaign_file << "', tire '"
        << info.tire_name << "', model " << (names.empty() ? "baseline (MF-Swift 6.0-like)" : names)
-       << (r.converged ? "" : " [FIT DID NOT CONVERGE]") << "; identified:";
+       << (r.static_fit.converged ? "" : " [FIT DID NOT CONVERGE]") << "; identified:";
   for (std::size_t i = 0; i < kNumParams; ++i)
     if (r.identified[i]) prov << " " << model::kParamSpecs[i].name;
 
@@ -359,14 +360,14 @@ std::string TirFile(const fit::FitResult& r, const RunInfo& info, const std::str
   return tir.Serialize();
 }
 
-std::string Summary(const fit::FitResult& r, const RunInfo& info) {
+std::string Summary(const pipeline::CampaignFit& r, const RunInfo& info) {
   std::ostringstream o;
   std::string names;
   for (const std::string& n : r.model.Names()) names += (names.empty() ? "" : ", ") + n;
   o << "mcswift fit: " << info.tire_name << "\n";
   o << "model: " << (names.empty() ? "baseline (MF-Swift 6.0-like)" : names) << "\n";
-  o << "solver: " << (r.converged ? "converged" : "NOT converged") << " after " << r.iterations
-    << " iterations (" << r.message << ")\n\n";
+  o << "solver: " << (r.static_fit.converged ? "converged" : "NOT converged") << " after "
+    << r.static_fit.iterations << " iterations (" << r.static_fit.message << ")\n\n";
   o << "parameter        value          std   unit     status\n";
   for (std::size_t i = 0; i < kNumParams; ++i) {
     const model::ParamSpec& s = model::kParamSpecs[i];

@@ -10,8 +10,8 @@
 #include "data/tir.h"
 #include "data/units.h"
 #include "footprints/measures.h"
+#include "pipeline/fit_campaign.h"
 #include "reports/conversions.h"
-#include "fit/static_fit.h"
 
 namespace mcswift::reports {
 
@@ -22,12 +22,12 @@ struct RunInfo {
   double width = 0;         // m, 0 if unknown
 };
 
-std::string FitJson(const fit::FitResult& r, const RunInfo& info);
+std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info);
 // A fresh property file, or, with base_path, the base file with the
 // identified values replaced in place and everything else byte for byte.
-std::string TirFile(const fit::FitResult& r, const RunInfo& info,
+std::string TirFile(const pipeline::CampaignFit& r, const RunInfo& info,
                     const std::string& base_path = "");
-std::string Summary(const fit::FitResult& r, const RunInfo& info);
+std::string Summary(const pipeline::CampaignFit& r, const RunInfo& info);
 // `mcswift simulate`: one channel of an experiment as CSV (abscissa,
 // measured, model; SI).
 std::string SimulatedChannelCsv(const fit::ExperimentScore& e, const fit::ChannelScore& c);

@@ -12,13 +12,14 @@
 #include <stdexcept>
 
 #include "data/campaign.h"
-#include "fit/campaign_fit.h"
+#include "fit/contact_fit.h"
 #include "fit/measurements.h"
 #include "footprints/footprint.h"
 #include "footprints/render.h"
 #include "model/contact_patch.h"
 #include "test_util.h"
 #include "pipeline/campaign.h"
+#include "pipeline/fit_campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -28,6 +29,17 @@ using model::P;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 const double kRootQuarterPi = std::sqrt(3.14159265358979323846 / 4);
+
+// The default parameters under ext, nothing identified: what the contact
+// laws start from.
+ParameterState DefaultState(const model::ExtensionSet& ext) {
+  ParameterState s;
+  s.model = ext;
+  s.value = model::DefaultParams();
+  s.std.fill(NAN);
+  s.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, NAN);
+  return s;
+}
 
 struct Print {
   double fz, camber_deg, length_m, width_m;
@@ -90,13 +102,9 @@ TEST(ContactLaws, SeedTablesGiveTheSeedsContactLength) {
         EXPECT_NEAR(f.width_m, p.width_m, 0.5e-3) << e.id;
       }
   }
-  FitOptions o;
-  o.model = model::ExtensionSet::Baseline();
-  FitResult r;
-  r.value = model::DefaultParams();
-  r.std.fill(NAN);
-  r.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, NAN);
-  FitContactLaws(m, o, r);
+  ParameterState r = DefaultState(model::ExtensionSet::Baseline());
+  const ContactLawFit f = FitContactLaws(m, ContactOptions{}, r);
+  Write(f.params, f.correlations, r);
   const model::TireParams<double> p = model::Unpack(r.value.data());
   const double two_a = 2 * model::ContactHalfLength(p, model::Switches{}, 1300.0, 0.0);
   EXPECT_NEAR(two_a, 0.104, 0.002);
@@ -127,12 +135,12 @@ TEST(ContactLaws, PlantedCamberEffectIsFound) {
       prints.push_back({fz, c, 2 * a / kRootQuarterPi, 2 * b / kRootQuarterPi});
     }
   const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteCampaign(prints, "camber", 2), {}));
-  FitOptions with;
-  with.model = model::ExtensionSet::Baseline().With(model::Extension::camber_contact_length);
-  FitResult full = FitCampaign(m, with);
-  FitOptions without;
-  without.model = model::ExtensionSet::Baseline();
-  FitResult base = FitCampaign(m, without);
+  pipeline::CampaignOptions with;
+  with.static_fit.model = model::ExtensionSet::Baseline().With(model::Extension::camber_contact_length);
+  const pipeline::CampaignFit full = pipeline::FitCampaign(m, with);
+  pipeline::CampaignOptions without;
+  without.static_fit.model = model::ExtensionSet::Baseline();
+  const pipeline::CampaignFit base = pipeline::FitCampaign(m, without);
   for (P q : {P::q_a1, P::q_a2, P::q_b1, P::q_b2, P::q_ag1, P::q_ag2}) {
     ASSERT_TRUE(full.identified[Idx(q)]) << model::Spec(q).name;
     EXPECT_LT(std::abs(full.value[Idx(q)] - truth[Idx(q)]), 3.5 * full.std[Idx(q)])
@@ -145,7 +153,7 @@ TEST(ContactLaws, PlantedCamberEffectIsFound) {
                             model::ContactHalfLength(p, on, 1300.0, 0.0) - 1;
   EXPECT_NEAR(growth, 0.10 * 30 * kDeg + 0.54 * std::pow(30 * kDeg, 2), 0.03);
   // Without the extension the length residuals are several times larger.
-  const auto a_rms = [](const FitResult& r) {
+  const auto a_rms = [](const pipeline::CampaignFit& r) {
     double acc = 0;
     int n = 0;
     for (const ExperimentScore& e : r.experiments)
@@ -160,19 +168,17 @@ TEST(ContactLaws, PlantedCamberEffectIsFound) {
 TEST(ContactLaws, OneLoadHoldsTheLaws) {
   std::vector<Print> prints{{1300, 0, 0.117, 0.044}, {1300, 0, 0.118, 0.044}};
   const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteCampaign(prints, "one", 3), {}));
-  FitResult r;
-  r.value = model::DefaultParams();
-  r.std.fill(NAN);
-  r.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, NAN);
-  FitContactLaws(m, FitOptions{}, r);
+  ParameterState r = DefaultState(model::ExtensionSet::All());
+  const ContactLawFit f = FitContactLaws(m, ContactOptions{}, r);
+  Write(f.params, f.correlations, r);
   for (P q : {P::q_a1, P::q_a2, P::q_b1, P::q_b2, P::q_ag1, P::q_ag2})
     EXPECT_FALSE(r.identified[Idx(q)]) << model::Spec(q).name;
   EXPECT_EQ(r.value[Idx(P::q_a2)], model::Spec(P::q_a2).default_value);
   // Two prints of one condition: a repeatability figure.
-  EXPECT_EQ(r.footprint_repeatability.conditions, 1);
-  EXPECT_EQ(r.footprint_repeatability.prints, 2);
-  EXPECT_GT(r.footprint_repeatability.a, 0.0);
-  EXPECT_LT(r.footprint_repeatability.a, 1.5e-3);
+  EXPECT_EQ(f.repeatability.conditions, 1);
+  EXPECT_EQ(f.repeatability.prints, 2);
+  EXPECT_GT(f.repeatability.a, 0.0);
+  EXPECT_LT(f.repeatability.a, 1.5e-3);
 }
 
 // Pressure maps in a campaign: a CSV grid (kPa) and a 16-bit TIFF (counts of
@@ -202,21 +208,18 @@ TEST(ContactLaws, PressureMapsInACampaign) {
                      "  - id: wrong\n    type: footprint\n    image: map.tif\n    load: 1300 N\n    camber: 0 deg\n"
                      "    pitch: 2.54 mm\n    pressure_scale: 200 Pa\n");
   const Measurements m = pipeline::FromCampaign(data::LoadCampaign((dir / "campaign.yaml").string(), {}));
-  FitResult res;
-  res.value = model::DefaultParams();
-  res.std.fill(NAN);
-  res.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, NAN);
-  FitContactLaws(m, FitOptions{}, res);
+  const ContactLawFit res = FitContactLaws(m, ContactOptions{}, DefaultState(model::ExtensionSet::All()));
   ASSERT_EQ(res.experiments.size(), 3u);
-  for (const ExperimentScore& e : res.experiments) {
+  for (const ExperimentFinding& e : res.experiments) {
+    const std::string& id = m.experiments[e.index].id;
     double length = 0, load = 0;
     for (const Estimate& est : e.estimates) {
       if (est.name == "length") length = est.value;
       if (est.name == "pressure_load") load = est.value;
     }
-    EXPECT_NEAR(length, r.length_m, ps.pitch_m / 2) << e.id;
-    EXPECT_NEAR(load, e.id == "wrong" ? 2600 : 1300, e.id == "wrong" ? 30 : 15) << e.id;
-    EXPECT_EQ(e.note.find("sum(p A)") != std::string::npos, e.id == "wrong") << e.id << ": " << e.note;
+    EXPECT_NEAR(length, r.length_m, ps.pitch_m / 2) << id;
+    EXPECT_NEAR(load, id == "wrong" ? 2600 : 1300, id == "wrong" ? 30 : 15) << id;
+    EXPECT_EQ(e.note.find("sum(p A)") != std::string::npos, id == "wrong") << id << ": " << e.note;
   }
 }
 

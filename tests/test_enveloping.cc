@@ -9,11 +9,11 @@
 
 #include "data/campaign.h"
 #include "data/error.h"
-#include "fit/campaign_fit.h"
 #include "fit/enveloping.h"
 #include "fit/measurements.h"
 #include "test_util.h"
 #include "pipeline/campaign.h"
+#include "pipeline/fit_campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -29,7 +29,7 @@ Measurements Campaign(const model::ParamVector& truth, std::uint32_t seed, const
   return pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, name), {}));
 }
 
-double Rms(const FitResult& r, const std::string& channel) {
+double Rms(const pipeline::CampaignFit& r, const std::string& channel) {
   double acc = 0;
   int n = 0;
   for (const ExperimentScore& e : r.experiments)
@@ -38,7 +38,7 @@ double Rms(const FitResult& r, const std::string& channel) {
   return std::sqrt(acc / n);
 }
 
-void ExpectRecovered(const FitResult& r, const model::ParamVector& truth) {
+void ExpectRecovered(const pipeline::CampaignFit& r, const model::ParamVector& truth) {
   ASSERT_TRUE(r.enveloping.fitted);
   EXPECT_FALSE(r.enveloping.at_bound) << r.enveloping.message;
   // Effective-height curves (the steps' axle rise) within 2 % nrmse.
@@ -54,14 +54,14 @@ void ExpectRecovered(const FitResult& r, const model::ParamVector& truth) {
 TEST(Enveloping, RecoversTheSeedsMotorcycleTandem) {
   const model::ParamVector truth = model::DefaultParams();  // table 6.3: 1.8, 1.0, 1.34, 0.74
   const Measurements m = Campaign(truth, 5, "seed");
-  FitOptions o;
+  pipeline::CampaignOptions o;
   model::ParamVector start = truth;
   start[Idx(P::p_ae)] = 1.0;  // the car values as the start
   start[Idx(P::p_be)] = 1.0;
   start[Idx(P::c_e)] = 1.8;
   start[Idx(P::p_ls)] = 0.8;
-  o.start = start;
-  const FitResult r = FitCampaign(m, o);
+  o.static_fit.start = start;
+  const pipeline::CampaignFit r = pipeline::FitCampaign(m, o);
   ExpectRecovered(r, truth);
 }
 
@@ -72,7 +72,7 @@ TEST(Enveloping, RecoversAnUnseenTandem) {
   truth[Idx(P::c_e)] = 2.1;
   truth[Idx(P::p_ls)] = 0.62;
   const Measurements m = Campaign(truth, 8, "unseen");
-  const FitResult r = FitCampaign(m, FitOptions{});
+  const pipeline::CampaignFit r = pipeline::FitCampaign(m, pipeline::CampaignOptions{});
   ExpectRecovered(r, truth);
 }
 
@@ -81,11 +81,11 @@ TEST(Enveloping, RecoversAnUnseenTandem) {
 // times those of the motorcycle-domain fit.
 TEST(Enveloping, CarDomainFailsVisiblyOnMotorcycleData) {
   const Measurements m = Campaign(model::DefaultParams(), 6, "car");
-  const FitResult wide = FitCampaign(m, FitOptions{});
-  FitOptions car;
+  const pipeline::CampaignFit wide = pipeline::FitCampaign(m, pipeline::CampaignOptions{});
+  pipeline::CampaignOptions car;
   car.enveloping.lower = {0.8, 0.8, 1.5, 0.6};
   car.enveloping.upper = {1.2, 1.2, 2.5, 1.0};
-  const FitResult narrow = FitCampaign(m, car);
+  const pipeline::CampaignFit narrow = pipeline::FitCampaign(m, car);
   EXPECT_TRUE(narrow.enveloping.at_bound);
   EXPECT_FALSE(wide.enveloping.at_bound);
   EXPECT_GT(Rms(narrow, "rise"), 3 * Rms(wide, "rise"));

@@ -31,7 +31,7 @@ Measurements Load(const std::string& path) {
 
 model::ParamVector Perturbed(std::uint32_t seed, double fraction) { return testing::PerturbedStart(seed, fraction); }
 
-double ChannelRms(const FitResult& r, const std::string& channel) {
+double ChannelRms(const StaticFit& r, const std::string& channel) {
   double acc = 0;
   int n = 0;
   for (const ExperimentScore& e : r.experiments)
@@ -117,13 +117,13 @@ TEST(Recovery, FullModelRecoversPlantedParameters) {
     o.effects = model::ExtensionSet::All();
     o.seed = seed;
     const Measurements m = Load(testing::WriteSynth(o, "s" + std::to_string(seed)));
-    FitOptions f;
+    StaticOptions f;
     f.model = model::ExtensionSet::All();
     f.start = Perturbed(seed, 0.25);
-    const FitResult r = FitStatic(m, f);
-    ASSERT_TRUE(r.usable) << r.message;
-    EXPECT_TRUE(r.converged) << r.message;
-    const auto rel = [&](P p) { return std::abs(r.value[Idx(p)] / o.truth[Idx(p)] - 1.0); };
+    const StaticFit r = FitStatic(m, f);
+    ASSERT_TRUE(r.report.usable) << r.report.message;
+    EXPECT_TRUE(r.report.converged) << r.report.message;
+    const auto rel = [&](P p) { return std::abs(r.state.value[Idx(p)] / o.truth[Idx(p)] - 1.0); };
     EXPECT_LT(rel(P::c_y), 0.03);
     EXPECT_LT(rel(P::b_s), 0.10);
     EXPECT_LT(rel(P::c_s), 0.10);
@@ -131,18 +131,18 @@ TEST(Recovery, FullModelRecoversPlantedParameters) {
     // the contact-patch laws come from footprints.
     for (std::size_t i = 0; i <= Idx(P::FREFF); ++i) {
       if (i == Idx(P::R0)) {
-        EXPECT_FALSE(r.identified[i]);  // held at the campaign's unloaded radius
+        EXPECT_FALSE(r.state.identified[i]);  // held at the campaign's unloaded radius
         continue;
       }
-      ASSERT_TRUE(r.identified[i]) << model::kParamSpecs[i].name;
-      EXPECT_LT(std::abs(r.value[i] - o.truth[i]), 3.0 * r.std[i])
-          << model::kParamSpecs[i].name << " seed " << seed << ": " << r.value[i] << " +- "
-          << r.std[i] << " truth " << o.truth[i];
+      ASSERT_TRUE(r.state.identified[i]) << model::kParamSpecs[i].name;
+      EXPECT_LT(std::abs(r.state.value[i] - o.truth[i]), 3.0 * r.state.std[i])
+          << model::kParamSpecs[i].name << " seed " << seed << ": " << r.state.value[i] << " +- "
+          << r.state.std[i] << " truth " << o.truth[i];
     }
     // The planted circumferential spread (+-1.5 %) is recovered.
-    ASSERT_EQ(r.position_factors.size(), 3u);
-    EXPECT_NEAR(r.position_factors[0], 0.985, 0.002);
-    EXPECT_NEAR(r.position_factors[2], 1.015, 0.002);
+    ASSERT_EQ(r.report.position_factors.size(), 3u);
+    EXPECT_NEAR(r.report.position_factors[0], 0.985, 0.002);
+    EXPECT_NEAR(r.report.position_factors[2], 1.015, 0.002);
   }
 }
 
@@ -153,7 +153,7 @@ TEST(Recovery, FullModelRecoversPlantedParameters) {
 // the loading coordinate), chi^2 = sum (r / sigma)^2 of a right model is
 // n - p within the chi^2 scatter sqrt(2 n); 4 of it. The control: the
 // baseline on the same data, far outside.
-double Chi2(const FitResult& r, const synth::Noise& noise, int* n) {
+double Chi2(const StaticFit& r, const synth::Noise& noise, int* n) {
   const std::map<std::string, double> sigma{{"fz", noise.fz}, {"fy", noise.fy}, {"mx", noise.mx}, {"re", noise.re}};
   double chi2 = 0;
   *n = 0;
@@ -176,21 +176,21 @@ TEST(Recovery, FinalCostMatchesThePlantedNoise) {
   o.noise.axle_height = 0;
   o.experiments = {"static_load", "rolling_radius"};
   const Measurements m = Load(testing::WriteSynth(o, "chi2"));
-  FitOptions f;
+  StaticOptions f;
   f.model = model::ExtensionSet::All();
   f.start = Perturbed(31, 0.25);
-  const FitResult full = FitStatic(m, f);
-  ASSERT_TRUE(full.converged) << full.message;
+  const StaticFit full = FitStatic(m, f);
+  ASSERT_TRUE(full.report.converged) << full.report.message;
   int n = 0, p = 0;
   const double chi2 = Chi2(full, o.noise, &n);
-  for (bool free : full.free) p += free;
+  for (bool free : full.state.free) p += free;
   p += m.num_positions - 1;  // the circumferential position factors
   ASSERT_GT(n, 1000);
   const double band = 4 * std::sqrt(2.0 * n);
   EXPECT_NEAR(chi2, n - p, band) << "n " << n << " p " << p;
   std::printf("chi2 %.1f n %d p %d band %.1f\n", chi2, n, p, band);
   f.model = model::ExtensionSet::Baseline();
-  const FitResult base = FitStatic(m, f);
+  const StaticFit base = FitStatic(m, f);
   int nb = 0;
   EXPECT_GT(Chi2(base, o.noise, &nb), n - p + band) << "the control: the baseline must not fit to the noise";
 }
@@ -202,21 +202,21 @@ TEST(Recovery, BaselineLeavesLargeFyResidual) {
   o.effects = model::ExtensionSet::All();
   o.seed = 21;
   const Measurements m = Load(testing::WriteSynth(o, "c"));
-  FitOptions f;
+  StaticOptions f;
   f.model = model::ExtensionSet::All();
-  const FitResult full = FitStatic(m, f);
+  const StaticFit full = FitStatic(m, f);
   f.model = model::ExtensionSet::Baseline();
-  const FitResult base = FitStatic(m, f);
-  ASSERT_TRUE(full.usable && base.usable);
+  const StaticFit base = FitStatic(m, f);
+  ASSERT_TRUE(full.report.usable && base.report.usable);
   const double fy_full = ChannelRms(full, "fy"), fy_base = ChannelRms(base, "fy");
   // Full model: Fy residual at the planted noise + hysteresis level (< 15 N).
   EXPECT_LT(fy_full, 15.0);
   EXPECT_GT(fy_base, 10.0 * fy_full);
   EXPECT_GT(base.nrmse, 5.0 * full.nrmse);
   // The baseline has no contour: b_s, c_s are not identified, not invented.
-  EXPECT_FALSE(base.identified[Idx(P::b_s)]);
-  EXPECT_FALSE(base.identified[Idx(P::c_s)]);
-  EXPECT_FALSE(base.free[Idx(P::b_s)]);
+  EXPECT_FALSE(base.state.identified[Idx(P::b_s)]);
+  EXPECT_FALSE(base.state.identified[Idx(P::c_s)]);
+  EXPECT_FALSE(base.state.free[Idx(P::b_s)]);
 }
 
 // Standard deviations are the noise's: doubling the noise doubles them.
@@ -227,8 +227,8 @@ TEST(Uncertainty, StdScalesWithNoise) {
     o.effects = model::ExtensionSet::All();
     o.seed = 31;
     o.noise_level = 1.0 + k;
-    const FitResult r = FitStatic(Load(testing::WriteSynth(o, "n" + std::to_string(k))), {});
-    sd[k] = r.std[Idx(P::c_y)];
+    const StaticFit r = FitStatic(Load(testing::WriteSynth(o, "n" + std::to_string(k))), {});
+    sd[k] = r.state.std[Idx(P::c_y)];
   }
   EXPECT_GT(sd[1] / sd[0], 1.6);
   EXPECT_LT(sd[1] / sd[0], 2.5);
@@ -239,14 +239,14 @@ TEST(Identifiability, WithoutRollingRadiusTheReffLawIsNotIdentified) {
   synth::Options o;
   o.effects = model::ExtensionSet::All();
   o.experiments = {"static_load"};
-  const FitResult r = FitStatic(Load(testing::WriteSynth(o, "s")), {});
-  ASSERT_TRUE(r.usable);
+  const StaticFit r = FitStatic(Load(testing::WriteSynth(o, "s")), {});
+  ASSERT_TRUE(r.report.usable);
   for (P p : {P::BREFF, P::DREFF, P::FREFF}) {
-    EXPECT_FALSE(r.identified[Idx(p)]);
-    EXPECT_TRUE(std::isnan(r.std[Idx(p)]));
-    EXPECT_EQ(r.value[Idx(p)], model::Spec(p).default_value);
+    EXPECT_FALSE(r.state.identified[Idx(p)]);
+    EXPECT_TRUE(std::isnan(r.state.std[Idx(p)]));
+    EXPECT_EQ(r.state.value[Idx(p)], model::Spec(p).default_value);
   }
-  EXPECT_TRUE(r.identified[Idx(P::c_y)]);
+  EXPECT_TRUE(r.state.identified[Idx(P::c_y)]);
 }
 
 TEST(Identifiability, R0WhenAsked) {
@@ -256,14 +256,14 @@ TEST(Identifiability, R0WhenAsked) {
   o.seed = 5;
   Measurements m = Load(testing::WriteSynth(o, "r"));
   m.unloaded_radius = 0.295;  // a poor tape measurement
-  FitOptions f;
+  StaticOptions f;
   f.also_free = {P::R0};
   f.start = Perturbed(5, 0.1);
   (*f.start)[Idx(P::R0)] = 0.295;  // the tape measurement is the start
-  const FitResult r = FitStatic(m, f);
-  ASSERT_TRUE(r.identified[Idx(P::R0)]);
-  EXPECT_LT(std::abs(r.value[Idx(P::R0)] - 0.301), 3 * r.std[Idx(P::R0)]);
-  EXPECT_LT(r.std[Idx(P::R0)], 1e-4);
+  const StaticFit r = FitStatic(m, f);
+  ASSERT_TRUE(r.state.identified[Idx(P::R0)]);
+  EXPECT_LT(std::abs(r.state.value[Idx(P::R0)] - 0.301), 3 * r.state.std[Idx(P::R0)]);
+  EXPECT_LT(r.state.std[Idx(P::R0)], 1e-4);
 }
 
 // Holdout experiments are scored but never fitted.
@@ -271,7 +271,7 @@ TEST(Holdout, ScoredNotFitted) {
   synth::Options o;
   o.effects = model::ExtensionSet::All();
   o.holdout = {"static_z_30"};
-  const FitResult r = FitStatic(Load(testing::WriteSynth(o, "h")), {});
+  const StaticFit r = FitStatic(Load(testing::WriteSynth(o, "h")), {});
   bool seen = false;
   for (const ExperimentScore& e : r.experiments)
     if (e.id == "static_z_30") {
@@ -288,13 +288,13 @@ TEST(NonConvergence, IsReportedNotThrown) {
   synth::Options o;
   o.effects = model::ExtensionSet::All();
   const Measurements m = Load(testing::WriteSynth(o, "x"));
-  FitOptions f;
+  StaticOptions f;
   f.max_iterations = 1;
   f.start = Perturbed(99, 0.6);
-  FitResult r;
+  StaticFit r;
   EXPECT_NO_THROW(r = FitStatic(m, f));
-  EXPECT_FALSE(r.converged);
-  EXPECT_FALSE(r.message.empty());
+  EXPECT_FALSE(r.report.converged);
+  EXPECT_FALSE(r.report.message.empty());
 }
 
 // Load-cell glitches: 2 % of the static rows read Fz 5000 N too high. They
@@ -316,20 +316,20 @@ TEST(Robust, HuberLossSurvivesOutliersThatHurtLeastSquares) {
       if (rng() % 50 == 0) s.fz += 5000.0, ++spiked;
   ASSERT_GT(spiked, 20);
   const model::ParamVector truth = synth::PlantedTruth(o);
-  FitOptions f;
+  StaticOptions f;
   f.start = Perturbed(8, 0.1);
-  const FitResult reference = FitStatic(clean, f);
-  const FitResult plain = FitStatic(m, f);
+  const StaticFit reference = FitStatic(clean, f);
+  const StaticFit plain = FitStatic(m, f);
   f.loss = Loss::huber;
-  const FitResult robust = FitStatic(m, f);
+  const StaticFit robust = FitStatic(m, f);
   const std::size_t k = Idx(P::c_z0);
-  ASSERT_TRUE(reference.identified[k] && plain.identified[k] && robust.identified[k]);
-  EXPECT_GT(std::abs(plain.value[k] - truth[k]), 5 * reference.std[k])
-      << "the control: these outliers must hurt least squares: " << plain.value[k] << " against " << truth[k];
+  ASSERT_TRUE(reference.state.identified[k] && plain.state.identified[k] && robust.state.identified[k]);
+  EXPECT_GT(std::abs(plain.state.value[k] - truth[k]), 5 * reference.state.std[k])
+      << "the control: these outliers must hurt least squares: " << plain.state.value[k] << " against " << truth[k];
   for (P p : {P::c_z0, P::c_z1, P::c_y})
-    EXPECT_LT(std::abs(robust.value[Idx(p)] - truth[Idx(p)]), 3 * reference.std[Idx(p)])
-        << model::Spec(p).name << ": " << robust.value[Idx(p)] << " against " << truth[Idx(p)] << " (clean fit's std "
-        << reference.std[Idx(p)] << ")";
+    EXPECT_LT(std::abs(robust.state.value[Idx(p)] - truth[Idx(p)]), 3 * reference.state.std[Idx(p)])
+        << model::Spec(p).name << ": " << robust.state.value[Idx(p)] << " against " << truth[Idx(p)]
+        << " (clean fit's std " << reference.state.std[Idx(p)] << ")";
 }
 
 }  // namespace

@@ -25,8 +25,8 @@ using model::P;
 constexpr double kPi = 3.14159265358979323846;
 
 // A fit result with every parameter identified at `value`.
-fit::FitResult ResultAt(const model::ParamVector& value) {
-  fit::FitResult r;
+pipeline::CampaignFit ResultAt(const model::ParamVector& value) {
+  pipeline::CampaignFit r;
   r.model = model::ExtensionSet::All();
   r.value = value;
   r.std.fill(std::nan(""));

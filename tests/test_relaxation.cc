@@ -8,12 +8,12 @@
 
 #include "data/campaign.h"
 #include "data/channels.h"
-#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
 #include "fit/relaxation.h"
 #include "model/relaxation.h"
 #include "test_util.h"
 #include "pipeline/campaign.h"
+#include "pipeline/fit_campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -38,12 +38,12 @@ TEST(Relaxation, SynthRunsAndLawsRecovered) {
   // The relaxation law starts away from the truth (PTY1, PTY2 at the
   // defaults synth plants, p_tyg at 17); the carcass, which these runs cannot
   // identify, is known (the Fy_nl cross-check needs it).
-  FitOptions f;
-  f.start = model::DefaultParams();
-  (*f.start)[Idx(P::PTY1)] *= 1.3;
-  (*f.start)[Idx(P::PTY2)] *= 0.7;
-  (*f.start)[Idx(P::p_tyg)] = 5.0;
-  const FitResult r = FitCampaign(m, f);
+  pipeline::CampaignOptions f;
+  f.static_fit.start = model::DefaultParams();
+  (*f.static_fit.start)[Idx(P::PTY1)] *= 1.3;
+  (*f.static_fit.start)[Idx(P::PTY2)] *= 0.7;
+  (*f.static_fit.start)[Idx(P::p_tyg)] = 5.0;
+  const pipeline::CampaignFit r = pipeline::FitCampaign(m, f);
   const model::ParamVector truth = synth::PlantedTruth(o);
   const model::TireParams<double> t = model::Unpack(truth.data());
   ASSERT_EQ(r.relaxation.runs, 9);
@@ -104,9 +104,9 @@ TEST(Relaxation, SeedTableIsRecoveredAndCamberLawPreferred) {
                                                  {700, 10, 0.14}, {1300, 10, 0.19}, {2000, 10, 0.21},
                                                  {700, 15, 0.19}};
   const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteRuns(table, 1.0, "seed"), {}));
-  FitOptions o;
-  o.model = model::ExtensionSet::Baseline().With(model::Extension::camber_relaxation);
-  const FitResult r = FitCampaign(m, o);
+  pipeline::CampaignOptions o;
+  o.static_fit.model = model::ExtensionSet::Baseline().With(model::Extension::camber_relaxation);
+  const pipeline::CampaignFit r = pipeline::FitCampaign(m, o);
   for (std::size_t i = 0; i < table.size(); ++i)
     EXPECT_NEAR(Estimate(r.experiments[i], "sigma_y") / table[i][2], 1.0, 0.03) << i;
   EXPECT_EQ(r.relaxation.usable, 7);
@@ -144,7 +144,7 @@ TEST(Relaxation, PhysicalLawPlantedIsPreferred) {
     const Measurements m =
         pipeline::FromCampaign(data::LoadCampaign(WriteRuns(runs, 1.2, with_file ? "phys_tir" : "phys", with_file ? tir : ""), {}));
     ASSERT_EQ(m.cornering.has_value(), with_file);
-    const FitResult r = FitCampaign(m, FitOptions{});
+    const pipeline::CampaignFit r = pipeline::FitCampaign(m, pipeline::CampaignOptions{});
     EXPECT_EQ(r.relaxation.usable, 9);
     EXPECT_EQ(r.relaxation.preferred, "physical") << with_file;
     EXPECT_LT(r.relaxation.bic_physical, std::min(r.relaxation.bic_baseline, r.relaxation.bic_camber) - 6);
@@ -158,7 +158,7 @@ TEST(Relaxation, PhysicalLawPlantedIsPreferred) {
 TEST(Relaxation, ShortRunIsNotIdentifiable) {
   const Measurements m =
       pipeline::FromCampaign(data::LoadCampaign(WriteRuns({{1300, 10, 0.19}, {700, 10, 0.14}}, 0.15, "short"), {}));
-  FitResult r = FitCampaign(m, FitOptions{});
+  pipeline::CampaignFit r = pipeline::FitCampaign(m, pipeline::CampaignOptions{});
   EXPECT_EQ(r.relaxation.usable, 0);
   for (const ExperimentScore& e : r.experiments) {
     EXPECT_NE(e.note.find("sigma not identifiable"), std::string::npos) << e.note;
@@ -171,7 +171,7 @@ TEST(Relaxation, ShortRunIsNotIdentifiable) {
 // of this tyre: the cross-check says so.
 TEST(Relaxation, FyNlMismatchIsReported) {
   const Measurements m = pipeline::FromCampaign(data::LoadCampaign(WriteRuns({{1300, 15, 0.19}}, 1.0, "cross"), {}));
-  const FitResult r = FitCampaign(m, FitOptions{});
+  const pipeline::CampaignFit r = pipeline::FitCampaign(m, pipeline::CampaignOptions{});
   EXPECT_NE(r.experiments[0].note.find("disagrees with the static model"), std::string::npos)
       << r.experiments[0].note;
 }

@@ -109,7 +109,7 @@ TEST(Numbers, ShortestRoundTrips) {
 }
 
 TEST(FitJson, ShapeAndNulls) {
-  fit::FitResult r;
+  pipeline::CampaignFit r;
   r.model = model::ExtensionSet::All();
   r.value = model::DefaultParams();
   r.std.fill(std::nan(""));
@@ -133,7 +133,7 @@ TEST(FitJson, ShapeAndNulls) {
 }
 
 TEST(Tir, WritesStandardKeysAndContourFractions) {
-  fit::FitResult r;
+  pipeline::CampaignFit r;
   r.model = model::ExtensionSet::All();
   r.value = model::DefaultParams();
   r.std.fill(std::nan(""));

@@ -11,13 +11,13 @@
 #include <random>
 
 #include "data/campaign.h"
-#include "fit/campaign_fit.h"
 #include "fit/measurements.h"
 #include "fit/modal.h"
 #include "fit/ring_fit.h"
 #include "model/drum_contact.h"
 #include "test_util.h"
 #include "pipeline/campaign.h"
+#include "pipeline/fit_campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -26,7 +26,8 @@ constexpr double kDeg = 3.14159265358979323846 / 180;
 
 // Each parameter identified, within the 2 % (frequencies) or 10 %
 // (everything else) of the truth, and within 3 standard deviations.
-void ExpectRecovered(const FitResult& r, const model::ParamVector& truth, std::initializer_list<model::P> params) {
+void ExpectRecovered(const pipeline::CampaignFit& r, const model::ParamVector& truth,
+                     std::initializer_list<model::P> params) {
   for (model::P p : params) {
     const std::size_t k = model::Idx(p);
     const bool freq = k >= model::Idx(model::P::f_xz) && k <= model::Idx(model::P::f_theta);
@@ -161,10 +162,10 @@ TEST(RingFit, ContactLengthLawFromDrumRunsAloneWithTheRing) {
   for (const ExperimentData& e : m.experiments)
     if (e.drum_runs.empty() || e.id.substr(e.id.size() - 3) == "_50") kept.push_back(e);
   m.experiments = kept;
-  FitOptions fo;
-  fo.model = o.effects;
-  fo.threads = 2;
-  const FitResult r = FitCampaign(m, fo);
+  pipeline::CampaignOptions fo;
+  fo.static_fit.model = o.effects;
+  fo.static_fit.threads = 2;
+  const pipeline::CampaignFit r = pipeline::FitCampaign(m, fo);
   EXPECT_TRUE(r.drum_notch.sets_contact_length);
   ExpectRecovered(r, o.truth, {model::P::q_ag1, model::P::q_ag2, model::P::f_xz, model::P::f_y, model::P::f_gp,
                                model::P::f_theta, model::P::zeta_xz, model::P::zeta_y, model::P::zeta_gp,
@@ -209,10 +210,10 @@ TEST(RingFit, SynthDrumCampaignGivesFreqAndDamp) {
   o.truth[model::Idx(model::P::f_gp)] = 95;
   o.truth[model::Idx(model::P::zeta_y)] = 0.035;
   const Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, "drum"), {}));
-  FitOptions fo;
-  fo.model = o.effects;
-  fo.threads = 2;
-  const FitResult r = FitCampaign(m, fo);
+  pipeline::CampaignOptions fo;
+  fo.static_fit.model = o.effects;
+  fo.static_fit.threads = 2;
+  const pipeline::CampaignFit r = pipeline::FitCampaign(m, fo);
   ExpectRecovered(r, o.truth, {model::P::f_xz, model::P::f_y, model::P::f_gp, model::P::f_theta, model::P::zeta_xz,
                                model::P::zeta_y, model::P::zeta_gp, model::P::zeta_theta});
   int drum = 0;
@@ -244,12 +245,13 @@ TEST(RingFit, SynthDrumCampaignGivesFreqAndDamp) {
   drums[1].drum_runs[0].fs = 500;
   drums[2].drum_runs[0].fz.resize(static_cast<std::size_t>(drums[2].drum_runs[0].arrival * 5000) + 20);
   bad.experiments = drums;
-  FitResult rb;
+  pipeline::CampaignFit rb;
+  rb.model = fo.static_fit.model;
   rb.value = r.value;
   rb.std.fill(NAN);
   rb.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams, NAN);
-  rb.experiments = Score(bad, rb.value, fo.model, {});
-  FitDrumRuns(bad, fo, rb);
+  rb.experiments = Score(bad, rb.value, rb.model, {});
+  pipeline::Apply(bad, FitDrumRuns(bad, pipeline::DrumOptionsOf(fo), rb), rb);
   EXPECT_NE(rb.experiments[0].note.find("clipped"), std::string::npos) << rb.experiments[0].note;
   EXPECT_NE(rb.experiments[1].note.find("sample rate"), std::string::npos) << rb.experiments[1].note;
   EXPECT_NE(rb.experiments[2].note.find("before the decay"), std::string::npos) << rb.experiments[2].note;
@@ -270,10 +272,10 @@ TEST(RingFit, DrumNotchFindsTheCamberDependentTandemLength) {
     o.truth[model::Idx(model::P::q_ag2)] = planted ? 0.54 : 0.0;
     o.experiments = {"static_load", "drum_cleat"};
     const Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, planted ? "notch" : "flat"), {}));
-    FitOptions fo;
-    fo.model = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
+    pipeline::CampaignOptions fo;
+    fo.static_fit.model = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
     fo.fit_ring = false;
-    const FitResult r = FitCampaign(m, fo);
+    const pipeline::CampaignFit r = pipeline::FitCampaign(m, fo);
     ASSERT_TRUE(r.drum_notch.fitted);
     EXPECT_EQ(r.drum_notch.runs, 18);
     const double g = 40 * kDeg;

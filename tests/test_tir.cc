@@ -192,7 +192,7 @@ TEST(Tir, AppendAfterALastLineEndingInCr) {
 TEST(Tir, MergeChangesOnlyFittedKeys) {
   const auto dir = mcswift::testing::ScratchDir("m");
   mcswift::testing::WriteFile(dir / "base.tir", kTno);
-  fit::FitResult r;
+  pipeline::CampaignFit r;
   r.model = model::ExtensionSet::All();
   r.value = model::DefaultParams();
   r.value[model::Idx(model::P::R0)] = 0.3135;
@@ -237,7 +237,7 @@ TEST(Tir, AppendGoesBeforeTheNextSectionsBanner) {
 // The parameter <-> key binding both ways: a fresh file read back gives the
 // parameters that were written, including Q_FZ2 and the contour fractions.
 TEST(Tir, WrittenParametersReadBack) {
-  fit::FitResult r;
+  pipeline::CampaignFit r;
   r.model = model::ExtensionSet::All();
   r.value = model::DefaultParams();
   r.value[model::Idx(model::P::c_z1)] = 1.234e6;
@@ -327,7 +327,7 @@ TEST(Tir, SelfMergeKeepsEveryByte) {
     mcswift::testing::WriteFile(dir / "f.tir", text);
     const TirFile t = TirFile::Parse(text, "f.tir");
     const reports::TirParams p = reports::ParamsFromTir(t);
-    fit::FitResult r;
+    pipeline::CampaignFit r;
     r.model = model::ExtensionSet::All();
     r.value = p.value;
     r.identified = p.present;
