@@ -1,14 +1,23 @@
 // The drum cleat run's residual functor (MODEL.md section 8, STYLE.md item 5).
-// Unlike the other functors it is double only: each evaluation integrates the
-// rigid ring over the run (sim::SimulateDrumCleat), so Ceres differentiates it
-// numerically (central differences). Also here: which ring parameters the
-// drum runs fit, and one run simulated with a given ring, which the fit's
-// scoring shares.
+// Each evaluation integrates the rigid ring over the run. The residuals are
+// evaluated in double (sim::SimulateDrumCleat); the Jacobian of the ring's
+// frequencies and damping ratios, the run's timing and the belt's masses
+// comes from one run in ceres::Jet, forward-mode automatic differentiation
+// through the fixed-step RK4 integration (sim::SimulateDrumCleatRk4), and
+// the contact length's camber law's from central differences in double (the
+// contact is built again by model::MakeDrumSetup, in double only). Also
+// here: which ring parameters the drum runs fit, and one run simulated with
+// a given ring, which the fit's scoring shares.
 #pragma once
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <limits>
+#include <type_traits>
+#include <vector>
 
 #include "fit/residuals.h"
 #include "fit/ring_fit.h"
@@ -19,55 +28,69 @@
 namespace mcswift::fit {
 
 // A ring parameter the drum runs identify, with its registry entry.
-struct RingField {
-  double model::RingParams<double>::*field;
+template <class T>
+struct RingFieldOf {
+  T model::RingParams<T>::*field;
   model::P param;
 };
+using RingField = RingFieldOf<double>;
 
 // The ring parameters the drum runs identify, in the order of the fit's block.
-inline constexpr RingField kRingFitted[8] = {
-    {&model::RingParams<double>::f_xz, model::P::f_xz},       {&model::RingParams<double>::f_y, model::P::f_y},
-    {&model::RingParams<double>::f_gp, model::P::f_gp},       {&model::RingParams<double>::f_theta, model::P::f_theta},
-    {&model::RingParams<double>::zeta_xz, model::P::zeta_xz}, {&model::RingParams<double>::zeta_y, model::P::zeta_y},
-    {&model::RingParams<double>::zeta_gp, model::P::zeta_gp}, {&model::RingParams<double>::zeta_theta, model::P::zeta_theta}};
+template <class T>
+inline constexpr RingFieldOf<T> kRingFittedOf[8] = {
+    {&model::RingParams<T>::f_xz, model::P::f_xz},       {&model::RingParams<T>::f_y, model::P::f_y},
+    {&model::RingParams<T>::f_gp, model::P::f_gp},       {&model::RingParams<T>::f_theta, model::P::f_theta},
+    {&model::RingParams<T>::zeta_xz, model::P::zeta_xz}, {&model::RingParams<T>::zeta_y, model::P::zeta_y},
+    {&model::RingParams<T>::zeta_gp, model::P::zeta_gp}, {&model::RingParams<T>::zeta_theta, model::P::zeta_theta}};
+inline constexpr auto& kRingFitted = kRingFittedOf<double>;
 
-inline model::RingParams<double> WithRingQ(model::RingParams<double> p, const double* q) {
-  for (int k = 0; k < 8; ++k) p.*kRingFitted[k].field = q[k];
+template <class T>
+model::RingParams<T> WithRingQ(model::RingParams<T> p, const T* q) {
+  for (int k = 0; k < 8; ++k) p.*kRingFittedOf<T>[k].field = q[k];
   return p;
 }
 
 // The belt's mass and inertias: held unless asked, a block of their own.
-inline constexpr RingField kRingMasses[3] = {{&model::RingParams<double>::m_b, model::P::m_b},
-                                             {&model::RingParams<double>::I_bx, model::P::I_bx},
-                                             {&model::RingParams<double>::I_by, model::P::I_by}};
+template <class T>
+inline constexpr RingFieldOf<T> kRingMassesOf[3] = {{&model::RingParams<T>::m_b, model::P::m_b},
+                                                    {&model::RingParams<T>::I_bx, model::P::I_bx},
+                                                    {&model::RingParams<T>::I_by, model::P::I_by}};
+inline constexpr auto& kRingMasses = kRingMassesOf<double>;
 
-inline model::RingParams<double> WithRingMasses(model::RingParams<double> p, const double* mass) {
-  for (int k = 0; k < 3; ++k) p.*kRingMasses[k].field = mass[k];
+template <class T>
+model::RingParams<T> WithRingMasses(model::RingParams<T> p, const T* mass) {
+  for (int k = 0; k < 3; ++k) p.*kRingMassesOf<T>[k].field = mass[k];
   return p;
 }
 
+// A run's contact, tandem and c_total; law (q_ag1, q_ag2), when given: the
+// contact built again with it.
+inline model::DrumSetup DrumSetupOf(const DrumMeasurement& run, const double* law) {
+  if (!law) return {run.contact, run.tandem, run.c_total};
+  model::ParamVector x = run.source.x;
+  x[model::Idx(model::P::q_ag1)] = law[0];
+  x[model::Idx(model::P::q_ag2)] = law[1];
+  return model::MakeDrumSetup(x, run.source.sw, run.source.fz0, run.contact.camber, run.source.speed, run.source.mf,
+                              {}, run.source.fz_nominal);
+}
+
 // One run simulated with a ring and the cleat's position at t = 0; the
-// residual spring follows the ring's f_xz when the run carries c_total.
-// law (q_ag1, q_ag2), when given: the contact built again with it.
-inline sim::DrumRun SimulateDrumRun(const DrumMeasurement& run, const model::RingParams<double>& ring, double start,
-                                    const double* law = nullptr) {
-  sim::DrumCleat cleat = run.cleat;
-  cleat.start = start;
-  model::RingContact contact = run.contact;
-  model::Tandem<double> tandem = run.tandem;
-  double c_total = run.c_total;
-  if (law) {
-    model::ParamVector x = run.source.x;
-    x[model::Idx(model::P::q_ag1)] = law[0];
-    x[model::Idx(model::P::q_ag2)] = law[1];
-    const model::DrumSetup setup = model::MakeDrumSetup(x, run.source.sw, run.source.fz0, run.contact.camber,
-                                                        run.source.speed, run.source.mf, {}, run.source.fz_nominal);
-    contact = setup.contact;
-    tandem = setup.tandem;
-    c_total = setup.c_total;
+// residual spring follows the ring's f_xz and m_b when the run carries
+// c_total (in T: their derivatives reach the contact). In double by the
+// run's integrator; in a ceres::Jet by RK4.
+template <class T>
+sim::DrumRunT<T> SimulateDrumRun(const DrumMeasurement& run, const model::RingParams<T>& ring, const T& start,
+                                 const double* law = nullptr) {
+  model::DrumSetup s = DrumSetupOf(run, law);
+  if constexpr (std::is_same_v<T, double>) {
+    sim::DrumCleat cleat = run.cleat;
+    cleat.start = start;
+    if (s.c_total > 0) s.contact.c_rz = model::ResidualVerticalStiffness(s.c_total, ring);
+    return sim::SimulateDrumCleat(ring, s.contact, s.tandem, cleat);
+  } else {
+    const T c_rz = s.c_total > 0 ? model::ResidualVerticalStiffness(s.c_total, ring) : T(s.contact.c_rz);
+    return sim::SimulateDrumCleatRk4(ring, s.contact, c_rz, s.tandem, run.cleat, start);
   }
-  if (c_total > 0) contact.c_rz = model::ResidualVerticalStiffness(c_total, ring);
-  return sim::SimulateDrumCleat(ring, contact, tandem, cleat);
 }
 
 // Channel weights of a run.
@@ -77,46 +100,133 @@ struct DrumWeights {
 
 // Residuals of one run: (simulated - measured) / noise for fx, fz and, with
 // use_fy (a cambered run), fy, sample by sample. A simulation that fails, or
-// ends before the record, costs 1e3 per residual (in units of the noise):
-// the evaluation stays finite and a ring that cannot be simulated loses on
-// its cost. Parameter
-// blocks: q (kRingFitted), the cleat's start, the masses (kRingMasses) and
-// the contact length's camber law (q_ag1, q_ag2; used with law_free only).
-class DrumResidual {
+// ends before the record, costs 1e3 per residual (in units of the noise),
+// with a zero Jacobian: the evaluation stays finite and a ring that cannot
+// be simulated loses on its cost. A non-finite residual (a NaN in the
+// record) fails the evaluation. Parameter blocks: q (kRingFitted), the
+// cleat's start, the masses (kRingMasses) and the contact length's camber
+// law (q_ag1, q_ag2; used with law_free only). Jacobians: q, start and the
+// masses from one run in ceres::Jet (12 derivatives with the masses', 9
+// without, 1 for the start alone, as in the timing pass), the law by
+// central differences (2 double runs per parameter). A run integrated by
+// CVODE (not the drum's default) gets every Jacobian by central differences.
+class DrumResidual : public ceres::CostFunction {
  public:
+  // The central differences' relative step (the numeric cost function's before the Jet).
+  static constexpr double kRelativeStep = 1e-4;
+
   DrumResidual(const DrumMeasurement& run, const model::RingParams<double>& base, const DrumWeights& w, bool use_fy,
                bool law_free)
-      : run_(run), base_(base), w_(w), use_fy_(use_fy), law_free_(law_free) {}
+      : run_(run), base_(base), w_(w), use_fy_(use_fy), law_free_(law_free) {
+    set_num_residuals(NumResiduals(run, use_fy));
+    *mutable_parameter_block_sizes() = {8, 1, 3, 2};
+  }
 
+  // The residuals in double.
   bool operator()(const double* q, const double* start, const double* mass, const double* law, double* r) const {
-    const sim::DrumRun s =
-        SimulateDrumRun(run_, WithRingMasses(WithRingQ(base_, q), mass), start[0], law_free_ ? law : nullptr);
-    const std::size_t n = run_.fz.size();
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool have = s.ok && i < s.fz.size();
-      r[k++] = have ? (s.fx[i] - run_.fx[i]) * w_.fx : 1e3;
-      r[k++] = have ? (s.fz[i] - run_.fz[i]) * w_.fz : 1e3;
-      if (use_fy_) r[k++] = have ? (s.fy[i] - run_.fy[i]) * w_.fy : 1e3;
+    Assemble(SimulateDrumRun(run_, WithRingMasses(WithRingQ(base_, q), mass), start[0], law_free_ ? law : nullptr), r);
+    return AllFinite(r, num_residuals());
+  }
+
+  bool Evaluate(double const* const* x, double* r, double** jacobians) const override {
+    if (!jacobians) return (*this)(x[0], x[1], x[2], x[3], r);
+    double** J = jacobians;
+    bool ok = false;
+    if (run_.cleat.integrator.method != sim::IntegrateOptions::Method::rk4) {
+      ok = (*this)(x[0], x[1], x[2], x[3], r);
+      for (int b = 0; b < 3 && ok; ++b) ok = !J[b] || CentralJacobian(x, b, J[b]);
+    } else if (J[2]) {
+      ok = EvaluateJet<12>(x, r, J);
+    } else if (J[0]) {
+      ok = EvaluateJet<9>(x, r, J);
+    } else if (J[1]) {
+      ok = EvaluateJet<1>(x, r, J);
+    } else {
+      ok = (*this)(x[0], x[1], x[2], x[3], r);
     }
-    return AllFinite(r, NumResiduals(run_, use_fy_));
+    if (!ok || !J[3]) return ok;
+    if (law_free_) return CentralJacobian(x, 3, J[3]);
+    std::fill(J[3], J[3] + 2 * num_residuals(), 0.0);  // the law is not read
+    return true;
   }
 
   static int NumResiduals(const DrumMeasurement& run, bool use_fy) {
     return static_cast<int>(run.fz.size()) * (use_fy ? 3 : 2);
   }
 
-  // Central differences with a relative step of 1e-4 through the simulation.
   static ceres::CostFunction* Create(const DrumMeasurement& run, const model::RingParams<double>& base,
                                      const DrumWeights& w, bool use_fy, bool law_free) {
-    ceres::NumericDiffOptions nd;
-    nd.relative_step_size = 1e-4;
-    using Cost = ceres::NumericDiffCostFunction<DrumResidual, ceres::CENTRAL, ceres::DYNAMIC, 8, 1, 3, 2>;
-    return new Cost(new DrumResidual(run, base, w, use_fy, law_free), ceres::TAKE_OWNERSHIP,
-                    NumResiduals(run, use_fy), nd);
+    return new DrumResidual(run, base, w, use_fy, law_free);
   }
 
  private:
+  template <class T>
+  void Assemble(const sim::DrumRunT<T>& s, T* r) const {
+    const std::size_t n = run_.fz.size();
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool have = s.ok && i < s.fz.size();
+      r[k++] = have ? (s.fx[i] - run_.fx[i]) * w_.fx : T(1e3);
+      r[k++] = have ? (s.fz[i] - run_.fz[i]) * w_.fz : T(1e3);
+      if (use_fy_) r[k++] = have ? (s.fy[i] - run_.fy[i]) * w_.fy : T(1e3);
+    }
+  }
+
+  // The residuals and the Jacobians of q, start and mass from one run in
+  // ceres::Jet<double, N>: N = 12 q (derivatives 0-7), start (8), mass
+  // (9-11); N = 9 q and start; N = 1 the start alone.
+  template <int N>
+  bool EvaluateJet(double const* const* x, double* r, double** J) const {
+    using Jet = ceres::Jet<double, N>;
+    constexpr int kStart = N == 1 ? 0 : 8;
+    Jet q[8], mass[3], start(x[1][0], kStart);
+    for (int k = 0; k < 8; ++k) q[k] = Jet(x[0][k]);
+    for (int k = 0; k < 3; ++k) mass[k] = Jet(x[2][k]);
+    if constexpr (N >= 9)
+      for (int k = 0; k < 8; ++k) q[k].v[k] = 1;
+    if constexpr (N == 12)
+      for (int k = 0; k < 3; ++k) mass[k].v[9 + k] = 1;
+    const model::RingParams<Jet> ring = WithRingMasses(WithRingQ(model::LiftRing<Jet>(base_), q), mass);
+    const int m = num_residuals();
+    std::vector<Jet> rj(static_cast<std::size_t>(m));
+    Assemble(SimulateDrumRun(run_, ring, start, law_free_ ? x[3] : nullptr), rj.data());
+    for (int i = 0; i < m; ++i) {
+      const Jet& v = rj[static_cast<std::size_t>(i)];
+      r[i] = v.a;
+      if (J[1]) J[1][i] = v.v[kStart];
+      if constexpr (N >= 9)
+        if (J[0])
+          for (int k = 0; k < 8; ++k) J[0][8 * i + k] = v.v[k];
+      if constexpr (N == 12)
+        for (int k = 0; k < 3; ++k) J[2][3 * i + k] = v.v[9 + k];
+    }
+    return AllFinite(r, m);
+  }
+
+  // Block b's Jacobian by central differences of the double residuals, as
+  // ceres::NumericDiffCostFunction<..., CENTRAL, ...> forms it (step
+  // max(sqrt(eps), kRelativeStep |x|)); false when an evaluation fails.
+  bool CentralJacobian(double const* const* x, int b, double* J) const {
+    const int m = num_residuals(), n = parameter_block_sizes()[static_cast<std::size_t>(b)];
+    std::vector<double> xb(x[b], x[b] + n), plus(static_cast<std::size_t>(m)), minus(plus);
+    const double* p[4] = {x[0], x[1], x[2], x[3]};
+    p[b] = xb.data();
+    for (int j = 0; j < n; ++j) {
+      const double delta =
+          std::max(std::sqrt(std::numeric_limits<double>::epsilon()), std::abs(x[b][j]) * kRelativeStep);
+      xb[static_cast<std::size_t>(j)] = x[b][j] + delta;
+      if (!(*this)(p[0], p[1], p[2], p[3], plus.data())) return false;
+      xb[static_cast<std::size_t>(j)] = x[b][j] - delta;
+      if (!(*this)(p[0], p[1], p[2], p[3], minus.data())) return false;
+      xb[static_cast<std::size_t>(j)] = x[b][j];
+      double one_over_delta = 1.0 / delta;
+      one_over_delta /= 2;
+      for (int i = 0; i < m; ++i)
+        J[i * n + j] = (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) * one_over_delta;
+    }
+    return true;
+  }
+
   const DrumMeasurement run_;
   const model::RingParams<double> base_;
   const DrumWeights w_;

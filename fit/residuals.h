@@ -3,7 +3,8 @@
 // operator() and returns false on a non-finite prediction. The static and
 // contact-patch functors are here; the tandem's is in enveloping_residual.h,
 // the relaxation runs' and laws' in relaxation_residuals.h and the drum's
-// (double only, through the simulation) in drum_residual.h.
+// (a ceres::CostFunction of its own: a ceres::Jet run through the simulation
+// for the Jacobian) in drum_residual.h.
 #pragma once
 
 #include <ceres/ceres.h>

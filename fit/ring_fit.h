@@ -3,7 +3,8 @@
 // not the FREQ_* values). Each run is simulated by sim::SimulateDrumCleat with
 // its own contact (speed, camber, load); the residuals are the simulated minus
 // measured axle forces fx, fy, fz, each channel weighted by its noise; Ceres
-// (central differences through CVODE) fits f_xz, f_y, f_gp, f_theta and the
+// (the Jacobian by forward-mode automatic differentiation through the RK4
+// run, fit/drum_residual.h) fits f_xz, f_y, f_gp, f_theta and the
 // four damping ratios of all runs jointly, with standard deviations from the
 // covariance. The start comes from the modal estimates of the free decays
 // (harminv, loaded frequencies mapped back through the contact stiffness).

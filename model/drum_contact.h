@@ -33,8 +33,10 @@ struct DrumSetup {
 };
 
 // The residual vertical spring in series with the belt's: 1/c_total = 1/c_bz + 1/c_rz.
-inline double ResidualVerticalStiffness(double c_total, const RingParams<double>& ring) {
-  return 1 / (1 / c_total - 1 / Springs(ring).c_z);
+// In T it carries the derivatives of the belt's c_bz (m_b and f_xz).
+template <class T>
+T ResidualVerticalStiffness(double c_total, const RingParams<T>& ring) {
+  return T(1) / (T(1 / c_total) - T(1) / Springs(ring).c_z);
 }
 
 inline DrumSetup MakeDrumSetup(const ParamVector& x, const Switches& sw, double fz0, double camber, double speed,

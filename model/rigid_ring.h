@@ -45,6 +45,13 @@ RingParams<T> RingOf(const T* x) {
           x[Idx(P::zeta_gp)], x[Idx(P::zeta_theta)], x[Idx(P::q_bv)], x[Idx(P::q_bvt)]};
 }
 
+// A ring's parameters in the scalar T, as constants (no derivatives).
+template <class T>
+RingParams<T> LiftRing(const RingParams<double>& p) {
+  return {T(p.m_b),     T(p.I_bx),   T(p.I_by),    T(p.f_xz),    T(p.f_y),  T(p.f_gp),  T(p.f_theta),
+          T(p.zeta_xz), T(p.zeta_y), T(p.zeta_gp), T(p.zeta_theta), T(p.q_bv), T(p.q_bvt)};
+}
+
 // The registry's defaults: seed table 6.3, MC-Swift column.
 inline RingParams<double> SeedRing() {
   const ParamVector x = DefaultParams();
@@ -122,15 +129,17 @@ struct RingForces {
   T fx, fy, fz, mx, my, mz;  // on the belt, wheel frame
 };
 
+// c_rz: the residual vertical stiffness in T, in place of c.c_rz (a fit
+// whose c_rz follows the ring's parameters carries their derivatives).
 template <class T>
-RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road) {
+RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road, const T& c_rz) {
   using std::cos;
   using std::sin;
   const double cg = std::cos(c.camber), sg = std::sin(c.camber);
   // Belt displacement along the road normal: z cos g + y sin g (wheel frame,
   // camber rotates the wheel about x).
   const T normal = s[kZ] * T(cg) + s[kY] * T(sg);
-  T fz = T(c.fz0) + T(c.c_rz) * (road.w - normal);
+  T fz = T(c.fz0) + c_rz * (road.w - normal);
   if (!(fz > T(0))) fz = T(0);  // the tyre leaves the drum: no tension
   // Slip forces from the filtered slips, and the obstacle's slope force.
   // (alpha' > 0 is the contact sliding to +y: the force opposes it.)
@@ -153,24 +162,35 @@ RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>
   return f;
 }
 
+template <class T>
+RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road) {
+  return ContactForces(c, s, road, T(c.c_rz));
+}
+
 // The contact forces of the static state (belt at rest, flat road): the
 // displacements are about it, so the rim carries these at rest.
 template <class T>
-RingForces<T> StaticContactForces(const RingContact& c) {
+RingForces<T> StaticContactForces(const RingContact& c, const T& c_rz) {
   T zero[kRingStates];
   for (T& v : zero) v = T(0);
-  return ContactForces(c, zero, RoadInput<T>{});
+  return ContactForces(c, zero, RoadInput<T>{}, c_rz);
+}
+
+template <class T>
+RingForces<T> StaticContactForces(const RingContact& c) {
+  return StaticContactForces(c, T(c.c_rz));
 }
 
 // d(state)/dt for the ring on a fixed axle; f0 = StaticContactForces(c)
-// (a run computes it once).
+// (a run computes it once; it does not depend on c_rz), c_rz the residual
+// vertical stiffness (ContactForces).
 template <class T>
 void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, const RoadInput<T>& road, T* ds,
-                    const RingForces<T>& f0) {
+                    const RingForces<T>& f0, const T& c_rz) {
   const double spin = c.radius > 0 ? c.speed / c.radius : 0.0;
   const RingSprings<T> k = Springs(p, spin);
   const T W(spin);
-  const RingForces<T> f = ContactForces(c, s, road);
+  const RingForces<T> f = ContactForces(c, s, road, c_rz);
   for (int i = 0; i < 6; ++i) ds[i] = s[kVx + i];
   ds[kVx] = (-k.c_x * s[kX] - k.k_x * (s[kVx] - W * s[kZ]) + f.fx - f0.fx) / p.m_b;
   ds[kVz] = (-k.c_z * s[kZ] - k.k_z * (s[kVz] + W * s[kX]) + f.fz - f0.fz) / p.m_b;
@@ -191,6 +211,12 @@ void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, co
   } else {
     ds[kKappa] = ds[kAlpha] = ds[kFzRelaxed] = T(0);
   }
+}
+
+template <class T>
+void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, const RoadInput<T>& road, T* ds,
+                    const RingForces<T>& f0) {
+  RingDerivative(p, c, s, road, ds, f0, T(c.c_rz));
 }
 
 template <class T>

@@ -110,9 +110,10 @@ struct Envelope {
 };
 
 // Two cams ls apart around the axle position X (front at X + ls/2):
-// w = (Zf + Zr)/2 - b_e, beta_y = -atan((Zf - Zr)/ls).
-template <class T>
-Envelope<T> TandemEnvelope(const Tandem<T>& t, const Road& road, double X, double tau = 0.0) {
+// w = (Zf + Zr)/2 - b_e, beta_y = -atan((Zf - Zr)/ls). X is data (a double)
+// or in T (the drum fit's timing nuisance carries its derivative).
+template <class T, class S>
+Envelope<T> TandemEnvelope(const Tandem<T>& t, const Road& road, const S& X, double tau = 0.0) {
   using std::atan;
   const T zf = CamHeight(t, road, T(X) + T(0.5) * t.ls, tau);
   const T zr = CamHeight(t, road, T(X) - T(0.5) * t.ls, tau);

@@ -2,9 +2,14 @@
 // axle fixed, the drum's surface at speed V carries a cleat under the tyre;
 // the effective road is the tandem of section 6 over the cleat, its length
 // shortened by the drum's curvature (the seed uses 85 %). Integrated by
-// CVODE; axle forces sampled at fs.
+// fixed-step RK4 (the default) or CVODE; axle forces sampled at fs. The
+// RK4 path is templated on the scalar (header only): with ceres::Jet it
+// carries derivatives through the whole run, which the drum fit's
+// Jacobian takes (fit/drum_residual.h); in double it is the run.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -31,15 +36,115 @@ struct DrumCleat {
   IntegrateOptions integrator{IntegrateOptions::Method::rk4};
 };
 
-struct DrumRun {
-  std::vector<double> t, fx, fy, fz, mx, my, mz;  // axle forces (N, N m) about the static state
-  std::vector<double> w;                          // effective road height (m)
+// A run's record, the forces in the scalar T (the times are data).
+template <class T>
+struct DrumRunT {
+  std::vector<double> t;                  // s
+  std::vector<T> fx, fy, fz, mx, my, mz;  // axle forces (N, N m) about the static state
+  std::vector<T> w;                       // effective road height (m)
   bool ok = true;
   std::string message;
   long steps = 0, rhs_evals = 0;  // the integrator's work
 };
 
+using DrumRun = DrumRunT<double>;
+
+// By d.integrator: RK4 is SimulateDrumCleatRk4 in double, BDF CVODE.
 DrumRun SimulateDrumCleat(const model::RingParams<double>& ring, const model::RingContact& contact,
                           model::Tandem<double> tandem, const DrumCleat& d);
+
+namespace drum_detail {
+
+// The road under the tyre at time t: the tandem's envelope over the cleat
+// with the axle at x = start + V t (the cleat approaches at V), plus the
+// drum's unevenness. start in T: the fit's timing nuisance.
+template <class T>
+class DrumRoad {
+ public:
+  DrumRoad(const model::Tandem<double>& tandem, const DrumCleat& d, double speed, const T& start)
+      : tandem_{T(tandem.a_e), T(tandem.b_e), T(tandem.c_e), T(tandem.ls * d.drum_factor)},
+        road_(model::Road::Cleat(d.cleat_height, d.cleat_length)),
+        unevenness_(d.unevenness),
+        speed_(speed),
+        start_(start) {}
+
+  model::RoadInput<T> operator()(double t) const {
+    using std::cos;
+    using std::sin;
+    constexpr double kTwoPi = 2 * 3.14159265358979323846;
+    const T x = start_ + T(speed_ * t);
+    const model::Envelope<T> e = model::TandemEnvelope(tandem_, road_, x);
+    model::RoadInput<T> in{e.w, e.beta_y};
+    for (const DrumCleat::Wave& u : unevenness_) {
+      const double k = kTwoPi / u.wavelength;
+      in.w += u.amplitude * sin(k * x + u.phase);
+      in.beta_y -= u.amplitude * k * cos(k * x + u.phase);  // negative when the front is higher
+    }
+    return in;
+  }
+
+ private:
+  model::Tandem<T> tandem_;
+  model::Road road_;
+  const std::vector<DrumCleat::Wave>& unevenness_;
+  double speed_;
+  T start_;
+};
+
+// Appends the outputs at time t, state y, to out.
+template <class T>
+void Sample(const model::RingParams<T>& ring, const model::RingContact& contact, const DrumRoad<T>& road, double t,
+            const T* y, DrumRunT<T>& out) {
+  const std::array<T, 6> a = model::AxleForces(ring, contact, y);
+  out.t.push_back(t);
+  out.fx.push_back(a[0]);
+  out.fy.push_back(a[1]);
+  out.fz.push_back(a[2]);
+  out.mx.push_back(a[3]);
+  out.my.push_back(a[4]);
+  out.mz.push_back(a[5]);
+  out.w.push_back(road(t).w);
+}
+
+}  // namespace drum_detail
+
+// The run by fixed-step RK4 (at most d.integrator.max_fixed_step, dividing
+// 1 / fs; d.integrator.method is not read) in the scalar T, with the
+// residual vertical stiffness c_rz in place of contact.c_rz and the cleat's
+// position at t = 0 start in place of d.start: a fit differentiates the run
+// in them and in the ring's parameters. A state that leaves the finite
+// numbers (in a ceres::Jet, its derivatives too) ends the run: ok false.
+template <class T>
+DrumRunT<T> SimulateDrumCleatRk4(const model::RingParams<T>& ring, const model::RingContact& contact, const T& c_rz,
+                                 const model::Tandem<double>& tandem, const DrumCleat& d, const T& start) {
+  using std::isfinite;
+  constexpr int n = model::kRingStates;
+  const drum_detail::DrumRoad<T> road(tandem, d, contact.speed, start);
+  const model::RingForces<T> f0 = model::StaticContactForces(contact, c_rz);
+  const auto f = [&](double t, const T* y, T* dy) { model::RingDerivative(ring, contact, y, road(t), dy, f0, c_rz); };
+  const int samples = static_cast<int>(d.duration * d.fs) + 1;
+  const double dt = 1.0 / d.fs;
+  const int substeps = Rk4Substeps(dt, d.integrator.max_fixed_step);
+  const double h = dt / substeps;
+  std::array<T, n> y;
+  std::array<T, 5 * n> work;
+  y.fill(T(0));
+  DrumRunT<T> out;
+  drum_detail::Sample(ring, contact, road, 0.0, y.data(), out);
+  for (int k = 1; k < samples; ++k) {
+    for (int s = 0; s < substeps; ++s) Rk4Step(f, (k - 1) * dt + s * h, h, n, y.data(), work.data());
+    out.steps += substeps;
+    bool finite = true;
+    for (const T& v : y) finite = finite && isfinite(v);
+    if (!finite) {
+      out.ok = false;
+      out.message = Rk4LeftTheFiniteNumbers(k * dt, h);
+      break;
+    }
+    drum_detail::Sample(ring, contact, road, k * dt, y.data(), out);
+  }
+  out.rhs_evals = 4 * out.steps;
+  return out;
+}
 
 }  // namespace mcswift::sim

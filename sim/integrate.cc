@@ -24,31 +24,20 @@ int Callback(sunrealtype t, N_Vector y, N_Vector dy, void* user) {
 Trajectory IntegrateRk4(const Rhs& f, std::vector<double> y, double t0, double dt, int samples,
                         const IntegrateOptions& o) {
   Trajectory out;
-  const std::size_t n = y.size();
-  const int substeps = static_cast<int>(std::max(1.0, std::ceil(dt / o.max_fixed_step - 1e-9)));
+  const int n = static_cast<int>(y.size());
+  const int substeps = Rk4Substeps(dt, o.max_fixed_step);
   const double h = dt / substeps;
-  std::vector<double> k1(n), k2(n), k3(n), k4(n), tmp(n);
+  std::vector<double> work(5 * y.size());
   out.t.push_back(t0);
   out.y.push_back(y);
   for (int k = 1; k < samples; ++k) {
-    for (int s = 0; s < substeps; ++s) {
-      const double t = t0 + (k - 1) * dt + s * h;
-      f(t, y.data(), k1.data());
-      for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + 0.5 * h * k1[i];
-      f(t + 0.5 * h, tmp.data(), k2.data());
-      for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + 0.5 * h * k2[i];
-      f(t + 0.5 * h, tmp.data(), k3.data());
-      for (std::size_t i = 0; i < n; ++i) tmp[i] = y[i] + h * k3[i];
-      f(t + h, tmp.data(), k4.data());
-      for (std::size_t i = 0; i < n; ++i) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-    }
+    for (int s = 0; s < substeps; ++s) Rk4Step(f, t0 + (k - 1) * dt + s * h, h, n, y.data(), work.data());
     out.steps += substeps;
     bool finite = true;
     for (double v : y) finite = finite && std::isfinite(v);
     if (!finite) {
       out.ok = false;
-      out.message = "the fixed-step Runge-Kutta solution left the finite numbers at t = " + std::to_string(t0 + k * dt) +
-                    " s (a step of " + std::to_string(h) + " s is too long for this system: use the BDF integrator)";
+      out.message = Rk4LeftTheFiniteNumbers(t0 + k * dt, h);
       break;
     }
     out.t.push_back(t0 + k * dt);

@@ -1,11 +1,14 @@
 // The residual functors of the contact-patch, enveloping, relaxation and drum
 // fits (the static ones are checked in test_fit.cc): ceres::GradientChecker on
 // every templated functor, at realistic samples and runs made from the
-// default parameters with seeded noise; the drum's numeric one evaluated with
-// its Jacobian; and a non-finite input rejected by every functor.
+// default parameters with seeded noise; the drum's (automatic differentiation
+// through the simulation for the ring, central differences for the contact
+// law) column by column against Ridders' extrapolation; and a non-finite
+// input rejected by every functor.
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -302,10 +305,10 @@ DrumWeights DrumWeightsOf() {
   return w;
 }
 
-// The drum residual is double only (central differences through the
-// simulation): its cost function evaluates, and its Jacobian is finite and
-// sees the ring, the timing and (with law_free) the contact length's law.
-TEST(DrumResidual, CreateEvaluatesWithAFiniteNumericJacobian) {
+// The drum residual's cost function evaluates, and its Jacobian is finite
+// and sees the ring, the timing, the masses and (with law_free) the contact
+// length's law.
+TEST(DrumResidual, CreateEvaluatesWithAFiniteJacobian) {
   const DrumMeasurement run = MakeDrumRun();
   const DrumBlocks b(run);
   std::unique_ptr<ceres::CostFunction> cf(DrumResidual::Create(run, model::SeedRing(), DrumWeightsOf(), true, true));
@@ -333,15 +336,90 @@ TEST(DrumResidual, CreateEvaluatesWithAFiniteNumericJacobian) {
   }
 }
 
+// The Jacobian the fit uses (one ceres::Jet run through the RK4 simulation
+// for q, the start and the masses; central differences in double for the
+// contact law) against GradientChecker's Ridders extrapolation of the double
+// residuals, every block, column by column: |J_col - J_ridders_col| /
+// |J_ridders_col| below 1e-4. The run is cambered (fy fitted) and carries
+// c_total, so the residual vertical spring c_rz follows the belt's f_xz and
+// m_b: with c_rz held as a double constant in the Jet run, the f_xz and m_b
+// columns miss it (by 32 % and 27 %). The point is off the measured ring in
+// every block. Ridders' steps stay below 1 um of the start (2.5e-7 relative,
+// floored at 2.5e-7 absolute, 3 extrapolations from 4 times that): the
+// residuals are piecewise smooth in the start, the road's kinks (where a
+// cam meets a cleat edge) crossing RK4's stage times every few um of it,
+// each crossing moving that column by up to ~0.7 % (Ridders' default steps,
+// up to 512 times the initial one, straddle them: 0.4-0.8 % off). Worst
+// column seen: 1.3e-7. The start alone (the timing pass) and q with the
+// start (the masses held) give the same columns from smaller Jets.
+TEST(DrumResidual, AutodiffJacobianMatchesRiddersOnEveryBlock) {
+  const DrumMeasurement run = MakeDrumRun();
+  ASSERT_GT(run.c_total, 0);
+  ASSERT_GT(std::abs(run.contact.camber), 0.1);
+  DrumBlocks b(run);
+  for (int k = 0; k < 8; ++k) b.q[k] *= k % 2 ? 0.97 : 1.04;
+  b.start[0] += 1.5 * run.contact.speed / run.cleat.fs;
+  b.mass[0] *= 1.05;
+  b.mass[1] *= 0.96;
+  b.mass[2] *= 1.03;
+  b.law[0] = 0.1;
+  b.law[1] = 0.5;
+  std::unique_ptr<ceres::CostFunction> cf(DrumResidual::Create(run, model::SeedRing(), DrumWeightsOf(), true, true));
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 2.5e-7;
+  nd.max_num_ridders_extrapolations = 3;
+  ceres::GradientChecker checker(cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults results;
+  const std::vector<const double*> params = b.Pointers();
+  checker.Probe(params.data(), 1e-6, &results);
+  ASSERT_TRUE(results.return_value);
+  static const char* const kBlock[4] = {"q", "start", "mass", "law"};
+  double worst = 0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const Eigen::MatrixXd& ja = results.jacobians[k];
+    const Eigen::MatrixXd& jn = results.numeric_jacobians[k];
+    for (Eigen::Index j = 0; j < ja.cols(); ++j) {
+      ASSERT_GT(jn.col(j).norm(), 0) << kBlock[k] << " " << j;
+      const double gap = (ja.col(j) - jn.col(j)).norm() / jn.col(j).norm();
+      worst = std::max(worst, gap);
+      EXPECT_LT(gap, 1e-4) << "block " << kBlock[k] << " column " << j << ": |J| " << jn.col(j).norm();
+    }
+  }
+  RecordProperty("worst_column_gap", std::to_string(worst));
+  // The same columns from the smaller Jets, and the residuals from the Jet
+  // run as from the double one.
+  const int m = DrumResidual::NumResiduals(run, true);
+  std::vector<double> r(static_cast<std::size_t>(m)), r_jet(r), j_start(r), j_q(static_cast<std::size_t>(8 * m));
+  ASSERT_TRUE(cf->Evaluate(params.data(), r.data(), nullptr));
+  std::array<double*, 4> timing{nullptr, j_start.data(), nullptr, nullptr};
+  ASSERT_TRUE(cf->Evaluate(params.data(), r_jet.data(), timing.data()));
+  for (int i = 0; i < m; ++i) {
+    ASSERT_NEAR(r_jet[static_cast<std::size_t>(i)], r[static_cast<std::size_t>(i)], 1e-12 * (1 + std::abs(r[i])));
+    ASSERT_NEAR(j_start[static_cast<std::size_t>(i)], results.jacobians[1](i, 0),
+                1e-12 * results.jacobians[1].col(0).lpNorm<Eigen::Infinity>());
+  }
+  std::array<double*, 4> ring{j_q.data(), j_start.data(), nullptr, nullptr};
+  ASSERT_TRUE(cf->Evaluate(params.data(), r_jet.data(), ring.data()));
+  for (int i = 0; i < m; ++i)
+    for (int k = 0; k < 8; ++k)
+      ASSERT_NEAR(j_q[static_cast<std::size_t>(8 * i + k)], results.jacobians[0](i, k),
+                  1e-12 * results.jacobians[0].col(k).lpNorm<Eigen::Infinity>());
+}
+
 // A ring the simulation cannot follow (RK4 at 20 kHz goes unstable for a
 // 1 MHz belt mode) or a NaN ring parameter: sim::SimulateDrumCleat reports
 // ok = false, and the functor returns true with every residual 1e3 (in noise
-// units) -- a large, finite cost, not a NaN and not a failed evaluation. A
-// NaN in the measured record, with a simulation that runs, is rejected.
+// units) -- a large, finite cost, not a NaN and not a failed evaluation --
+// and, with the Jacobian asked, a zero Jacobian. A NaN in the measured
+// record, with a simulation that runs, is rejected, with or without it.
 TEST(DrumResidual, FailedSimulationIsPenalisedNotNaN) {
   const DrumMeasurement run = MakeDrumRun();
   const DrumResidual f(run, model::SeedRing(), DrumWeightsOf(), true, false);
-  std::vector<double> r(static_cast<std::size_t>(DrumResidual::NumResiduals(run, true)));
+  const int m = DrumResidual::NumResiduals(run, true);
+  std::vector<double> r(static_cast<std::size_t>(m));
+  std::vector<std::vector<double>> jac;
+  for (int n : {8, 1, 3, 2}) jac.emplace_back(static_cast<std::size_t>(m * n), kNaN);
+  std::array<double*, 4> jp{jac[0].data(), jac[1].data(), jac[2].data(), jac[3].data()};
   for (double f_xz : {1e6, kNaN}) {
     DrumBlocks b(run);
     b.q[0] = f_xz;
@@ -349,12 +427,18 @@ TEST(DrumResidual, FailedSimulationIsPenalisedNotNaN) {
     EXPECT_FALSE(SimulateDrumRun(run, ring, b.start[0]).ok) << "f_xz " << f_xz;
     ASSERT_TRUE(f(b.q, b.start, b.mass, b.law, r.data())) << "f_xz " << f_xz;
     for (double v : r) ASSERT_EQ(v, 1e3) << "f_xz " << f_xz;
+    r.assign(r.size(), kNaN);
+    ASSERT_TRUE(f.Evaluate(b.Pointers().data(), r.data(), jp.data())) << "f_xz " << f_xz;
+    for (double v : r) ASSERT_EQ(v, 1e3) << "f_xz " << f_xz;
+    for (const std::vector<double>& j : jac)
+      for (double v : j) ASSERT_EQ(v, 0.0) << "f_xz " << f_xz;
   }
   DrumMeasurement bad = run;
   bad.fz[100] = kNaN;
   const DrumBlocks b(bad);
-  EXPECT_FALSE(DrumResidual(bad, model::SeedRing(), DrumWeightsOf(), true, false)(b.q, b.start, b.mass, b.law,
-                                                                                    r.data()));
+  const DrumResidual g(bad, model::SeedRing(), DrumWeightsOf(), true, false);
+  EXPECT_FALSE(g(b.q, b.start, b.mass, b.law, r.data()));
+  EXPECT_FALSE(g.Evaluate(b.Pointers().data(), r.data(), jp.data()));
 }
 
 }  // namespace
