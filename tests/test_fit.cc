@@ -1,7 +1,6 @@
 // The static identification: gradient checks of every residual functor,
 // recovery of planted parameters from synthetic campaigns, honest
 // uncertainties, identifiability and non-convergence as a result.
-#include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +13,7 @@
 #include "fit/manifold.h"
 #include "fit/residuals.h"
 #include "fit/static_fit.h"
+#include "gradient_check.h"
 #include "test_util.h"
 #include "pipeline/campaign.h"
 
@@ -43,31 +43,6 @@ double ChannelRms(const StaticFit& r, const std::string& channel) {
 TEST(GradientChecker, EveryResidualFunctor) {
   const StaticBlock x = GatherStatic(Perturbed(3, 0.1));
   std::array<double, kPositionBlock> e{0.01, -0.02, 0, 0, 0};
-  // GradientChecker differentiates by Ridders' extrapolation; its default
-  // initial step (1e-2 relative) straddles the no-tension kink of the radial
-  // law for small deflections, so start it at 1e-4.
-  ceres::NumericDiffOptions nd;
-  nd.ridders_relative_initial_step_size = 1e-4;
-  // Its own verdict divides by the larger entry, which flags round-off on
-  // entries that are zero by construction; compare each column scaled by its
-  // parameter's magnitude instead (residuals are normalised, so an entry is
-  // the residual change per relative parameter change).
-  const auto check = [&](const ceres::CostFunction& cf, std::vector<const double*> params) {
-    ceres::GradientChecker checker(&cf, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
-    ceres::GradientChecker::ProbeResults results;
-    checker.Probe(params.data(), 1e-6, &results);
-    ASSERT_TRUE(results.return_value);
-    for (std::size_t b = 0; b < params.size(); ++b) {
-      const Eigen::MatrixXd& ja = results.jacobians[b];
-      const Eigen::MatrixXd& jn = results.numeric_jacobians[b];
-      for (Eigen::Index i = 0; i < ja.rows(); ++i)
-        for (Eigen::Index j = 0; j < ja.cols(); ++j) {
-          const double scale = std::max(std::abs(params[b][j]), 1e-2);
-          EXPECT_NEAR(ja(i, j) * scale, jn(i, j) * scale, 1e-7 + 1e-6 * std::abs(jn(i, j) * scale))
-              << "block " << b << " residual " << i << " parameter " << j;
-        }
-    }
-  };
   for (const model::ExtensionSet& ext :
        {model::ExtensionSet::Baseline(), model::ExtensionSet::All()}) {
     const model::Switches sw = model::Switches::From(ext);
@@ -84,12 +59,12 @@ TEST(GradientChecker, EveryResidualFunctor) {
         s.mx = 5;
         s.position = 1;
         std::unique_ptr<ceres::CostFunction> cf(StaticLoadResidual::Create(s, sw, {}, 3));
-        check(*cf, {x.data(), e.data()});
+        testing::ExpectJacobiansAgree(*cf, {x.data(), e.data()}, "StaticLoadResidual");
       }
     }
     RollingSample rs{1700.0, 33 * kDeg, 0.29};
     std::unique_ptr<ceres::CostFunction> cf(RollingRadiusResidual::Create(rs, sw, {}, 1300.0));
-    check(*cf, {x.data()});
+    testing::ExpectJacobiansAgree(*cf, {x.data()}, "RollingRadiusResidual");
   }
 }
 

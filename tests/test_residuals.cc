@@ -21,6 +21,7 @@
 #include "fit/measurements.h"
 #include "fit/relaxation_residuals.h"
 #include "fit/residuals.h"
+#include "gradient_check.h"
 #include "model/contact_patch.h"
 #include "model/drum_contact.h"
 #include "model/relaxation.h"
@@ -34,32 +35,6 @@ using model::P;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// The autodiff Jacobian against GradientChecker's numeric one, as in
-// test_fit.cc: Ridders' extrapolation from a relative step of 1e-4 (its
-// default 1e-2 straddles kinks of the laws), and each column scaled by its
-// parameter's magnitude, since the checker's own verdict divides by the
-// larger entry and flags round-off on entries that are zero by construction.
-void ExpectJacobiansAgree(const ceres::CostFunction& cf, const std::vector<const double*>& params,
-                          const std::string& what) {
-  SCOPED_TRACE(what);
-  ceres::NumericDiffOptions nd;
-  nd.ridders_relative_initial_step_size = 1e-4;
-  ceres::GradientChecker checker(&cf, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
-  ceres::GradientChecker::ProbeResults results;
-  checker.Probe(params.data(), 1e-6, &results);
-  ASSERT_TRUE(results.return_value);
-  for (std::size_t b = 0; b < params.size(); ++b) {
-    const Eigen::MatrixXd& ja = results.jacobians[b];
-    const Eigen::MatrixXd& jn = results.numeric_jacobians[b];
-    for (Eigen::Index i = 0; i < ja.rows(); ++i)
-      for (Eigen::Index j = 0; j < ja.cols(); ++j) {
-        const double scale = std::max(std::abs(params[b][j]), 1e-2);
-        EXPECT_NEAR(ja(i, j) * scale, jn(i, j) * scale, 1e-7 + 1e-6 * std::abs(jn(i, j) * scale))
-            << what << ": block " << b << " residual " << i << " parameter " << j;
-      }
-  }
-}
 
 // A footprint at 1300 N and 20 deg, 3 % longer and 2 % narrower than the
 // default laws give (as a print's scatter would).
@@ -87,9 +62,9 @@ TEST(GradientChecker, ContactLawFunctors) {
     const model::Switches sw = model::Switches::From(ext);
     const FootprintSample f = Footprint(sw);
     std::unique_ptr<ceres::CostFunction> length(ContactLengthResidual::Create(f, sw));
-    ExpectJacobiansAgree(*length, {qa.data()}, "ContactLengthResidual");
+    testing::ExpectJacobiansAgree(*length, {qa.data()}, "ContactLengthResidual");
     std::unique_ptr<ceres::CostFunction> width(ContactWidthResidual::Create(f));
-    ExpectJacobiansAgree(*width, {qb.data()}, "ContactWidthResidual");
+    testing::ExpectJacobiansAgree(*width, {qb.data()}, "ContactWidthResidual");
   }
 }
 
@@ -164,9 +139,9 @@ TEST(GradientChecker, EnvelopeRunFunctor) {
     const model::Switches sw = model::Switches::From(ext);
     const EnvelopeWeights w;
     std::unique_ptr<ceres::CostFunction> step(EnvelopeRunResidual::Create(StepRun(sw, rng), x, sw, w, tau));
-    ExpectJacobiansAgree(*step, {q.data()}, "EnvelopeRunResidual, step");
+    testing::ExpectJacobiansAgree(*step, {q.data()}, "EnvelopeRunResidual, step");
     std::unique_ptr<ceres::CostFunction> cleat(EnvelopeRunResidual::Create(CleatRun(sw, rng), x, sw, w, tau));
-    ExpectJacobiansAgree(*cleat, {q.data()}, "EnvelopeRunResidual, cleat");
+    testing::ExpectJacobiansAgree(*cleat, {q.data()}, "EnvelopeRunResidual, cleat");
   }
 }
 
@@ -223,19 +198,19 @@ TEST(GradientChecker, RelaxationFunctors) {
   // kink in x0 (the tyre starts rolling there) that no derivative matches.
   const std::array<double, 4> q_run{-140.0, -65.0, 0.0187, 0.11};
   std::unique_ptr<ceres::CostFunction> run(RelaxationRunResidual::Create(RelaxRun()));
-  ExpectJacobiansAgree(*run, {q_run.data()}, "RelaxationRunResidual");
+  testing::ExpectJacobiansAgree(*run, {q_run.data()}, "RelaxationRunResidual");
   const model::ParamVector x = model::DefaultParams();
   const std::array<double, 3> q_law{x[Idx(P::PTY1)], x[Idx(P::PTY2)], 0.4};
   for (const model::ExtensionSet& ext : {model::ExtensionSet::Baseline(), model::ExtensionSet::All()}) {
     const model::Switches sw = model::Switches::From(ext);
     std::unique_ptr<ceres::CostFunction> law(RelaxationLawResidual::Create(LengthSampleOf(sw), 1300.0, x, sw));
-    ExpectJacobiansAgree(*law, {q_law.data()}, "RelaxationLawResidual");
+    testing::ExpectJacobiansAgree(*law, {q_law.data()}, "RelaxationLawResidual");
   }
   const RelaxationLengthSample s = LengthSampleOf(model::Switches{});
   const model::CorneringStiffnessLaw known{0, 0, 2, 1300};  // PKY4, FNOMIN; PKY1, PKY2 fitted
   const std::array<double, 2> q_phys{18.0, 1.7};
   std::unique_ptr<ceres::CostFunction> phys(PhysicalLawResidual::Create(s, LateralStiffnessOf(s), known));
-  ExpectJacobiansAgree(*phys, {q_phys.data()}, "PhysicalLawResidual");
+  testing::ExpectJacobiansAgree(*phys, {q_phys.data()}, "PhysicalLawResidual");
 }
 
 TEST(Residuals, RelaxationFunctorsRejectNaN) {
