@@ -13,6 +13,17 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// The score part of an experiment (its channels and their summary), not
+// its estimates and note.
+void CopyScore(const fit::ExperimentScore& from, fit::ExperimentScore& to) {
+  to.channels = from.channels;
+  to.rms = from.rms;
+  to.rms_unit = from.rms_unit;
+  to.nrmse = from.nrmse;
+  to.n = from.n;
+  to.fitted = from.fitted;
+}
+
 // Scores every experiment again with c's parameters, keeping the estimates
 // and notes the stages attached, and recomputes c.nrmse.
 void Rescore(const fit::Measurements& m, CampaignFit& c) {
@@ -21,14 +32,7 @@ void Rescore(const fit::Measurements& m, CampaignFit& c) {
     scores[i].estimates = c.experiments[i].estimates;
     if (scores[i].note.empty()) scores[i].note = c.experiments[i].note;
     // Experiments scored by their own fit (relaxation and drum runs) keep those scores.
-    if (scores[i].channels.empty() && !c.experiments[i].channels.empty()) {
-      scores[i].channels = c.experiments[i].channels;
-      scores[i].rms = c.experiments[i].rms;
-      scores[i].rms_unit = c.experiments[i].rms_unit;
-      scores[i].nrmse = c.experiments[i].nrmse;
-      scores[i].n = c.experiments[i].n;
-      scores[i].fitted = c.experiments[i].fitted;
-    }
+    if (scores[i].channels.empty() && !c.experiments[i].channels.empty()) CopyScore(c.experiments[i], scores[i]);
   }
   c.experiments = std::move(scores);
   double acc = 0;
@@ -45,14 +49,7 @@ void WriteFindings(const std::vector<fit::ExperimentFinding>& findings, Campaign
     fit::ExperimentScore& e = c.experiments[f.index];
     e.estimates.insert(e.estimates.end(), f.estimates.begin(), f.estimates.end());
     if (!f.note.empty()) e.note = f.note;
-    if (f.score) {
-      e.channels = f.score->channels;
-      e.rms = f.score->rms;
-      e.rms_unit = f.score->rms_unit;
-      e.nrmse = f.score->nrmse;
-      e.n = f.score->n;
-      e.fitted = f.score->fitted;
-    }
+    if (f.score) CopyScore(*f.score, e);
   }
 }
 
