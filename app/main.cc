@@ -245,7 +245,7 @@ int CmdDemo(std::string out, const Common& c, int threads) {
   return 0;
 }
 
-int CmdSynth(const std::string& effects, const std::string& experiments, unsigned seed,
+int CmdSynth(const std::string& effects, const std::string& artefacts, const std::string& experiments, unsigned seed,
              double noise, const std::vector<std::string>& sets, const std::string& holdout,
              const std::string& format, const std::string& out, double rig_hz, double unevenness_mm) {
   synth::Options o;
@@ -254,6 +254,11 @@ int CmdSynth(const std::string& effects, const std::string& experiments, unsigne
   if (format == "tdx") o.format = synth::Format::tdx;
   else if (format != "csv") throw UserError("--format " + format + ": must be csv or tdx");
   o.effects = effects.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(effects);
+  try {
+    synth::PlantArtefacts(artefacts, o);
+  } catch (const std::invalid_argument& e) {
+    throw UserError(e.what());
+  }
   o.seed = seed;
   o.noise_level = noise;
   if (!(noise >= 0)) throw UserError("--noise must be >= 0");
@@ -383,7 +388,7 @@ int CmdFootprint(const FootprintArgs& a) {
 struct Args {
   Common common;
   std::string out, model_text = "mcswift", campaign, free_text, fixed_text, loss = "none";
-  std::string effects, experiments, format = "csv", holdout;
+  std::string effects, artefacts, experiments, format = "csv", holdout;
   unsigned seed = 1;
   double noise = 1.0;
   std::vector<std::string> sets;
@@ -434,6 +439,7 @@ void AddCampaignCommands(CLI::App& app, Args& a) {
 void AddSynthCommand(CLI::App& app, Args& a) {
   CLI::App* syn = a.synth = app.add_subcommand("synth", "write a synthetic campaign from known parameters");
   syn->add_option("--effect", a.effects, "planted extensions NAME[,NAME] (default none)");
+  syn->add_option("--artefact", a.artefacts, "planted rig artefacts NAME[=VALUE in SI][,NAME...] (default none)");
   syn->add_option("--experiments", a.experiments, "experiment types TYPE,... (default all supported)");
   syn->add_option("--seed", a.seed, "random seed");
   syn->add_option("--noise", a.noise, "noise level, 1 = default rig noise");
@@ -493,7 +499,7 @@ int Run(const CLI::App& app, const Args& a) {
     if (*a.eval) return CmdTirEval(a.tir_file, a.eval_loads);
     if (*a.merge) return CmdTirMerge(a.tir_base, a.tir_fit, a.tir_out);
     if (*a.synth)
-      return CmdSynth(a.effects, a.experiments, a.seed, a.noise, a.sets, a.holdout, a.format, a.out, a.rig_hz,
+      return CmdSynth(a.effects, a.artefacts, a.experiments, a.seed, a.noise, a.sets, a.holdout, a.format, a.out, a.rig_hz,
                       a.unevenness_mm);
     if (*a.simulate) return CmdSimulate(a.campaign, a.sim_tir, a.model_text, a.out, a.common);
     if (*a.footprint) return CmdFootprint(a.fp);

@@ -566,6 +566,41 @@ std::vector<std::vector<model::Extension>> PairsSharingExperiments(const std::ve
   return groups;
 }
 
+// The rig artefact e, kept by candidate `candidate`: the experiments that
+// reveal it and what it explains, the channels whose residual it cuts most
+// from fit `before` to fit `after`.
+Artefact ArtefactOf(const SelectionContext& c, model::Extension e, int candidate, const ModelScore& before,
+                    const ModelScore& after) {
+  Artefact a;
+  a.name = std::string(model::Spec(e).name);
+  a.candidate = candidate;
+  for (const fit::ExperimentData& x : c.m.experiments)
+    if (!x.holdout && x.supported && Reveals(model::Spec(e), x)) a.experiments.push_back(x.id);
+  struct Cut {
+    std::string what;
+    double before, after;
+  };
+  std::vector<Cut> cuts;
+  const auto groups_before = GroupResiduals(c.m, before.fit, c.noise);
+  for (const auto& [key, g] : GroupResiduals(c.m, after.fit, c.noise)) {
+    const auto it = groups_before.find(key);
+    if (it == groups_before.end()) continue;
+    const auto rms_over_noise = [](const GroupResidual& r) {
+      double sq = 0;
+      for (double x : r.excess) sq += x * x;
+      return r.excess.empty() ? kNaN : std::sqrt(sq / static_cast<double>(r.excess.size()));
+    };
+    cuts.push_back({key.first + ", " + key.second, rms_over_noise(it->second), rms_over_noise(g)});
+  }
+  std::sort(cuts.begin(), cuts.end(), [](const Cut& x, const Cut& y) { return x.before - x.after > y.before - y.after; });
+  for (std::size_t k = 0; k < cuts.size() && k < 2; ++k) {
+    if (!(cuts[k].before > cuts[k].after)) break;
+    a.evidence += std::string(k ? "; " : "") + cuts[k].what + ": residual " + Significant(cuts[k].before) +
+                  " -> " + Significant(cuts[k].after) + " times the noise";
+  }
+  return a;
+}
+
 // The score of the model the forward selection ends with, starting from
 // `current`; the candidates and the causes are appended to *d.
 ModelScore SelectForward(const SelectionContext& c, std::vector<model::Extension> pool, ModelScore current,
@@ -587,12 +622,17 @@ ModelScore SelectForward(const SelectionContext& c, std::vector<model::Extension
     if (best < 0) break;
     // The groups' candidates are the last ones appended.
     const int best_candidate = static_cast<int>(d->candidates.size() - groups.size()) + best;
-    current = std::move(scores[static_cast<std::size_t>(best)]);
+    ModelScore& chosen = scores[static_cast<std::size_t>(best)];
     for (model::Extension e : groups[static_cast<std::size_t>(best)]) {
-      d->causes.push_back(std::string(model::Spec(e).name));
-      d->cause_candidate.push_back(best_candidate);
+      if (model::Spec(e).kind == model::MechanismKind::tyre_mechanism) {
+        d->causes.push_back(std::string(model::Spec(e).name));
+        d->cause_candidate.push_back(best_candidate);
+      } else {
+        d->artefacts.push_back(ArtefactOf(c, e, best_candidate, current, chosen));
+      }
       pool.erase(std::find(pool.begin(), pool.end(), e));
     }
+    current = std::move(chosen);
   }
   return current;
 }

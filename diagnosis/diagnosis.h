@@ -6,7 +6,9 @@
 // 2. Residual structure per experiment type and channel: nrmse, bias, and the
 //    trend of the experiments' nrmse against the operating variables (camber,
 //    load, load case, obstacle height) with a permutation p-value.
-// 3. Forward selection over the catalogue: every extension the campaign can
+// 3. Forward selection over the catalogue, tyre mechanisms and rig artefacts
+//    alike (an artefact is a nuisance model with its own parameters; kept,
+//    it is listed apart from the causes): every entry the campaign can
 //    reveal (its `revealed_by` types present at camber) is switched on in
 //    turn and refitted; each candidate is scored by fit nrmse, held-out nrmse
 //    (holdout experiments, else k-fold over the experiments), and delta-BIC
@@ -101,6 +103,16 @@ struct NotIdentifiable {
   std::string extension, reason;
 };
 
+// A rig artefact the selection kept: an effect of the rig or the
+// measurement, reported apart from the tyre's mechanisms.
+struct Artefact {
+  std::string name;
+  int candidate = -1;                    // the candidate that selected it
+  std::vector<std::string> experiments;  // ids of the fitted experiments that reveal it
+  // What it explains: the channels whose residual it cuts most, rms before -> after.
+  std::string evidence;
+};
+
 struct Gain {
   double nrmse_before = 0, nrmse_after = 0, holdout_before = 0, holdout_after = 0;
 };
@@ -110,8 +122,9 @@ struct Diagnosis {
   std::vector<Discrepancy> discrepancies;  // under the baseline, worst first
   std::vector<Discrepancy> unexplained;    // under the final model
   std::vector<Candidate> candidates;
-  std::vector<std::string> causes;  // selected extensions, best first
+  std::vector<std::string> causes;  // selected tyre mechanisms, best first
   std::vector<int> cause_candidate;  // per cause, the candidate that selected it (a pair selects two)
+  std::vector<Artefact> artefacts;   // selected rig artefacts, best first
   std::vector<NotIdentifiable> not_identifiable;
   Gain gain;
   std::string validation;  // how the held-out nrmse was obtained
@@ -128,6 +141,7 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o);
 // Residual structure of a fit (used for the baseline and the final model).
 std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const pipeline::CampaignFit& r,
                                        const std::vector<std::vector<double>>& noise, const Options& o);
+
 
 // Noise level per experiment and channel (same order as fit::Score's
 // channels), estimated from the measurements alone; NaN where they cannot say.

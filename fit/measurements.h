@@ -137,7 +137,8 @@ model::StaticResponse<T> Predict(model::TireParams<T> p, const model::Switches& 
   p.c_z0 *= position_factor;
   p.c_z1 *= position_factor;
   p.c_y *= position_factor;
-  const T camber(s.camber), h(s.hub_height), v(s.axle_height_or_deflection);
+  const T camber = model::RigCamber(p, sw, s.load_case, s.camber);
+  const T h(s.hub_height), v(s.axle_height_or_deflection);
   const T delta = s.from_axle_height
                       ? model::DeflectionFromAxleHeight(p, sw, s.load_case, camber, h, v)
                       : v;

@@ -36,9 +36,15 @@ std::optional<Extension> ExtensionByName(std::string_view name) {
 
 std::optional<Extension> ExtensionOf(P p) { return Spec(p).owner; }
 
+bool OfTheTyre(P p) {
+  const std::optional<Extension> e = ExtensionOf(p);
+  return !e || Spec(*e).kind == MechanismKind::tyre_mechanism;
+}
+
 ExtensionSet ExtensionSet::All() {
   ExtensionSet s;
-  s.bits_.set();
+  for (std::size_t i = 0; i < kNumExtensions; ++i)
+    if (Catalogue()[i].kind == MechanismKind::tyre_mechanism) s.bits_.set(i);
   return s;
 }
 
@@ -59,7 +65,8 @@ ExtensionSet ExtensionSet::Parse(std::string_view text) {
     std::string_view item = text.substr(start, end - start);
     const std::optional<Extension> e = ExtensionByName(item);
     if (e) s.bits_.set(static_cast<std::size_t>(*e));
-    else {
+    else if (item == "mcswift") s.bits_ |= All().bits_;  // e.g. "mcswift,camber_offset"
+    else if (item != "baseline") {
       std::string known;
       for (const auto& spec : Catalogue()) known += " " + std::string(spec.name);
       throw std::invalid_argument("unknown model extension '" + std::string(item) +
@@ -68,6 +75,13 @@ ExtensionSet ExtensionSet::Parse(std::string_view text) {
     start = end + 1;
   }
   return s;
+}
+
+std::vector<std::string> ExtensionSet::Names(MechanismKind kind) const {
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < kNumExtensions; ++i)
+    if (bits_[i] && Catalogue()[i].kind == kind) names.emplace_back(Catalogue()[i].name);
+  return names;
 }
 
 std::vector<std::string> ExtensionSet::Names() const {

@@ -50,12 +50,19 @@ std::optional<Extension> ExtensionByName(std::string_view name);
 // The extension a parameter belongs to; nullopt for parameters of the baseline.
 std::optional<Extension> ExtensionOf(P p);
 
+// A property of the tyre (the baseline's or a tyre mechanism's), as opposed
+// to one of the rig or the measurement: only these go to a property file.
+bool OfTheTyre(P p);
+
 class ExtensionSet {
  public:
   ExtensionSet() = default;
   static ExtensionSet Baseline() { return {}; }
+  // Every tyre mechanism: the full MC-Swift model ("mcswift"); rig
+  // artefacts are switched on by name.
   static ExtensionSet All();
-  // "baseline", "mcswift" or a comma-separated list of catalogue names.
+  // "baseline", "mcswift" or a comma-separated list of catalogue names, in
+  // which "mcswift" stands for every tyre mechanism ("mcswift,camber_offset").
   // Throws std::invalid_argument naming the unknown entry.
   static ExtensionSet Parse(std::string_view text);
 
@@ -63,6 +70,7 @@ class ExtensionSet {
   ExtensionSet With(Extension e) const;
   bool Empty() const { return bits_.none(); }
   std::vector<std::string> Names() const;
+  std::vector<std::string> Names(MechanismKind kind) const;  // the members of one kind
   bool operator==(const ExtensionSet& o) const { return bits_ == o.bits_; }
 
  private:

@@ -171,6 +171,16 @@ void CarcassForce(const TireParams<T>& p, const Switches& sw, const T& cg, const
   }
 }
 
+// The rig artefact camber_offset: the camber the Flatplank sets for the one
+// it records, recorded + the offset of the camber mechanism that serves the
+// load case (the hub's for Z and C, the road's for R). The static model
+// takes the set camber; the offset belongs to the rig, not to the tyre.
+template <class T>
+T RigCamber(const TireParams<T>& p, const Switches& sw, LoadCase load_case, double recorded) {
+  if (!sw.camber_offset) return T(recorded);
+  return T(recorded) + (load_case == LoadCase::R ? p.camber_offset_R : p.camber_offset_ZC);
+}
+
 // Static Flatplank loading (MODEL.md section 3). `delta` is the loading
 // coordinate of the case:
 //   Z: vertical axle travel after first touch at camber g;

@@ -61,6 +61,26 @@ std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
   }
   j["candidates"] = cands;
   j["causes"] = d.causes;
+  nlohmann::ordered_json art = nlohmann::ordered_json::array();
+  for (const diagnosis::Artefact& a : d.artefacts) {
+    const diagnosis::Candidate& c = d.candidates[static_cast<std::size_t>(a.candidate)];
+    nlohmann::ordered_json params = nlohmann::ordered_json::object();
+    for (model::P p : model::Spec(*model::ExtensionByName(a.name)).params) {
+      const std::size_t k = model::Idx(p);
+      params[std::string(model::Spec(p).name)] = {{"value", NumOrNull(d.final.fit.value[k])},
+                                                  {"std", NumOrNull(d.final.fit.std[k])},
+                                                  {"unit", std::string(model::Spec(p).unit)}};
+    }
+    art.push_back({{"name", a.name},
+                   {"experiments", a.experiments},
+                   {"parameters", params},
+                   {"evidence", a.evidence},
+                   {"gain",
+                    {{"holdout_revealing_before", NumOrNull(c.holdout_revealing_before)},
+                     {"holdout_revealing_after", NumOrNull(c.holdout_revealing_after)},
+                     {"delta_bic", NumOrNull(c.delta_bic)}}}});
+  }
+  j["artefacts"] = art;
   j["unexplained"] = DiscrepanciesJson(d.unexplained);
   nlohmann::ordered_json ni = nlohmann::ordered_json::array();
   for (const diagnosis::NotIdentifiable& n : d.not_identifiable) ni.push_back({{"extension", n.extension}, {"reason", n.reason}});

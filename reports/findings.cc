@@ -14,27 +14,44 @@ namespace {
 
 using data::Significant;
 
-// The finding on cause i: its mechanism, what switching it on gains, and its fitted parameters.
-std::string CauseSentence(const diagnosis::Diagnosis& d, std::size_t i) {
-  const diagnosis::Candidate* c = &d.candidates[static_cast<std::size_t>(d.cause_candidate[i])];
-  const model::Extension e = *model::ExtensionByName(d.causes[i]);
+// What switching on the mechanism(s) of candidate c gains, and the fitted
+// parameters of mechanism e: the tail of a cause's or an artefact's finding.
+std::string GainAndParameters(const diagnosis::Diagnosis& d, const diagnosis::Candidate& c, model::Extension e) {
   std::string params;
   for (model::P p : model::Spec(e).params) {
     const std::size_t k = model::Idx(p);
+    const model::Display& show = model::Spec(p).display;
+    const bool si = show.factor == 1.0;
     params += (params.empty() ? "" : ", ") + std::string(model::Spec(p).name) + " = " +
-              Significant(d.final.fit.value[k], 4) + " +- " + Significant(d.final.fit.std[k], 2);
+              Significant(show.factor * d.final.fit.value[k], 4) + " +- " +
+              Significant(show.factor * d.final.fit.std[k], 2) + (si ? "" : " " + std::string(show.unit));
   }
-  return "Cause " + std::to_string(i + 1) + ": " + d.causes[i] + ". " + std::string(model::Spec(e).mechanism) +
-         (c->extension.find('+') != std::string::npos
-              ? " Found together with the other half of " + c->extension + " (neither alone is significant)."
-              : "") +
-         " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
-         Significant(c->holdout_revealing_before) + " to " + Significant(c->holdout_revealing_after) + " (" +
-         Significant(100 * (1 - c->holdout_revealing_after / c->holdout_revealing_before), 3) +
-         " % less), delta-BIC " + Significant(c->delta_bic, 4) + " with " + std::to_string(c->delta_k) +
+  return " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
+         Significant(c.holdout_revealing_before) + " to " + Significant(c.holdout_revealing_after) + " (" +
+         Significant(100 * (1 - c.holdout_revealing_after / c.holdout_revealing_before), 3) +
+         " % less), delta-BIC " + Significant(c.delta_bic, 4) + " with " + std::to_string(c.delta_k) +
          " more parameter(s)" + (params.empty() ? "." : "; " + params + ".");
 }
 
+// The finding on cause i: its mechanism, what switching it on gains, and its fitted parameters.
+std::string CauseSentence(const diagnosis::Diagnosis& d, std::size_t i) {
+  const diagnosis::Candidate& c = d.candidates[static_cast<std::size_t>(d.cause_candidate[i])];
+  const model::Extension e = *model::ExtensionByName(d.causes[i]);
+  return "Cause " + std::to_string(i + 1) + ": " + d.causes[i] + ". " + std::string(model::Spec(e).mechanism) +
+         (c.extension.find('+') != std::string::npos
+              ? " Found together with the other half of " + c.extension + " (neither alone is significant)."
+              : "") +
+         GainAndParameters(d, c, e);
+}
+
+// The finding on a rig artefact: the rig, not the tyre.
+std::string ArtefactSentence(const diagnosis::Diagnosis& d, const diagnosis::Artefact& a) {
+  const diagnosis::Candidate& c = d.candidates[static_cast<std::size_t>(a.candidate)];
+  const model::Extension e = *model::ExtensionByName(a.name);
+  return "The rig, not the tyre: " + a.name + ". " + std::string(model::Spec(e).mechanism) +
+         (a.evidence.empty() ? "" : " Evidence: " + a.evidence + ".") + GainAndParameters(d, c, e) +
+         " Its parameters belong to the rig and stay out of the property file.";
+}
 
 // The mean nrmse of the drum cleat runs fit `r` scored (NaN: none).
 double DrumNrmse(const pipeline::CampaignFit& r) {
@@ -99,9 +116,12 @@ std::vector<std::string> Findings(const diagnosis::Diagnosis& d) {
   for (const diagnosis::Discrepancy& x : d.discrepancies)
     if (shown < 4 && x.structured)
       f.push_back("Where it is wrong: " + DiscrepancySentence(x) + "."), ++shown;
-  if (d.causes.empty())
+  if (d.causes.empty() && d.artefacts.empty())
     f.push_back("No catalogued mechanism improves the fit significantly: the baseline is kept.");
+  else if (d.causes.empty())
+    f.push_back("No tyre mechanism improves the fit significantly beyond the rig's artefacts.");
   for (std::size_t i = 0; i < d.causes.size(); ++i) f.push_back(CauseSentence(d, i));
+  for (const diagnosis::Artefact& a : d.artefacts) f.push_back(ArtefactSentence(d, a));
   for (const diagnosis::NotIdentifiable& n : d.not_identifiable) f.push_back(n.extension + ": " + n.reason + ".");
   for (const diagnosis::Candidate& c : d.candidates)
     if (c.failed) f.push_back("The refit with " + c.extension + " failed: " + c.message + ".");

@@ -17,6 +17,8 @@ FitSource FromJson(const nlohmann::json& j) {
   const bool truth = !j.contains("model") && j.contains("extensions");
   std::string names;
   for (const auto& n : j.at(truth ? "extensions" : "model")) names += (names.empty() ? "" : ",") + n.get<std::string>();
+  if (truth && j.contains("artefacts"))
+    for (const auto& n : j["artefacts"]) names += (names.empty() ? "" : ",") + n.get<std::string>();
   r.model = names.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(names);
   r.static_fit.converged = j.value("converged", false);
   src.info.campaign_file = j.value("campaign", std::string());

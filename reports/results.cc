@@ -227,6 +227,7 @@ std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
   j["correlations"] = cj;
   j["experiments"] = ExperimentsJson(r.experiments);
   j["nrmse"] = NumOrNull(r.nrmse);
+
   const fit::Repeatability& rep = r.footprint_repeatability;
   if (rep.conditions > 0)
     j["footprint_repeatability"] = {{"conditions", rep.conditions}, {"prints", rep.prints},
@@ -331,7 +332,8 @@ std::string TirFile(const pipeline::CampaignFit& r, const RunInfo& info, const s
   for (std::size_t i = 0; i < kNumParams; ++i) {
     const P p = static_cast<P>(i);
     const model::ParamSpec& s = model::Spec(p);
-    if (!wanted(p)) continue;
+    // The rig's properties (artefacts) are not the tyre's: never written.
+    if (!wanted(p) || !model::OfTheTyre(p)) continue;
     const std::string section(s.section), key(s.key), what(s.description);
     // A parameter of an extension the model lacks, with no standard key to
     // hold a neutral value, is left out.
@@ -390,6 +392,7 @@ std::string Summary(const pipeline::CampaignFit& r, const RunInfo& info) {
     o << line << e.note << "\n";  // the note whole, however long
   }
   o << "\nmean nrmse over fitted experiments: " << Fixed(r.nrmse, 4) << "\n";
+
   if (r.identified[Idx(P::q_a2)] && info.nominal_load > 0) {
     const model::TireParams<double> p = model::Unpack(r.value.data());
     const model::Switches sw = model::Switches::From(r.model);

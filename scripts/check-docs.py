@@ -17,6 +17,8 @@ repository root, with bash) and check each line:
   max_abs_z(TRUTH[,NAME,...]), the largest |value - truth| / std over the
   identified parameters (or the NAMEd ones) of a fit.json against synth's
   truth.json;
+- or `FILE PATH == JSON`: the value at the path equals the JSON value
+  exactly (a name, a list of names);
 - or `stdout "REGEX"`: the first capture group of the REGEX's first match
   in what the block printed (stdout and stderr);
 then the value the page states and its tolerance.
@@ -124,6 +126,14 @@ def check(page, line, expectation, output):
             return False, f"{page}:{line}: /{m.group(1)}/ not in the output"
         key, got = m.group(1), float(found.group(1))
         want, tol = float(m.group(2)), float(m.group(3))
+    elif re.fullmatch(r"(\S+)\s+(\S+)\s*==\s*(.+)", expectation):
+        # An exact value (a name, a list of names): FILE PATH == JSON.
+        m = re.fullmatch(r"(\S+)\s+(\S+)\s*==\s*(.+)", expectation)
+        with open(m.group(1)) as f:
+            got = value_of(json.load(f), m.group(2))
+        want = json.loads(m.group(3))
+        ok = got == want
+        return ok, f"{page}:{line}: {m.group(2)} = {json.dumps(got)} (page: {json.dumps(want)}) {'ok' if ok else 'DOES NOT REPRODUCE'}"
     else:
         m = re.fullmatch(r"(\S+)\s+(\S+)\s*=\s*(\S+)\s*\+-\s*(\S+)", expectation)
         if not m:

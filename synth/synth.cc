@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -44,29 +46,30 @@ struct Table {
   std::vector<std::vector<double>> cols;  // SI
 };
 
-Table StaticTable(const Options& o, const Noise& noise, char load_case, double camber,
-                  std::mt19937& rng) {
+Table StaticTable(const Options& o, const model::ParamVector& truth, const Noise& noise, char load_case,
+                  double camber, std::mt19937& rng) {
   const model::Switches sw = model::Switches::From(o.effects);
   std::normal_distribution<double> g(0.0, 1.0);
   std::vector<std::vector<double>> cols(6);
   double t = 0;
   const model::LoadCase lc = Case(load_case);
   for (int pos = 0; pos < kPositions; ++pos) {
-    model::ParamVector xp = o.truth;
+    model::ParamVector xp = truth;
     const double k = 1.0 + noise.position_spread * (pos - 1);
     xp[model::Idx(model::P::c_z0)] *= k;
     xp[model::Idx(model::P::c_z1)] *= k;
     xp[model::Idx(model::P::c_y)] *= k;
     const model::TireParams<double> p = model::Unpack(xp.data());
-    const double d_lo = model::TravelForLoad(p, sw, lc, camber, kFzLow);
-    const double d_hi = model::TravelForLoad(p, sw, lc, camber, kFzTop);
+    const double set = model::RigCamber(p, sw, lc, camber);  // the file records `camber`
+    const double d_lo = model::TravelForLoad(p, sw, lc, set, kFzLow);
+    const double d_hi = model::TravelForLoad(p, sw, lc, set, kFzTop);
     for (int loop = 0; loop < kLoops; ++loop) {
       for (int i = 0; i < 2 * kStepsPerRamp; ++i) {
         const bool loading = i < kStepsPerRamp;
         const double s = loading ? double(i) / kStepsPerRamp
                                  : double(2 * kStepsPerRamp - i) / kStepsPerRamp;
         const double delta = d_lo + s * (d_hi - d_lo);
-        const model::StaticResponse<double> y = model::StaticLoad(p, sw, lc, camber, 0.0, delta);
+        const model::StaticResponse<double> y = model::StaticLoad(p, sw, lc, set, 0.0, delta);
         // Hysteresis: forces run higher while loading, lower while unloading;
         // the loop closes at both ends.
         const double h = (loading ? 1.0 : -1.0) * noise.hysteresis * std::sin(3.14159265 * s);
@@ -83,9 +86,9 @@ Table StaticTable(const Options& o, const Noise& noise, char load_case, double c
   return {{"t", "position", "fz", "fy", "mx", "axle_height"}, {"s", "-", "N", "N", "Nm", "mm"}, cols};
 }
 
-Table RollingTable(const Options& o, const Noise& noise, std::mt19937& rng) {
+Table RollingTable(const Options& o, const model::ParamVector& truth, const Noise& noise, std::mt19937& rng) {
   const model::Switches sw = model::Switches::From(o.effects);
-  const model::TireParams<double> p = model::Unpack(o.truth.data());
+  const model::TireParams<double> p = model::Unpack(truth.data());
   std::normal_distribution<double> g(0.0, 1.0);
   std::vector<std::vector<double>> cols(4);
   for (double camber_deg = 0; camber_deg <= 45.0; camber_deg += 5.0) {
@@ -337,7 +340,7 @@ void AddStaticLoops(const CampaignContext& c, std::mt19937& rng) {
     for (double camber : c.o.cambers_deg) {
       const std::string id = std::string("static_") + char(std::tolower(lc)) + "_" + data::ShortestNumber(camber);
       const std::string path =
-          AddChannelFile(c, "static/" + id, id, StaticTable(c.o, c.noise, lc, camber * kDeg, rng));
+          AddChannelFile(c, "static/" + id, id, StaticTable(c.o, c.truth, c.noise, lc, camber * kDeg, rng));
       c.yaml << "  - id: " << id << "\n    type: static_load\n    load_case: " << lc
              << "\n    camber: " << data::ShortestNumber(camber) << " deg\n    data: " << path << "\n";
       MarkHoldout(c, id);
@@ -347,7 +350,7 @@ void AddStaticLoops(const CampaignContext& c, std::mt19937& rng) {
 
 // Adds the rolling radius sweep.
 void AddRollingRadius(const CampaignContext& c, std::mt19937& rng) {
-  const std::string path = AddChannelFile(c, "rolling/re", "re_sweep", RollingTable(c.o, c.noise, rng));
+  const std::string path = AddChannelFile(c, "rolling/re", "re_sweep", RollingTable(c.o, c.truth, c.noise, rng));
   c.yaml << "  - id: re_sweep\n    type: rolling_radius\n    data: " << path << "\n";
   MarkHoldout(c, "re_sweep");
 }
@@ -464,7 +467,8 @@ void AddDrumRuns(const CampaignContext& c) {
 std::string TruthJson(const Options& o, const model::ParamVector& truth_x, const Noise& noise) {
   nlohmann::ordered_json truth;
   truth["seed"] = o.seed;
-  truth["extensions"] = o.effects.Names();
+  truth["extensions"] = o.effects.Names(model::MechanismKind::tyre_mechanism);
+  truth["artefacts"] = o.effects.Names(model::MechanismKind::rig_artefact);
   nlohmann::ordered_json params;
   for (std::size_t i = 0; i < model::kNumParams; ++i) {
     const model::ParamSpec& s = model::kParamSpecs[i];
@@ -534,6 +538,35 @@ std::vector<model::P> PlantDrawn(model::Extension e, std::mt19937& rng, Options&
     set.push_back(plant.param);
   }
   return set;
+}
+
+void PlantArtefacts(std::string_view text, Options& o) {
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view item = text.substr(start, end - start);
+    const std::size_t eq = item.find('=');
+    const std::string_view name = item.substr(0, eq);
+    const std::optional<model::Extension> e = model::ExtensionByName(name);
+    if (!e || model::Spec(*e).kind != model::MechanismKind::rig_artefact) {
+      std::string known;
+      for (const model::ExtensionSpec& spec : model::Catalogue())
+        if (spec.kind == model::MechanismKind::rig_artefact) known += " " + std::string(spec.name);
+      throw std::invalid_argument("unknown rig artefact '" + std::string(name) + "' (known:" +
+                                  (known.empty() ? " none" : known) + ")");
+    }
+    o.effects = o.effects.With(*e);
+    if (eq != std::string_view::npos) {
+      const std::string value(item.substr(eq + 1));
+      char* rest = nullptr;
+      const double v = std::strtod(value.c_str(), &rest);
+      if (value.empty() || *rest != '\0' || !std::isfinite(v) || model::Spec(*e).plants.empty())
+        throw std::invalid_argument("--artefact " + std::string(item) + ": '" + value + "' is not a number in SI");
+      o.truth[model::Idx(model::Spec(*e).plants.front().param)] = v;
+    }
+    start = end + 1;
+  }
 }
 
 }  // namespace mcswift::synth

@@ -9,6 +9,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "model/extensions.h"
@@ -81,5 +82,13 @@ model::ParamVector PlantedTruth(const Options& o);
 // registry's ranges (model/mechanisms.def). Returns the parameters it set:
 // the ones a diagnosis must recover.
 std::vector<model::P> PlantDrawn(model::Extension e, std::mt19937& rng, Options& o);
+
+// `synth --artefact NAME[=VALUE][,NAME...]`: plants rig artefacts (registry
+// entries of kind rig_artefact) in o the way --effect plants tyre
+// mechanisms; VALUE (SI) sets the artefact's first planted parameter,
+// without it the registry's nominal size is planted. Throws
+// std::invalid_argument naming the entry that is not a rig artefact or the
+// value that is not a number.
+void PlantArtefacts(std::string_view text, Options& o);
 
 }  // namespace mcswift::synth

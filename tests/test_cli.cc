@@ -13,6 +13,7 @@
 
 #include "data/mf_reader.h"
 #include "data/tir.h"
+#include "model/extensions.h"
 #include "footprints/render.h"
 #include "test_util.h"
 
@@ -80,13 +81,48 @@ TEST(Cli, SynthThenFitRecoversAndBaselineIsWorse) {
   }
   EXPECT_FALSE(bl["parameters"]["b_s"]["identified"].get<bool>());
   EXPECT_GT(FyRms(bl), 10 * FyRms(full));
-  EXPECT_EQ(full["model"].size(), model::kNumExtensions);
+  // "mcswift" is every tyre mechanism and no rig artefact.
+  EXPECT_EQ(full["model"].size(), model::ExtensionSet::All().Names().size());
+  for (const auto& n : full["model"])
+    EXPECT_EQ(model::Spec(*model::ExtensionByName(n.get<std::string>())).kind, model::MechanismKind::tyre_mechanism);
   EXPECT_EQ(bl["model"].size(), 0u);
   // The property file carries the fitted contour as fractions of WIDTH.
   std::stringstream tir;
   tir << std::ifstream(d / "full" / "tire.tir").rdbuf();
   EXPECT_NE(tir.str().find("MC_CONTOUR_A"), std::string::npos);
   EXPECT_NE(tir.str().find("[VERTICAL]"), std::string::npos);
+}
+
+// A rig artefact planted with --artefact goes to truth.json apart from the
+// tyre's mechanisms; fitted, its parameters are in fit.json and never in the
+// property file; an unknown name or a value that is not a number is a user
+// error that writes nothing.
+TEST(Cli, RigArtefactIsPlantedFittedAndKeptOutOfThePropertyFile) {
+  const fs::path d = ScratchDir("artefact");
+  const std::string camp = (d / "camp").string();
+  const CliRun syn = Mcswift("synth --artefact camber_offset=0.01 --effect elliptic_contour,cambered_carcass "
+                             "--experiments static_load --seed 6 --out " + camp, d);
+  ASSERT_EQ(syn.status, 0) << syn.err;
+  const nlohmann::json truth = ReadJson(d / "camp" / "truth.json");
+  EXPECT_EQ(truth["artefacts"], nlohmann::json({"camber_offset"}));
+  EXPECT_EQ(truth["extensions"], nlohmann::json({"elliptic_contour", "cambered_carcass"}));
+  EXPECT_EQ(truth["parameters"]["camber_offset_R"]["value"].get<double>(), 0.01);
+  const CliRun fit = Mcswift("fit " + camp + "/campaign.yaml --model elliptic_contour,cambered_carcass,camber_offset "
+                             "--out " + (d / "fit").string(), d);
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const nlohmann::json j = ReadJson(d / "fit" / "fit.json");
+  const double v = j["parameters"]["camber_offset_R"]["value"], s = j["parameters"]["camber_offset_R"]["std"];
+  EXPECT_LT(std::abs(v - 0.01), 0.25 * 3.14159265 / 180) << v << " +- " << s;
+  std::stringstream tir;
+  tir << std::ifstream(d / "fit" / "tire.tir").rdbuf();
+  EXPECT_EQ(tir.str().find("CAMBER_OFFSET"), std::string::npos);
+  EXPECT_NE(tir.str().find("MC_CONTOUR_A"), std::string::npos);
+  for (const std::string bad : {"camber_ofset", "camber_offset=0.7deg", "elliptic_contour"}) {
+    const CliRun r = Mcswift("synth --artefact " + bad + " --out " + (d / "bad").string(), d);
+    EXPECT_EQ(r.status, 1) << bad;
+    EXPECT_NE(r.err.find(bad.substr(0, bad.find('='))), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(d / "bad")) << bad;
+  }
 }
 
 TEST(Cli, BadInputExitsOneAndWritesNothing) {

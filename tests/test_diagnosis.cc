@@ -43,16 +43,25 @@ Diagnosis DiagnoseSynth(const synth::Options& s, const std::string& name) {
   return Diagnose(m, o);
 }
 
+// The names the selection kept, tyre mechanisms and rig artefacts alike.
+std::vector<std::string> Named(const Diagnosis& d) {
+  std::vector<std::string> out = d.causes;
+  for (const Artefact& a : d.artefacts) out.push_back(a.name);
+  return out;
+}
+
 const Candidate& Selected(const Diagnosis& d, const std::string& ext) {
-  const auto step = static_cast<int>(std::find(d.causes.begin(), d.causes.end(), ext) - d.causes.begin()) + 1;
-  for (const Candidate& c : d.candidates)
-    if (c.extension == ext && c.step == step) return c;
-  ADD_FAILURE() << ext << " has no candidate entry";
+  for (std::size_t i = 0; i < d.causes.size(); ++i)
+    if (d.causes[i] == ext) return d.candidates[static_cast<std::size_t>(d.cause_candidate[i])];
+  for (const Artefact& a : d.artefacts)
+    if (a.name == ext) return d.candidates[static_cast<std::size_t>(a.candidate)];
+  ADD_FAILURE() << ext << " was not selected";
   return d.candidates.front();
 }
 
 void ExpectFound(const Diagnosis& d, const Planted& p, const std::string& ext) {
-  ASSERT_NE(std::find(d.causes.begin(), d.causes.end(), ext), d.causes.end()) << ext;
+  const std::vector<std::string> named = Named(d);
+  ASSERT_NE(std::find(named.begin(), named.end(), ext), named.end()) << ext;
   for (P q : p.params) {
     const std::size_t k = Idx(q);
     if (model::ExtensionOf(q) && model::Spec(*model::ExtensionOf(q)).name != ext) continue;
@@ -74,9 +83,14 @@ TEST_P(OnePlanted, IsNamedFirstRecoveredAndHalvesTheHeldOutError) {
   p.synth.seed = 20 + static_cast<unsigned>(e);
   Plant(e, rng, p);
   const Diagnosis d = DiagnoseSynth(p.synth, "one");
-  ASSERT_FALSE(d.causes.empty());
-  EXPECT_EQ(d.causes.front(), model::Spec(e).name);
-  EXPECT_EQ(d.causes.size(), 1u) << d.causes.back();
+  const std::vector<std::string> named = Named(d);
+  ASSERT_FALSE(named.empty());
+  EXPECT_EQ(named.front(), model::Spec(e).name);
+  EXPECT_EQ(named.size(), 1u) << named.back();
+  // A rig artefact is listed apart from the tyre's mechanisms, and a tyre
+  // mechanism is never an artefact.
+  if (model::Spec(e).kind == model::MechanismKind::rig_artefact) EXPECT_TRUE(d.causes.empty());
+  else EXPECT_TRUE(d.artefacts.empty());
   ExpectFound(d, p, std::string(model::Spec(e).name));
   EXPECT_LT(d.gain.holdout_after, d.gain.holdout_before);
 }
@@ -108,6 +122,7 @@ TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
   s.seed = 41;
   const Diagnosis d = DiagnoseSynth(s, "free");
   EXPECT_TRUE(d.causes.empty()) << d.causes.front();
+  EXPECT_TRUE(d.artefacts.empty()) << d.artefacts.front().name;
   // Every extension tried alone, then the pairs that act on the same
   // experiments; none kept.
   EXPECT_EQ(std::count_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.step == 1; }),

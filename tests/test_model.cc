@@ -110,6 +110,9 @@ TEST(Extensions, ParseNamesAndErrors) {
   EXPECT_EQ(ExtensionSet::Parse("elliptic_contour,cambered_carcass,camber_contact_length,camber_relaxation"),
             ExtensionSet::All());
   EXPECT_FALSE(ExtensionSet::Parse("elliptic_contour,cambered_carcass") == ExtensionSet::All());
+  // "mcswift" is the tyre's mechanisms; a rig artefact is added by name.
+  EXPECT_FALSE(ExtensionSet::All().Has(Extension::camber_offset));
+  EXPECT_EQ(ExtensionSet::Parse("mcswift,camber_offset"), ExtensionSet::All().With(Extension::camber_offset));
   try {
     ExtensionSet::Parse("cambered_carcas");
     FAIL() << "expected an error";

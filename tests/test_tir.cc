@@ -235,17 +235,23 @@ TEST(Tir, AppendGoesBeforeTheNextSectionsBanner) {
 }
 
 // The parameter <-> key binding both ways: a fresh file read back gives the
-// parameters that were written, including Q_FZ2 and the contour fractions.
+// parameters that were written, including Q_FZ2 and the contour fractions;
+// the rig's parameters (artefacts) are never written, even when fitted.
 TEST(Tir, WrittenParametersReadBack) {
   pipeline::CampaignFit r;
-  r.model = model::ExtensionSet::All();
+  r.model = model::ExtensionSet::All().With(model::Extension::camber_offset);
   r.value = model::DefaultParams();
+  r.value[model::Idx(model::P::camber_offset_R)] = 0.01;
   r.value[model::Idx(model::P::c_z1)] = 1.234e6;
   r.value[model::Idx(model::P::b_s)] = 0.0713;
   r.value[model::Idx(model::P::R0)] = 0.301;
   const TirFile t = TirFile::Parse(reports::TirFile(r, {"c.yaml", "t", 1300, 0.12}), "w.tir");
   const reports::TirParams back = reports::ParamsFromTir(t);
   for (std::size_t i = 0; i < model::kNumParams; ++i) {
+    if (!model::OfTheTyre(static_cast<model::P>(i))) {
+      EXPECT_FALSE(back.present[i]) << model::kParamSpecs[i].name;
+      continue;
+    }
     EXPECT_TRUE(back.present[i]) << model::kParamSpecs[i].name;
     EXPECT_NEAR(back.value[i], r.value[i], 1e-12 * std::abs(r.value[i])) << model::kParamSpecs[i].name;
   }
