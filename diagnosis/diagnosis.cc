@@ -67,14 +67,8 @@ Operating OperatingOf(const fit::ExperimentData& e) {
   return o;
 }
 
-const char* const kLoadCase[] = {"Z", "R", "C"};
-
-// The group an experiment's channel belongs to in the residual analysis.
-std::string GroupOf(const fit::ExperimentData& e) {
-  std::string g(model::TypeName(e.type));
-  if (!e.static_samples.empty()) g += std::string(" case ") + kLoadCase[static_cast<int>(e.static_samples[0].load_case)];
-  return g;
-}
+using pipeline::GroupOf;
+using pipeline::NoiseLevels;
 
 bool AtCamber(const fit::ExperimentData& e) {
   if (std::abs(e.camber) >= kCamberShown) return true;
@@ -345,17 +339,6 @@ double PermutationP(const std::vector<double>& x, const std::vector<double>& y, 
     if (std::abs(corr(x, yp)) >= r0 - 1e-12) ++hits;
   }
   return (hits + 1.0) / (permutations + 1.0);
-}
-
-std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const pipeline::CampaignFit& any_fit) {
-  const fit::Repeatability rep = fit::FootprintRepeatability(m);
-  std::vector<std::vector<double>> out(m.experiments.size());
-  for (std::size_t i = 0; i < m.experiments.size() && i < any_fit.experiments.size(); ++i)
-    for (const fit::ChannelScore& c : any_fit.experiments[i].channels)
-      out[i].push_back(c.channel == "a"   ? rep.a
-                       : c.channel == "b" ? rep.b
-                                          : fit::RobustNoise(c.measured));
-  return out;
 }
 
 std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const pipeline::CampaignFit& r,
@@ -637,6 +620,55 @@ ModelScore SelectForward(const SelectionContext& c, std::vector<model::Extension
   return current;
 }
 
+// Removes the selected entry of e from *d's causes or artefacts.
+void Unselect(model::Extension e, Diagnosis* d) {
+  const std::string name(model::Spec(e).name);
+  for (std::size_t i = 0; i < d->causes.size(); ++i)
+    if (d->causes[i] == name) {
+      d->causes.erase(d->causes.begin() + static_cast<std::ptrdiff_t>(i));
+      d->cause_candidate.erase(d->cause_candidate.begin() + static_cast<std::ptrdiff_t>(i));
+      return;
+    }
+  d->artefacts.erase(std::remove_if(d->artefacts.begin(), d->artefacts.end(),
+                                    [&](const Artefact& a) { return a.name == name; }),
+                     d->artefacts.end());
+}
+
+// Backward elimination from the forward selection's model `current`: each
+// kept entry is judged as a candidate on top of the model without it; the
+// least significant of those that are not significant is dropped (to
+// *d's dropped) and the rest judged again, until every one left is.
+ModelScore EliminateBackward(const SelectionContext& c, ModelScore current, int step, Diagnosis* d) {
+  while (true) {
+    std::vector<model::Extension> kept;
+    for (std::size_t k = 0; k < model::kNumExtensions; ++k)
+      if (current.model.Has(static_cast<model::Extension>(k))) kept.push_back(static_cast<model::Extension>(k));
+    if (kept.size() < 2) return current;  // a lone one was judged against the baseline itself
+    std::vector<model::ExtensionSet> reduced;
+    for (model::Extension e : kept) reduced.push_back(current.model.Without(e));
+    Say(c.o, "step " + std::to_string(step) + ": is each of the " + std::to_string(kept.size()) +
+                 " kept still significant on top of the others?");
+    std::vector<ModelScore> scores = c.scorer.Score(reduced);
+    int worst = -1;
+    Candidate worst_cand;
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      if (scores[k].failed) continue;
+      Finish(c.noise, &scores[k]);
+      ModelScore with = current;
+      Candidate cand = JudgeCandidate(c, {kept[k]}, step, scores[k], &with);
+      Say(c.o, CandidateLine(cand));
+      if (!cand.significant && (worst < 0 || cand.delta_bic > worst_cand.delta_bic))
+        worst = static_cast<int>(k), worst_cand = cand;
+    }
+    if (worst < 0) return current;
+    worst_cand.message = "kept in the forward selection, not significant on top of the others: dropped";
+    d->dropped.push_back(worst_cand);
+    Unselect(kept[static_cast<std::size_t>(worst)], d);
+    current = std::move(scores[static_cast<std::size_t>(worst)]);
+    ++step;
+  }
+}
+
 // The residual structure fit `r` still shows above the noise.
 std::vector<Discrepancy> Unexplained(const SelectionContext& c, const pipeline::CampaignFit& r) {
   std::vector<Discrepancy> out;
@@ -687,6 +719,9 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   const SelectionContext c{m, o, opt, scorer, noise};
   std::vector<model::Extension> pool = CandidatePool(m, &d.not_identifiable);
   d.final = SelectForward(c, std::move(pool), d.baseline, &d);
+  int steps = 0;
+  for (const Candidate& k : d.candidates) steps = std::max(steps, k.step);
+  d.final = EliminateBackward(c, std::move(d.final), steps + 1, &d);
   d.unexplained = Unexplained(c, d.final.fit);
   d.gain = {d.baseline.nrmse_fit, d.final.nrmse_fit, d.baseline.nrmse_holdout, d.final.nrmse_holdout};
 

@@ -20,6 +20,9 @@
 //    is kept and the search repeats until none is. When no single extension
 //    is significant, the pairs of remaining ones that show in the same
 //    experiment types are tried once.
+//    Backward elimination then drops, one at a time, a kept entry that is
+//    no longer significant on top of the others (an entry that stood in for
+//    missing ones early, e.g. a camber offset mimicking the contour).
 // 4. What remains: trends and residuals above the noise that the selected
 //    model still shows ("unexplained"), and the extensions the campaign
 //    cannot reveal ("not identifiable"), never a guessed cause.
@@ -125,6 +128,10 @@ struct Diagnosis {
   std::vector<std::string> causes;  // selected tyre mechanisms, best first
   std::vector<int> cause_candidate;  // per cause, the candidate that selected it (a pair selects two)
   std::vector<Artefact> artefacts;   // selected rig artefacts, best first
+  // Kept by the forward selection but not significant once the others were
+  // on (backward elimination): each judged, as a candidate, on top of the
+  // selected model without it.
+  std::vector<Candidate> dropped;
   std::vector<NotIdentifiable> not_identifiable;
   Gain gain;
   std::string validation;  // how the held-out nrmse was obtained
@@ -142,10 +149,6 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o);
 std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const pipeline::CampaignFit& r,
                                        const std::vector<std::vector<double>>& noise, const Options& o);
 
-
-// Noise level per experiment and channel (same order as fit::Score's
-// channels), estimated from the measurements alone; NaN where they cannot say.
-std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const pipeline::CampaignFit& any_fit);
 
 // Two-sided permutation p-value of the Pearson correlation of x and y.
 double PermutationP(const std::vector<double>& x, const std::vector<double>& y, unsigned seed,

@@ -214,6 +214,27 @@ double RobustNoise(const std::vector<double>& y) {
   return d[k] / 0.6745 / std::sqrt(6.0);
 }
 
+double NoiseWithAbscissa(const std::vector<double>& measured, const std::vector<double>& residual,
+                         const std::vector<double>& abscissa) {
+  const double sy = RobustNoise(measured);
+  const std::size_t n = measured.size();
+  if (abscissa.size() != n || residual.size() != n || !std::isfinite(sy)) return sy;
+  const double sx = RobustNoise(abscissa);
+  if (!(sx > 0)) return sy;
+  std::vector<double> slope2;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const double dx = abscissa[i + 1] - abscissa[i - 1];
+    // Only where the abscissa moves well beyond its noise (not at turning points).
+    if (!(std::abs(dx) > 4 * sx)) continue;
+    const double dp = (measured[i + 1] + residual[i + 1]) - (measured[i - 1] + residual[i - 1]);
+    slope2.push_back((dp / dx) * (dp / dx));
+  }
+  if (slope2.size() < 4) return sy;
+  const std::size_t k = slope2.size() / 2;
+  std::nth_element(slope2.begin(), slope2.begin() + static_cast<std::ptrdiff_t>(k), slope2.end());
+  return std::sqrt(sy * sy + slope2[k] * sx * sx);
+}
+
 double ObstacleNotch(const std::vector<double>& y, double fs, double f_expected) {
   const int n = 1 << 16;
   if (y.empty() || static_cast<int>(y.size()) > n || !(f_expected > 0)) return std::numeric_limits<double>::quiet_NaN();

@@ -56,6 +56,18 @@ ModeBound CramerRaoBound(double f, double zeta, double amplitude, double noise, 
 // points and edges. NaN below 8 samples.
 double RobustNoise(const std::vector<double>& y);
 
+// The noise of a channel's residual when its abscissa (axle height,
+// deflection, travelled distance, load) is measured with noise too (errors
+// in variables, MODEL.md "Rig and measurement artefacts"): the model is
+// evaluated at the measured abscissa, so the residual holds the channel's
+// own noise and the abscissa's through the model's slope,
+//   sigma^2 = RobustNoise(measured)^2 + s^2 RobustNoise(abscissa)^2,
+// s^2 the median over the samples of the squared local slope of the
+// prediction (measured + residual) against the abscissa. Equals
+// RobustNoise(measured) without an abscissa (or one without noise: time).
+double NoiseWithAbscissa(const std::vector<double>& measured, const std::vector<double>& residual,
+                         const std::vector<double>& abscissa);
+
 // The obstacle filter's first notch (MODEL.md section 8): averaging the road
 // at two points ls apart has zeros at f = (2k + 1) V / (2 ls). The deepest
 // local minimum of the zero-padded amplitude spectrum of a cleat response

@@ -54,6 +54,12 @@ ExtensionSet ExtensionSet::With(Extension e) const {
   return s;
 }
 
+ExtensionSet ExtensionSet::Without(Extension e) const {
+  ExtensionSet s = *this;
+  s.bits_.reset(static_cast<std::size_t>(e));
+  return s;
+}
+
 ExtensionSet ExtensionSet::Parse(std::string_view text) {
   if (text == "baseline") return Baseline();
   if (text == "mcswift") return All();

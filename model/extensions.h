@@ -68,6 +68,7 @@ class ExtensionSet {
 
   bool Has(Extension e) const { return bits_[static_cast<std::size_t>(e)]; }
   ExtensionSet With(Extension e) const;
+  ExtensionSet Without(Extension e) const;
   bool Empty() const { return bits_.none(); }
   std::vector<std::string> Names() const;
   std::vector<std::string> Names(MechanismKind kind) const;  // the members of one kind

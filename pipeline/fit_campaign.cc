@@ -5,7 +5,10 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <utility>
+
+#include "fit/modal.h"
 
 namespace mcswift::pipeline {
 
@@ -60,6 +63,7 @@ void ApplyOutput(const fit::Measurements& m, const fit::StageOutput& s, Campaign
   if (s.rescoring == Rescoring::before_findings) Rescore(m, c);
   WriteFindings(s.experiments, c);
   if (s.rescoring == Rescoring::after_findings) Rescore(m, c);
+  c.misfit = MisfitOf(m, c, NoiseLevels(m, c));
 }
 
 // The aggregate of a static fit: its parameter state, scores and report.
@@ -124,6 +128,46 @@ void Apply(const fit::Measurements& m, const fit::RelaxationFit& f, CampaignFit&
   ApplyOutput(m, f, c);
 }
 
+std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const CampaignFit& any_fit) {
+  const fit::Repeatability rep = fit::FootprintRepeatability(m);
+  std::vector<std::vector<double>> out(m.experiments.size());
+  for (std::size_t i = 0; i < m.experiments.size() && i < any_fit.experiments.size(); ++i)
+    for (const fit::ChannelScore& c : any_fit.experiments[i].channels)
+      out[i].push_back(c.channel == "a"   ? rep.a
+                       : c.channel == "b" ? rep.b
+                                          : fit::NoiseWithAbscissa(c.measured, c.residual, c.abscissa));
+  return out;
+}
+
+std::string GroupOf(const fit::ExperimentData& e) {
+  static const char* const kLoadCase[] = {"Z", "R", "C"};
+  std::string g(model::TypeName(e.type));
+  if (!e.static_samples.empty()) g += std::string(" case ") + kLoadCase[static_cast<int>(e.static_samples[0].load_case)];
+  return g;
+}
+
+Misfit MisfitOf(const fit::Measurements& m, const CampaignFit& r, const std::vector<std::vector<double>>& noise) {
+  std::map<std::string, std::pair<double, double>> groups;  // residual and noise sums of squares
+  for (std::size_t i = 0; i < r.experiments.size() && i < m.experiments.size() && i < noise.size(); ++i) {
+    const fit::ExperimentScore& e = r.experiments[i];
+    if (!e.fitted) continue;
+    for (std::size_t k = 0; k < e.channels.size() && k < noise[i].size(); ++k) {
+      const fit::ChannelScore& ch = e.channels[k];
+      if (!(noise[i][k] > 0) || ch.n == 0) continue;
+      auto& g = groups[GroupOf(m.experiments[i]) + ", " + ch.channel];
+      g.first += ch.rms * ch.rms * ch.n;
+      g.second += noise[i][k] * noise[i][k] * ch.n;
+    }
+  }
+  Misfit out;
+  for (const auto& [name, g] : groups) {
+    const double ratio = std::sqrt(g.first / g.second);
+    if (ratio > out.ratio) out.group = name, out.ratio = ratio;
+  }
+  out.far = out.ratio > Misfit::kFar;
+  return out;
+}
+
 void Apply(const fit::Measurements& m, const fit::DrumFit& f, CampaignFit& c) {
   c.drum_notch = f.report;
   ApplyOutput(m, f, c);
@@ -150,6 +194,7 @@ CampaignFit SimulateCampaign(const fit::Measurements& m, const model::ParamVecto
   Apply(m, fit::FitRelaxation(m, RelaxationOptionsOf(o), c), c);
   Apply(m, fit::FitDrumRuns(m, DrumOptionsOf(o), c), c);
   Rescore(m, c);
+  c.misfit = MisfitOf(m, c, NoiseLevels(m, c));
   c.static_fit.converged = true;
   c.static_fit.message = "simulated: no tyre parameter fitted";
   return c;

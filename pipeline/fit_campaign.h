@@ -6,6 +6,7 @@
 // result into the aggregate and scores every experiment again.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "fit/contact_fit.h"
@@ -32,6 +33,16 @@ struct CampaignOptions {
   bool hold_tyre = false;
 };
 
+// How far a fit's residual is above the measurements' own noise
+// (NoiseLevels): the worst group of channels (experiment type and channel,
+// static runs per load case), rms residual over rms noise.
+struct Misfit {
+  std::string group;  // e.g. "static_load case R, fy"; empty when no channel has a known noise
+  double ratio = 0;   // 1: the residual is the noise
+  bool far = false;   // ratio > kFar: the model misses something (`mcswift diagnose` says what)
+  static constexpr double kFar = 2.0;  // as the diagnosis's "unexplained" (Options::noise_factor)
+};
+
 // A campaign's fit: every parameter, every experiment's score, and each
 // stage's report.
 struct CampaignFit : fit::ParameterState {
@@ -42,7 +53,22 @@ struct CampaignFit : fit::ParameterState {
   fit::EnvelopingReport enveloping;
   fit::RelaxationReport relaxation;
   fit::DrumNotch drum_notch;
+  Misfit misfit;  // of the fitted experiments, after the last stage
 };
+
+// Noise level per experiment and channel (same order as the fit's
+// channels), from the measurements alone: robust second differences of
+// the channel with its abscissa's noise through the model's slope
+// (fit::NoiseWithAbscissa), the pooled scatter of repeated footprints; NaN
+// where they cannot say.
+std::vector<std::vector<double>> NoiseLevels(const fit::Measurements& m, const CampaignFit& any_fit);
+
+// The group of experiment e's channels in residual analyses: its type, and
+// a static run's load case ("static_load case R").
+std::string GroupOf(const fit::ExperimentData& e);
+
+// r's misfit against the noise levels (NoiseLevels of r).
+Misfit MisfitOf(const fit::Measurements& m, const CampaignFit& r, const std::vector<std::vector<double>>& noise);
 
 // The whole campaign: FitStatic, FitContactLaws, FitEnveloping (on the
 // radial law and the contact length the first two found), FitRelaxation,

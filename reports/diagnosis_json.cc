@@ -36,14 +36,9 @@ nlohmann::ordered_json ModelJson(const diagnosis::ModelScore& s) {
           {"bic", NumOrNull(s.bic)}};
 }
 
-}  // namespace
-
-std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
-  nlohmann::ordered_json j;
-  j["baseline"] = ModelJson(d.baseline);
-  j["discrepancies"] = DiscrepanciesJson(d.discrepancies);
+nlohmann::ordered_json CandidatesJson(const std::vector<diagnosis::Candidate>& list) {
   nlohmann::ordered_json cands = nlohmann::ordered_json::array();
-  for (const diagnosis::Candidate& c : d.candidates) {
+  for (const diagnosis::Candidate& c : list) {
     nlohmann::ordered_json o{{"extension", c.extension},
                              {"params", c.params},
                              {"step", c.step},
@@ -59,7 +54,16 @@ std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
     if (!c.message.empty()) o["message"] = c.message;
     cands.push_back(o);
   }
-  j["candidates"] = cands;
+  return cands;
+}
+
+}  // namespace
+
+std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
+  nlohmann::ordered_json j;
+  j["baseline"] = ModelJson(d.baseline);
+  j["discrepancies"] = DiscrepanciesJson(d.discrepancies);
+  j["candidates"] = CandidatesJson(d.candidates);
   j["causes"] = d.causes;
   nlohmann::ordered_json art = nlohmann::ordered_json::array();
   for (const diagnosis::Artefact& a : d.artefacts) {
@@ -81,6 +85,7 @@ std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
                      {"delta_bic", NumOrNull(c.delta_bic)}}}});
   }
   j["artefacts"] = art;
+  j["dropped"] = CandidatesJson(d.dropped);
   j["unexplained"] = DiscrepanciesJson(d.unexplained);
   nlohmann::ordered_json ni = nlohmann::ordered_json::array();
   for (const diagnosis::NotIdentifiable& n : d.not_identifiable) ni.push_back({{"extension", n.extension}, {"reason", n.reason}});

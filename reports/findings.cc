@@ -122,6 +122,11 @@ std::vector<std::string> Findings(const diagnosis::Diagnosis& d) {
     f.push_back("No tyre mechanism improves the fit significantly beyond the rig's artefacts.");
   for (std::size_t i = 0; i < d.causes.size(); ++i) f.push_back(CauseSentence(d, i));
   for (const diagnosis::Artefact& a : d.artefacts) f.push_back(ArtefactSentence(d, a));
+  for (const diagnosis::Candidate& c : d.dropped)
+    f.push_back(c.extension + " was kept early in the selection and dropped: on top of the others it adds nothing "
+                "significant (delta-BIC " + Significant(c.delta_bic, 4) + ", held-out nrmse of the experiments that "
+                "reveal it " + Significant(c.holdout_revealing_before) + " without it, " +
+                Significant(c.holdout_revealing_after) + " with it); it stood in for what they explain.");
   for (const diagnosis::NotIdentifiable& n : d.not_identifiable) f.push_back(n.extension + ": " + n.reason + ".");
   for (const diagnosis::Candidate& c : d.candidates)
     if (c.failed) f.push_back("The refit with " + c.extension + " failed: " + c.message + ".");

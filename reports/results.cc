@@ -178,6 +178,15 @@ nlohmann::ordered_json ExperimentsJson(const std::vector<fit::ExperimentScore>& 
   return ex;
 }
 
+std::string MisfitWords(const pipeline::Misfit& f) {
+  if (f.group.empty()) return "";
+  const std::string worst = "the worst residual (" + f.group + ") is " + Fixed(f.ratio, 2) +
+                            " times the noise of the measurements";
+  if (!f.far) return "fit against noise: " + worst + ".";
+  return "MISFIT: " + worst + ": the model misses something in these data, and the stds assume it does not; " +
+         "`mcswift diagnose` says what (a tyre mechanism, a rig artefact or a law beyond the catalogue).";
+}
+
 std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
   nlohmann::ordered_json j;
   j["campaign"] = info.campaign_file;
@@ -227,7 +236,10 @@ std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
   j["correlations"] = cj;
   j["experiments"] = ExperimentsJson(r.experiments);
   j["nrmse"] = NumOrNull(r.nrmse);
-
+  j["misfit"] = {{"group", r.misfit.group},
+                 {"residual_over_noise", NumOrNull(r.misfit.ratio)},
+                 {"far", r.misfit.far},
+                 {"message", MisfitWords(r.misfit)}};
   const fit::Repeatability& rep = r.footprint_repeatability;
   if (rep.conditions > 0)
     j["footprint_repeatability"] = {{"conditions", rep.conditions}, {"prints", rep.prints},
@@ -392,7 +404,7 @@ std::string Summary(const pipeline::CampaignFit& r, const RunInfo& info) {
     o << line << e.note << "\n";  // the note whole, however long
   }
   o << "\nmean nrmse over fitted experiments: " << Fixed(r.nrmse, 4) << "\n";
-
+  if (!r.misfit.group.empty()) o << MisfitWords(r.misfit) << "\n";
   if (r.identified[Idx(P::q_a2)] && info.nominal_load > 0) {
     const model::TireParams<double> p = model::Unpack(r.value.data());
     const model::Switches sw = model::Switches::From(r.model);

@@ -28,6 +28,10 @@ std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info);
 std::string TirFile(const pipeline::CampaignFit& r, const RunInfo& info,
                     const std::string& base_path = "");
 std::string Summary(const pipeline::CampaignFit& r, const RunInfo& info);
+
+// The misfit in one sentence (empty when no channel has a known noise); a
+// far one points to `mcswift diagnose`.
+std::string MisfitWords(const pipeline::Misfit& f);
 // `mcswift simulate`: one channel of an experiment as CSV (abscissa,
 // measured, model; SI).
 std::string SimulatedChannelCsv(const fit::ExperimentScore& e, const fit::ChannelScore& c);

@@ -130,6 +130,24 @@ TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
   for (const Candidate& c : d.candidates) EXPECT_FALSE(c.significant) << c.extension;
 }
 
+// Clean static data (no hysteresis, no artefact) with the axle height
+// measured to 0.05 mm: the abscissa's noise through the stiffness (about
+// 185 N/mm x 0.05 mm = 9 N beside 5 N of force noise) is noise, not
+// structure. Nothing may be left unexplained once the tyre's two static
+// mechanisms are found, and no artefact named.
+TEST(Diagnosis, CleanDataWithANoisyAbscissaLeaveNothingUnexplained) {
+  synth::Options s;
+  s.seed = 43;
+  s.noise.hysteresis = 0;
+  s.noise.axle_height = 0.05e-3;
+  s.experiments = {"static_load", "rolling_radius"};
+  s.effects = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
+  const Diagnosis d = DiagnoseSynth(s, "clean");
+  EXPECT_EQ(d.causes.size(), 2u);
+  EXPECT_TRUE(d.artefacts.empty()) << d.artefacts.front().name;
+  for (const Discrepancy& x : d.unexplained) ADD_FAILURE() << reports::DiscrepancySentence(x);
+}
+
 // camber_relaxation planted, but the campaign has no relaxation runs: the
 // diagnosis says it cannot tell, and names no other mechanism instead.
 TEST(Diagnosis, MissingRevealingExperimentIsNotIdentifiable) {

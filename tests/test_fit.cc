@@ -16,6 +16,7 @@
 #include "gradient_check.h"
 #include "test_util.h"
 #include "pipeline/campaign.h"
+#include "pipeline/fit_campaign.h"
 
 namespace mcswift::fit {
 namespace {
@@ -168,6 +169,35 @@ TEST(Recovery, FinalCostMatchesThePlantedNoise) {
   const StaticFit base = FitStatic(m, f);
   int nb = 0;
   EXPECT_GT(Chi2(base, o.noise, &nb), n - p + band) << "the control: the baseline must not fit to the noise";
+}
+
+// fit.json's misfit: the worst residual against the measurements' own noise
+// (errors in variables included). Clean data with the axle height noisy to
+// 0.05 mm fit to the noise; 2.5 % loop hysteresis, which no model in the
+// catalogue has, and the baseline on a tyre with both static mechanisms
+// are far above it.
+TEST(Misfit, SaysWhenTheResidualIsFarAboveTheNoise) {
+  const auto misfit = [](double hysteresis, const model::ExtensionSet& model, const std::string& name) {
+    synth::Options o;
+    o.effects = model::ExtensionSet::All();
+    o.seed = 33;
+    o.noise.hysteresis = hysteresis;
+    o.noise.axle_height = 0.05e-3;
+    o.experiments = {"static_load", "rolling_radius"};
+    pipeline::CampaignOptions c;
+    c.static_fit.model = model;
+    return pipeline::FitCampaign(Load(testing::WriteSynth(o, name)), c).misfit;
+  };
+  const pipeline::Misfit clean = misfit(0.0, model::ExtensionSet::All(), "clean");
+  EXPECT_FALSE(clean.far) << clean.group << " " << clean.ratio;
+  EXPECT_LT(clean.ratio, 1.5) << clean.group;
+  const pipeline::Misfit loops = misfit(0.025, model::ExtensionSet::All(), "loops");
+  EXPECT_TRUE(loops.far) << loops.group << " " << loops.ratio;
+  EXPECT_NE(loops.group.find("static_load"), std::string::npos) << loops.group;
+  const pipeline::Misfit base = misfit(0.0, model::ExtensionSet::Baseline(), "base");
+  EXPECT_TRUE(base.far) << base.group << " " << base.ratio;
+  std::printf("misfit: clean %.2f (%s), loops %.2f (%s), baseline %.2f (%s)\n", clean.ratio, clean.group.c_str(),
+              loops.ratio, loops.group.c_str(), base.ratio, base.group.c_str());
 }
 
 // Fitting the same data with the baseline leaves the non-lagging lateral

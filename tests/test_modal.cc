@@ -25,6 +25,37 @@ std::vector<double> DampedMode(double f, double zeta, double b, double phi, doub
 }
 
 // MODEL.md's figures: fs 10 kHz, amplitude/noise 30.
+// Errors in variables: a static loop's force against a noisy axle height.
+// The residual of the true law evaluated at the measured abscissa has the
+// force's noise and the abscissa's through the slope (185 N/mm x 0.05 mm =
+// 9.25 N beside 3 N); NoiseWithAbscissa must say so from the data alone,
+// and without abscissa noise it must be the force's own.
+TEST(Noise, AbscissaNoiseEntersThroughTheSlope) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double sy = 3.0, sx = 0.05e-3, k = 185e3;
+  for (const double noise_x : {sx, 0.0}) {
+    std::vector<double> measured, residual, abscissa, direct;
+    for (int loop = 0; loop < 3; ++loop)
+      for (int i = 0; i < 120; ++i) {
+        const double s = i < 60 ? i / 60.0 : (120 - i) / 60.0;  // up and down a 30 mm ramp
+        const double x = 0.030 * s, f = k * x + 5e6 * x * x;     // progressive, as a tyre
+        const double xm = x + noise_x * g(rng), fm = f + sy * g(rng);
+        measured.push_back(fm);
+        abscissa.push_back(xm);
+        residual.push_back(k * xm + 5e6 * xm * xm - fm);  // the true law at the measured abscissa
+      }
+    // What the residual's scatter really is, against the estimate.
+    double sq = 0;
+    for (double r : residual) sq += r * r;
+    const double truth = std::sqrt(sq / static_cast<double>(residual.size()));
+    const double est = fit::NoiseWithAbscissa(measured, residual, abscissa);
+    EXPECT_NEAR(est / truth, 1.0, 0.15) << "abscissa noise " << noise_x << ": " << est << " vs " << truth;
+    if (noise_x > 0) EXPECT_GT(est, 2.5 * fit::RobustNoise(measured));
+    else EXPECT_NEAR(est, fit::RobustNoise(measured), 1e-12);
+  }
+}
+
 TEST(Modal, CramerRaoBoundMatchesModelMd) {
   const ModeBound a = CramerRaoBound(200, 0.05, 30, 1, 1e4, 4000);
   EXPECT_NEAR(a.sigma_f, 0.10, 0.015);
