@@ -247,8 +247,10 @@ int CmdDemo(std::string out, const Common& c, int threads) {
 
 int CmdSynth(const std::string& effects, const std::string& artefacts, const std::string& experiments, unsigned seed,
              double noise, const std::vector<std::string>& sets, const std::string& holdout,
-             const std::string& format, const std::string& out, double rig_hz, double unevenness_mm) {
+             const std::string& format, const std::string& out, double rig_hz, double unevenness_mm,
+             double loop_hysteresis) {
   synth::Options o;
+  if (loop_hysteresis >= 0) o.noise.hysteresis = loop_hysteresis;
   o.rig_hz = rig_hz;
   o.drum_unevenness = unevenness_mm * 1e-3;
   if (format == "tdx") o.format = synth::Format::tdx;
@@ -393,7 +395,7 @@ struct Args {
   double noise = 1.0;
   std::vector<std::string> sets;
   std::string sim_tir;
-  double rig_hz = 0, unevenness_mm = 0;
+  double rig_hz = 0, unevenness_mm = 0, loop_hysteresis = -1;
   FootprintArgs fp;
   std::string tir_file, tir_base, tir_fit, tir_out;
   std::vector<double> eval_loads;
@@ -450,6 +452,9 @@ void AddSynthCommand(CLI::App& app, Args& a) {
       ->check(CLI::NonNegativeNumber);
   syn->add_option("--drum-unevenness", a.unevenness_mm, "drum runs: rms unevenness of the drum surface (mm)")
       ->check(CLI::NonNegativeNumber);
+  syn->add_option("--loop-hysteresis", a.loop_hysteresis,
+                  "static loops: the rig's own sin-shaped loop, a fraction of the force (default 0.02)")
+      ->check(CLI::Range(0.0, 0.5));
   syn->add_option("--out", a.out, "output directory")->required();
 }
 
@@ -500,7 +505,7 @@ int Run(const CLI::App& app, const Args& a) {
     if (*a.merge) return CmdTirMerge(a.tir_base, a.tir_fit, a.tir_out);
     if (*a.synth)
       return CmdSynth(a.effects, a.artefacts, a.experiments, a.seed, a.noise, a.sets, a.holdout, a.format, a.out, a.rig_hz,
-                      a.unevenness_mm);
+                      a.unevenness_mm, a.loop_hysteresis);
     if (*a.simulate) return CmdSimulate(a.campaign, a.sim_tir, a.model_text, a.out, a.common);
     if (*a.footprint) return CmdFootprint(a.fp);
   } catch (const data::InputError& e) {

@@ -28,6 +28,11 @@ struct StaticSample {
   bool has_mx = false;
   double mx = 0;     // Nm
   int position = 0;  // index of the circumferential position (0 when not recorded)
+  // The loop's branch (+1 loading, -1 unloading, 0 unknown) and the
+  // position along it (0 at its reversal, 1 at the next, by the abscissa):
+  // pipeline::MarkBranches.
+  int branch = 0;
+  double branch_position = 0;
 };
 
 // Circumferential positions: the rig loads the tyre at a few positions on its
@@ -142,7 +147,12 @@ model::StaticResponse<T> Predict(model::TireParams<T> p, const model::Switches& 
   const T delta = s.from_axle_height
                       ? model::DeflectionFromAxleHeight(p, sw, s.load_case, camber, h, v)
                       : v;
-  return model::StaticLoad(p, sw, s.load_case, camber, h, delta);
+  model::StaticResponse<T> y = model::StaticLoad(p, sw, s.load_case, camber, h, delta);
+  const T loop = model::RigHysteresis(p, sw, s.branch, s.branch_position);
+  y.fz *= loop;
+  y.fy *= loop;
+  y.mx *= loop;
+  return y;
 }
 
 template <class T>

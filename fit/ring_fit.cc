@@ -245,6 +245,12 @@ void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, co
     for (std::size_t i = 0; i < 3; ++i)
       if (b.free_mass[i] && !cm.empty()) out.mass_std[i] = std::sqrt(cm[i * 4] * s2);
   }
+  const auto on_bound = [&](const double* block, int i) {
+    return OnBound(block[i], problem.GetParameterLowerBound(block, i), problem.GetParameterUpperBound(block, i));
+  };
+  for (int i = 0; i < 8; ++i) out.at_bound[static_cast<std::size_t>(i)] = on_bound(b.q, i);
+  for (int i = 0; i < 3; ++i)
+    out.mass_at_bound[static_cast<std::size_t>(i)] = b.any_mass && b.free_mass[static_cast<std::size_t>(i)] && on_bound(b.mass, i);
   out.contact_law = {b.law[0], b.law[1]};
   out.contact_law_std.fill(NAN);
   if (b.law_free && summary.IsSolutionUsable()) {
@@ -380,7 +386,8 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
     r.value[j] = f.value.*kRingMasses[i].field;
     r.std[j] = f.mass_std[i];
     r.free[j] = true;
-    r.identified[j] = std::isfinite(f.mass_std[i]);
+    r.at_bound[j] = f.mass_at_bound[i];
+    r.identified[j] = std::isfinite(f.mass_std[i]) && !r.at_bound[j];
     w.Determine(kRingMasses[i].param);
   }
   for (int k = 0; k < 8; ++k) {
@@ -388,7 +395,8 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
     r.value[j] = f.value.*kRingFitted[k].field;
     r.std[j] = f.std[static_cast<std::size_t>(k)];
     r.free[j] = true;
-    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
+    r.at_bound[j] = f.at_bound[static_cast<std::size_t>(k)];
+    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]) && !r.at_bound[j];
     w.Determine(kRingFitted[k].param);
   }
 }

@@ -46,6 +46,8 @@ struct RingFit {
   model::RingParams<double> value{};
   std::array<double, 8> std{};  // f_xz, f_y, f_gp, f_theta, zeta_xz, zeta_y, zeta_gp, zeta_theta
   std::array<double, 3> mass_std{};  // m_b, I_bx, I_by (NaN when held)
+  std::array<bool, 8> at_bound{};     // the ring's, on a bound of its search window
+  std::array<bool, 3> mass_at_bound{};
   std::array<double, 2> contact_law{}, contact_law_std{};  // q_ag1, q_ag2 when fitted (std NaN otherwise)
   bool converged = false;
   int iterations = 0;

@@ -39,8 +39,28 @@ struct ParameterState {
   model::ParamVector std{};  // NaN where not identified
   std::array<bool, model::kNumParams> free{};
   std::array<bool, model::kNumParams> identified{};
+  // On a bound of its search range: never identified (its std describes
+  // the bound, not the data).
+  std::array<bool, model::kNumParams> at_bound{};
   Eigen::MatrixXd correlation;  // kNumParams square, NaN where not identified
 };
+
+// Whether v sits on a bound of [lo, hi] (a bounded solver stops exactly
+// there, or within its tolerances).
+inline bool OnBound(double v, double lo, double hi) {
+  const double tol = 1e-6 * (hi - lo);
+  return std::abs(v - lo) <= tol || std::abs(hi - v) <= tol;
+}
+
+// Marks every free parameter of s that sits on a bound of its registry
+// range at_bound and not identified.
+inline void MarkRegistryBounds(ParameterState& s) {
+  for (std::size_t k = 0; k < model::kNumParams; ++k) {
+    const model::ParamSpec& spec = model::kParamSpecs[k];
+    if (s.free[k] && OnBound(s.value[k], spec.lower, spec.upper)) s.at_bound[k] = true;
+    if (s.at_bound[k]) s.identified[k] = false;
+  }
+}
 
 // One parameter a stage determined.
 struct ParamEstimate {
@@ -49,6 +69,7 @@ struct ParamEstimate {
   double std = std::numeric_limits<double>::quiet_NaN();
   bool free = false;
   bool identified = false;
+  bool at_bound = false;  // on a bound the stage searched within (then never identified)
 };
 
 // The correlation of two parameters a stage determined (both orders are listed).
@@ -128,7 +149,7 @@ inline ExperimentFinding& FindingOf(std::vector<ExperimentFinding>& findings, st
 // p's entry in a state.
 inline ParamEstimate EstimateOf(const ParameterState& s, model::P p) {
   const std::size_t k = model::Idx(p);
-  return {p, s.value[k], s.std[k], s.free[k], s.identified[k]};
+  return {p, s.value[k], s.std[k], s.free[k], s.identified[k], s.at_bound[k]};
 }
 
 // Writes estimates and correlations into a state.
@@ -139,7 +160,8 @@ inline void Write(const std::vector<ParamEstimate>& params, const std::vector<Co
     s.value[k] = e.value;
     s.std[k] = e.std;
     s.free[k] = e.free;
-    s.identified[k] = e.identified;
+    s.identified[k] = e.identified && !e.at_bound;
+    s.at_bound[k] = e.at_bound;
   }
   for (const Correlation& c : correlations)
     s.correlation(static_cast<Eigen::Index>(model::Idx(c.a)), static_cast<Eigen::Index>(model::Idx(c.b))) = c.rho;

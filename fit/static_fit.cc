@@ -358,6 +358,27 @@ void StaticCovariance(ceres::Problem& problem, const StaticBlock& block, double 
         s.correlation(at(k), at(l)) = c(k, l) / (s.std[at(k)] * s.std[at(l)]);
 }
 
+// The pooled lag-1 autocorrelation of the residuals of the fitted static
+// runs, channel by channel in recorded order (0 when there are none).
+double LagOneAutocorrelation(const std::vector<ExperimentScore>& experiments) {
+  double lag = 0, zero = 0;
+  for (const ExperimentScore& e : experiments) {
+    if (!e.fitted || e.type != model::ExperimentType::static_load) continue;
+    for (const ChannelScore& c : e.channels) {
+      const std::vector<double>& r = c.residual;
+      if (r.size() < 3) continue;
+      const double mean = std::accumulate(r.begin(), r.end(), 0.0) / static_cast<double>(r.size());
+      const double rms = std::sqrt(std::inner_product(r.begin(), r.end(), r.begin(), 0.0) / r.size() - mean * mean);
+      if (!(rms > 0)) continue;
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        zero += (r[i] - mean) * (r[i] - mean) / (rms * rms);
+        if (i + 1 < r.size()) lag += (r[i] - mean) * (r[i + 1] - mean) / (rms * rms);
+      }
+    }
+  }
+  return zero > 0 ? lag / zero : 0.0;
+}
+
 // The mean nrmse of the fitted experiments the static fit scores (NaN if none), each one reported.
 double StaticNrmse(const std::vector<ExperimentScore>& experiments, const StaticOptions& o) {
   double acc = 0;
@@ -453,7 +474,9 @@ StaticFit FitStatic(const Measurements& m, const StaticOptions& o) {
   if (!o.start && m.unloaded_radius) x[Idx(P::R0)] = *m.unloaded_radius;
 
   const std::array<bool, kNumParams> requested = RequestedFree(o);
-  const std::optional<std::array<bool, kNumParams>> used = Visible(m, sw, x);
+  // Probed where every switched-on mechanism acts (its planted parameters
+  // at their nominal size when they start at zero).
+  const std::optional<std::array<bool, kNumParams>> used = Visible(m, sw, model::WithNominalPlants(o.model, x));
   if (!used) {
     rep.message = "no experiment in the campaign can be fitted by the static model";
     res.experiments = Score(m, x, o.model, {});
@@ -481,9 +504,13 @@ StaticFit FitStatic(const Measurements& m, const StaticOptions& o) {
                      std::max(0, m.num_positions - 1);
   const int dof = s.solved.n - p_free;
   rep.sigma_scale = dof > 0 ? std::sqrt(2.0 * sum.final_cost / dof) : kNaN;
-  if (rep.usable && p_free > 0 && dof > 0) StaticCovariance(*s.problem, s.block, rep.sigma_scale, st, rep.message);
-
   res.experiments = Score(m, x, o.model, rep.position_factors);
+  rep.residual_autocorrelation = LagOneAutocorrelation(res.experiments);
+  const double rho = std::max(0.0, rep.residual_autocorrelation);
+  rep.std_inflation = std::sqrt((1 + rho) / (1 - std::min(rho, 0.99)));
+  if (rep.usable && p_free > 0 && dof > 0)
+    StaticCovariance(*s.problem, s.block, rep.sigma_scale * rep.std_inflation, st, rep.message);
+
   res.nrmse = StaticNrmse(res.experiments, o);
   return res;
 }

@@ -43,6 +43,12 @@ struct StaticReport {
   int iterations = 0;
   int num_residuals = 0;
   double sigma_scale = 1;  // sqrt(2 cost / (n - p)) applied to the covariance
+  // Correlated residuals: the pooled lag-1 autocorrelation rho of the static
+  // channels' residuals along each run, and the factor (1 + rho) / (1 - rho)
+  // (1 for rho <= 0) the covariance is multiplied by besides sigma_scale^2:
+  // an AR(1) residual carries that many times fewer independent samples.
+  double residual_autocorrelation = 0;
+  double std_inflation = 1;  // sqrt of that factor: what the stds are multiplied by
   ChannelScales scales;
   std::vector<double> position_values;   // recorded value of each circumferential position
   std::vector<double> position_factors;  // fitted stiffness factor per position (mean 1)

@@ -41,6 +41,15 @@ bool OfTheTyre(P p) {
   return !e || Spec(*e).kind == MechanismKind::tyre_mechanism;
 }
 
+ParamVector WithNominalPlants(const ExtensionSet& s, ParamVector x) {
+  for (std::size_t k = 0; k < kNumExtensions; ++k) {
+    if (!s.Has(static_cast<Extension>(k))) continue;
+    for (const Plant& plant : Catalogue()[k].plants)
+      if (x[Idx(plant.param)] == 0) x[Idx(plant.param)] = plant.nominal;
+  }
+  return x;
+}
+
 ExtensionSet ExtensionSet::All() {
   ExtensionSet s;
   for (std::size_t i = 0; i < kNumExtensions; ++i)

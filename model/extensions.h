@@ -54,6 +54,15 @@ std::optional<Extension> ExtensionOf(P p);
 // to one of the rig or the measurement: only these go to a property file.
 bool OfTheTyre(P p);
 
+class ExtensionSet;
+
+// x with every planted parameter (mechanisms.def's Plant) of the mechanisms
+// in s that is zero set to its nominal size: where a mechanism's other
+// parameters can be seen at all (a hysteresis travel has no effect while the
+// hysteresis is zero). The fit's probe for which parameters the data
+// inform, and synth's nominal planting.
+ParamVector WithNominalPlants(const ExtensionSet& s, ParamVector x);
+
 class ExtensionSet {
  public:
   ExtensionSet() = default;

@@ -181,6 +181,23 @@ T RigCamber(const TireParams<T>& p, const Switches& sw, LoadCase load_case, doub
   return T(recorded) + (load_case == LoadCase::R ? p.camber_offset_R : p.camber_offset_ZC);
 }
 
+// The rig artefact hysteresis: the factor on a static loop's forces at
+// position s along the branch `branch` (+1 loading, -1 unloading, 0 unknown:
+// none), s = 0 at the branch's reversal and 1 at the next,
+//   1 + b (eta_flat + eta 4 s (1 - s)).
+// A branch-dependent force term odd in b: at a given deflection the two
+// branches straddle the elastic force, whose law is then the mean of the
+// branches whatever the loop's shape, so the term cannot bias the tyre's
+// stiffness or contour. The lens (eta) closes the loop at both reversals,
+// as a quasi-static Flatplank loop between fixed load limits does (seed
+// figure 3.5); the flat part (eta_flat) is the Coulomb-like friction of the
+// rig, which does not close. Rate-independent: the loops are quasi-static.
+template <class T>
+T RigHysteresis(const TireParams<T>& p, const Switches& sw, int branch, double s) {
+  if (!sw.hysteresis || branch == 0) return T(1);
+  return T(1) + double(branch) * (p.hysteresis_flat + p.hysteresis * (4 * s * (1 - s)));
+}
+
 // Static Flatplank loading (MODEL.md section 3). `delta` is the loading
 // coordinate of the case:
 //   Z: vertical axle travel after first touch at camber g;

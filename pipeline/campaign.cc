@@ -223,6 +223,7 @@ Measurements FromCampaign(const data::Campaign& campaign, std::vector<FootprintO
         }
         e.static_samples.push_back(s);
       }
+      MarkBranches(e.static_samples);
     } else if (ex.type == data::ExperimentType::rolling_radius) {
       const auto& fz = ch.Get("fz");
       const auto& camber = ch.Get("camber");
@@ -247,6 +248,52 @@ Measurements FromCampaign(const data::Campaign& campaign, std::vector<FootprintO
   }
   m.num_positions = std::max<int>(1, static_cast<int>(m.position_values.size()));
   return m;
+}
+
+void MarkBranches(std::vector<fit::StaticSample>& samples) {
+  const std::size_t n = samples.size();
+  if (n < 8) return;
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = samples[i].axle_height_or_deflection;
+  const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+  const double noise = fit::RobustNoise(x);
+  const double band = std::max(5 * (std::isfinite(noise) ? noise : 0.0), 0.02 * (*hi - *lo));
+  if (!(band > 0)) return;
+  // The turning points: a zig-zag with a dead band.
+  std::vector<std::size_t> turns;
+  int dir = 0;
+  std::size_t ext = 0, lo_i = 0, hi_i = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (dir == 0) {
+      if (x[i] < x[lo_i]) lo_i = i;
+      if (x[i] > x[hi_i]) hi_i = i;
+      if (x[i] - x[lo_i] > band) dir = +1, turns.push_back(lo_i), ext = hi_i;
+      else if (x[hi_i] - x[i] > band) dir = -1, turns.push_back(hi_i), ext = lo_i;
+      continue;
+    }
+    if ((x[i] - x[ext]) * dir > 0) ext = i;
+    else if ((x[ext] - x[i]) * dir > band) turns.push_back(ext), dir = -dir, ext = i;
+  }
+  if (turns.empty()) return;
+  // Each segment from a turning point to the next; its direction, and which
+  // direction loads (Fz grows along it).
+  double loads = 0;
+  for (std::size_t k = 0; k < turns.size(); ++k) {
+    const std::size_t a = turns[k], b = k + 1 < turns.size() ? turns[k + 1] : n - 1;
+    loads += (x[b] > x[a] ? 1.0 : -1.0) * (samples[b].fz - samples[a].fz);
+  }
+  const int loading_dir = loads >= 0 ? 1 : -1;
+  for (std::size_t k = 0; k < turns.size(); ++k) {
+    const std::size_t a = turns[k], b = k + 1 < turns.size() ? turns[k + 1] : n;
+    const int d = (k + 1 < turns.size() ? x[turns[k + 1]] > x[a] : x[n - 1] > x[a]) ? 1 : -1;
+    // From this reversal to the next (the last branch: to its last sample).
+    const double end = b < n ? x[b] : x[n - 1];
+    const double span = std::abs(end - x[a]) > 0 ? std::abs(end - x[a]) : 1.0;
+    for (std::size_t i = a; i < b; ++i) {
+      samples[i].branch = d * loading_dir;
+      samples[i].branch_position = std::min(1.0, std::abs(x[i] - x[a]) / span);
+    }
+  }
 }
 
 }  // namespace mcswift::pipeline

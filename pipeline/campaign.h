@@ -26,6 +26,15 @@ struct FootprintOutline {
 // analysis and returned there.
 fit::Measurements FromCampaign(const data::Campaign& campaign, std::vector<FootprintOutline>* outlines = nullptr);
 
+// Marks each sample of one static run (in recorded order) with its loop
+// branch and its position along it (fit::StaticSample::branch,
+// branch_position). Reversals are the turning points of the abscissa, found with a
+// dead band of max(5 times its noise, 2 % of its range) so that noise does
+// not reverse; the loading direction is the one along which Fz grows.
+// Samples before the first reversal is certain stay branch 0 (no
+// hysteresis term).
+void MarkBranches(std::vector<fit::StaticSample>& samples);
+
 // The slip forces of a property file's Magic Formula into m (FromCampaign
 // reads the base property file's; `simulate` the simulated file's).
 void UseMagicFormulaOf(const data::TirFile& tir, const std::string& file, fit::Measurements& m);

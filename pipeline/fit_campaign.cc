@@ -60,6 +60,7 @@ void WriteFindings(const std::vector<fit::ExperimentFinding>& findings, Campaign
 void ApplyOutput(const fit::Measurements& m, const fit::StageOutput& s, CampaignFit& c) {
   using Rescoring = fit::StageOutput::Rescoring;
   fit::Write(s.params, s.correlations, c);
+  fit::MarkRegistryBounds(c);
   if (s.rescoring == Rescoring::before_findings) Rescore(m, c);
   WriteFindings(s.experiments, c);
   if (s.rescoring == Rescoring::after_findings) Rescore(m, c);
@@ -70,6 +71,7 @@ void ApplyOutput(const fit::Measurements& m, const fit::StageOutput& s, Campaign
 CampaignFit Start(fit::StaticFit&& s) {
   CampaignFit c;
   static_cast<fit::ParameterState&>(c) = std::move(s.state);
+  fit::MarkRegistryBounds(c);
   c.experiments = std::move(s.experiments);
   c.nrmse = s.nrmse;
   c.static_fit = std::move(s.report);

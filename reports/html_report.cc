@@ -350,7 +350,7 @@ std::string ParameterTable(const CampaignFit& r) {
     h << "<tr><td>" << s.name << "</td><td>" << Fixed(r.value[i] * dp.factor, dp.digits) << "</td><td>"
       << (r.identified[i] ? Fixed(r.std[i] * dp.factor, dp.digits + 1) : "-") << "</td><td>" << dp.unit << "</td><td>"
       << Escape(std::string(s.key)) << "</td><td>"
-      << (r.identified[i] ? "identified" : r.free[i] ? "free, not identifiable" : "held") << "</td></tr>\n";
+      << (r.identified[i] ? "identified" : r.at_bound[i] ? "at a bound: not identified" : r.free[i] ? "free, not identifiable" : "held") << "</td></tr>\n";
   }
   h << "</table>\n";
   return h.str();

@@ -200,6 +200,8 @@ std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
   j["iterations"] = r.static_fit.iterations;
   j["residuals"] = r.static_fit.num_residuals;
   j["sigma_scale"] = NumOrNull(r.static_fit.sigma_scale);
+  j["residual_autocorrelation"] = NumOrNull(r.static_fit.residual_autocorrelation);
+  j["std_inflation"] = NumOrNull(r.static_fit.std_inflation);
   const fit::ChannelScales& w = r.static_fit.scales;
   j["channel_sigma"] = {{"fz_N", w.fz}, {"fy_N", w.fy}, {"mx_Nm", w.mx}, {"re_m", w.re}};
   nlohmann::ordered_json params;
@@ -210,6 +212,7 @@ std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
                                    {"unit", std::string(s.unit)},
                                    {"key", std::string(s.key)},
                                    {"identified", r.identified[i]},
+                                   {"at_bound", r.at_bound[i]},
                                    {"free", r.free[i]}};
   }
   j["parameters"] = params;
@@ -392,6 +395,7 @@ std::string Summary(const pipeline::CampaignFit& r, const RunInfo& info) {
                   r.identified[i] ? Fixed(r.std[i] * d.factor, d.digits + 1).c_str() : "-",
                   d.unit,
                   r.identified[i] ? "identified"
+                  : r.at_bound[i] ? "AT A BOUND of its range: not identified"
                                   : (r.free[i] ? "free, not identifiable" : "held (not identifiable here)"));
     o << line;
   }

@@ -63,6 +63,9 @@ Table StaticTable(const Options& o, const model::ParamVector& truth, const Noise
     const double set = model::RigCamber(p, sw, lc, camber);  // the file records `camber`
     const double d_lo = model::TravelForLoad(p, sw, lc, set, kFzLow);
     const double d_hi = model::TravelForLoad(p, sw, lc, set, kFzTop);
+    // Where each branch starts and ends, on the recorded abscissa (the axle height).
+    const double h_lo = model::StaticLoad(p, sw, lc, set, 0.0, d_lo).axle_height;
+    const double h_hi = model::StaticLoad(p, sw, lc, set, 0.0, d_hi).axle_height;
     for (int loop = 0; loop < kLoops; ++loop) {
       for (int i = 0; i < 2 * kStepsPerRamp; ++i) {
         const bool loading = i < kStepsPerRamp;
@@ -70,9 +73,13 @@ Table StaticTable(const Options& o, const model::ParamVector& truth, const Noise
                                  : double(2 * kStepsPerRamp - i) / kStepsPerRamp;
         const double delta = d_lo + s * (d_hi - d_lo);
         const model::StaticResponse<double> y = model::StaticLoad(p, sw, lc, set, 0.0, delta);
-        // Hysteresis: forces run higher while loading, lower while unloading;
-        // the loop closes at both ends.
-        const double h = (loading ? 1.0 : -1.0) * noise.hysteresis * std::sin(3.14159265 * s);
+        // The hysteresis artefact (planted with --artefact hysteresis): the
+        // registry's model; beside it, the rig's own loop (Noise::hysteresis,
+        // a shape the model does not have): forces higher while loading,
+        // lower while unloading, the loop closed at both ends.
+        const double artefact = model::RigHysteresis(
+            p, sw, loading ? 1 : -1, std::abs(y.axle_height - (loading ? h_lo : h_hi)) / std::abs(h_hi - h_lo));
+        const double h = artefact * (1 + (loading ? 1.0 : -1.0) * noise.hysteresis * std::sin(3.14159265 * s)) - 1;
         cols[0].push_back(t);
         cols[1].push_back(pos);
         cols[2].push_back(y.fz * (1 + h) + noise.fz * g(rng));
@@ -520,7 +527,10 @@ model::ParamVector PlantedTruth(const Options& o) {
   for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
     const model::ExtensionSpec& spec = model::Catalogue()[k];
     if (!o.effects.Has(static_cast<model::Extension>(k)) || spec.params.empty()) continue;
-    if (!std::all_of(spec.params.begin(), spec.params.end(), [&](model::P p) { return truth[model::Idx(p)] == 0; }))
+    // Its planted parameters all zero: the nominal size (a parameter with a
+    // non-zero default, as the hysteresis travel, is not a size).
+    if (!std::all_of(spec.plants.begin(), spec.plants.end(),
+                     [&](const model::Plant& plant) { return truth[model::Idx(plant.param)] == 0; }))
       continue;
     for (const model::Plant& plant : spec.plants)
       if (model::Spec(plant.param).owner == static_cast<model::Extension>(k))

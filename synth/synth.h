@@ -24,7 +24,11 @@ struct Noise {
   double mx = 0.3;               // Nm
   double axle_height = 0.02e-3;  // m
   double re = 0.1e-3;            // m
-  double hysteresis = 0.02;      // fraction of the force, +loading / -unloading
+  // The rig's own loading loop (2 %, as the seed's Flatplank loops),
+  // sin-shaped along a branch: a shape the hysteresis artefact's model
+  // (--artefact hysteresis) does not have. A fraction of the force,
+  // + loading / - unloading; --loop-hysteresis sets it.
+  double hysteresis = 0.02;
   double position_spread = 0.015;  // relative stiffness difference between positions
   double footprint = 0.01;         // print-to-print scatter of a and b (relative, 1 sigma)
   double fx = 3.0;                 // N, cleat runs

@@ -183,15 +183,19 @@ TEST(Cli, DemoRunsOnTheEmbeddedCampaign) {
   for (const char* f : {"fit.json", "fit_baseline.json", "tire.tir", "diagnosis.json", "index.html"})
     EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
   // The demo tyre has both static mechanisms planted: the diagnosis names
-  // both (as a pair: neither alone helps) and fits with them.
+  // both (as a pair: neither alone helps) and fits with them; its rig's 2 %
+  // loading loop is named as the rig's, apart from the causes.
   const nlohmann::json diag = ReadJson(d / "out" / "diagnosis.json");
   EXPECT_EQ(diag["causes"], nlohmann::json({"elliptic_contour", "cambered_carcass"})) << diag["causes"];
+  ASSERT_EQ(diag["artefacts"].size(), 1u) << diag["artefacts"];
+  EXPECT_EQ(diag["artefacts"][0]["name"], "hysteresis");
   EXPECT_LT(diag["gain"]["holdout_after"].get<double>(), 0.1 * diag["gain"]["holdout_before"].get<double>());
   EXPECT_NE(r.out.find("Cause 1: elliptic_contour"), std::string::npos) << r.out;
   const nlohmann::json fit = ReadJson(d / "out" / "fit.json");
   EXPECT_TRUE(fit["converged"].get<bool>());
-  EXPECT_EQ(fit["model"], nlohmann::json({"elliptic_contour", "cambered_carcass"}));
+  EXPECT_EQ(fit["model"], nlohmann::json({"elliptic_contour", "cambered_carcass", "hysteresis"}));
   EXPECT_LT(std::abs(fit["parameters"]["c_y"]["value"].get<double>() / 140e3 - 1), 0.03);
+  EXPECT_FALSE(fit["misfit"]["far"].get<bool>()) << fit["misfit"];
 }
 
 }  // namespace

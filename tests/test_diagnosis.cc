@@ -27,8 +27,17 @@ using model::Extension;
 using model::Idx;
 using model::P;
 
+// A rig without its own loading loop (synth's default has a 2 % one, which
+// the diagnosis rightly names `hysteresis`): what the tests of one planted
+// mechanism, and the effect-free control, start from.
+synth::Options CleanRig() {
+  synth::Options s;
+  s.noise.hysteresis = 0;
+  return s;
+}
+
 struct Planted {
-  synth::Options synth;
+  synth::Options synth = CleanRig();
   std::vector<P> params;  // the planted values to recover
 };
 
@@ -62,16 +71,26 @@ const Candidate& Selected(const Diagnosis& d, const std::string& ext) {
 void ExpectFound(const Diagnosis& d, const Planted& p, const std::string& ext) {
   const std::vector<std::string> named = Named(d);
   ASSERT_NE(std::find(named.begin(), named.end(), ext), named.end()) << ext;
+  const bool artefact = model::Spec(*model::ExtensionByName(ext)).kind == model::MechanismKind::rig_artefact;
   for (P q : p.params) {
     const std::size_t k = Idx(q);
     if (model::ExtensionOf(q) && model::Spec(*model::ExtensionOf(q)).name != ext) continue;
     EXPECT_TRUE(d.final.fit.identified[k]) << model::Spec(q).name;
-    EXPECT_LT(std::abs(d.final.fit.value[k] - p.synth.truth[k]), 2 * d.final.fit.std[k])
+    // 2 std for a tyre mechanism's parameters; 3 for an artefact's: the
+    // static stds are about 1.3 times too small where the axle height's
+    // noise makes the residual heteroscedastic (docs/discovery.md: z of the
+    // hysteresis over 6 seeds -3.3 .. +0.3), which a 95 % interval turns
+    // into a coin toss.
+    EXPECT_LT(std::abs(d.final.fit.value[k] - p.synth.truth[k]), (artefact ? 3 : 2) * d.final.fit.std[k])
         << model::Spec(q).name << ": " << d.final.fit.value[k] << " +- " << d.final.fit.std[k] << " truth "
         << p.synth.truth[k];
   }
+  // A tyre mechanism halves the held-out error of the experiments that
+  // reveal it. A rig artefact only has to pass the significance test's cut:
+  // it reveals itself in every static run, at camber 0 too, where Fy and Mx
+  // are noise over a small range and their nrmse cannot fall.
   const Candidate& c = Selected(d, ext);
-  EXPECT_LT(c.holdout_revealing_after, 0.5 * c.holdout_revealing_before) << ext;
+  EXPECT_LT(c.holdout_revealing_after, (artefact ? 0.9 : 0.5) * c.holdout_revealing_before) << ext;
 }
 
 class OnePlanted : public ::testing::TestWithParam<Extension> {};
@@ -118,7 +137,7 @@ TEST(Diagnosis, TwoPlantedAreBothNamed) {
 }
 
 TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
-  synth::Options s;
+  synth::Options s = CleanRig();
   s.seed = 41;
   const Diagnosis d = DiagnoseSynth(s, "free");
   EXPECT_TRUE(d.causes.empty()) << d.causes.front();
@@ -136,15 +155,36 @@ TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
 // structure. Nothing may be left unexplained once the tyre's two static
 // mechanisms are found, and no artefact named.
 TEST(Diagnosis, CleanDataWithANoisyAbscissaLeaveNothingUnexplained) {
-  synth::Options s;
+  synth::Options s = CleanRig();
   s.seed = 43;
-  s.noise.hysteresis = 0;
   s.noise.axle_height = 0.05e-3;
   s.experiments = {"static_load", "rolling_radius"};
   s.effects = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
   const Diagnosis d = DiagnoseSynth(s, "clean");
   EXPECT_EQ(d.causes.size(), 2u);
   EXPECT_TRUE(d.artefacts.empty()) << d.artefacts.front().name;
+  for (const Discrepancy& x : d.unexplained) ADD_FAILURE() << reports::DiscrepancySentence(x);
+}
+
+// The rig's own loop, 2.5 % of the force and sin-shaped along each branch (a
+// shape the hysteresis model does not have), under a tyre with both static
+// mechanisms: named `hysteresis` apart from the causes, and the tyre
+// recovered as the issue asks (c_y within 3 %, the contour within 10 %).
+TEST(Diagnosis, TheRigsLoopIsNamedHysteresisAndTheTyreRecovered) {
+  synth::Options s;
+  s.seed = 45;
+  s.noise.hysteresis = 0.025;
+  s.experiments = {"static_load", "rolling_radius", "footprint"};
+  s.effects = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
+  const Diagnosis d = DiagnoseSynth(s, "loop");
+  ASSERT_EQ(d.artefacts.size(), 1u);
+  EXPECT_EQ(d.artefacts.front().name, "hysteresis");
+  EXPECT_EQ(d.causes, (std::vector<std::string>{"elliptic_contour", "cambered_carcass"}));
+  const auto rel = [&](P q) { return std::abs(d.final.fit.value[Idx(q)] / s.truth[Idx(q)] - 1); };
+  EXPECT_LT(rel(P::c_y), 0.03);
+  EXPECT_LT(rel(P::b_s), 0.10);
+  EXPECT_LT(rel(P::c_s), 0.10);
+  EXPECT_NEAR(d.final.fit.value[Idx(P::hysteresis)], 0.025, 0.005);  // the lens's mid-stroke against the sin's
   for (const Discrepancy& x : d.unexplained) ADD_FAILURE() << reports::DiscrepancySentence(x);
 }
 

@@ -171,6 +171,30 @@ TEST(Recovery, FinalCostMatchesThePlantedNoise) {
   EXPECT_GT(Chi2(base, o.noise, &nb), n - p + band) << "the control: the baseline must not fit to the noise";
 }
 
+// A parameter the data push onto a bound of its range is at_bound and never
+// identified: a tyre whose axial stiffness (500 N/m) lies below c_y's range
+// (1000 N/m up) drives the fit onto the bound. The control: the default
+// tyre's c_y (140 N/mm) is identified and off its bounds.
+TEST(Bounds, AParameterOnABoundIsNeverIdentified) {
+  for (const double c_y : {500.0, 140e3}) {
+    synth::Options o;
+    o.seed = 35;
+    o.experiments = {"static_load", "rolling_radius"};
+    o.effects = model::ExtensionSet::Parse("cambered_carcass");
+    const std::size_t k = model::Idx(model::P::c_y);
+    o.truth[k] = c_y;
+    pipeline::CampaignOptions c;
+    c.static_fit.model = model::ExtensionSet::Parse("cambered_carcass");
+    const pipeline::CampaignFit r = pipeline::FitCampaign(Load(testing::WriteSynth(o, "c" + std::to_string(c_y))), c);
+    const bool below = c_y < model::Spec(model::P::c_y).lower;
+    EXPECT_TRUE(r.free[k]);
+    EXPECT_EQ(r.at_bound[k], below) << r.value[k];
+    EXPECT_EQ(r.identified[k], !below) << r.value[k];
+    for (std::size_t i = 0; i < model::kNumParams; ++i)
+      EXPECT_FALSE(r.identified[i] && r.at_bound[i]) << model::kParamSpecs[i].name;
+  }
+}
+
 // fit.json's misfit: the worst residual against the measurements' own noise
 // (errors in variables included). Clean data with the axle height noisy to
 // 0.05 mm fit to the noise; 2.5 % loop hysteresis, which no model in the
@@ -312,6 +336,9 @@ TEST(Robust, HuberLossSurvivesOutliersThatHurtLeastSquares) {
   synth::Options o;
   o.effects = model::ExtensionSet::All();
   o.seed = 8;
+  // No loop hysteresis: its residual, correlated along each branch,
+  // inflates the clean fit's stds (AR(1)), which are this test's yardstick.
+  o.noise.hysteresis = 0;
   const Measurements clean = Load(testing::WriteSynth(o, "o"));
   Measurements m = clean;
   std::mt19937 rng(1);
