@@ -387,7 +387,7 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
     r.std[j] = f.mass_std[i];
     r.free[j] = true;
     r.at_bound[j] = f.mass_at_bound[i];
-    r.identified[j] = std::isfinite(f.mass_std[i]) && !r.at_bound[j];
+    r.identified[j] = std::isfinite(f.mass_std[i]);
     w.Determine(kRingMasses[i].param);
   }
   for (int k = 0; k < 8; ++k) {
@@ -396,7 +396,7 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
     r.std[j] = f.std[static_cast<std::size_t>(k)];
     r.free[j] = true;
     r.at_bound[j] = f.at_bound[static_cast<std::size_t>(k)];
-    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]) && !r.at_bound[j];
+    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
     w.Determine(kRingFitted[k].param);
   }
 }

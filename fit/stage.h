@@ -160,8 +160,8 @@ inline void Write(const std::vector<ParamEstimate>& params, const std::vector<Co
     s.value[k] = e.value;
     s.std[k] = e.std;
     s.free[k] = e.free;
-    s.identified[k] = e.identified && !e.at_bound;
-    s.at_bound[k] = e.at_bound;
+    s.identified[k] = e.identified;
+    s.at_bound[k] = e.at_bound;  // MarkRegistryBounds: never identified then
   }
   for (const Correlation& c : correlations)
     s.correlation(static_cast<Eigen::Index>(model::Idx(c.a)), static_cast<Eigen::Index>(model::Idx(c.b))) = c.rho;

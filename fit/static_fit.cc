@@ -361,22 +361,25 @@ void StaticCovariance(ceres::Problem& problem, const StaticBlock& block, double 
 // The pooled lag-1 autocorrelation of the residuals of the fitted static
 // runs, channel by channel in recorded order (0 when there are none).
 double LagOneAutocorrelation(const std::vector<ExperimentScore>& experiments) {
-  double lag = 0, zero = 0;
+  double sum = 0;  // of each channel's lag-1 products over its variance
+  std::size_t n = 0;
   for (const ExperimentScore& e : experiments) {
     if (!e.fitted || e.type != model::ExperimentType::static_load) continue;
     for (const ChannelScore& c : e.channels) {
       const std::vector<double>& r = c.residual;
       if (r.size() < 3) continue;
       const double mean = std::accumulate(r.begin(), r.end(), 0.0) / static_cast<double>(r.size());
-      const double rms = std::sqrt(std::inner_product(r.begin(), r.end(), r.begin(), 0.0) / r.size() - mean * mean);
-      if (!(rms > 0)) continue;
+      double var = 0, lag = 0;
       for (std::size_t i = 0; i < r.size(); ++i) {
-        zero += (r[i] - mean) * (r[i] - mean) / (rms * rms);
-        if (i + 1 < r.size()) lag += (r[i] - mean) * (r[i + 1] - mean) / (rms * rms);
+        var += (r[i] - mean) * (r[i] - mean);
+        if (i + 1 < r.size()) lag += (r[i] - mean) * (r[i + 1] - mean);
       }
+      if (!(var > 0)) continue;
+      sum += lag / var * static_cast<double>(r.size());
+      n += r.size();
     }
   }
-  return zero > 0 ? lag / zero : 0.0;
+  return n ? sum / static_cast<double>(n) : 0.0;
 }
 
 // The mean nrmse of the fitted experiments the static fit scores (NaN if none), each one reported.

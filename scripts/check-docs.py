@@ -126,9 +126,8 @@ def check(page, line, expectation, output):
             return False, f"{page}:{line}: /{m.group(1)}/ not in the output"
         key, got = m.group(1), float(found.group(1))
         want, tol = float(m.group(2)), float(m.group(3))
-    elif re.fullmatch(r"(\S+)\s+(\S+)\s*==\s*(.+)", expectation):
+    elif m := re.fullmatch(r"(\S+)\s+(\S+)\s*==\s*(.+)", expectation):
         # An exact value (a name, a list of names): FILE PATH == JSON.
-        m = re.fullmatch(r"(\S+)\s+(\S+)\s*==\s*(.+)", expectation)
         with open(m.group(1)) as f:
             got = value_of(json.load(f), m.group(2))
         want = json.loads(m.group(3))
