@@ -109,6 +109,8 @@ bool ShareExperiments(const model::ExtensionSpec& a, const model::ExtensionSpec&
 int FreeIdentified(const pipeline::CampaignFit& r) {
   int k = 0;
   for (std::size_t i = 0; i < model::kNumParams; ++i) k += r.free[i] && r.identified[i];
+  // The plank's knot values beyond their rms (plank_unevenness).
+  if (r.identified[model::Idx(model::P::plank_unevenness)]) k += r.relaxation.plank.dof - 1;
   return k;
 }
 

@@ -1,8 +1,11 @@
 #include "fit/relaxation.h"
 
+#include <Eigen/Dense>
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -29,6 +32,19 @@ struct RunFit {
   bool identifiable = false;
   std::string why;
 };
+
+// Whether a run's fit identifies its sigma_y, and why not.
+void Judge(const RelaxationRun& run, RunFit& out) {
+  out.identifiable = false;
+  out.why.clear();
+  if (run.x.back() - out.x0 < 1.5 * out.sigma)
+    out.why = "sigma not identifiable: the run ends " + std::to_string(run.x.back() - out.x0) +
+              " m after the start of rolling, less than 1.5 sigma_y (" + std::to_string(out.sigma) + " m)";
+  else if (!(out.std[3] < 0.3 * out.sigma))
+    out.why = "sigma not identifiable: its standard deviation exceeds 30 %";
+  else
+    out.identifiable = true;
+}
 
 RunFit FitRun(const RelaxationRun& run) {
   RunFit out;
@@ -65,14 +81,193 @@ RunFit FitRun(const RelaxationRun& run) {
     const double s2 = 2 * summary.final_cost / static_cast<double>(n - 4);
     for (int i = 0; i < 4; ++i) out.std[i] = c[i * 5] > 0 ? std::sqrt(c[i * 5] * s2) : kNaN;
   }
-  if (run.x.back() - out.x0 < 1.5 * out.sigma)
-    out.why = "sigma not identifiable: the run ends " + std::to_string(run.x.back() - out.x0) +
-              " m after the start of rolling, less than 1.5 sigma_y (" + std::to_string(out.sigma) + " m)";
-  else if (!(out.std[3] < 0.3 * out.sigma))
-    out.why = "sigma not identifiable: its standard deviation exceeds 30 %";
-  else
-    out.identifiable = true;
+  Judge(run, out);
   return out;
+}
+
+// ---- plank_unevenness: the runs' exponentials and the plank's disturbance, jointly.
+
+struct PlankJoint {
+  PlankProfile profile;
+  std::vector<RunFit> runs;  // the runs' estimates beside the disturbance, in the order given
+  double bic = std::numeric_limits<double>::infinity();
+  bool usable = false;
+};
+
+// The stretch of the plank that at least `min_runs` of the runs cross
+// (empty, lo >= hi, when they do not overlap that much).
+std::pair<double, double> CoveredBy(const std::vector<const RelaxationRun*>& runs, std::size_t min_runs) {
+  std::vector<double> starts, ends;
+  for (const RelaxationRun* r : runs) starts.push_back(r->x.front()), ends.push_back(r->x.back());
+  std::sort(starts.begin(), starts.end());
+  std::sort(ends.begin(), ends.end(), std::greater<>());
+  return {starts[min_runs - 1], ends[min_runs - 1]};
+}
+
+// The rows of the B-spline basis at the points x (points x coefficients).
+Eigen::MatrixXd BasisAt(const model::PlankGrid& grid, const std::vector<double>& x) {
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(x.size()), grid.size);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const model::PlankGrid::Span s = grid.At(x[i]);
+    for (int m = 0; m < 4; ++m) b(static_cast<Eigen::Index>(i), s.i + m) = s.w[m];
+  }
+  return b;
+}
+
+// The disturbance sampled along its stretch, and its rms about its mean
+// over [lo, hi], with standard deviations from the coefficients'
+// covariance (delta method for the rms).
+void Summarise(const Eigen::MatrixXd& cov_c, PlankProfile& p) {
+  const Eigen::Map<const Eigen::VectorXd> c(p.coefficients.data(), p.grid.size);
+  const int samples = 2 * p.grid.size;
+  p.x.clear();
+  for (int i = 0; i <= samples; ++i) p.x.push_back(p.grid.lo + (p.grid.hi() - p.grid.lo) * i / samples);
+  const Eigen::MatrixXd at = BasisAt(p.grid, p.x);
+  const Eigen::VectorXd d_at = at * c;
+  p.fy.assign(d_at.data(), d_at.data() + d_at.size());
+  p.fy_std.clear();
+  for (Eigen::Index i = 0; i < at.rows(); ++i)
+    p.fy_std.push_back(std::sqrt(std::max(0.0, at.row(i).dot(cov_c * at.row(i).transpose()))));
+  constexpr int kPoints = 400;
+  std::vector<double> xs;
+  for (int i = 0; i < kPoints; ++i) xs.push_back(p.lo + (p.hi - p.lo) * (i + 0.5) / kPoints);
+  const Eigen::MatrixXd basis = BasisAt(p.grid, xs);
+  const Eigen::VectorXd d = basis * c;
+  const Eigen::VectorXd dev = d.array() - d.mean();
+  p.rms = std::sqrt(dev.squaredNorm() / kPoints);
+  if (!(p.rms > 0)) {
+    p.rms_std = kNaN;
+    return;
+  }
+  // d rms / d c = (d - mean)^T B / (n rms); the mean's own derivative sums to zero against d - mean.
+  const Eigen::VectorXd g = basis.transpose() * dev / (kPoints * p.rms);
+  p.rms_std = std::sqrt(std::max(0.0, g.dot(cov_c * g)));
+}
+
+// One joint fit at a given resolution: per sample, the run's exponential
+// plus the disturbance; the coefficients' mean held at zero. Covariance from the
+// Jacobian at the solution, scaled by the residual variance.
+PlankJoint FitPlankOn(const std::vector<const RelaxationRun*>& runs, const std::vector<RunFit>& start,
+                      const model::PlankGrid& grid, double lo, double hi) {
+  PlankJoint out;
+  const std::size_t nr = runs.size(), k = static_cast<std::size_t>(grid.size);
+  std::vector<std::array<double, 4>> q(nr);
+  std::vector<double> c(k, 0.0);
+  ceres::Problem problem;
+  int n = 0;
+  for (std::size_t r = 0; r < nr; ++r) {
+    const RelaxationRun& run = *runs[r];
+    q[r] = {start[r].fy_ss, start[r].fy_nl, start[r].x0, start[r].sigma};
+    for (std::size_t i = 0; i < run.x.size(); ++i) {
+      const model::PlankGrid::Span at = grid.At(run.x[i]);
+      double* ci = &c[static_cast<std::size_t>(at.i)];
+      problem.AddResidualBlock(PlankSampleResidual::Create(run.x[i], run.fy[i], at.w), nullptr, q[r].data(), ci,
+                               ci + 1, ci + 2, ci + 3);
+      ++n;
+    }
+    const double span = run.x.back() - run.x.front();
+    problem.SetParameterLowerBound(q[r].data(), 2, run.x.front() - 0.1 * span);
+    problem.SetParameterUpperBound(q[r].data(), 2, run.x.back());
+    problem.SetParameterLowerBound(q[r].data(), 3, 1e-4);
+    problem.SetParameterUpperBound(q[r].data(), 3, 10 * span);
+  }
+  std::vector<double*> coefficients;
+  for (double& v : c) coefficients.push_back(&v);
+  problem.AddResidualBlock(new PlankMeanResidual(grid.size, std::sqrt(static_cast<double>(n))), nullptr,
+                           coefficients);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::SUITE_SPARSE) ||
+                                  ceres::IsSparseLinearAlgebraLibraryTypeAvailable(ceres::EIGEN_SPARSE)
+                              ? ceres::SPARSE_NORMAL_CHOLESKY
+                              : ceres::DENSE_QR;
+  so.max_num_iterations = 100;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable()) return out;
+  // Jacobian in the order runs' q, then coefficients.
+  ceres::Problem::EvaluateOptions eo;
+  for (auto& qr : q) eo.parameter_blocks.push_back(qr.data());
+  for (double* v : coefficients) eo.parameter_blocks.push_back(v);
+  double cost = 0;
+  ceres::CRSMatrix jac;
+  if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &jac)) return out;
+  const int np = static_cast<int>(4 * nr + k);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(np, np);
+  for (int row = 0; row < jac.num_rows; ++row)
+    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a)
+      for (int b = jac.rows[row]; b < jac.rows[row + 1]; ++b) h(jac.cols[a], jac.cols[b]) += jac.values[a] * jac.values[b];
+  const int dof = static_cast<int>(4 * nr + k) - 1;  // the mean is held
+  const double rss = 2 * cost;
+  if (n <= dof + 1) return out;
+  const double s2 = rss / (n - dof);
+  // Inverted after Jacobi scaling: x0's columns are 1e4 times sigma's, and
+  // a tolerance on the unscaled spectrum would take the weak direction this
+  // problem has (a disturbance shaped like the runs' common exponential,
+  // traded against their Fy_nl) for a null space and report it certain.
+  const Eigen::VectorXd scale = h.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd hs = scale.asDiagonal() * h * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(hs);
+  if (eig.info() != Eigen::Success) return out;
+  const Eigen::VectorXd ev = eig.eigenvalues();
+  const double tol = 1e-12 * ev.cwiseAbs().maxCoeff();
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(np);
+  for (int i = 0; i < np; ++i) inv(i) = ev(i) > tol ? 1 / ev(i) : 0;
+  const Eigen::MatrixXd cov = s2 * scale.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() *
+                              eig.eigenvectors().transpose() * scale.asDiagonal();
+  for (std::size_t r = 0; r < nr; ++r) {
+    RunFit f;
+    f.fy_ss = q[r][0], f.fy_nl = q[r][1], f.x0 = q[r][2], f.sigma = q[r][3];
+    for (int i = 0; i < 4; ++i) {
+      const double v = cov(static_cast<int>(4 * r) + i, static_cast<int>(4 * r) + i);
+      f.std[i] = v > 0 ? std::sqrt(v) : kNaN;
+    }
+    double acc = 0;
+    for (std::size_t i = 0; i < runs[r]->x.size(); ++i) {
+      const double e = model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, f.sigma, runs[r]->x[i]) +
+                       model::PlankDisturbance(grid, c.data(), runs[r]->x[i]) - runs[r]->fy[i];
+      acc += e * e;
+    }
+    f.rms = std::sqrt(acc / static_cast<double>(runs[r]->x.size()));
+    Judge(*runs[r], f);
+    out.runs.push_back(f);
+  }
+  PlankProfile& p = out.profile;
+  p.grid = grid;
+  p.coefficients = c;
+  p.lo = lo, p.hi = hi;
+  p.dof = grid.size - 1;
+  p.runs = static_cast<int>(nr);
+  const int off = static_cast<int>(4 * nr);
+  Summarise(cov.block(off, off, static_cast<int>(k), static_cast<int>(k)), p);
+  out.bic = n * std::log(rss / n) + dof * std::log(static_cast<double>(n));
+  out.usable = true;
+  return out;
+}
+
+// The disturbance over the whole stretch the runs cross (a disturbance
+// left unmodelled where only a few long runs reach biases every run's
+// sigma_y through the profile they share), at the resolution (8 to 128 coefficients, intervals never shorter than two
+// sample spacings) of least BIC; its rms over [lo, hi], the stretch every
+// run crosses.
+PlankJoint FitPlank(const std::vector<const RelaxationRun*>& runs, const std::vector<RunFit>& start, double lo,
+                    double hi) {
+  PlankJoint best;
+  if (runs.size() < 3) return best;
+  const auto [s_lo, s_hi] = CoveredBy(runs, 1);
+  if (!(s_hi > s_lo)) return best;
+  std::vector<double> dx;
+  for (const RelaxationRun* r : runs)
+    for (std::size_t i = 1; i < r->x.size(); ++i) dx.push_back(r->x[i] - r->x[i - 1]);
+  std::nth_element(dx.begin(), dx.begin() + static_cast<std::ptrdiff_t>(dx.size() / 2), dx.end());
+  const double spacing = dx[dx.size() / 2];
+  if (!(hi > lo)) lo = s_lo, hi = s_hi;
+  for (int size : {8, 16, 32, 64, 128}) {
+    const model::PlankGrid grid{s_lo, (s_hi - s_lo) / (size - 3), size};
+    if (grid.h < 2 * spacing) break;
+    PlankJoint j = FitPlankOn(runs, start, grid, std::max(lo, s_lo), std::min(hi, s_hi));
+    if (j.usable && j.bic < best.bic) best = std::move(j);
+  }
+  return best;
 }
 
 // Static Fy at the run's load and camber (load case Z), for the cross-check.
@@ -222,8 +417,9 @@ RelaxationReport LawReport(std::size_t runs, const RunFits& fitted, const LawFit
 // Into the run's finding: its estimates, the cross-check with the static
 // model, and the score of the law: the run with its own Fy_ss, Fy_nl, x0
 // and the law's sigma_y (x: the parameters with the chosen law).
-void RunFinding(const RelaxationRun& run, const RunFit& f, const model::ParamVector& x, const model::Switches& sw,
-                double fz0, bool holdout, ExperimentFinding& s) {
+void RunFinding(const RelaxationRun& run, const RunFit& f, const std::vector<double>& disturbance,
+                const model::ParamVector& x, const model::Switches& sw, double fz0, bool holdout,
+                ExperimentFinding& s) {
   const model::TireParams<double> p = model::Unpack(x.data());
   const double fy_static = StaticFy(x, sw, run.fz, run.camber);
   s.estimates = {{"sigma_y", f.sigma, f.std[3], "m"},
@@ -256,7 +452,8 @@ void RunFinding(const RelaxationRun& run, const RunFit& f, const model::ParamVec
   const double sigma_law = model::RelaxationLength(p, sw, run.fz, run.camber, fz0);
   std::vector<double> res;
   for (std::size_t i = 0; i < run.x.size(); ++i)
-    res.push_back(model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, sigma_law, run.x[i]) - run.fy[i]);
+    res.push_back(model::RelaxationFy(f.fy_ss, f.fy_nl, f.x0, sigma_law, run.x[i]) +
+                  (disturbance.empty() ? 0.0 : disturbance[i]) - run.fy[i]);
   const ChannelScore c = MakeChannel("fy", res, run.fy, run.x, "x");
   ExperimentScore score;
   score.channels = {c};
@@ -282,6 +479,39 @@ RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, c
     }
   if (fits.empty()) return out;
   const double fz0 = m.nominal_load > 0 ? m.nominal_load : 1300.0;
+  // An uneven plank: estimated over the fitted runs, then every run is seen
+  // without it (the held-out ones refitted on their data less it).
+  std::vector<std::vector<double>> disturbance(fits.size());
+  PlankProfile plank;
+  if (sw.plank_unevenness) {
+    std::vector<const RelaxationRun*> all, informing;
+    std::vector<RunFit> start;
+    std::vector<std::size_t> which;
+    for (std::size_t k = 0; k < fits.size(); ++k) {
+      all.push_back(fits[k].first);
+      if (m.experiments[index[k]].holdout || fits[k].first->x.size() < 8) continue;
+      informing.push_back(fits[k].first);
+      start.push_back(fits[k].second);
+      which.push_back(k);
+    }
+    const auto [lo, hi] = CoveredBy(all, all.size());
+    const PlankJoint joint = FitPlank(informing, start, lo, hi);
+    if (joint.usable) {
+      plank = joint.profile;
+      std::vector<bool> done(fits.size(), false);
+      for (std::size_t r = 0; r < which.size(); ++r) fits[which[r]].second = joint.runs[r], done[which[r]] = true;
+      for (std::size_t k = 0; k < fits.size(); ++k) {
+        const RelaxationRun& run = *fits[k].first;
+        for (double xi : run.x) disturbance[k].push_back(model::PlankDisturbance(joint.profile.grid, joint.profile.coefficients.data(), xi));
+        if (done[k]) continue;
+        RelaxationRun less = run;
+        for (std::size_t i = 0; i < less.fy.size(); ++i) less.fy[i] -= disturbance[k][i];
+        fits[k].second = FitRun(less);
+      }
+      const bool known = std::isfinite(joint.profile.rms_std);
+      out.params.push_back({P::plank_unevenness, joint.profile.rms, joint.profile.rms_std, true, known});
+    }
+  }
   // Laws over the runs that are not held out.
   RunFits fitted;
   for (std::size_t k = 0; k < fits.size(); ++k)
@@ -290,6 +520,7 @@ RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, c
   const LawFit cam = FitLaw(fitted, state.value, true, fz0);
   const PhysicalLawFit phys = FitPhysicalLaw(fitted, state.value, sw, m.cornering, fz0);
   out.report = LawReport(fits.size(), fitted, base, cam, phys);
+  out.report.plank = std::move(plank);
   const LawFit& chosen = sw.camber_relaxation ? cam : base;
   const P law[3] = {P::PTY1, P::PTY2, P::p_tyg};
   model::ParamVector x = state.value;  // with the chosen law
@@ -303,7 +534,7 @@ RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, c
                " relaxation runs; BIC baseline law " + std::to_string(base.bic) + ", camber_relaxation " +
                std::to_string(cam.bic) + ", physical C_Falpha/c_ch " + std::to_string(phys.bic));
   for (std::size_t k = 0; k < fits.size(); ++k)
-    RunFinding(*fits[k].first, fits[k].second, x, sw, fz0, m.experiments[index[k]].holdout,
+    RunFinding(*fits[k].first, fits[k].second, disturbance[k], x, sw, fz0, m.experiments[index[k]].holdout,
                FindingOf(out.experiments, index[k]));
   out.rescoring = StageOutput::Rescoring::after_findings;
   return out;

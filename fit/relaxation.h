@@ -10,9 +10,11 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fit/measurements.h"
 #include "fit/stage.h"
+#include "model/relaxation.h"
 
 namespace mcswift::fit {
 
@@ -23,6 +25,20 @@ struct RelaxationOptions {
   Progress progress;
 };
 
+// The common disturbance of an uneven plank (plank_unevenness), estimated
+// jointly over the fitted runs with each run's own Fy_ss, Fy_nl, x0 and
+// sigma_y: knot values along the plank at the resolution BIC chose, and
+// their rms about the mean over the stretch every run crosses.
+struct PlankProfile {
+  model::PlankGrid grid;               // size 0: not fitted
+  std::vector<double> coefficients;    // N, the B-spline's
+  std::vector<double> x, fy, fy_std;   // m, N: the disturbance sampled along the stretch it covers
+  double rms = 0, rms_std = 0;         // N
+  double lo = 0, hi = 0;               // m: the stretch of the rms
+  int dof = 0;                         // free parameters it adds (coefficients - 1)
+  int runs = 0;                        // runs it was estimated over
+};
+
 struct RelaxationReport {
   int runs = 0, usable = 0;                 // runs, and runs whose sigma_y is identifiable
   double bic_baseline = 0, bic_camber = 0;  // BIC of the PTY1/PTY2 and camber_relaxation laws
@@ -30,6 +46,7 @@ struct RelaxationReport {
   double physical_pky1 = 0, physical_pky2 = 0;  // its C_Falpha coefficients
   std::string physical_source;  // "base property file" or "PKY1, PKY2 fitted"
   std::string preferred;        // "baseline", "camber_relaxation" or "physical" (least BIC)
+  PlankProfile plank;           // with plank_unevenness on
 };
 
 // The law of the state's model (PTY1, PTY2 and, with camber_relaxation,

@@ -105,4 +105,53 @@ class PhysicalLawResidual {
   const double c_ch_, fz0_, pky4_;
 };
 
+// One sample of a run crossing an uneven plank (plank_unevenness): the run's
+// exponential plus the disturbance of the four B-spline coefficients acting
+// at the sample (model::PlankGrid), Fy = RelaxationFy(q, x) + sum w_m c_m;
+// blocks q = {Fy_ss, Fy_nl, x0, sigma_y}, c_i .. c_i+3. Residual in N.
+class PlankSampleResidual {
+ public:
+  static constexpr int kResiduals = 1;
+  PlankSampleResidual(double x, double fy, const double (&w)[4]) : x_(x), fy_(fy), w_{w[0], w[1], w[2], w[3]} {}
+
+  template <class T>
+  bool operator()(const T* q, const T* c0, const T* c1, const T* c2, const T* c3, T* r) const {
+    r[0] = model::RelaxationFy(q[0], q[1], q[2], q[3], x_) + c0[0] * T(w_[0]) + c1[0] * T(w_[1]) +
+           c2[0] * T(w_[2]) + c3[0] * T(w_[3]) - T(fy_);
+    return AllFinite(r, kResiduals);
+  }
+
+  static ceres::CostFunction* Create(double x, double fy, const double (&w)[4]) {
+    return new ceres::AutoDiffCostFunction<PlankSampleResidual, kResiduals, 4, 1, 1, 1, 1>(
+        new PlankSampleResidual(x, fy, w));
+  }
+
+ private:
+  const double x_, fy_;  // m, N
+  const double w_[4];
+};
+
+// The plank's coefficients held at zero mean, weight * sum(c_j) / K: a constant
+// disturbance is indistinguishable from the runs' own Fy_ss and Fy_nl.
+// Linear, one block of size 1 per knot.
+class PlankMeanResidual : public ceres::CostFunction {
+ public:
+  PlankMeanResidual(int knots, double weight) : scale_(weight / knots) {
+    set_num_residuals(1);
+    for (int j = 0; j < knots; ++j) mutable_parameter_block_sizes()->push_back(1);
+  }
+  bool Evaluate(double const* const* c, double* r, double** jacobians) const override {
+    const std::size_t k = parameter_block_sizes().size();
+    r[0] = 0;
+    for (std::size_t j = 0; j < k; ++j) r[0] += scale_ * c[j][0];
+    if (jacobians)
+      for (std::size_t j = 0; j < k; ++j)
+        if (jacobians[j]) jacobians[j][0] = scale_;
+    return true;
+  }
+
+ private:
+  double scale_;
+};
+
 }  // namespace mcswift::fit

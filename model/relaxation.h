@@ -18,6 +18,46 @@ T RelaxationFy(const T& fy_ss, const T& fy_nl, const T& x0, const T& sigma, doub
   return fy_ss + (fy_nl - fy_ss) * exp(-(T(x) - x0) / sigma);
 }
 
+// plank_unevenness (MODEL.md "Rig and measurement artefacts"): the Flatplank
+// is not flat, and every run that crosses a stretch of it sees the same
+// disturbance of the lateral force there. Modelled as a uniform cubic
+// B-spline in the plank position x over [lo, lo + (size - 3) h] with `size`
+// coefficients, constant beyond: no assumed shape, a resolution h the fit
+// chooses, and an interpolation error of order (h k)^4 / 384 for a
+// wavenumber k (a piecewise-linear profile's (h k)^2 / 8 is large enough to
+// bias the runs' relaxation lengths). A constant disturbance is each run's
+// Fy_ss and Fy_nl (the basis sums to one), so the fit holds the
+// coefficients' mean at zero.
+struct PlankGrid {
+  double lo = 0, h = 1;
+  int size = 0;  // coefficients; 0: no profile
+  double hi() const { return lo + (size - 3) * h; }
+  // The first of the four coefficients that act at x, and their weights.
+  struct Span {
+    int i;
+    double w[4];
+  };
+  Span At(double x) const {
+    const int intervals = size - 3;
+    double u = (x - lo) / h;
+    u = u < 0 ? 0 : (u > intervals ? intervals : u);
+    int i = static_cast<int>(u);
+    if (i >= intervals) i = intervals - 1;
+    const double t = u - i, t2 = t * t, t3 = t2 * t, r = 1 - t;
+    return {i, {r * r * r / 6, (3 * t3 - 6 * t2 + 4) / 6, (-3 * t3 + 3 * t2 + 3 * t + 1) / 6, t3 / 6}};
+  }
+};
+
+// The disturbance at x from the coefficients c (size grid.size).
+template <class T>
+T PlankDisturbance(const PlankGrid& grid, const T* c, double x) {
+  if (grid.size < 4) return T(0);
+  const PlankGrid::Span s = grid.At(x);
+  T d = T(0);
+  for (int m = 0; m < 4; ++m) d += c[s.i + m] * T(s.w[m]);
+  return d;
+}
+
 // The relaxation length law: sigma_y = PTY1 R0 sin(2 atan(Fz/(PTY2 Fz0)))
 // (MF, camber independent), times (1 + p_tyg |g|) with camber_relaxation.
 template <class T>

@@ -21,10 +21,10 @@ std::string GainAndParameters(const diagnosis::Diagnosis& d, const diagnosis::Ca
   for (model::P p : model::Spec(e).params) {
     const std::size_t k = model::Idx(p);
     const model::Display& show = model::Spec(p).display;
-    const bool si = show.factor == 1.0;
+    const bool unitless = std::string_view(show.unit) == "-";
     params += (params.empty() ? "" : ", ") + std::string(model::Spec(p).name) + " = " +
               Significant(show.factor * d.final.fit.value[k], 4) + " +- " +
-              Significant(show.factor * d.final.fit.std[k], 2) + (si ? "" : " " + std::string(show.unit));
+              Significant(show.factor * d.final.fit.std[k], 2) + (unitless ? "" : " " + std::string(show.unit));
   }
   return " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
          Significant(c.holdout_revealing_before) + " to " + Significant(c.holdout_revealing_after) + " (" +

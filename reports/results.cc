@@ -261,6 +261,14 @@ std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
                                          {"PKY1", NumOrNull(r.relaxation.physical_pky1)},
                                          {"PKY2", NumOrNull(r.relaxation.physical_pky2)}}},
                        {"preferred", r.relaxation.preferred}};
+  if (r.relaxation.plank.grid.size > 0) {
+    const fit::PlankProfile& pl = r.relaxation.plank;
+    nlohmann::ordered_json v = nlohmann::ordered_json::array(), sd = v;
+    for (std::size_t q = 0; q < pl.x.size(); ++q) v.push_back(NumOrNull(pl.fy[q])), sd.push_back(NumOrNull(pl.fy_std[q]));
+    j["relaxation"]["plank_profile"] = {{"x", pl.x}, {"fy", v}, {"std", sd}, {"unit", {{"x", "m"}, {"fy", "N"}}},
+                                        {"coefficients", pl.grid.size}, {"rms", NumOrNull(pl.rms)}, {"rms_std", NumOrNull(pl.rms_std)},
+                                        {"stretch", {pl.lo, pl.hi}}, {"runs", pl.runs}};
+  }
   if (r.drum_notch.runs > 0)
     j["drum_notch"] = {{"runs", r.drum_notch.runs},
                        {"tandem_length_camber0_m", NumOrNull(r.drum_notch.ls0)},

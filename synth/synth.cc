@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -163,8 +164,36 @@ Table CleatTable(const model::ParamVector& truth, const model::ExtensionSet& eff
 // Fy starts at the static model's non-lagging force at this load and camber
 // and relaxes over sigma_y of the truth's law to the camber thrust
 // Fy_ss = 0.9 Fz g (a motorcycle tyre's camber stiffness, about 0.9 N/N/rad).
+// An uneven plank (--artefact plank_unevenness): a lateral-force
+// disturbance along the plank, the same for every run, three sines of 230,
+// 110 and 47 mm wavelength (a shape the fit's piecewise-linear profile does
+// not have), scaled to the planted rms about its mean over [lo, hi], the
+// stretch every run crosses. Zero when not planted.
+class PlankShape {
+ public:
+  PlankShape(double rms, double lo, double hi) {
+    if (!(rms > 0)) return;
+    double acc = 0, acc2 = 0;
+    int n = 0;
+    for (double x = lo; x <= hi; x += 1e-4, ++n) acc += Raw(x), acc2 += Raw(x) * Raw(x);
+    const double mean = acc / n;
+    scale_ = rms / std::sqrt(acc2 / n - mean * mean);
+  }
+  double operator()(double x) const { return scale_ * Raw(x); }
+
+ private:
+  static double Raw(double x) {
+    constexpr double k = 2 * 3.14159265358979323846;
+    return std::sin(k * x / 0.23 + 0.4) + 0.7 * std::sin(k * x / 0.11 + 1.9) + 0.4 * std::sin(k * x / 0.047 + 4.1);
+  }
+  double scale_ = 0;
+};
+
+// The end of a relaxation run: 5 sigma_y, at least 0.4 m.
+double RelaxationEnd(double sigma) { return std::max(0.4, 5 * sigma); }
+
 Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet& effects, const Noise& noise,
-                      double fz, double camber, double fz0, std::mt19937& rng) {
+                      double fz, double camber, double fz0, const PlankShape& plank, std::mt19937& rng) {
   const model::TireParams<double> p = model::Unpack(truth.data());
   const model::Switches sw = model::Switches::From(effects);
   const double sigma = model::RelaxationLength(p, sw, fz, camber, fz0);
@@ -173,11 +202,11 @@ Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet
   const double fy_ss = 0.9 * fz * camber;
   std::normal_distribution<double> g(0.0, 1.0);
   std::vector<std::vector<double>> cols(3);
-  for (double x = -0.02; x <= std::max(0.4, 5 * sigma) + 1e-9; x += 1e-3) {
+  for (double x = -0.02; x <= RelaxationEnd(sigma) + 1e-9; x += 1e-3) {
     cols[0].push_back(x);
     // Fz at the fixed axle follows the lateral force through the carcass.
     const double fy = model::RelaxationFy(fy_ss, fy_nl, 0.0, sigma, x);
-    cols[1].push_back(fy + noise.fy * g(rng));
+    cols[1].push_back(fy + plank(x) + noise.fy * g(rng));
     cols[2].push_back(model::FixedAxleFz(p, sw, camber, delta, fy) + noise.fz * g(rng));
   }
   return {{"x", "fy", "fz"}, {"m", "N", "N"}, cols};
@@ -442,12 +471,22 @@ void AddStepsAndCleats(const CampaignContext& c, bool steps, bool cleats) {
 void AddRelaxation(const CampaignContext& c) {
   // Seed conditions (table 3.4): cambers 5, 10, 15 deg at 700, 1300, 2000 N.
   std::mt19937 rrng(c.o.seed * 15485863u + 11u);
+  const model::TireParams<double> p = model::Unpack(c.truth.data());
+  const model::Switches sw = model::Switches::From(c.o.effects);
+  double common_end = std::numeric_limits<double>::infinity();
+  for (double camber : {5.0, 10.0, 15.0})
+    for (double fz : {700.0, 1300.0, 2000.0})
+      common_end = std::min(common_end,
+                            RelaxationEnd(model::RelaxationLength(p, sw, fz, camber * kDeg, c.o.nominal_load)));
+  const PlankShape plank(
+      c.o.effects.Has(model::Extension::plank_unevenness) ? c.truth[model::Idx(model::P::plank_unevenness)] : 0.0,
+      -0.02, common_end);
   for (double camber : {5.0, 10.0, 15.0})
     for (double fz : {700.0, 1300.0, 2000.0}) {
       const std::string id = "relax_" + data::ShortestNumber(camber) + "_" + data::ShortestNumber(fz);
       const std::string path =
           AddChannelFile(c, "relaxation/" + id, id,
-                         RelaxationTable(c.truth, c.o.effects, c.noise, fz, camber * kDeg, c.o.nominal_load, rrng));
+                         RelaxationTable(c.truth, c.o.effects, c.noise, fz, camber * kDeg, c.o.nominal_load, plank, rrng));
       c.yaml << "  - id: " << id << "\n    type: relaxation\n    load: " << data::ShortestNumber(fz)
              << " N\n    camber: " << data::ShortestNumber(camber) << " deg\n    speed: 45 mm/s\n    data: " << path
              << "\n";

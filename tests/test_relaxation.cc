@@ -3,7 +3,9 @@
 // see the decay, and the cross-check of Fy_nl with the static model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "data/campaign.h"
@@ -67,9 +69,12 @@ TEST(Relaxation, SynthRunsAndLawsRecovered) {
   EXPECT_EQ(r.relaxation.preferred, "camber_relaxation");
 }
 
-// Writes relaxation runs with given lengths (no law behind them).
+// Writes relaxation runs with given lengths (no law behind them), each
+// with the same lateral-force disturbance along the plank added.
 std::string WriteRuns(const std::vector<std::array<double, 3>>& runs, double travel, const std::string& name,
-                      const std::string& base_tir = "") {
+                      const std::string& base_tir = "",
+                      const std::function<double(double)>& plank = [](double) { return 0.0; },
+                      double noise = 3.0) {
   const auto dir = testing::ScratchDir(name);
   std::string y = "tire:\n  name: t\n  unloaded_radius: 0.299 m\n  nominal_load: 1300 N\n";
   if (!base_tir.empty()) {
@@ -78,14 +83,14 @@ std::string WriteRuns(const std::vector<std::array<double, 3>>& runs, double tra
   }
   y += "experiments:\n";
   std::mt19937 rng(5);
-  std::normal_distribution<double> g(0, 3.0);
+  std::normal_distribution<double> g(0, noise);
   int k = 0;
   for (const auto& [fz, camber_deg, sigma] : runs) {
     std::vector<std::vector<double>> cols(2);
     for (double x = -0.02; x <= travel; x += 1e-3) {
       cols[0].push_back(x);
       cols[1].push_back(model::RelaxationFy(0.9 * fz * camber_deg * kDeg, 0.1 * fz * camber_deg * kDeg, 0.0, sigma, x) +
-                        g(rng));
+                        plank(x) + g(rng));
     }
     const std::string file = "r" + std::to_string(k) + ".csv";
     testing::WriteFile(dir / file, data::FormatChannelCsv({"x", "fy"}, {"m", "N"}, cols));
@@ -119,6 +124,96 @@ TEST(Relaxation, SeedTableIsRecoveredAndCamberLawPreferred) {
   // loses (the seed's own observation, section 6.4).
   EXPECT_EQ(r.relaxation.physical_source, "PKY1, PKY2 fitted");
   EXPECT_GT(r.relaxation.bic_physical, r.relaxation.bic_camber + 6);
+}
+
+// The seed's table 3.4 runs over one uneven stretch of plank: a 12 N bump
+// 60 mm wide at 0.25 m and a 6 N ripple of 90 mm wavelength, the same in
+// every run (not synth's shape, not the fit's B-spline), with 1 N of noise
+// (a plain per-run fit then has stds of about 1 %, as the runs). A
+// length fitted per run takes the disturbance for the approach and misses
+// by more than 5 % (the control below); with plank_unevenness every length
+// is within 3 std, the worst within 5 % and the median within 2 % (the
+// issue's figures), and the disturbance's rms is recovered within 3 std.
+// The weakest run (700 N, 5 deg: 49 N of force change) has a std of about
+// 3 % beside the shared profile; at 3 N of noise it is 7-10 % and 5 % is
+// out of reach for it.
+TEST(Relaxation, AnUnevenPlankSharedByAllRunsIsEstimatedAndTheLengthsRecovered) {
+  const std::vector<std::array<double, 3>> table{{700, 5, 0.08},  {1300, 5, 0.12},  {2000, 5, 0.13},
+                                                 {700, 10, 0.14}, {1300, 10, 0.19}, {2000, 10, 0.21},
+                                                 {700, 15, 0.19}};
+  const auto plank = [](double x) {
+    return 12.0 * std::exp(-0.5 * std::pow((x - 0.25) / 0.03, 2)) + 6.0 * std::sin(2 * 3.14159265358979 * x / 0.09);
+  };
+  // Its rms about the mean over the stretch every run crosses.
+  double acc = 0, acc2 = 0;
+  int n = 0;
+  for (double x = -0.02; x <= 1.0; x += 1e-5, ++n) acc += plank(x), acc2 += plank(x) * plank(x);
+  const double rms = std::sqrt(acc2 / n - (acc / n) * (acc / n));
+  const Measurements m =
+      pipeline::FromCampaign(data::LoadCampaign(WriteRuns(table, 1.0, "plank", "", plank, 1.0), {}));
+  const auto errors = [&](const pipeline::CampaignFit& r, bool check_z) {
+    std::vector<double> e;
+    for (std::size_t i = 0; i < table.size(); ++i) {
+      const double sigma = Estimate(r.experiments[i], "sigma_y");
+      e.push_back(std::abs(sigma / table[i][2] - 1));
+      if (!check_z) continue;
+      double sd = NAN;
+      for (const fit::Estimate& s : r.experiments[i].estimates)
+        if (s.name == "sigma_y") sd = s.std;
+      EXPECT_LT(std::abs(sigma - table[i][2]), 3 * sd) << i << ": " << sigma << " +- " << sd;
+    }
+    std::sort(e.begin(), e.end());
+    return e;
+  };
+  pipeline::CampaignOptions o;
+  o.static_fit.model = model::ExtensionSet::Parse("camber_relaxation,plank_unevenness");
+  const pipeline::CampaignFit r = pipeline::FitCampaign(m, o);
+  const std::vector<double> e = errors(r, true);
+  EXPECT_LT(e.back(), 0.05);
+  EXPECT_LT(e[e.size() / 2], 0.02);
+  const std::size_t k = Idx(P::plank_unevenness);
+  ASSERT_TRUE(r.identified[k]);
+  EXPECT_LT(std::abs(r.value[k] - rms), 3 * r.std[k]) << r.value[k] << " +- " << r.std[k] << " truth " << rms;
+  EXPECT_LT(r.std[k], 0.3 * rms);
+  EXPECT_EQ(r.relaxation.plank.runs, 7);
+  // Control: without the artefact the same runs give lengths off by more.
+  o.static_fit.model = model::ExtensionSet::Parse("camber_relaxation");
+  EXPECT_GT(errors(pipeline::FitCampaign(m, o), false).back(), 0.05);
+}
+
+// synth's uneven plank (three sines, 10 N rms) under its nine runs, once
+// with the camber law (runs of 0.47 to 1.36 m: the profile must cover the
+// long runs' tails too, or their unmodelled disturbance biases every
+// length through the shared profile) and once without it (nearly equal
+// lengths: a profile shaped like the runs' common exponential trades
+// against their Fy_nl, a direction the covariance must not drop). Every
+// length and the rms within 3 std.
+TEST(Relaxation, SynthPlankLengthsAndRmsWithinThreeStd) {
+  for (const char* effects : {"camber_relaxation", "baseline"}) {
+    synth::Options o;
+    o.seed = 5;
+    o.effects = model::ExtensionSet::Parse(effects).With(model::Extension::plank_unevenness);
+    o.truth[Idx(P::plank_unevenness)] = 10.0;
+    o.experiments = {"relaxation"};
+    const Measurements m =
+        pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, std::string("plank_") + effects), {}));
+    pipeline::CampaignOptions f;
+    f.static_fit.model = o.effects;
+    const pipeline::CampaignFit r = pipeline::FitCampaign(m, f);
+    const model::TireParams<double> t = model::Unpack(synth::PlantedTruth(o).data());
+    for (std::size_t i = 0; i < m.experiments.size(); ++i) {
+      const RelaxationRun& run = m.experiments[i].relaxation_runs.at(0);
+      const double sigma = model::RelaxationLength(t, model::Switches::From(o.effects), run.fz, run.camber, 1300.0);
+      double est = NAN, sd = NAN;
+      for (const fit::Estimate& s : r.experiments[i].estimates)
+        if (s.name == "sigma_y") est = s.value, sd = s.std;
+      EXPECT_LT(std::abs(est - sigma), 3 * sd) << effects << " " << m.experiments[i].id << ": " << est << " +- " << sd
+                                               << " truth " << sigma;
+    }
+    const std::size_t k = Idx(P::plank_unevenness);
+    ASSERT_TRUE(r.identified[k]) << effects;
+    EXPECT_LT(std::abs(r.value[k] - 10.0), 3 * r.std[k]) << effects << ": " << r.value[k] << " +- " << r.std[k];
+  }
 }
 
 // Lengths planted from sigma_y = C_Falpha(Fz)/c_ch(g) with the MF cornering
