@@ -152,6 +152,7 @@ model::StaticResponse<T> Predict(model::TireParams<T> p, const model::Switches& 
   y.fz *= loop;
   y.fy *= loop;
   y.mx *= loop;
+  y.fy += model::RigCrosstalk(p, sw, y.fz);  // of the force as read
   return y;
 }
 

@@ -198,6 +198,15 @@ T RigHysteresis(const TireParams<T>& p, const Switches& sw, int branch, double s
   return T(1) + double(branch) * (p.hysteresis_flat + p.hysteresis * (4 * s * (1 - s)));
 }
 
+// The rig artefact load_cell_crosstalk: what the lateral channel reads of
+// the vertical force fz, k fz. Added to the lateral force as read; tyre
+// conicity (not modelled) would add the same on one mounting.
+template <class T>
+T RigCrosstalk(const TireParams<T>& p, const Switches& sw, const T& fz) {
+  if (!sw.load_cell_crosstalk) return T(0);
+  return p.crosstalk_fz_fy * fz;
+}
+
 // Static Flatplank loading (MODEL.md section 3). `delta` is the loading
 // coordinate of the case:
 //   Z: vertical axle travel after first touch at camber g;

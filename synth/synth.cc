@@ -84,7 +84,8 @@ Table StaticTable(const Options& o, const model::ParamVector& truth, const Noise
         cols[0].push_back(t);
         cols[1].push_back(pos);
         cols[2].push_back(y.fz * (1 + h) + noise.fz * g(rng));
-        cols[3].push_back(y.fy * (1 + h) + noise.fy * g(rng));
+        // The crosstalk artefact (--artefact load_cell_crosstalk) reads a part of Fz as Fy.
+        cols[3].push_back((y.fy + model::RigCrosstalk(p, sw, y.fz)) * (1 + h) + noise.fy * g(rng));
         cols[4].push_back(y.mx * (1 + h) + noise.mx * g(rng));
         cols[5].push_back(y.axle_height + noise.axle_height * g(rng));
         t += 0.5;
