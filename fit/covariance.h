@@ -5,9 +5,11 @@
 // multiplies by its residual variance). Empty when Ceres cannot compute it.
 #pragma once
 
+#include <Eigen/Dense>
 #include <ceres/ceres.h>
 #include <ceres/covariance.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace mcswift::fit {
@@ -22,6 +24,79 @@ inline std::vector<double> BlockCovariance(ceres::Problem& problem, const double
   std::vector<double> c(static_cast<std::size_t>(n * n));
   cov.GetCovarianceBlock(x, x, c.data());
   return c;
+}
+
+// The pseudo-inverse of a symmetric positive semi-definite matrix after
+// Jacobi scaling: parameters of very different scales (a start position in
+// m beside a length in m whose column is 1e4 times smaller) would otherwise
+// put a weak but real direction below a tolerance on the unscaled spectrum
+// and report it certain. Eigenvalues below 1e-12 of the largest (scaled)
+// are taken as a null space.
+inline Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& h) {
+  const Eigen::VectorXd scale = h.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd hs = scale.asDiagonal() * h * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(hs);
+  if (eig.info() != Eigen::Success) return {};
+  const Eigen::VectorXd ev = eig.eigenvalues();
+  const double tol = 1e-12 * ev.cwiseAbs().maxCoeff();
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(ev.size());
+  for (Eigen::Index i = 0; i < ev.size(); ++i) inv(i) = ev(i) > tol ? 1 / ev(i) : 0;
+  return scale.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() *
+         scale.asDiagonal();
+}
+
+// The block-sandwich covariance of the first of the parameter blocks
+// `blocks` (the others are nuisances it is marginalised over) of a solved
+// problem whose residuals are unit-weighted: B^-1 M B^-1 on the blocks'
+// tangent spaces, B = J^T J, M = G/(G-1) sum_g (J_g^T r_g)(J_g^T r_g)^T over
+// the G groups g of `chunk` consecutive residuals (in the order they were
+// added), mapped to the first block's ambient coordinates through its
+// manifold's PlusJacobian. Residuals correlated within a group (a smooth
+// misfit along a run or a loop branch) and of unequal variance count as
+// they are, where J^T J s^2 assumes them independent and equal. Row-major
+// n x n (n the first block's size); empty when it cannot be formed.
+inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, const std::vector<double*>& blocks,
+                                                   int chunk) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  double cost = 0;
+  std::vector<double> r;
+  ceres::CRSMatrix jac;
+  if (blocks.empty() || !problem.Evaluate(eo, &cost, &r, nullptr, &jac)) return {};
+  const int k = jac.num_cols;
+  const int n = problem.ParameterBlockSize(blocks[0]);
+  const int t = problem.ParameterBlockTangentSize(blocks[0]);
+  if (k == 0 || t == 0 || t > k) return {};
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(k, k), m = Eigen::MatrixXd::Zero(k, k);
+  Eigen::VectorXd score = Eigen::VectorXd::Zero(k);
+  int in_group = 0, groups = 0;
+  for (int row = 0; row < jac.num_rows; ++row) {
+    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) {
+      score(jac.cols[a]) += jac.values[a] * r[static_cast<std::size_t>(row)];
+      for (int c = jac.rows[row]; c < jac.rows[row + 1]; ++c) b(jac.cols[a], jac.cols[c]) += jac.values[a] * jac.values[c];
+    }
+    if (++in_group == chunk || row + 1 == jac.num_rows) {
+      m += score * score.transpose();
+      score.setZero();
+      in_group = 0;
+      ++groups;
+    }
+  }
+  if (groups < 2) return {};
+  m *= static_cast<double>(groups) / (groups - 1);
+  const Eigen::MatrixXd bi = ScaledPseudoInverse(b);
+  if (bi.size() == 0) return {};
+  const Eigen::MatrixXd tangent = (bi * m * bi).topLeftCorner(t, t);
+  // Ambient = P tangent P^T, P = d Plus(x, delta)/d delta at delta = 0 (n x t).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus =
+      Eigen::MatrixXd::Identity(n, t);
+  if (const ceres::Manifold* manifold = problem.GetManifold(blocks[0]))
+    if (!manifold->PlusJacobian(blocks[0], plus.data())) return {};
+  const Eigen::MatrixXd ambient = plus * tangent * plus.transpose();
+  std::vector<double> out(static_cast<std::size_t>(n * n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out[static_cast<std::size_t>(i * n + j)] = ambient(i, j);
+  return out;
 }
 
 }  // namespace mcswift::fit

@@ -150,6 +150,10 @@ std::vector<double> GlobalSearch(const std::vector<const EnvelopeRun*>& runs, co
   return q;
 }
 
+// Residuals per block of the sandwich covariance: a tenth of a synth run
+// (651 samples, two channels), about the obstacle's response along it.
+constexpr int kSandwichBlock = 128;
+
 // The polish's state: Ceres holds a pointer into qv, and the covariance is
 // taken from the last pass's problem.
 struct Polish {
@@ -193,7 +197,7 @@ void PolishTandem(const std::vector<const EnvelopeRun*>& runs, const model::Para
 }
 
 // Fills out with the polished tandem, its stds and correlations (where the covariance has them), at_bound.
-void StoreTandem(const Polish& p, const TandemDomain& d, EnvelopingFit& out) {
+void StoreTandem(Polish& p, const TandemDomain& d, EnvelopingFit& out) {
   const int n_free = static_cast<int>(std::count(d.free.begin(), d.free.end(), true));
   for (std::size_t i = 0; i < 4; ++i) {
     out.params.push_back({kTandem[i], p.qv[i], kNaN, d.free[i], false});
@@ -201,20 +205,30 @@ void StoreTandem(const Polish& p, const TandemDomain& d, EnvelopingFit& out) {
     if (d.free[i] && (p.qv[i] - d.lo[i] < 1e-3 * span || d.hi[i] - p.qv[i] < 1e-3 * span)) out.report.at_bound = true;
   }
   if (!(p.summary.IsSolutionUsable() && n_free > 0 && p.n_res > n_free)) return;
-  const std::vector<double> c = BlockCovariance(*p.problem, p.qv, 4);
+  std::vector<double> c = BlockCovariance(*p.problem, p.qv, 4);
   if (c.empty()) return;
   const double s2 = 2 * p.summary.final_cost / (p.n_res - n_free);
+  for (double& v : c) v *= s2;
+  // The residual along a run is smooth where the cam model misses the
+  // profile (and the channel weights are estimates): the block sandwich
+  // counts that correlation, J^T J s^2 does not (calibration over 50 seeds:
+  // z of p_ae, p_be, c_e spread 2.0-2.4, docs/discovery.md). Each std is the
+  // larger of the two, the correlations the sandwich's.
+  const std::vector<double> robust = BlockSandwichCovariance(*p.problem, {p.qv}, kSandwichBlock);
   std::vector<ParamEstimate>& e = out.params;
   for (std::size_t i = 0; i < 4; ++i) {
-    const double v = c[i * 4 + i] * s2;
+    const double v = robust.empty() ? c[i * 4 + i] : std::max(c[i * 4 + i], robust[i * 4 + i]);
     if (!d.free[i] || !(v > 0)) continue;
     e[i].std = std::sqrt(v);
     e[i].identified = true;
   }
+  const std::vector<double>& shape = robust.empty() ? c : robust;
   for (std::size_t i = 0; i < 4; ++i)
     for (std::size_t j = 0; j < 4; ++j)
-      if (e[i].identified && e[j].identified)
-        out.correlations.push_back({kTandem[i], kTandem[j], c[i * 4 + j] * s2 / (e[i].std * e[j].std)});
+      if (e[i].identified && e[j].identified) {
+        const double rho = shape[i * 4 + j] / std::sqrt(shape[i * 4 + i] * shape[j * 4 + j]);
+        out.correlations.push_back({kTandem[i], kTandem[j], std::isfinite(rho) ? rho : 0.0});
+      }
 }
 
 // p_ls's std in s with the contact length's own relative uncertainty added.

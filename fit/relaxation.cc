@@ -200,20 +200,12 @@ PlankJoint FitPlankOn(const std::vector<const RelaxationRun*>& runs, const std::
   const double rss = 2 * cost;
   if (n <= dof + 1) return out;
   const double s2 = rss / (n - dof);
-  // Inverted after Jacobi scaling: x0's columns are 1e4 times sigma's, and
-  // a tolerance on the unscaled spectrum would take the weak direction this
-  // problem has (a disturbance shaped like the runs' common exponential,
-  // traded against their Fy_nl) for a null space and report it certain.
-  const Eigen::VectorXd scale = h.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd hs = scale.asDiagonal() * h * scale.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(hs);
-  if (eig.info() != Eigen::Success) return out;
-  const Eigen::VectorXd ev = eig.eigenvalues();
-  const double tol = 1e-12 * ev.cwiseAbs().maxCoeff();
-  Eigen::VectorXd inv = Eigen::VectorXd::Zero(np);
-  for (int i = 0; i < np; ++i) inv(i) = ev(i) > tol ? 1 / ev(i) : 0;
-  const Eigen::MatrixXd cov = s2 * scale.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() *
-                              eig.eigenvectors().transpose() * scale.asDiagonal();
+  // Inverted after Jacobi scaling (ScaledPseudoInverse): x0's columns are
+  // 1e4 times sigma's, and this problem has a weak direction (a disturbance
+  // shaped like the runs' common exponential, traded against their Fy_nl).
+  const Eigen::MatrixXd inv = ScaledPseudoInverse(h);
+  if (inv.size() == 0) return out;
+  const Eigen::MatrixXd cov = s2 * inv;
   for (std::size_t r = 0; r < nr; ++r) {
     RunFit f;
     f.fy_ss = q[r][0], f.fy_nl = q[r][1], f.x0 = q[r][2], f.sigma = q[r][3];

@@ -1,5 +1,6 @@
 #include "fit/static_fit.h"
 
+#include "fit/covariance.h"
 #include "fit/manifold.h"
 #include "model/contact_patch.h"
 #include "model/tandem.h"
@@ -326,10 +327,18 @@ double SolveTwoPasses(const Measurements& m, const StaticOptions& o, const model
   return initial_cost;
 }
 
+// Residuals per group of the static fit's sandwich covariance: 24 samples
+// of three channels, a branch of synth's loops, over which the misfit of a
+// loop's shape (the rig's own hysteresis, say) stays of one sign.
+constexpr int kStaticSandwichGroup = 72;
+
 // Fills s's std, identified and correlation from the covariance scaled by
-// sigma_scale^2, or says in message why not.
-void StaticCovariance(ceres::Problem& problem, const StaticBlock& block, double sigma_scale, ParameterState& s,
-                      std::string& message) {
+// sigma_scale^2, or says in message why not. Each std is the larger of
+// that and the block sandwich's (BlockSandwichCovariance over groups of
+// kStaticSandwichGroup residuals, the position factors e_pos marginalised),
+// the correlations the sandwich's when it has them.
+void StaticCovariance(ceres::Problem& problem, StaticBlock& block, double* e_pos, double sigma_scale,
+                      ParameterState& s, std::string& message) {
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = 0;
@@ -345,6 +354,18 @@ void StaticCovariance(ceres::Problem& problem, const StaticBlock& block, double 
   Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
   cov.GetCovarianceBlock(block.data(), block.data(), c.data());
   c *= sigma_scale * sigma_scale;
+  const std::vector<double> robust = BlockSandwichCovariance(problem, {block.data(), e_pos}, kStaticSandwichGroup);
+  if (robust.size() == kNumStaticParams * kNumStaticParams) {
+    const Eigen::Map<const Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor>> r(robust.data());
+    const Eigen::Matrix<double, kNumStaticParams, 1> sd =
+        c.diagonal().cwiseMax(r.diagonal()).cwiseMax(0.0).cwiseSqrt();
+    const Eigen::Matrix<double, kNumStaticParams, 1> rs = r.diagonal().cwiseMax(0.0).cwiseSqrt();
+    for (std::size_t k = 0; k < kNumStaticParams; ++k)
+      for (std::size_t l = 0; l < kNumStaticParams; ++l) {
+        const double rho = rs(k) > 0 && rs(l) > 0 ? r(k, l) / (rs(k) * rs(l)) : c(k, l) / std::sqrt(c(k, k) * c(l, l));
+        c(k, l) = (k == l) ? sd(k) * sd(k) : rho * sd(k) * sd(l);
+      }
+  }
   const auto at = [](std::size_t k) { return Idx(model::kStaticParams[k]); };
   for (std::size_t k = 0; k < kNumStaticParams; ++k) {
     const std::size_t i = at(k);
@@ -512,7 +533,7 @@ StaticFit FitStatic(const Measurements& m, const StaticOptions& o) {
   const double rho = std::max(0.0, rep.residual_autocorrelation);
   rep.std_inflation = std::sqrt((1 + rho) / (1 - std::min(rho, 0.99)));
   if (rep.usable && p_free > 0 && dof > 0)
-    StaticCovariance(*s.problem, s.block, rep.sigma_scale * rep.std_inflation, st, rep.message);
+    StaticCovariance(*s.problem, s.block, s.e_pos.data(), rep.sigma_scale * rep.std_inflation, st, rep.message);
 
   res.nrmse = StaticNrmse(res.experiments, o);
   return res;

@@ -5,7 +5,8 @@ For each campaign directory DIR (written by `mcswift synth`, so with a
 truth.json) and its fit DIR/FIT/fit.json, every identified parameter gives
 z = (estimate - truth) / std, and every relaxation run's sigma_y gives one
 against the truth's length law (PTY1, PTY2 and, when camber_relaxation was
-planted, p_tyg). The z are pooled per parameter family and summarised: how
+planted, p_tyg). A rig artefact's parameters count only where synth
+planted that artefact (truth.json `artefacts`). The z are pooled per parameter family and summarised: how
 many, the share within 2 (95 % for calibrated Gaussian stds) and within 3,
 the largest |z| and where it is.
 
@@ -86,6 +87,10 @@ def main(argv):
         for name, p in fit["parameters"].items():
             fam = family_of(name)
             if fam is None or not p.get("identified") or not p.get("std") or name not in truth["parameters"]:
+                continue
+            # A rig artefact's parameters only where synth planted it in the
+            # registry's form (the rig's own loop is noise, not `hysteresis`).
+            if fam == "rig artefacts" and not any(name.startswith(a) for a in truth.get("artefacts", [])):
                 continue
             z[fam].append(((p["value"] - value(truth, name)) / p["std"], f"{d} {name}"))
         conditions = campaign_conditions(os.path.join(d, "campaign.yaml"))
