@@ -76,12 +76,10 @@ void ExpectFound(const Diagnosis& d, const Planted& p, const std::string& ext) {
     const std::size_t k = Idx(q);
     if (model::ExtensionOf(q) && model::Spec(*model::ExtensionOf(q)).name != ext) continue;
     EXPECT_TRUE(d.final.fit.identified[k]) << model::Spec(q).name;
-    // 2 std for a tyre mechanism's parameters; 3 for an artefact's: the
-    // static stds are about 1.3 times too small where the axle height's
-    // noise makes the residual heteroscedastic (docs/discovery.md: z of the
-    // hysteresis over 6 seeds -3.3 .. +0.3), which a 95 % interval turns
-    // into a coin toss.
-    EXPECT_LT(std::abs(d.final.fit.value[k] - p.synth.truth[k]), (artefact ? 3 : 2) * d.final.fit.std[k])
+    // Within 2 std, tyre mechanisms and artefacts alike (the issue's
+    // figure; the static stds count the heteroscedastic residual since the
+    // block sandwich, docs/discovery.md).
+    EXPECT_LT(std::abs(d.final.fit.value[k] - p.synth.truth[k]), 2 * d.final.fit.std[k])
         << model::Spec(q).name << ": " << d.final.fit.value[k] << " +- " << d.final.fit.std[k] << " truth "
         << p.synth.truth[k];
   }
