@@ -10,6 +10,7 @@
 #include <ceres/covariance.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace mcswift::fit {
@@ -45,6 +46,15 @@ inline Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& h) {
          scale.asDiagonal();
 }
 
+// J^T J of a Jacobian evaluated by ceres::Problem::Evaluate.
+inline Eigen::MatrixXd NormalMatrix(const ceres::CRSMatrix& jac) {
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(jac.num_cols, jac.num_cols);
+  for (int row = 0; row < jac.num_rows; ++row)
+    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a)
+      for (int c = jac.rows[row]; c < jac.rows[row + 1]; ++c) h(jac.cols[a], jac.cols[c]) += jac.values[a] * jac.values[c];
+  return h;
+}
+
 // The block-sandwich covariance of the first of the parameter blocks
 // `blocks` (the others are nuisances it is marginalised over) of a solved
 // problem whose residuals are unit-weighted: B^-1 M B^-1 on the blocks'
@@ -67,14 +77,12 @@ inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, cons
   const int n = problem.ParameterBlockSize(blocks[0]);
   const int t = problem.ParameterBlockTangentSize(blocks[0]);
   if (k == 0 || t == 0 || t > k) return {};
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(k, k), m = Eigen::MatrixXd::Zero(k, k);
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(k, k);
   Eigen::VectorXd score = Eigen::VectorXd::Zero(k);
   int in_group = 0, groups = 0;
   for (int row = 0; row < jac.num_rows; ++row) {
-    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) {
+    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a)
       score(jac.cols[a]) += jac.values[a] * r[static_cast<std::size_t>(row)];
-      for (int c = jac.rows[row]; c < jac.rows[row + 1]; ++c) b(jac.cols[a], jac.cols[c]) += jac.values[a] * jac.values[c];
-    }
     if (++in_group == chunk || row + 1 == jac.num_rows) {
       m += score * score.transpose();
       score.setZero();
@@ -84,7 +92,7 @@ inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, cons
   }
   if (groups < 2) return {};
   m *= static_cast<double>(groups) / (groups - 1);
-  const Eigen::MatrixXd bi = ScaledPseudoInverse(b);
+  const Eigen::MatrixXd bi = ScaledPseudoInverse(NormalMatrix(jac));
   if (bi.size() == 0) return {};
   const Eigen::MatrixXd tangent = (bi * m * bi).topLeftCorner(t, t);
   // Ambient = P tangent P^T, P = d Plus(x, delta)/d delta at delta = 0 (n x t).
@@ -96,6 +104,26 @@ inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, cons
   std::vector<double> out(static_cast<std::size_t>(n * n));
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) out[static_cast<std::size_t>(i * n + j)] = ambient(i, j);
+  return out;
+}
+
+// The covariance a fit reports from its model-based one c and the block
+// sandwich's `robust` (row-major n x n; robust empty: c as it is): each
+// variance the larger of the two, each correlation the sandwich's where it
+// has both variances, else c's (0 where neither has one).
+inline std::vector<double> LargerOfTheTwo(const std::vector<double>& c, const std::vector<double>& robust,
+                                          std::size_t n) {
+  if (robust.size() != n * n) return c;
+  std::vector<double> out(n * n);
+  const auto sd = [n](const std::vector<double>& v, std::size_t i) { return std::sqrt(std::max(0.0, v[i * n + i])); };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const bool sandwich = sd(robust, i) > 0 && sd(robust, j) > 0;
+      const std::vector<double>& v = sandwich ? robust : c;
+      double rho = i == j ? 1.0 : v[i * n + j] / (sd(v, i) * sd(v, j));
+      if (!std::isfinite(rho)) rho = 0;
+      out[i * n + j] = rho * std::max(sd(c, i), sd(robust, i)) * std::max(sd(c, j), sd(robust, j));
+    }
   return out;
 }
 

@@ -205,30 +205,28 @@ void StoreTandem(Polish& p, const TandemDomain& d, EnvelopingFit& out) {
     if (d.free[i] && (p.qv[i] - d.lo[i] < 1e-3 * span || d.hi[i] - p.qv[i] < 1e-3 * span)) out.report.at_bound = true;
   }
   if (!(p.summary.IsSolutionUsable() && n_free > 0 && p.n_res > n_free)) return;
-  std::vector<double> c = BlockCovariance(*p.problem, p.qv, 4);
-  if (c.empty()) return;
+  std::vector<double> model_based = BlockCovariance(*p.problem, p.qv, 4);
+  if (model_based.empty()) return;
   const double s2 = 2 * p.summary.final_cost / (p.n_res - n_free);
-  for (double& v : c) v *= s2;
+  for (double& v : model_based) v *= s2;
   // The residual along a run is smooth where the cam model misses the
   // profile (and the channel weights are estimates): the block sandwich
   // counts that correlation, J^T J s^2 does not (calibration over 50 seeds:
   // z of p_ae, p_be, c_e spread 2.0-2.4, docs/discovery.md). Each std is the
   // larger of the two, the correlations the sandwich's.
-  const std::vector<double> robust = BlockSandwichCovariance(*p.problem, {p.qv}, kSandwichBlock);
+  const std::vector<double> c =
+      LargerOfTheTwo(model_based, BlockSandwichCovariance(*p.problem, {p.qv}, kSandwichBlock), 4);
   std::vector<ParamEstimate>& e = out.params;
   for (std::size_t i = 0; i < 4; ++i) {
-    const double v = robust.empty() ? c[i * 4 + i] : std::max(c[i * 4 + i], robust[i * 4 + i]);
+    const double v = c[i * 4 + i];
     if (!d.free[i] || !(v > 0)) continue;
     e[i].std = std::sqrt(v);
     e[i].identified = true;
   }
-  const std::vector<double>& shape = robust.empty() ? c : robust;
   for (std::size_t i = 0; i < 4; ++i)
     for (std::size_t j = 0; j < 4; ++j)
-      if (e[i].identified && e[j].identified) {
-        const double rho = shape[i * 4 + j] / std::sqrt(shape[i * 4 + i] * shape[j * 4 + j]);
-        out.correlations.push_back({kTandem[i], kTandem[j], std::isfinite(rho) ? rho : 0.0});
-      }
+      if (e[i].identified && e[j].identified)
+        out.correlations.push_back({kTandem[i], kTandem[j], c[i * 4 + j] / (e[i].std * e[j].std)});
 }
 
 // p_ls's std in s with the contact length's own relative uncertainty added.

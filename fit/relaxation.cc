@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -145,8 +145,8 @@ void Summarise(const Eigen::MatrixXd& cov_c, PlankProfile& p) {
 }
 
 // One joint fit at a given resolution: per sample, the run's exponential
-// plus the disturbance; the coefficients' mean held at zero. Covariance from the
-// Jacobian at the solution, scaled by the residual variance.
+// plus the disturbance; the coefficients' mean held at zero. Covariance
+// from the Jacobian at the solution, scaled by the residual variance.
 PlankJoint FitPlankOn(const std::vector<const RelaxationRun*>& runs, const std::vector<RunFit>& start,
                       const model::PlankGrid& grid, double lo, double hi) {
   PlankJoint out;
@@ -191,11 +191,6 @@ PlankJoint FitPlankOn(const std::vector<const RelaxationRun*>& runs, const std::
   double cost = 0;
   ceres::CRSMatrix jac;
   if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &jac)) return out;
-  const int np = static_cast<int>(4 * nr + k);
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(np, np);
-  for (int row = 0; row < jac.num_rows; ++row)
-    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a)
-      for (int b = jac.rows[row]; b < jac.rows[row + 1]; ++b) h(jac.cols[a], jac.cols[b]) += jac.values[a] * jac.values[b];
   const int dof = static_cast<int>(4 * nr + k) - 1;  // the mean is held
   const double rss = 2 * cost;
   if (n <= dof + 1) return out;
@@ -203,7 +198,7 @@ PlankJoint FitPlankOn(const std::vector<const RelaxationRun*>& runs, const std::
   // Inverted after Jacobi scaling (ScaledPseudoInverse): x0's columns are
   // 1e4 times sigma's, and this problem has a weak direction (a disturbance
   // shaped like the runs' common exponential, traded against their Fy_nl).
-  const Eigen::MatrixXd inv = ScaledPseudoInverse(h);
+  const Eigen::MatrixXd inv = ScaledPseudoInverse(NormalMatrix(jac));
   if (inv.size() == 0) return out;
   const Eigen::MatrixXd cov = s2 * inv;
   for (std::size_t r = 0; r < nr; ++r) {
@@ -238,9 +233,9 @@ PlankJoint FitPlankOn(const std::vector<const RelaxationRun*>& runs, const std::
 
 // The disturbance over the whole stretch the runs cross (a disturbance
 // left unmodelled where only a few long runs reach biases every run's
-// sigma_y through the profile they share), at the resolution (8 to 128 coefficients, intervals never shorter than two
-// sample spacings) of least BIC; its rms over [lo, hi], the stretch every
-// run crosses.
+// sigma_y through the profile they share), at the resolution (8 to 128
+// coefficients, intervals never shorter than two sample spacings) of least
+// BIC; its rms over [lo, hi], the stretch every run crosses.
 PlankJoint FitPlank(const std::vector<const RelaxationRun*>& runs, const std::vector<RunFit>& start, double lo,
                     double hi) {
   PlankJoint best;
@@ -494,7 +489,8 @@ RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, c
       for (std::size_t r = 0; r < which.size(); ++r) fits[which[r]].second = joint.runs[r], done[which[r]] = true;
       for (std::size_t k = 0; k < fits.size(); ++k) {
         const RelaxationRun& run = *fits[k].first;
-        for (double xi : run.x) disturbance[k].push_back(model::PlankDisturbance(joint.profile.grid, joint.profile.coefficients.data(), xi));
+        for (double xi : run.x)
+          disturbance[k].push_back(model::PlankDisturbance(joint.profile.grid, joint.profile.coefficients.data(), xi));
         if (done[k]) continue;
         RelaxationRun less = run;
         for (std::size_t i = 0; i < less.fy.size(); ++i) less.fy[i] -= disturbance[k][i];

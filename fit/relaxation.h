@@ -27,8 +27,9 @@ struct RelaxationOptions {
 
 // The common disturbance of an uneven plank (plank_unevenness), estimated
 // jointly over the fitted runs with each run's own Fy_ss, Fy_nl, x0 and
-// sigma_y: knot values along the plank at the resolution BIC chose, and
-// their rms about the mean over the stretch every run crosses.
+// sigma_y: the B-spline's coefficients at the resolution BIC chose, the
+// disturbance sampled along the plank, and its rms about the mean over the
+// stretch every run crosses.
 struct PlankProfile {
   model::PlankGrid grid;               // size 0: not fitted
   std::vector<double> coefficients;    // N, the B-spline's

@@ -354,18 +354,10 @@ void StaticCovariance(ceres::Problem& problem, StaticBlock& block, double* e_pos
   Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
   cov.GetCovarianceBlock(block.data(), block.data(), c.data());
   c *= sigma_scale * sigma_scale;
-  const std::vector<double> robust = BlockSandwichCovariance(problem, {block.data(), e_pos}, kStaticSandwichGroup);
-  if (robust.size() == kNumStaticParams * kNumStaticParams) {
-    const Eigen::Map<const Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor>> r(robust.data());
-    const Eigen::Matrix<double, kNumStaticParams, 1> sd =
-        c.diagonal().cwiseMax(r.diagonal()).cwiseMax(0.0).cwiseSqrt();
-    const Eigen::Matrix<double, kNumStaticParams, 1> rs = r.diagonal().cwiseMax(0.0).cwiseSqrt();
-    for (std::size_t k = 0; k < kNumStaticParams; ++k)
-      for (std::size_t l = 0; l < kNumStaticParams; ++l) {
-        const double rho = rs(k) > 0 && rs(l) > 0 ? r(k, l) / (rs(k) * rs(l)) : c(k, l) / std::sqrt(c(k, k) * c(l, l));
-        c(k, l) = (k == l) ? sd(k) * sd(k) : rho * sd(k) * sd(l);
-      }
-  }
+  const std::vector<double> merged =
+      LargerOfTheTwo(std::vector<double>(c.data(), c.data() + c.size()),
+                     BlockSandwichCovariance(problem, {block.data(), e_pos}, kStaticSandwichGroup), kNumStaticParams);
+  std::copy(merged.begin(), merged.end(), c.data());
   const auto at = [](std::size_t k) { return Idx(model::kStaticParams[k]); };
   for (std::size_t k = 0; k < kNumStaticParams; ++k) {
     const std::size_t i = at(k);

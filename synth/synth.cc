@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -161,14 +162,10 @@ Table CleatTable(const model::ParamVector& truth, const model::ExtensionSet& eff
   return {{"x", "axle_height", "fz", "fx"}, {"m", "mm", "N", "N"}, cols};
 }
 
-// Relaxation run on the Flatplank (45 mm/s from standstill, fixed axle):
-// Fy starts at the static model's non-lagging force at this load and camber
-// and relaxes over sigma_y of the truth's law to the camber thrust
-// Fy_ss = 0.9 Fz g (a motorcycle tyre's camber stiffness, about 0.9 N/N/rad).
 // An uneven plank (--artefact plank_unevenness): a lateral-force
 // disturbance along the plank, the same for every run, three sines of 230,
-// 110 and 47 mm wavelength (a shape the fit's piecewise-linear profile does
-// not have), scaled to the planted rms about its mean over [lo, hi], the
+// 110 and 47 mm wavelength (a shape the fit's cubic B-spline does not
+// have), scaled to the planted rms about its mean over [lo, hi], the
 // stretch every run crosses. Zero when not planted.
 class PlankShape {
  public:
@@ -190,9 +187,16 @@ class PlankShape {
   double scale_ = 0;
 };
 
-// The end of a relaxation run: 5 sigma_y, at least 0.4 m.
+// A relaxation run starts 20 mm before the tyre rolls and ends 5 sigma_y
+// after, at least 0.4 m.
+constexpr double kRelaxationStart = -0.02;
 double RelaxationEnd(double sigma) { return std::max(0.4, 5 * sigma); }
 
+// Relaxation run on the Flatplank (45 mm/s from standstill, fixed axle):
+// Fy starts at the static model's non-lagging force at this load and camber
+// and relaxes over sigma_y of the truth's law to the camber thrust
+// Fy_ss = 0.9 Fz g (a motorcycle tyre's camber stiffness, about 0.9 N/N/rad),
+// with the plank's disturbance on top.
 Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet& effects, const Noise& noise,
                       double fz, double camber, double fz0, const PlankShape& plank, std::mt19937& rng) {
   const model::TireParams<double> p = model::Unpack(truth.data());
@@ -203,7 +207,7 @@ Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet
   const double fy_ss = 0.9 * fz * camber;
   std::normal_distribution<double> g(0.0, 1.0);
   std::vector<std::vector<double>> cols(3);
-  for (double x = -0.02; x <= RelaxationEnd(sigma) + 1e-9; x += 1e-3) {
+  for (double x = kRelaxationStart; x <= RelaxationEnd(sigma) + 1e-9; x += 1e-3) {
     cols[0].push_back(x);
     // Fz at the fixed axle follows the lateral force through the carcass.
     const double fy = model::RelaxationFy(fy_ss, fy_nl, 0.0, sigma, x);
@@ -471,19 +475,20 @@ void AddStepsAndCleats(const CampaignContext& c, bool steps, bool cleats) {
 // Adds the relaxation runs.
 void AddRelaxation(const CampaignContext& c) {
   // Seed conditions (table 3.4): cambers 5, 10, 15 deg at 700, 1300, 2000 N.
+  constexpr std::array<double, 3> kCambers{5.0, 10.0, 15.0}, kLoads{700.0, 1300.0, 2000.0};
   std::mt19937 rrng(c.o.seed * 15485863u + 11u);
   const model::TireParams<double> p = model::Unpack(c.truth.data());
   const model::Switches sw = model::Switches::From(c.o.effects);
   double common_end = std::numeric_limits<double>::infinity();
-  for (double camber : {5.0, 10.0, 15.0})
-    for (double fz : {700.0, 1300.0, 2000.0})
+  for (double camber : kCambers)
+    for (double fz : kLoads)
       common_end = std::min(common_end,
                             RelaxationEnd(model::RelaxationLength(p, sw, fz, camber * kDeg, c.o.nominal_load)));
   const PlankShape plank(
       c.o.effects.Has(model::Extension::plank_unevenness) ? c.truth[model::Idx(model::P::plank_unevenness)] : 0.0,
-      -0.02, common_end);
-  for (double camber : {5.0, 10.0, 15.0})
-    for (double fz : {700.0, 1300.0, 2000.0}) {
+      kRelaxationStart, common_end);
+  for (double camber : kCambers)
+    for (double fz : kLoads) {
       const std::string id = "relax_" + data::ShortestNumber(camber) + "_" + data::ShortestNumber(fz);
       const std::string path =
           AddChannelFile(c, "relaxation/" + id, id,
