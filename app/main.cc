@@ -251,7 +251,6 @@ int CmdSynth(const std::string& effects, const std::string& artefacts, const std
              double loop_hysteresis) {
   synth::Options o;
   if (loop_hysteresis >= 0) o.noise.hysteresis = loop_hysteresis;
-  o.rig_hz = rig_hz;
   o.drum_unevenness = unevenness_mm * 1e-3;
   if (format == "tdx") o.format = synth::Format::tdx;
   else if (format != "csv") throw UserError("--format " + format + ": must be csv or tdx");
@@ -260,6 +259,10 @@ int CmdSynth(const std::string& effects, const std::string& artefacts, const std
     synth::PlantArtefacts(artefacts, o);
   } catch (const std::invalid_argument& e) {
     throw UserError(e.what());
+  }
+  if (rig_hz > 0) {  // the rig artefact rig_resonance at this frequency, the registry's nominal gains
+    o.effects = o.effects.With(model::Extension::rig_resonance);
+    o.truth[model::Idx(model::P::rig_hz)] = rig_hz;
   }
   o.seed = seed;
   o.noise_level = noise;
@@ -448,7 +451,7 @@ void AddSynthCommand(CLI::App& app, Args& a) {
   syn->add_option("--set", a.sets, "true value NAME=VALUE in SI (repeatable)");
   syn->add_option("--holdout", a.holdout, "experiment ids to mark holdout: true");
   syn->add_option("--format", a.format, "channel files: csv (default) or tdx (TYDEX 1.3)");
-  syn->add_option("--rig-resonance", a.rig_hz, "drum runs: a rig mode at this frequency in the forces (Hz)")
+  syn->add_option("--rig-resonance", a.rig_hz, "drum runs: a rig mode at this frequency in the forces (Hz): --artefact rig_resonance at that rig_hz")
       ->check(CLI::NonNegativeNumber);
   syn->add_option("--drum-unevenness", a.unevenness_mm, "drum runs: rms unevenness of the drum surface (mm)")
       ->check(CLI::NonNegativeNumber);

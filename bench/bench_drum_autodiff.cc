@@ -29,6 +29,15 @@ namespace {
 
 using namespace mcswift;
 
+// The residuals in double, for ceres's central differences (which would
+// call DrumResidual's own Evaluate, a CostFunction's, with four blocks).
+struct DoubleResiduals {
+  fit::DrumResidual f;
+  bool operator()(const double* q, const double* start, const double* mass, const double* law, double* r) const {
+    return f(q, start, mass, law, r);
+  }
+};
+
 struct DrumCase {
   fit::DrumMeasurement run;
   std::array<double, 8> q{};
@@ -65,9 +74,9 @@ std::unique_ptr<DrumCase> MakeCase(bool magic_formula) {
   c->m = fit::DrumResidual::NumResiduals(run, true);
   ceres::NumericDiffOptions nd;
   nd.relative_step_size = 1e-4;
-  using Numeric = ceres::NumericDiffCostFunction<fit::DrumResidual, ceres::CENTRAL, ceres::DYNAMIC, 8, 1, 3, 2>;
-  c->numeric = std::make_unique<Numeric>(new fit::DrumResidual(run, seed, w, true, false), ceres::TAKE_OWNERSHIP,
-                                         c->m, nd);
+  using Numeric = ceres::NumericDiffCostFunction<DoubleResiduals, ceres::CENTRAL, ceres::DYNAMIC, 8, 1, 3, 2>;
+  c->numeric = std::make_unique<Numeric>(new DoubleResiduals{fit::DrumResidual(run, seed, w, true, false)},
+                                         ceres::TAKE_OWNERSHIP, c->m, nd);
   return c;
 }
 

@@ -679,22 +679,193 @@ std::vector<Discrepancy> Unexplained(const SelectionContext& c, const pipeline::
   return out;
 }
 
-// Fits the rigid ring to the campaign's drum runs under the
-// baseline's contact and under the selected model's (the report shows both
-// beside the measurement, and the obstacle notch as evidence).
+// The drum runs' share of a fit: chi^2 of the fitted runs (fx, fz and, at
+// camber, fy, each over its measured noise, fit::RobustNoise, as the ring
+// fit weighs them), their mean nrmse, and the held-out runs' mean nrmse.
+struct DrumScore {
+  double chi2 = 0;
+  int n = 0;
+  double nrmse_fit = kNaN, nrmse_holdout = kNaN;
+};
+
+bool IsDrum(const fit::ExperimentData& e) { return e.type == model::ExperimentType::drum_cleat && !e.drum_runs.empty(); }
+
+DrumScore ScoreDrums(const fit::Measurements& campaign, const pipeline::CampaignFit& r) {
+  DrumScore s;
+  std::vector<double> fitted, held;
+  for (std::size_t i = 0; i < campaign.experiments.size() && i < r.experiments.size(); ++i) {
+    const fit::ExperimentScore& e = r.experiments[i];
+    if (!IsDrum(campaign.experiments[i]) || e.channels.empty()) continue;
+    (e.fitted ? fitted : held).push_back(e.nrmse);
+    if (!e.fitted) continue;
+    for (const fit::ChannelScore& c : e.channels) {
+      if (c.channel == "fy" && std::abs(e.camber) <= 1e-3) continue;  // not fitted at camber 0
+      const double noise = fit::RobustNoise(c.measured);
+      if (!(noise > 0)) continue;
+      for (double v : c.residual) s.chi2 += (v / noise) * (v / noise), ++s.n;
+    }
+  }
+  s.nrmse_fit = Mean(fitted);
+  s.nrmse_holdout = Mean(held);
+  return s;
+}
+
+// Per force channel, the fitted drum runs' rms residual over their noise
+// in fit `before` and fit `after`: what a drum artefact explains, in words.
+std::string DrumEvidence(const fit::Measurements& campaign, const pipeline::CampaignFit& before,
+                         const pipeline::CampaignFit& after) {
+  std::string out;
+  for (const char* channel : {"fx", "fy", "fz"}) {
+    double sq[2] = {0, 0};
+    int n = 0;
+    for (std::size_t i = 0; i < campaign.experiments.size(); ++i) {
+      if (!IsDrum(campaign.experiments[i])) continue;
+      const pipeline::CampaignFit* fits[2] = {&before, &after};
+      for (int k = 0; k < 2; ++k) {
+        const fit::ExperimentScore& e = fits[k]->experiments[i];
+        if (!e.fitted || (channel[1] == 'y' && std::abs(e.camber) <= 1e-3)) continue;
+        for (const fit::ChannelScore& c : e.channels) {
+          if (c.channel != channel) continue;
+          const double noise = fit::RobustNoise(c.measured);
+          if (!(noise > 0)) continue;
+          for (double v : c.residual) sq[k] += (v / noise) * (v / noise);
+          if (k == 0) n += static_cast<int>(c.residual.size());
+        }
+      }
+    }
+    if (n == 0) continue;
+    out += (out.empty() ? "drum runs, " : "; ") + std::string(channel) + ": residual " + Significant(std::sqrt(sq[0] / n)) +
+           " -> " + Significant(std::sqrt(sq[1] / n)) + " times the noise";
+  }
+  return out;
+}
+
+// The campaign the drum stage of the diagnosis fits: its held-out drum
+// runs, or, when it marks none, every third drum run held out (the
+// held-out gain of a drum artefact needs runs the ring fit did not see);
+// *words says which.
+fit::Measurements WithDrumHoldouts(const fit::Measurements& campaign, std::string* words) {
+  fit::Measurements m = campaign;
+  std::vector<fit::ExperimentData*> drums;
+  bool marked = false;
+  for (fit::ExperimentData& e : m.experiments)
+    if (IsDrum(e)) drums.push_back(&e), marked = marked || e.holdout;
+  if (marked || drums.size() < 3) {
+    *words = marked ? "the drum runs' held-out nrmse on the campaign's holdout drum runs" : "";
+    return m;
+  }
+  std::string ids;
+  for (std::size_t k = 2; k < drums.size(); k += 3) {
+    drums[k]->holdout = true;
+    ids += (ids.empty() ? "" : ", ") + drums[k]->id;
+  }
+  *words = "the drum runs' held-out nrmse on every third drum run, held out of the ring fit (" + ids + ")";
+  return m;
+}
+
+// The drum stage on fit r, a fit without drum runs; its model is r's.
+void FitDrumStage(const fit::Measurements& campaign, const Options& o, pipeline::CampaignFit& r) {
+  pipeline::CampaignOptions fo = o.fit;
+  fo.static_fit.threads = o.threads;
+  fo.static_fit.progress = o.progress;
+  pipeline::Apply(campaign, fit::FitDrumRuns(campaign, pipeline::DrumOptionsOf(fo), r), r);
+}
+
+// The rig artefacts only drum runs reveal (rig_resonance, ...).
+bool DrumArtefact(const model::ExtensionSpec& spec) {
+  if (spec.kind != model::MechanismKind::rig_artefact) return false;
+  for (int t = 0; t < model::kNumExperimentTypes; ++t)
+    if (spec.revealed_by.Has(static_cast<model::ExperimentType>(t)) !=
+        (static_cast<model::ExperimentType>(t) == model::ExperimentType::drum_cleat))
+      return false;
+  return true;
+}
+
+// Each drum artefact as a candidate on top of the final model's drum fit,
+// judged like the selection's (delta-BIC of the drum runs' chi^2, the cut
+// of their held-out nrmse, its parameters identified); a significant one
+// is kept (the best first, then the rest judged again on top of it). Each
+// refit starts where the selected model's drum fit did (`before`, the
+// final fit without its drum runs), not from its ring: a ring fitted
+// without a rig's mode can be far from the tyre's (f_xz 6 Hz against 185
+// seen), and its timing and contact with it.
+void SelectDrumArtefacts(const fit::Measurements& campaign, const Options& o, const pipeline::CampaignFit& before,
+                         Diagnosis* d) {
+  model::ExtensionSet with;  // the drum artefacts kept so far
+  int step = 1;
+  for (const Candidate& k : d->candidates) step = std::max(step, k.step + 1);
+  std::vector<model::Extension> pool;
+  for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
+    const auto e = static_cast<model::Extension>(k);
+    if (DrumArtefact(model::Spec(e)) && !d->final.fit.model.Has(e)) pool.push_back(e);
+  }
+  for (; !pool.empty(); ++step) {
+    const DrumScore current = ScoreDrums(campaign, d->final.fit);
+    int best = -1;
+    double best_bic = 0;
+    std::vector<pipeline::CampaignFit> fits;
+    for (model::Extension e : pool) {
+      const model::ExtensionSpec& spec = model::Spec(e);
+      Say(o, "step " + std::to_string(step) + ": the drum runs refitted with " + std::string(spec.name));
+      pipeline::CampaignFit r = before;
+      for (std::size_t k = 0; k < model::kNumExtensions; ++k)
+        if (with.Has(static_cast<model::Extension>(k))) r.model = r.model.With(static_cast<model::Extension>(k));
+      r.model = r.model.With(e);
+      FitDrumStage(campaign, o, r);
+      const DrumScore after = ScoreDrums(campaign, r);
+      Candidate cand;
+      cand.extension = std::string(spec.name);
+      for (model::P p : spec.params) cand.params.push_back(std::string(model::Spec(p).name));
+      cand.step = step;
+      bool identified = true;
+      for (model::P p : spec.params) {
+        identified = identified && r.identified[model::Idx(p)];
+        cand.delta_k += r.identified[model::Idx(p)] ? 1 : 0;
+      }
+      cand.nrmse_fit = after.nrmse_fit;
+      cand.nrmse_holdout = after.nrmse_holdout;
+      cand.holdout_revealing_before = current.nrmse_holdout;
+      cand.holdout_revealing_after = after.nrmse_holdout;
+      cand.delta_chi2 = after.chi2 - current.chi2;
+      cand.delta_bic = cand.delta_chi2 + cand.delta_k * std::log(std::max(1, after.n));
+      const bool gains = after.nrmse_holdout < (1 - o.min_holdout_gain) * current.nrmse_holdout;
+      cand.significant = identified && cand.delta_bic < -o.bic_threshold && gains;
+      if (!identified) cand.message = "its parameters are not identified by these drum runs";
+      if (!std::isfinite(current.nrmse_holdout)) cand.message = "no held-out drum run: the gain cannot be measured";
+      Say(o, CandidateLine(cand));
+      if (cand.significant && (best < 0 || cand.delta_bic < best_bic))
+        best = static_cast<int>(fits.size()), best_bic = cand.delta_bic;
+      d->candidates.push_back(std::move(cand));
+      fits.push_back(std::move(r));
+    }
+    if (best < 0) return;
+    const model::Extension e = pool[static_cast<std::size_t>(best)];
+    Artefact a;
+    a.name = std::string(model::Spec(e).name);
+    a.candidate = static_cast<int>(d->candidates.size() - pool.size()) + best;
+    for (const fit::ExperimentData& x : campaign.experiments)
+      if (IsDrum(x) && !x.holdout) a.experiments.push_back(x.id);
+    a.evidence = DrumEvidence(campaign, d->final.fit, fits[static_cast<std::size_t>(best)]);
+    d->artefacts.push_back(std::move(a));
+    d->final.fit = std::move(fits[static_cast<std::size_t>(best)]);
+    d->final.model = d->final.fit.model;
+    with = with.With(e);
+    pool.erase(pool.begin() + best);
+  }
+}
+
+// Fits the rigid ring to the campaign's drum runs under the baseline's
+// contact and under the selected model's (the report shows both beside the
+// measurement, and the obstacle notch as evidence), then judges the drum
+// artefacts on top of the selected model.
 void FitDrums(const fit::Measurements& campaign, const Options& o, Diagnosis* d) {
-  const auto fit_drums = [&](pipeline::CampaignFit& r) {
-    // The drum stage on the fit without drum runs; its model is the fit's.
-    pipeline::CampaignOptions fo = o.fit;
-    fo.static_fit.threads = o.threads;
-    fo.static_fit.progress = o.progress;
-    pipeline::Apply(campaign, fit::FitDrumRuns(campaign, pipeline::DrumOptionsOf(fo), r), r);
-  };
-  fit_drums(d->baseline.fit);
+  const pipeline::CampaignFit before = d->final.fit;
+  FitDrumStage(campaign, o, d->baseline.fit);
   if (d->final.fit.model == d->baseline.fit.model)
     d->final.fit = d->baseline.fit;
   else
-    fit_drums(d->final.fit);
+    FitDrumStage(campaign, o, d->final.fit);
+  SelectDrumArtefacts(campaign, o, before, d);
 }
 
 }  // namespace
@@ -720,6 +891,13 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
 
   const SelectionContext c{m, o, opt, scorer, noise};
   std::vector<model::Extension> pool = CandidatePool(m, &d.not_identifiable);
+  // The drum artefacts are judged after the selection, on the drum runs.
+  if (drum && o.drum)
+    d.not_identifiable.erase(std::remove_if(d.not_identifiable.begin(), d.not_identifiable.end(),
+                                            [](const NotIdentifiable& n) {
+                                              return DrumArtefact(model::Spec(*model::ExtensionByName(n.extension)));
+                                            }),
+                             d.not_identifiable.end());
   d.final = SelectForward(c, std::move(pool), d.baseline, &d);
   int steps = 0;
   for (const Candidate& k : d.candidates) steps = std::max(steps, k.step);
@@ -728,8 +906,14 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   d.gain = {d.baseline.nrmse_fit, d.final.nrmse_fit, d.baseline.nrmse_holdout, d.final.nrmse_holdout};
 
   // The drum runs after the selection: the rigid ring fitted under the
-  // baseline's contact and under the selected model's.
-  if (drum && o.drum) FitDrums(campaign, o, &d);
+  // baseline's contact and under the selected model's, then the drum
+  // artefacts judged on top of it.
+  if (drum && o.drum) {
+    std::string words;
+    const fit::Measurements with_holdouts = WithDrumHoldouts(campaign, &words);
+    if (!words.empty()) d.validation += "; " + words;
+    FitDrums(with_holdouts, o, &d);
+  }
   d.fitted_experiments = fitted;
   d.drum_runs = drum;
   d.drum_fitted = drum && o.drum;

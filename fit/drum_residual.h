@@ -22,6 +22,7 @@
 #include "fit/residuals.h"
 #include "fit/ring_fit.h"
 #include "model/drum_contact.h"
+#include "model/rig_mode.h"
 #include "model/rigid_ring.h"
 #include "sim/drum.h"
 
@@ -98,6 +99,20 @@ struct DrumWeights {
   double fx = 1, fy = 1, fz = 1;  // 1 / noise
 };
 
+// The rig artefact rig_resonance's block, in this order (model::RigModeResponse).
+inline constexpr model::P kRigModeParams[5] = {model::P::rig_hz, model::P::rig_zeta, model::P::rig_gain_fx,
+                                               model::P::rig_gain_fy, model::P::rig_gain_fz};
+
+// A simulated run's force channels as the load cell reads them through the
+// rig's mode rig = {hz, zeta, gain_fx, gain_fy, gain_fz} (nullptr: no mode).
+template <class T>
+void ThroughRigMode(const double* rig, double fs, sim::DrumRunT<T>& s) {
+  if (!rig || !s.ok) return;
+  s.fx = model::RigModeResponse(s.fx, fs, rig[0], rig[1], rig[2]);
+  s.fy = model::RigModeResponse(s.fy, fs, rig[0], rig[1], rig[3]);
+  s.fz = model::RigModeResponse(s.fz, fs, rig[0], rig[1], rig[4]);
+}
+
 // Residuals of one run: (simulated - measured) / noise for fx, fz and, with
 // use_fy (a cambered run), fy, sample by sample. A simulation that fails, or
 // ends before the record, costs 1e3 per residual (in units of the noise),
@@ -105,35 +120,42 @@ struct DrumWeights {
 // be simulated loses on its cost. A non-finite residual (a NaN in the
 // record) fails the evaluation. Parameter blocks: q (kRingFitted), the
 // cleat's start, the masses (kRingMasses) and the contact length's camber
-// law (q_ag1, q_ag2; used with law_free only). Jacobians: q, start and the
-// masses from one run in ceres::Jet (12 derivatives with the masses', 9
-// without, 1 for the start alone, as in the timing pass), the law by
-// central differences (2 double runs per parameter). A run integrated by
-// CVODE (not the drum's default) gets every Jacobian by central differences.
+// law (q_ag1, q_ag2; used with law_free only) and, with rig_mode, a fifth:
+// the rig's mode (kRigModeParams), through which the simulated channels are
+// read (ThroughRigMode). Jacobians: q, start and the masses from one run in
+// ceres::Jet (12 derivatives with the masses', 9 without, 1 for the start
+// alone, as in the timing pass; the rig's mode is linear in the forces, so
+// the Jets pass through it), the law by central differences (2 double runs
+// per parameter), the rig's mode by central differences of the mode alone
+// on one double run. A run integrated by CVODE (not the drum's default)
+// gets every Jacobian by central differences.
 class DrumResidual : public ceres::CostFunction {
  public:
   // The central differences' relative step (the numeric cost function's before the Jet).
   static constexpr double kRelativeStep = 1e-4;
 
   DrumResidual(const DrumMeasurement& run, const model::RingParams<double>& base, const DrumWeights& w, bool use_fy,
-               bool law_free)
-      : run_(run), base_(base), w_(w), use_fy_(use_fy), law_free_(law_free) {
+               bool law_free, bool rig_mode = false)
+      : run_(run), base_(base), w_(w), use_fy_(use_fy), law_free_(law_free), rig_mode_(rig_mode) {
     set_num_residuals(NumResiduals(run, use_fy));
     *mutable_parameter_block_sizes() = {8, 1, 3, 2};
+    if (rig_mode) mutable_parameter_block_sizes()->push_back(5);
   }
 
-  // The residuals in double.
-  bool operator()(const double* q, const double* start, const double* mass, const double* law, double* r) const {
-    Assemble(SimulateDrumRun(run_, WithRingMasses(WithRingQ(base_, q), mass), start[0], law_free_ ? law : nullptr), r);
+  // The residuals in double (rig: the rig's mode, with rig_mode only).
+  bool operator()(const double* q, const double* start, const double* mass, const double* law, double* r,
+                  const double* rig = nullptr) const {
+    Assemble(Simulate(WithRingMasses(WithRingQ(base_, q), mass), start[0], law, rig), r);
     return AllFinite(r, num_residuals());
   }
 
   bool Evaluate(double const* const* x, double* r, double** jacobians) const override {
-    if (!jacobians) return (*this)(x[0], x[1], x[2], x[3], r);
+    const double* rig = rig_mode_ ? x[4] : nullptr;
+    if (!jacobians) return (*this)(x[0], x[1], x[2], x[3], r, rig);
     double** J = jacobians;
     bool ok = false;
     if (run_.cleat.integrator.method != sim::IntegrateOptions::Method::rk4) {
-      ok = (*this)(x[0], x[1], x[2], x[3], r);
+      ok = (*this)(x[0], x[1], x[2], x[3], r, rig);
       for (int b = 0; b < 3 && ok; ++b) ok = !J[b] || CentralJacobian(x, b, J[b]);
     } else if (J[2]) {
       ok = EvaluateJet<12>(x, r, J);
@@ -142,8 +164,9 @@ class DrumResidual : public ceres::CostFunction {
     } else if (J[1]) {
       ok = EvaluateJet<1>(x, r, J);
     } else {
-      ok = (*this)(x[0], x[1], x[2], x[3], r);
+      ok = (*this)(x[0], x[1], x[2], x[3], r, rig);
     }
+    if (ok && rig_mode_ && J[4]) ok = RigModeJacobian(x, J[4]);
     if (!ok || !J[3]) return ok;
     if (law_free_) return CentralJacobian(x, 3, J[3]);
     std::fill(J[3], J[3] + 2 * num_residuals(), 0.0);  // the law is not read
@@ -155,8 +178,8 @@ class DrumResidual : public ceres::CostFunction {
   }
 
   static ceres::CostFunction* Create(const DrumMeasurement& run, const model::RingParams<double>& base,
-                                     const DrumWeights& w, bool use_fy, bool law_free) {
-    return new DrumResidual(run, base, w, use_fy, law_free);
+                                     const DrumWeights& w, bool use_fy, bool law_free, bool rig_mode = false) {
+    return new DrumResidual(run, base, w, use_fy, law_free, rig_mode);
   }
 
  private:
@@ -189,7 +212,7 @@ class DrumResidual : public ceres::CostFunction {
     const model::RingParams<Jet> ring = WithRingMasses(WithRingQ(model::LiftRing<Jet>(base_), q), mass);
     const int m = num_residuals();
     std::vector<Jet> rj(static_cast<std::size_t>(m));
-    Assemble(SimulateDrumRun(run_, ring, start, law_free_ ? x[3] : nullptr), rj.data());
+    Assemble(Simulate(ring, start, x[3], rig_mode_ ? x[4] : nullptr), rj.data());
     for (int i = 0; i < m; ++i) {
       const Jet& v = rj[static_cast<std::size_t>(i)];
       r[i] = v.a;
@@ -203,6 +226,45 @@ class DrumResidual : public ceres::CostFunction {
     return AllFinite(r, m);
   }
 
+  // The run with a ring (in T) as the cell reads it: the contact law used
+  // with law_free only, the rig's mode when given.
+  template <class T>
+  sim::DrumRunT<T> Simulate(const model::RingParams<T>& ring, const T& start, const double* law,
+                            const double* rig) const {
+    sim::DrumRunT<T> s = SimulateDrumRun(run_, ring, start, law_free_ ? law : nullptr);
+    ThroughRigMode(rig, run_.cleat.fs, s);
+    return s;
+  }
+
+  // The rig mode's block by central differences of the mode alone on the
+  // run simulated once in double (the ring's response does not depend on
+  // the mode); a failed run, a zero block, as the other blocks get.
+  bool RigModeJacobian(double const* const* x, double* J) const {
+    const int m = num_residuals();
+    const sim::DrumRun base = Simulate(WithRingMasses(WithRingQ(base_, x[0]), x[2]), x[1][0], x[3], nullptr);
+    if (!base.ok) {
+      std::fill(J, J + 5 * m, 0.0);
+      return true;
+    }
+    std::vector<double> plus(static_cast<std::size_t>(m)), minus(plus);
+    double rig[5];
+    std::copy(x[4], x[4] + 5, rig);
+    for (int j = 0; j < 5; ++j) {
+      const double delta =
+          std::max(std::sqrt(std::numeric_limits<double>::epsilon()), std::abs(x[4][j]) * kRelativeStep);
+      for (auto [value, out] : {std::pair{x[4][j] + delta, &plus}, std::pair{x[4][j] - delta, &minus}}) {
+        rig[j] = value;
+        sim::DrumRun s = base;
+        ThroughRigMode(rig, run_.cleat.fs, s);
+        Assemble(s, out->data());
+      }
+      rig[j] = x[4][j];
+      for (int i = 0; i < m; ++i)
+        J[i * 5 + j] = (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) / (2 * delta);
+    }
+    return AllFinite(J, 5 * m);
+  }
+
   // Block b's Jacobian by central differences of the double residuals, as
   // ceres::NumericDiffCostFunction<..., CENTRAL, ...> forms it (step
   // max(sqrt(eps), kRelativeStep |x|)); false when an evaluation fails.
@@ -210,14 +272,15 @@ class DrumResidual : public ceres::CostFunction {
     const int m = num_residuals(), n = parameter_block_sizes()[static_cast<std::size_t>(b)];
     std::vector<double> xb(x[b], x[b] + n), plus(static_cast<std::size_t>(m)), minus(plus);
     const double* p[4] = {x[0], x[1], x[2], x[3]};
+    const double* rig = rig_mode_ ? x[4] : nullptr;
     p[b] = xb.data();
     for (int j = 0; j < n; ++j) {
       const double delta =
           std::max(std::sqrt(std::numeric_limits<double>::epsilon()), std::abs(x[b][j]) * kRelativeStep);
       xb[static_cast<std::size_t>(j)] = x[b][j] + delta;
-      if (!(*this)(p[0], p[1], p[2], p[3], plus.data())) return false;
+      if (!(*this)(p[0], p[1], p[2], p[3], plus.data(), rig)) return false;
       xb[static_cast<std::size_t>(j)] = x[b][j] - delta;
-      if (!(*this)(p[0], p[1], p[2], p[3], minus.data())) return false;
+      if (!(*this)(p[0], p[1], p[2], p[3], minus.data(), rig)) return false;
       xb[static_cast<std::size_t>(j)] = x[b][j];
       double one_over_delta = 1.0 / delta;
       one_over_delta /= 2;
@@ -232,6 +295,7 @@ class DrumResidual : public ceres::CostFunction {
   const DrumWeights w_;
   const bool use_fy_;
   const bool law_free_;  // the contact length's camber law is fitted: build the contact from it
+  const bool rig_mode_;  // a fifth block: the rig's mode
 };
 
 }  // namespace mcswift::fit

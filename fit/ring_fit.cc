@@ -43,7 +43,7 @@ struct DrumWork {
 // tandem's rear cam has left the cleat) between 20 and 300 Hz, refined,
 // with its std: the loaded tyre's modes on the drum, which are not FREQ_*
 // (MODEL.md section 8). start: the cleat's fitted position at t = 0.
-void ModalEstimates(const DrumMeasurement& run, double start, std::vector<Estimate>& estimates) {
+void ModalEstimates(const DrumMeasurement& run, double start, double rig_hz, std::vector<Estimate>& estimates) {
   const double ls = run.tandem.ls * run.cleat.drum_factor;
   const double t_free = (run.cleat.cleat_length + 0.5 * ls + run.tandem.a_e - start) / run.contact.speed;
   const auto first = static_cast<std::size_t>(std::max(0.0, std::ceil(t_free * run.cleat.fs)));
@@ -53,7 +53,11 @@ void ModalEstimates(const DrumMeasurement& run, double start, std::vector<Estima
     if (name[1] == 'y' && !Cambered(run)) continue;
     if (first + 64 > y->size()) continue;
     const std::vector<double> decay(y->begin() + static_cast<std::ptrdiff_t>(first), y->end());
-    const std::vector<Mode> modes = StableModes(decay, run.cleat.fs, 20, 300);
+    std::vector<Mode> modes = StableModes(decay, run.cleat.fs, 20, 300);
+    // The rig's mode (rig_hz > 0: fitted) is not the tyre's, before and
+    // after the refinement (which can slide onto it from a mode nearby).
+    const auto rigs = [&](const Mode& m) { return rig_hz > 0 && std::abs(m.f / rig_hz - 1) < 0.05; };
+    modes.erase(std::remove_if(modes.begin(), modes.end(), rigs), modes.end());
     const Mode* best = StrongestMode(modes);
     if (!best) continue;
     const std::vector<Mode> refined = RefineModes(decay, run.cleat.fs, {*best});
@@ -61,7 +65,7 @@ void ModalEstimates(const DrumMeasurement& run, double start, std::vector<Estima
     const Mode& m = refined.front();
     // Only modes the record resolves: the refinement's stds well inside the
     // values (noise alone gives harminv "modes" with zeta ~ 0 +- zeta).
-    if (!(m.f > 20 && m.f < 300) || !(m.f_std < 0.02 * m.f) || !(m.zeta_std < 0.5 * m.zeta)) continue;
+    if (!(m.f > 20 && m.f < 300) || !(m.f_std < 0.02 * m.f) || !(m.zeta_std < 0.5 * m.zeta) || rigs(m)) continue;
     estimates.push_back({std::string(name) + "_loaded_mode_f", m.f, m.f_std, "Hz"});
     estimates.push_back({std::string(name) + "_loaded_mode_zeta", m.zeta, m.zeta_std, "-"});
   }
@@ -126,7 +130,13 @@ double SeedVerticalFromLoadedMode(const std::vector<DrumMeasurement>& runs, mode
   for (const DrumMeasurement& r : runs) {
     const std::size_t tail = r.fz.size() / 2;
     const std::vector<double> decay(r.fz.begin() + static_cast<std::ptrdiff_t>(tail), r.fz.end());
-    const std::vector<Mode> modes = StableModes(decay, r.cleat.fs, 0.75 * predicted, 1.25 * predicted);
+    std::vector<Mode> modes = StableModes(decay, r.cleat.fs, 0.75 * predicted, 1.25 * predicted);
+    // Only modes whose natural frequency is in the band: harminv's band is
+    // the damped frequency's, and a rig's 37 Hz mode in fz came back from a
+    // 141-236 Hz search (the belt's start then fell to 20 Hz).
+    modes.erase(std::remove_if(modes.begin(), modes.end(),
+                               [&](const Mode& m) { return !(std::abs(m.f / predicted - 1) <= 0.25); }),
+                modes.end());
     if (const Mode* best = StrongestMode(modes)) f_loaded += best->f, ++seen;
   }
   if (!seen) return 0;
@@ -148,6 +158,8 @@ struct RingBlocks {
   std::array<bool, 3> free_mass{};
   bool any_mass = false;
   bool law_free = false;
+  bool rig_on = false;
+  double rig[5] = {};  // the rig's mode (kRigModeParams), with rig_on
 };
 
 // Adds one residual block per run, its start bounded; returns the number of residuals.
@@ -165,8 +177,9 @@ int AddDrumResiduals(const std::vector<DrumMeasurement>& runs, const model::Ring
     w.fy = 1 / std::max(RobustNoise(r.fy), 1e-6);
     const bool use_fy = Cambered(r);
     n_res += DrumResidual::NumResiduals(r, use_fy);
-    problem.AddResidualBlock(DrumResidual::Create(r, start, w, use_fy, b.law_free), nullptr, b.q, &b.starts[j],
-                             b.mass, b.law);
+    std::vector<double*> blocks{b.q, &b.starts[j], b.mass, b.law};
+    if (b.rig_on) blocks.push_back(b.rig);
+    problem.AddResidualBlock(DrumResidual::Create(r, start, w, use_fy, b.law_free, b.rig_on), nullptr, blocks);
     const double step = r.contact.speed / r.cleat.fs;  // one sample of travel
     problem.SetParameterLowerBound(&b.starts[j], 0, r.cleat.start - 20 * step);
     problem.SetParameterUpperBound(&b.starts[j], 0, r.cleat.start + 20 * step);
@@ -203,6 +216,10 @@ void BoundRingBlocks(RingBlocks& b, ceres::Problem& problem) {
   BoundByRegistry(problem, b.law, 0, model::P::q_ag1);
   BoundByRegistry(problem, b.law, 1, model::P::q_ag2);
   problem.SetParameterBlockConstant(b.law);
+  if (b.rig_on) {
+    for (int i = 0; i < 5; ++i) BoundByRegistry(problem, b.rig, i, kRigModeParams[i]);
+    problem.SetParameterBlockConstant(b.rig);
+  }
   for (int i = 0; i < 4; ++i) {
     BoundWithinWindow(problem, b.q, i, kRingFitted[i].param);
     BoundByRegistry(problem, b.q, 4 + i, kRingFitted[4 + i].param);
@@ -257,6 +274,72 @@ void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, co
     const std::vector<double> cl = BlockCovariance(problem, b.law, 2);
     for (std::size_t i = 0; i < 2 && !cl.empty(); ++i) out.contact_law_std[i] = std::sqrt(cl[i * 3] * s2);
   }
+  out.rig_std.fill(NAN);
+  if (!b.rig_on || problem.IsParameterBlockConstant(b.rig)) return;
+  for (std::size_t i = 0; i < 5; ++i) out.rig_at_bound[i] = on_bound(b.rig, static_cast<int>(i));
+  if (!summary.IsSolutionUsable()) return;
+  const std::vector<double> cr = BlockCovariance(problem, b.rig, 5);
+  for (std::size_t i = 0; i < 5 && !cr.empty(); ++i) out.rig_std[i] = std::sqrt(cr[i * 6] * s2);
+}
+
+// The start of the rig's mode: on a grid of frequencies (10 Hz to an
+// eighth of the sample rate, 2 % apart) and damping ratios, each channel's
+// gain by linear least squares of the runs' weighted residuals under `ring`
+// (timing `starts`) on the mode's part of the simulated force,
+// RigModeResponse(F) - F, linear in the gain; the point that removes the
+// most of the residual's square. A mode the ring does not have shows as a
+// common line in every run's residual; one the ring has, removes little.
+std::array<double, 5> SearchRigMode(const std::vector<DrumMeasurement>& runs, const model::RingParams<double>& ring,
+                                    const std::vector<double>& starts) {
+  struct Channel {
+    std::vector<double> sim, residual;  // weighted by 1 / noise
+    int gain;                           // index of its gain in the rig block
+    double fs;
+  };
+  std::vector<Channel> channels;
+  double fs_min = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const DrumMeasurement& r = runs[j];
+    const sim::DrumRun s = SimulateDrumRun(r, ring, starts[j]);
+    if (!s.ok) continue;
+    fs_min = std::min(fs_min, r.cleat.fs);
+    using Trace = std::tuple<const std::vector<double>*, const std::vector<double>*, int>;
+    for (const auto& [meas, simv, gain] : {Trace{&r.fx, &s.fx, 2}, Trace{&r.fy, &s.fy, 3}, Trace{&r.fz, &s.fz, 4}}) {
+      if (gain == 3 && !Cambered(r)) continue;
+      const double w = 1 / std::max(RobustNoise(*meas), 1e-6);
+      Channel c{{}, {}, gain, r.cleat.fs};
+      for (std::size_t i = 0; i < meas->size() && i < simv->size(); ++i) {
+        c.sim.push_back(w * (*simv)[i]);
+        c.residual.push_back(w * ((*meas)[i] - (*simv)[i]));
+      }
+      channels.push_back(std::move(c));
+    }
+  }
+  std::array<double, 5> best{model::Spec(model::P::rig_hz).default_value,
+                             model::Spec(model::P::rig_zeta).default_value, 0, 0, 0};
+  double best_cut = 0;
+  if (channels.empty()) return best;
+  for (double hz = 10; hz <= fs_min / 8; hz *= 1.02)
+    for (double zeta : {0.02, 0.05, 0.12, 0.3}) {
+      double be[5] = {}, bb[5] = {};
+      for (std::size_t c = 0; c < channels.size(); ++c) {
+        const std::vector<double> through = model::RigModeResponse(channels[c].sim, channels[c].fs, hz, zeta, 1.0);
+        for (std::size_t i = 0; i < through.size(); ++i) {
+          const double part = through[i] - channels[c].sim[i];
+          be[channels[c].gain] += part * channels[c].residual[i];
+          bb[channels[c].gain] += part * part;
+        }
+      }
+      double cut = 0;
+      std::array<double, 5> here{hz, zeta, 0, 0, 0};
+      for (int g = 2; g < 5; ++g) {
+        if (!(bb[g] > 0)) continue;
+        here[static_cast<std::size_t>(g)] = std::clamp(be[g] / bb[g], -2.9, 2.9);
+        cut += be[g] * be[g] / bb[g];
+      }
+      if (cut > best_cut) best_cut = cut, best = here;
+    }
+  return best;
 }
 
 // What building a campaign's drum runs needs besides the measurements and r.
@@ -367,9 +450,19 @@ bool AdoptNotchLaw(const DrumRunSets& s, const DrumOptions& o, const model::Swit
   return true;
 }
 
-// Fills w's state with the fitted ring, the free masses and (fit_law) the contact law, with their stds.
+// Fills w's state with the fitted ring, the free masses, (fit_law) the
+// contact law and (f.rig.on) the rig's mode, with their stds.
 void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_law, DrumWork& w) {
   ParameterState& r = w.state;
+  for (std::size_t i = 0; i < 5 && f.rig.on; ++i) {
+    const std::size_t j = model::Idx(kRigModeParams[i]);
+    r.value[j] = f.rig.value[i];
+    r.std[j] = f.rig_std[i];
+    r.free[j] = true;
+    r.at_bound[j] = f.rig_at_bound[i];
+    r.identified[j] = std::isfinite(f.rig_std[i]) && !f.rig_at_bound[i];
+    w.Determine(kRigModeParams[i]);
+  }
   if (fit_law) {  // the law the whole drum response prefers, the notch's its start
     for (std::size_t i = 0; i < 2; ++i) {
       const model::P q = i == 0 ? model::P::q_ag1 : model::P::q_ag2;
@@ -401,6 +494,14 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
   }
 }
 
+// The rig's mode of a state: on with rig_resonance, at the state's values.
+RigMode RigModeOf(const ParameterState& state) {
+  RigMode rig;
+  rig.on = state.model.Has(model::Extension::rig_resonance);
+  for (std::size_t i = 0; i < 5; ++i) rig.value[i] = state.value[model::Idx(kRigModeParams[i])];
+  return rig;
+}
+
 // The ring fitted to the runs (and the masses asked free, and the notch's law), also stored into w.
 RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const DrumOptions& o, DrumWork& w) {
   if (o.progress) o.progress("fitting the rigid ring to " + std::to_string(runs.size()) + " drum cleat runs");
@@ -408,16 +509,18 @@ RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const DrumOpti
   for (std::size_t i = 0; i < 3; ++i)
     free_mass[i] = Listed(o.also_free, kRingMasses[i].param);
   const bool fit_law = w.out.report.sets_contact_length;
-  const RingFit f = FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law);
+  const RingFit f =
+      FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law, RigModeOf(w.state));
   StoreRing(f, free_mass, fit_law, w);
   if (o.progress) o.progress("rigid ring: " + f.message + ", " + std::to_string(f.iterations) + " iterations");
   return f;
 }
 
 // Fills f with the run's score, modal estimates and note for the ring and the run's fitted start.
-void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& ring, double start, bool fitted,
-                  bool hold_tyre, const std::string& slip, ExperimentFinding& f) {
-  const sim::DrumRun s = SimulateDrumRun(run, ring, start);
+void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& ring, const RigMode& rig, double start,
+                  bool fitted, bool hold_tyre, const std::string& slip, ExperimentFinding& f) {
+  sim::DrumRun s = SimulateDrumRun(run, ring, start);
+  ThroughRigMode(rig.on ? rig.value.data() : nullptr, run.cleat.fs, s);
   ExperimentScore e;
   using Channel = std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>;
   for (const auto& [name, meas, simv] :
@@ -426,7 +529,7 @@ void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& r
     for (std::size_t i = 0; i < meas->size() && i < simv->size(); ++i) res.push_back((*simv)[i] - (*meas)[i]);
     e.channels.push_back(MakeChannel(name, res, *meas, s.t, "t"));
   }
-  ModalEstimates(run, start, f.estimates);
+  ModalEstimates(run, start, rig.on ? rig.value[0] : 0.0, f.estimates);
   e.rms = 0;
   e.rms_unit = "N";
   for (const ChannelScore& c : e.channels)
@@ -454,9 +557,11 @@ DrumFit Finish(DrumWork& w, bool ran) {
 }  // namespace
 
 RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads,
-                bool timing_only, std::array<bool, 3> free_mass, bool fit_contact_length) {
+                bool timing_only, std::array<bool, 3> free_mass, bool fit_contact_length, const RigMode& rig) {
   RingFit out;
   out.value = start;
+  out.rig = rig;
+  out.rig_std.fill(NAN);
   if (runs.empty()) {
     out.message = "no drum runs";
     return out;
@@ -470,6 +575,8 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   b.law_free = !timing_only && fit_contact_length;
   b.law[0] = runs[0].source.x[model::Idx(model::P::q_ag1)];
   b.law[1] = runs[0].source.x[model::Idx(model::P::q_ag2)];
+  b.rig_on = rig.on;
+  std::copy(rig.value.begin(), rig.value.end(), b.rig);
   ceres::Problem problem;
   const int n_res = AddDrumResiduals(runs, start, b, problem);
   BoundRingBlocks(b, problem);
@@ -497,6 +604,17 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   if (b.any_mass) problem.SetParameterBlockVariable(b.mass);
   if (b.law_free) problem.SetParameterBlockVariable(b.law);
   ceres::Solve(so, &problem, &summary);
+  // The rig's mode last: its start searched for in the residuals of the
+  // ring fitted without it when none is given, then fitted with the ring.
+  if (b.rig_on) {
+    if (b.rig[2] == 0 && b.rig[3] == 0 && b.rig[4] == 0) {
+      const std::array<double, 5> found = SearchRigMode(runs, WithRingMasses(WithRingQ(start, b.q), b.mass), b.starts);
+      std::copy(found.begin(), found.end(), b.rig);
+    }
+    problem.SetParameterBlockVariable(b.rig);
+    ceres::Solve(so, &problem, &summary);
+    std::copy(b.rig, b.rig + 5, out.rig.value.begin());
+  }
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.message = summary.message;
@@ -529,6 +647,7 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
   if (!o.fit_ring || (s.runs.empty() && !o.hold_tyre)) return Finish(w, false);
   RingFit f;
   f.value = model::RingOf(w.state.value);
+  f.rig = RigModeOf(w.state);
   if (!s.runs.empty()) {
     f = FitAndStoreRing(s.runs, o, w);
     // Every run's contact with the fitted law, for the scores.
@@ -536,7 +655,7 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
   }
   // The held-out runs: the fitted ring, each run's timing alone fitted.
   if (!s.held.empty()) {
-    const RingFit h = FitRing(s.held, f.value, o.threads, true);
+    const RingFit h = FitRing(s.held, f.value, o.threads, true, {}, false, f.rig);
     for (std::size_t j = 0; j < s.held.size(); ++j) {
       s.runs.push_back(std::move(s.held[j]));
       s.index.push_back(s.held_index[j]);
@@ -547,8 +666,8 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
                               : std::string("linear slip stiffnesses (20, 12, 0.9 per unit load)");
   // Scores with the fitted ring and timing.
   for (std::size_t j = 0; j < s.runs.size(); ++j)
-    ScoreDrumRun(s.runs[j], f.value, f.starts[j], !m.experiments[s.index[j]].holdout && !o.hold_tyre, o.hold_tyre,
-                 slip, FindingOf(w.out.experiments, s.index[j]));
+    ScoreDrumRun(s.runs[j], f.value, f.rig, f.starts[j], !m.experiments[s.index[j]].holdout && !o.hold_tyre,
+                 o.hold_tyre, slip, FindingOf(w.out.experiments, s.index[j]));
   return Finish(w, true);
 }
 

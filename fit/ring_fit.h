@@ -42,6 +42,16 @@ struct DrumMeasurement {
   } source;
 };
 
+// The rig artefact rig_resonance in a ring fit (model::RigModeResponse):
+// on, every run's channels are read through the rig's mode, its parameters
+// (fit/drum_residual.h kRigModeParams: hz, zeta, gain_fx, gain_fy,
+// gain_fz) fitted with the ring's. A start whose gains are all zero is
+// searched for in the residuals of the ring fitted without the mode.
+struct RigMode {
+  bool on = false;
+  std::array<double, 5> value{};
+};
+
 struct RingFit {
   model::RingParams<double> value{};
   std::array<double, 8> std{};  // f_xz, f_y, f_gp, f_theta, zeta_xz, zeta_y, zeta_gp, zeta_theta
@@ -55,6 +65,9 @@ struct RingFit {
   std::string message;
   std::vector<double> starts;  // fitted cleat position at t = 0 per run (m)
   double loaded_vertical_hz = 0;  // the belt's vertical mode on the drum found by harminv (0 if none)
+  RigMode rig;                    // as fitted (as given when held)
+  std::array<double, 5> rig_std{};  // NaN when off or held
+  std::array<bool, 5> rig_at_bound{};
 };
 
 // start: masses and inertias (held) and the start frequencies/damping ratios.
@@ -68,8 +81,10 @@ struct RingFit {
 // contacts built again from each run's source at every evaluation: the drum
 // response sees the contact length at camber through the whole record,
 // not only through the obstacle notch.
+// rig: the rig's mode (held at rig.value in a timing-only fit).
 RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads = 1,
-                bool timing_only = false, std::array<bool, 3> free_mass = {}, bool fit_contact_length = false);
+                bool timing_only = false, std::array<bool, 3> free_mass = {}, bool fit_contact_length = false,
+                const RigMode& rig = {});
 
 struct DrumOptions {
   bool fit_ring = true;      // fit the rigid ring (else only the notch evidence)

@@ -217,17 +217,29 @@ Table RelaxationTable(const model::ParamVector& truth, const model::ExtensionSet
   return {{"x", "fy", "fz"}, {"m", "N", "N"}, cols};
 }
 
-// The rig's resonance in a force channel sampled at fs: F + gain (u - F),
-// u'' + 2 zeta w u' + w^2 u = w^2 F (semi-implicit Euler, fs >> rig_hz).
-std::vector<double> RigResonance(const std::vector<double>& f, double fs, const Options& o) {
-  if (o.rig_hz <= 0) return f;
-  const double w = 2 * 3.14159265358979323846 * o.rig_hz, dt = 1 / fs;
+// The rig's resonance (rig_resonance planted) in a force channel sampled at
+// fs: F + gain (u - F), u'' + 2 zeta w u' + w^2 u = w^2 F, by semi-implicit
+// Euler at 400 steps per sample, F linear between samples (the fit's
+// model::RigModeResponse integrates the mode exactly: a second
+// implementation). The scheme is first order: at one step per 5 kHz sample
+// a 37 Hz mode came out 0.34 % high, a hundred times the fit's std.
+std::vector<double> RigResonance(const std::vector<double>& f, double fs, const Options& o,
+                                 const model::ParamVector& truth, model::P gain_of_channel) {
+  const double gain = truth[model::Idx(gain_of_channel)];
+  if (!o.effects.Has(model::Extension::rig_resonance) || gain == 0) return f;
+  const double w = 2 * 3.14159265358979323846 * truth[model::Idx(model::P::rig_hz)], dt = 1 / fs;
+  const double zeta = truth[model::Idx(model::P::rig_zeta)];
+  constexpr int kSteps = 400;
+  const double h = dt / kSteps;
   double u = f.empty() ? 0 : f[0], v = 0;
   std::vector<double> out;
-  for (double x : f) {
-    v += dt * (w * w * (x - u) - 2 * o.rig_zeta * w * v);
-    u += dt * v;
-    out.push_back(x + o.rig_gain * (u - x));
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    for (int j = 1; k > 0 && j <= kSteps; ++j) {
+      const double x = f[k - 1] + (f[k] - f[k - 1]) * j / kSteps;
+      v += h * (w * w * (x - u) - 2 * zeta * w * v);
+      u += h * v;
+    }
+    out.push_back(f[k] + gain * (u - f[k]));
   }
   return out;
 }
@@ -253,8 +265,9 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
       cleat.unevenness.push_back({o.drum_unevenness / 2, 0.15 * std::pow(10.0, u(rng)), 6.283185307 * u(rng)});
   }
   const sim::DrumRun run = sim::SimulateDrumCleat(model::RingOf(truth), setup.contact, setup.tandem, cleat);
-  const std::vector<double> fx = RigResonance(run.fx, cleat.fs, o), fy = RigResonance(run.fy, cleat.fs, o),
-                            fz = RigResonance(run.fz, cleat.fs, o);
+  const std::vector<double> fx = RigResonance(run.fx, cleat.fs, o, truth, model::P::rig_gain_fx),
+                            fy = RigResonance(run.fy, cleat.fs, o, truth, model::P::rig_gain_fy),
+                            fz = RigResonance(run.fz, cleat.fs, o, truth, model::P::rig_gain_fz);
   std::vector<std::vector<double>> cols(4);
   for (std::size_t i = 0; i < run.t.size(); ++i) {
     cols[0].push_back(run.t[i]);
@@ -503,8 +516,8 @@ void AddRelaxation(const CampaignContext& c) {
 // Adds the drum cleat runs.
 void AddDrumRuns(const CampaignContext& c) {
   std::mt19937 drng(c.o.seed * 2654435761u + 17u);
-  for (double camber : {0.0, 5.0, 10.0, 15.0, 30.0, 40.0})
-    for (double kmh : {30.0, 50.0, 70.0}) {
+  for (double camber : c.o.drum_cambers_deg)
+    for (double kmh : c.o.drum_speeds_kmh) {
       const std::string id = "drum_" + data::ShortestNumber(camber) + "_" + data::ShortestNumber(kmh);
       const std::string path =
           AddChannelFile(c, "drum/" + id, id, DrumTable(c.o, c.truth, c.noise, camber * kDeg, kmh / 3.6, drng));
@@ -534,7 +547,6 @@ std::string TruthJson(const Options& o, const model::ParamVector& truth_x, const
                     {"footprint_rel", noise.footprint}, {"fx_N", noise.fx},
                     {"air_spring_N_per_m", noise.air_spring}, {"air_spring_lag_m", noise.air_spring_lag},
                     {"drum_unevenness_m", o.drum_unevenness}};
-  if (o.rig_hz > 0) truth["rig_resonance"] = {{"hz", o.rig_hz}, {"gain", o.rig_gain}, {"zeta", o.rig_zeta}};
   return truth.dump(2) + "\n";
 }
 
@@ -572,14 +584,20 @@ model::ParamVector PlantedTruth(const Options& o) {
   for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
     const model::ExtensionSpec& spec = model::Catalogue()[k];
     if (!o.effects.Has(static_cast<model::Extension>(k)) || spec.params.empty()) continue;
-    // Its planted parameters all zero: the nominal size (a parameter with a
-    // non-zero default, as the hysteresis travel, is not a size).
-    if (!std::all_of(spec.plants.begin(), spec.plants.end(),
-                     [&](const model::Plant& plant) { return truth[model::Idx(plant.param)] == 0; }))
+    // Its sizes (the planted parameters whose default is zero: no effect)
+    // all zero: the nominal size, and the nominal of every other planted
+    // parameter still at its default (a rig mode's frequency).
+    const auto is_size = [](const model::Plant& plant) { return model::Spec(plant.param).default_value == 0; };
+    if (!std::all_of(spec.plants.begin(), spec.plants.end(), [&](const model::Plant& plant) {
+          return !is_size(plant) || truth[model::Idx(plant.param)] == 0;
+        }))
       continue;
-    for (const model::Plant& plant : spec.plants)
-      if (model::Spec(plant.param).owner == static_cast<model::Extension>(k))
+    for (const model::Plant& plant : spec.plants) {
+      const model::ParamSpec& ps = model::Spec(plant.param);
+      if (ps.owner == static_cast<model::Extension>(k) &&
+          (is_size(plant) || truth[model::Idx(plant.param)] == ps.default_value))
         truth[model::Idx(plant.param)] = plant.nominal;
+    }
   }
   return truth;
 }

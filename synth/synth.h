@@ -56,11 +56,11 @@ struct Options {
   std::vector<std::string> holdout;
   Format format = Format::csv;
   // Drum runs: the slip forces' truth (written as base.tir, the campaign's
-  // base property file) and an optional rig resonance in the force
-  // channels: measured = F + gain (u - F), u the response of a mode at
-  // rig_hz (damping ratio rig_zeta) driven by F. rig_hz = 0: none.
+  // base property file). A rig resonance is the rig artefact
+  // rig_resonance (effects and truth, PlantArtefacts).
   model::MagicFormula slip = model::TypicalMotorcycleFront();
-  double rig_hz = 0, rig_gain = 0.3, rig_zeta = 0.05;
+  // The drum runs' cambers and speeds (every pair a run): the seed's 18.
+  std::vector<double> drum_cambers_deg{0, 5, 10, 15, 30, 40}, drum_speeds_kmh{30, 50, 70};
   double drum_unevenness = 0;  // m rms of the drum's surface (0.15-1.5 m wavelengths); 0: a true drum
 };
 

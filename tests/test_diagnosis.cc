@@ -49,6 +49,9 @@ Diagnosis DiagnoseSynth(const synth::Options& s, const std::string& name) {
   const fit::Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, name), {}));
   Options o;
   o.threads = 2;
+  // MCSWIFT_TEST_PROGRESS set: the diagnosis's progress lines on stderr.
+  if (std::getenv("MCSWIFT_TEST_PROGRESS"))
+    o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   return Diagnose(m, o);
 }
 
@@ -99,6 +102,22 @@ TEST_P(OnePlanted, IsNamedFirstRecoveredAndHalvesTheHeldOutError) {
   Planted p;
   p.synth.seed = 20 + static_cast<unsigned>(e);
   Plant(e, rng, p);
+  // An entry no default experiment type reveals (only drum runs) gets a
+  // campaign with them: the static loops and six drum runs (0, 10, 30 deg
+  // at 30 and 70 km/h).
+  const std::vector<std::string>& defaults = synth::DefaultTypes();
+  bool drum_only = true;
+  for (int t = 0; t < model::kNumExperimentTypes; ++t) {
+    const auto type = static_cast<model::ExperimentType>(t);
+    if (model::Spec(e).revealed_by.Has(type) &&
+        std::find(defaults.begin(), defaults.end(), std::string(model::TypeName(type))) != defaults.end())
+      drum_only = false;
+  }
+  if (drum_only) {
+    p.synth.experiments = {"static_load", "drum_cleat"};
+    p.synth.drum_cambers_deg = {0, 10, 30};
+    p.synth.drum_speeds_kmh = {30, 70};
+  }
   const Diagnosis d = DiagnoseSynth(p.synth, "one");
   const std::vector<std::string> named = Named(d);
   ASSERT_FALSE(named.empty());
@@ -109,7 +128,10 @@ TEST_P(OnePlanted, IsNamedFirstRecoveredAndHalvesTheHeldOutError) {
   if (model::Spec(e).kind == model::MechanismKind::rig_artefact) EXPECT_TRUE(d.causes.empty());
   else EXPECT_TRUE(d.artefacts.empty());
   ExpectFound(d, p, std::string(model::Spec(e).name));
-  EXPECT_LT(d.gain.holdout_after, d.gain.holdout_before);
+  // The gain is the selection's (the drum runs' is the candidate's, above).
+  if (!drum_only) {
+    EXPECT_LT(d.gain.holdout_after, d.gain.holdout_before);
+  }
 }
 
 // Every mechanism of the registry (model/mechanisms.def), not a hand list:
@@ -140,10 +162,13 @@ TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
   const Diagnosis d = DiagnoseSynth(s, "free");
   EXPECT_TRUE(d.causes.empty()) << d.causes.front();
   EXPECT_TRUE(d.artefacts.empty()) << d.artefacts.front().name;
-  // Every extension tried alone, then the pairs that act on the same
-  // experiments; none kept.
+  // Every extension tried alone but those only drum runs reveal (the
+  // campaign has none: not identifiable), then the pairs that act on the
+  // same experiments; none kept.
+  ASSERT_EQ(d.not_identifiable.size(), 1u);
+  EXPECT_EQ(d.not_identifiable[0].extension, "rig_resonance");
   EXPECT_EQ(std::count_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.step == 1; }),
-            static_cast<long>(model::kNumExtensions));
+            static_cast<long>(model::kNumExtensions) - 1);
   for (const Candidate& c : d.candidates) EXPECT_FALSE(c.significant) << c.extension;
 }
 
@@ -206,7 +231,8 @@ TEST(Diagnosis, MissingRevealingExperimentIsNotIdentifiable) {
 // model, shown with their spectra in the report, and the obstacle notch
 // read as evidence. With the contact length planted to grow with camber
 // and no footprints to show it, the drum data alone must say so; on an
-// effect-free tyre they must not. Six runs at 50 km/h keep it quick.
+// effect-free tyre they must not. Six runs at 50 km/h keep it quick. No
+// rig artefact is named on either.
 TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
   for (const bool planted : {true, false}) {
     Planted p;
@@ -246,6 +272,11 @@ TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
               std::string::npos)
         << notch;
     EXPECT_TRUE(std::find(d.causes.begin(), d.causes.end(), "camber_contact_length") == d.causes.end());
+    // The drum artefacts' control: a true drum on a rig without a mode
+    // names none (rig_resonance was judged on the drum runs and rejected).
+    EXPECT_TRUE(d.artefacts.empty()) << d.artefacts.front().name;
+    EXPECT_TRUE(std::any_of(d.candidates.begin(), d.candidates.end(),
+                            [](const Candidate& c) { return c.extension == "rig_resonance" && !c.significant; }));
     if (!planted) continue;
     // The report: each drum run's time history and its spectra.
     reports::ReportInput in;

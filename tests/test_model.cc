@@ -9,6 +9,7 @@
 
 #include "model/extensions.h"
 #include "model/params.h"
+#include "model/rig_mode.h"
 #include "model/static_contact.h"
 
 namespace mcswift::model {
@@ -327,6 +328,54 @@ TEST(Templates, JetMatchesFiniteDifference) {
       EXPECT_NEAR(yj[k].v[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "param " << i << " out " << k;
     }
   }
+}
+
+// The rig's mode (model::RigModeResponse, exact over each sample interval
+// with F linear between samples) against a second integration of the same
+// ODE, u'' + 2 zeta w u' + w^2 u = w^2 F, by classical RK4 at 64 steps per
+// sample on the same piecewise-linear F: agreement to 1e-6 of the force's
+// range, for a lightly and a heavily damped mode and a signal with a step
+// and a chirp. The mode holds a constant force (gain 1 at rest), and a zero
+// gain reads F as it is. Broken (the hold's lag 2 zeta r / w dropped) it
+// misses by 2 % (37 Hz) and 9 % (180 Hz) of the range.
+TEST(RigMode, ExactIntervalsMatchAFineRk4OfTheSameMode) {
+  const double fs = 5000;
+  std::vector<double> f;
+  for (int i = 0; i < 1500; ++i) {
+    const double t = i / fs;
+    f.push_back((t > 0.02 ? 800.0 : 0.0) + 300 * std::sin(2 * M_PI * (20 + 400 * t) * t));
+  }
+  for (auto [hz, zeta] : {std::pair{37.0, 0.05}, std::pair{180.0, 0.6}}) {
+    const double gain = 0.3, w = 2 * M_PI * hz;
+    const std::vector<double> exact = RigModeResponse(f, fs, hz, zeta, gain);
+    ASSERT_EQ(exact.size(), f.size());
+    const int sub = 64;
+    const double h = 1 / fs / sub;
+    double u = f[0], v = 0, worst = 0;
+    for (std::size_t k = 0; k + 1 < f.size(); ++k) {
+      const auto force = [&](double s) { return f[k] + (f[k + 1] - f[k]) * s * fs; };
+      const auto rhs = [&](double s, double uu, double vv, double* du, double* dv) {
+        *du = vv;
+        *dv = w * w * (force(s) - uu) - 2 * zeta * w * vv;
+      };
+      for (int j = 0; j < sub; ++j) {
+        const double s = j * h;
+        double k1u, k1v, k2u, k2v, k3u, k3v, k4u, k4v;
+        rhs(s, u, v, &k1u, &k1v);
+        rhs(s + h / 2, u + h / 2 * k1u, v + h / 2 * k1v, &k2u, &k2v);
+        rhs(s + h / 2, u + h / 2 * k2u, v + h / 2 * k2v, &k3u, &k3v);
+        rhs(s + h, u + h * k3u, v + h * k3v, &k4u, &k4v);
+        u += h / 6 * (k1u + 2 * k2u + 2 * k3u + k4u);
+        v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+      }
+      worst = std::max(worst, std::abs(f[k + 1] + gain * (u - f[k + 1]) - exact[k + 1]));
+    }
+    EXPECT_LT(worst, 1e-6 * 1400) << hz << " Hz";
+  }
+  const std::vector<double> flat(200, 500.0);
+  for (double y : RigModeResponse(flat, fs, 37.0, 0.05, 0.4)) ASSERT_NEAR(y, 500.0, 1e-9);
+  const std::vector<double> off = RigModeResponse(f, fs, 37.0, 0.05, 0.0);
+  for (std::size_t i = 0; i < f.size(); ++i) ASSERT_EQ(off[i], f[i]);
 }
 
 }  // namespace

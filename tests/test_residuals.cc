@@ -366,14 +366,14 @@ TEST(DrumResidual, AutodiffJacobianMatchesRiddersOnEveryBlock) {
   const int m = DrumResidual::NumResiduals(run, true);
   std::vector<double> r(static_cast<std::size_t>(m)), r_jet(r), j_start(r), j_q(static_cast<std::size_t>(8 * m));
   ASSERT_TRUE(cf->Evaluate(params.data(), r.data(), nullptr));
-  std::array<double*, 4> timing{nullptr, j_start.data(), nullptr, nullptr};
+  std::array<double*, 5> timing{nullptr, j_start.data(), nullptr, nullptr, nullptr};
   ASSERT_TRUE(cf->Evaluate(params.data(), r_jet.data(), timing.data()));
   for (int i = 0; i < m; ++i) {
     ASSERT_NEAR(r_jet[static_cast<std::size_t>(i)], r[static_cast<std::size_t>(i)], 1e-12 * (1 + std::abs(r[i])));
     ASSERT_NEAR(j_start[static_cast<std::size_t>(i)], results.jacobians[1](i, 0),
                 1e-12 * results.jacobians[1].col(0).lpNorm<Eigen::Infinity>());
   }
-  std::array<double*, 4> ring{j_q.data(), j_start.data(), nullptr, nullptr};
+  std::array<double*, 5> ring{j_q.data(), j_start.data(), nullptr, nullptr, nullptr};
   ASSERT_TRUE(cf->Evaluate(params.data(), r_jet.data(), ring.data()));
   for (int i = 0; i < m; ++i)
     for (int k = 0; k < 8; ++k)
@@ -394,7 +394,7 @@ TEST(DrumResidual, FailedSimulationIsPenalisedNotNaN) {
   std::vector<double> r(static_cast<std::size_t>(m));
   std::vector<std::vector<double>> jac;
   for (int n : {8, 1, 3, 2}) jac.emplace_back(static_cast<std::size_t>(m * n), kNaN);
-  std::array<double*, 4> jp{jac[0].data(), jac[1].data(), jac[2].data(), jac[3].data()};
+  std::array<double*, 5> jp{jac[0].data(), jac[1].data(), jac[2].data(), jac[3].data(), nullptr};
   for (double f_xz : {1e6, kNaN}) {
     DrumBlocks b(run);
     b.q[0] = f_xz;
@@ -414,6 +414,38 @@ TEST(DrumResidual, FailedSimulationIsPenalisedNotNaN) {
   const DrumResidual g(bad, model::SeedRing(), DrumWeightsOf(), true, false);
   EXPECT_FALSE(g(b.q, b.start, b.mass, b.law, r.data()));
   EXPECT_FALSE(g.Evaluate(b.Pointers().data(), r.data(), jp.data()));
+}
+
+// With the rig's mode (a fifth block): its columns, by central differences
+// of the mode alone on one double run, and the ring's through the mode (the
+// Jets pass the linear filter) against Ridders' extrapolation of the double
+// residuals, as above; the mode's gains off zero in every channel. Broken
+// (the mode left out of the Jet run) the q columns miss by 29-52 %.
+TEST(DrumResidual, RigModeBlockAndTheRingThroughItMatchRidders) {
+  const DrumMeasurement run = MakeDrumRun();
+  DrumBlocks b(run);
+  for (int k = 0; k < 8; ++k) b.q[k] *= k % 2 ? 0.97 : 1.04;
+  double rig[5] = {61.0, 0.08, 0.3, -0.2, 0.25};
+  std::unique_ptr<ceres::CostFunction> cf(
+      DrumResidual::Create(run, model::SeedRing(), DrumWeightsOf(), true, false, /*rig_mode=*/true));
+  ASSERT_EQ(cf->parameter_block_sizes().size(), 5u);
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 2.5e-7;
+  nd.max_num_ridders_extrapolations = 3;
+  ceres::GradientChecker checker(cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults results;
+  std::vector<const double*> params = b.Pointers();
+  params.push_back(rig);
+  checker.Probe(params.data(), 1e-6, &results);
+  ASSERT_TRUE(results.return_value);
+  for (std::size_t k : {std::size_t{0}, std::size_t{4}}) {
+    const Eigen::MatrixXd& ja = results.jacobians[k];
+    const Eigen::MatrixXd& jn = results.numeric_jacobians[k];
+    for (Eigen::Index j = 0; j < ja.cols(); ++j) {
+      ASSERT_GT(jn.col(j).norm(), 0) << "block " << k << " column " << j;
+      EXPECT_LT((ja.col(j) - jn.col(j)).norm() / jn.col(j).norm(), 1e-4) << "block " << k << " column " << j;
+    }
+  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "data/campaign.h"
 #include "fit/measurements.h"
 #include "fit/modal.h"
+#include "fit/drum_residual.h"
 #include "fit/ring_fit.h"
 #include "model/drum_contact.h"
 #include "test_util.h"
@@ -39,9 +40,35 @@ void ExpectRecovered(const pipeline::CampaignFit& r, const model::ParamVector& t
   }
 }
 
+// A rig's mode in a force channel, as the test plants it: F + gain (u - F),
+// u'' + 2 zeta w u' + w^2 u = w^2 F by semi-implicit Euler at 400 steps per
+// sample, F linear between samples (not the fit's model::RigModeResponse;
+// first order: at 20 steps its frequency came out 1.7e-4 high, 2.8 of the
+// fit's stds).
+struct PlantedRigMode {
+  double hz, zeta, gain[3];  // gains of fx, fy, fz
+};
+
+std::vector<double> ThroughPlantedMode(const std::vector<double>& f, double fs, double hz, double zeta, double gain) {
+  const int sub = 400;
+  const double w = 2 * M_PI * hz, h = 1 / fs / sub;
+  double u = f[0], v = 0;
+  std::vector<double> out{f[0]};
+  for (std::size_t k = 0; k + 1 < f.size(); ++k) {
+    for (int j = 1; j <= sub; ++j) {
+      const double fk = f[k] + (f[k + 1] - f[k]) * j / sub;
+      v += h * (w * w * (fk - u) - 2 * zeta * w * v);
+      u += h * v;
+    }
+    out.push_back(f[k + 1] + gain * (u - f[k + 1]));
+  }
+  return out;
+}
+
 // Six noisy runs of a ring on the default tyre's drum contact: cambers 0,
-// 10, 30 deg at 30 and 70 km/h, 0.1 s at 10 kHz.
-std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, unsigned seed) {
+// 10, 30 deg at 30 and 70 km/h, 0.1 s at 10 kHz; rig: read through a rig's mode.
+std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, unsigned seed,
+                                     const PlantedRigMode* rig = nullptr) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0, 1);
   std::vector<DrumMeasurement> runs;
@@ -55,8 +82,13 @@ std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, uns
       r.tandem = setup.tandem;
       r.cleat.duration = 0.1;
       r.cleat.start = -0.06;
-      const sim::DrumRun s = sim::SimulateDrumCleat(truth, r.contact, r.tandem, r.cleat);
+      sim::DrumRun s = sim::SimulateDrumCleat(truth, r.contact, r.tandem, r.cleat);
       EXPECT_TRUE(s.ok) << s.message;
+      if (rig) {
+        s.fx = ThroughPlantedMode(s.fx, r.cleat.fs, rig->hz, rig->zeta, rig->gain[0]);
+        s.fy = ThroughPlantedMode(s.fy, r.cleat.fs, rig->hz, rig->zeta, rig->gain[1]);
+        s.fz = ThroughPlantedMode(s.fz, r.cleat.fs, rig->hz, rig->zeta, rig->gain[2]);
+      }
       for (std::size_t i = 0; i < s.t.size(); ++i) {
         r.fx.push_back(s.fx[i] + 3 * g(rng));
         r.fy.push_back(s.fy[i] + 3 * g(rng));
@@ -107,6 +139,51 @@ TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
   EXPECT_GT(held.rms * held.rms, 1.0 + band) << "the control: a ring not fitted must not fit to the noise";
 }
 
+// A hub mode at 37 Hz read into every channel (rig_resonance): the ring
+// fitted with the rig's mode, its start searched for in the residuals,
+// recovers the ring as without it (2 % / 10 % and 3 std), and the mode's
+// frequency, damping and gains within 2 std (the figure). The
+// control, the same runs fitted without the mode, takes it for the tyre's:
+// a frequency off by more than 2 % or a residual far above the noise.
+TEST(RingFit, RigModeIsFittedApartFromTheRing) {
+  model::RingParams<double> truth = model::SeedRing();
+  truth.f_xz = 170;
+  truth.f_y = 60;
+  truth.f_gp = 100;
+  truth.f_theta = 200;
+  truth.zeta_xz = 0.35;
+  truth.zeta_y = 0.04;
+  truth.zeta_gp = 0.05;
+  truth.zeta_theta = 0.02;
+  const PlantedRigMode planted{37, 0.05, {0.3, 0.2, 0.25}};
+  const std::vector<DrumMeasurement> runs = SixRuns(truth, 29, &planted);
+  RigMode rig;
+  rig.on = true;
+  const RingFit f = FitRing(runs, model::SeedRing(), 2, false, {}, false, rig);
+  ASSERT_TRUE(f.rig.on);
+  const double rig_truth[5] = {planted.hz, planted.zeta, planted.gain[0], planted.gain[1], planted.gain[2]};
+  for (int k = 0; k < 5; ++k) {
+    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f\n", model::Spec(kRigModeParams[k]).name.data(), rig_truth[k],
+                f.rig.value[static_cast<std::size_t>(k)], f.rig_std[static_cast<std::size_t>(k)]);
+    EXPECT_LT(std::abs(f.rig.value[static_cast<std::size_t>(k)] - rig_truth[k]), 2 * f.rig_std[static_cast<std::size_t>(k)])
+        << model::Spec(kRigModeParams[k]).name;
+  }
+  for (int k = 0; k < 8; ++k) {
+    const double t = truth.*kRingFitted[k].field, v = f.value.*kRingFitted[k].field;
+    const double sd = f.std[static_cast<std::size_t>(k)];
+    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f\n", model::Spec(kRingFitted[k].param).name.data(), t, v, sd);
+    EXPECT_NEAR(v / t, 1.0, k < 4 ? 0.02 : 0.10) << model::Spec(kRingFitted[k].param).name;
+    EXPECT_LT(std::abs(v - t), 3 * sd) << model::Spec(kRingFitted[k].param).name;
+  }
+  EXPECT_LT(f.rms, 1.1);
+  const RingFit without = FitRing(runs, model::SeedRing(), 2);
+  double worst = 0;
+  for (int k = 0; k < 4; ++k)
+    worst = std::max(worst, std::abs((without.value.*kRingFitted[k].field) / (truth.*kRingFitted[k].field) - 1));
+  std::printf("without the mode: rms %.3f of the noise, worst frequency %.1f %% off\n", without.rms, 100 * worst);
+  EXPECT_TRUE(worst > 0.02 || without.rms > 1.5) << "the control: a ring alone should not follow the rig's mode";
+}
+
 // synth's rig behaviour, as the seed's data had: a rig mode at 80 Hz shows
 // as a peak in the fz spectrum; drum unevenness as force before the cleat.
 TEST(RingFit, SynthRigResonanceAndDrumUnevennessShowInTheRecords) {
@@ -120,7 +197,8 @@ TEST(RingFit, SynthRigResonanceAndDrumUnevennessShowInTheRecords) {
     return DrumRunData{};
   };
   synth::Options plain, rig, rough;
-  rig.rig_hz = 80;
+  rig.effects = rig.effects.With(model::Extension::rig_resonance);
+  rig.truth[model::Idx(model::P::rig_hz)] = 80;
   rough.drum_unevenness = 0.5e-3;
   const DrumRunData a = fz_of(plain, "rig_plain"), b = fz_of(rig, "rig_80"), c = fz_of(rough, "rig_rough");
   const auto band = [](const std::vector<double>& y, double fs, double lo, double hi) {
