@@ -281,12 +281,128 @@ Figure ResidualFigure(const CampaignFit& r, const CampaignFit* b, const std::str
   return f;
 }
 
+// The rig artefacts' evidence, "the rig, not the tyre" (one figure per
+// artefact of r's model that has one; b, the baseline, where it shows):
+// - plank_unevenness: the fitted disturbance d(x) +- 1 std along the plank,
+//   over every relaxation run's measured-minus-baseline lateral force
+//   against plank position (the common-mode residual);
+// - hysteresis: the static loops' measured-minus-model vertical force
+//   against deflection, loading and unloading apart (the sign follows the
+//   direction), under the baseline and under r;
+// - rig_resonance: the drum runs' mean residual spectrum per channel,
+//   baseline and r, the fitted mode's frequency marked.
+void AddArtefactFigures(const CampaignFit& r, const CampaignFit* b, const std::string& model_label, FigureList* out) {
+  const auto has = [&](model::Extension e) { return r.model.Has(e); };
+  const auto of_type = [](const CampaignFit& f, model::ExperimentType t) {
+    std::vector<const fit::ExperimentScore*> v;
+    for (const fit::ExperimentScore& e : f.experiments)
+      if (e.type == t && !e.channels.empty()) v.push_back(&e);
+    return v;
+  };
+  if (has(model::Extension::plank_unevenness) && !r.relaxation.plank.x.empty()) {
+    const fit::PlankProfile& pk = r.relaxation.plank;
+    Panel p;
+    p.title = "plank disturbance along the plank";
+    p.xlabel = "plank position x [m]";
+    p.ylabel = "Fy [N]";
+    if (b)
+      for (const fit::ExperimentScore* e : of_type(*b, model::ExperimentType::relaxation)) {
+        const fit::ChannelScore* c = Channel(*e, "fy");
+        if (!c || c->abscissa.size() != c->residual.size()) continue;
+        Series s{c->abscissa, Scaled(c->residual, -1), p.series.empty() ? "measured - baseline, every run" : "",
+                 Series::Style::open_points};
+        Thin(s.x, s.y, 150);
+        p.series.push_back(std::move(s));
+      }
+    std::vector<double> hi, lo;
+    for (std::size_t k = 0; k < pk.fy.size(); ++k) hi.push_back(pk.fy[k] + pk.fy_std[k]), lo.push_back(pk.fy[k] - pk.fy_std[k]);
+    p.series.push_back({pk.x, pk.fy, "d(x), fitted", Series::Style::model});
+    p.series.push_back({pk.x, hi, "+- 1 std", Series::Style::baseline});
+    p.series.push_back({pk.x, lo, "", Series::Style::baseline});
+    Figure f;
+    f.panels.push_back(std::move(p));
+    out->figures.push_back(std::move(f));
+    out->captions.push_back("the rig, not the tyre: plank_unevenness, rms " + Significant(pk.rms) + " +- " +
+                            Significant(pk.rms_std) + " N over " + std::to_string(pk.runs) +
+                            " runs: the disturbance every relaxation run shares at the same plank position");
+  }
+  if (has(model::Extension::hysteresis)) {
+    Figure f;
+    for (const CampaignFit* fit : {b, &r}) {
+      if (!fit) continue;
+      Panel p;
+      p.title = "static loops, fz: " + (fit == b ? std::string("baseline") : model_label);
+      p.xlabel = "deflection or axle travel [mm]";
+      p.ylabel = "measured - model fz [N]";
+      Series up{{}, {}, "loading", Series::Style::model_points}, down{{}, {}, "unloading", Series::Style::open_points};
+      for (const fit::ExperimentScore* e : of_type(*fit, model::ExperimentType::static_load)) {
+        const fit::ChannelScore* c = Channel(*e, "fz");
+        if (!c || c->abscissa.size() != c->residual.size()) continue;
+        for (std::size_t i = 1; i < c->abscissa.size(); ++i) {
+          Series& to = c->abscissa[i] > c->abscissa[i - 1] ? up : down;
+          to.x.push_back(1e3 * c->abscissa[i]);
+          to.y.push_back(-c->residual[i]);
+        }
+      }
+      Thin(up.x, up.y, 300);
+      Thin(down.x, down.y, 300);
+      p.series = {up, down};
+      if (!up.x.empty() || !down.x.empty()) f.panels.push_back(std::move(p));
+    }
+    if (!f.panels.empty()) {
+      out->figures.push_back(std::move(f));
+      out->captions.push_back(
+          "the rig, not the tyre: hysteresis: the static residual split by loading direction (one sign loading, "
+          "the other unloading, where the tyre's own law would leave noise)");
+    }
+  }
+  if (has(model::Extension::rig_resonance)) {
+    Figure f;
+    for (const char* channel : {"fx", "fy", "fz"}) {
+      Panel p;
+      p.title = std::string(channel) + " residual PSD, mean over the drum runs";
+      p.xlabel = "f [Hz]";
+      p.ylabel = std::string(channel) + " PSD [N^2/Hz]";
+      p.log_y = true;
+      for (const CampaignFit* fit : {b, &r}) {
+        if (!fit) continue;
+        std::vector<double> freq, mean;
+        int runs = 0;
+        for (const fit::ExperimentScore* e : of_type(*fit, model::ExperimentType::drum_cleat)) {
+          const fit::ChannelScore* c = Channel(*e, channel);
+          if (!c || c->abscissa.size() < 64 || (channel[1] == 'y' && std::abs(e->camber) < 1e-3)) continue;
+          int segment = 512;
+          while (segment > static_cast<int>(c->residual.size())) segment /= 2;
+          const fit::Psd psd = fit::WelchPsd(c->residual, 1 / (c->abscissa[1] - c->abscissa[0]), segment);
+          if (runs == 0) freq = psd.f, mean.assign(psd.p.size(), 0.0);
+          if (psd.p.size() != mean.size()) continue;
+          for (std::size_t k = 0; k < mean.size(); ++k) mean[k] += psd.p[k];
+          ++runs;
+        }
+        Series s{{}, {}, fit == b ? "baseline" : model_label, fit == b ? Series::Style::baseline : Series::Style::model};
+        for (std::size_t k = 1; k < freq.size() && freq[k] <= 250; ++k)
+          if (mean[k] > 0) s.x.push_back(freq[k]), s.y.push_back(mean[k] / runs);
+        if (!s.x.empty()) p.series.push_back(std::move(s));
+      }
+      if (!p.series.empty()) f.panels.push_back(std::move(p));
+    }
+    if (!f.panels.empty()) {
+      out->figures.push_back(std::move(f));
+      out->captions.push_back("the rig, not the tyre: rig_resonance at " +
+                              Significant(r.value[model::Idx(model::P::rig_hz)]) +
+                              " Hz: the line every drum run's residual shares at one frequency, whatever the "
+                              "speed and camber, gone with the rig's mode");
+    }
+  }
+}
+
 // Every figure of the report with its caption: one per experiment (its
-// channels side by side), the footprints together, and the residuals against
-// camber and load.
+// channels side by side), the footprints together, the rig artefacts'
+// evidence, and the residuals against camber and load.
 FigureList ReportFigures(const CampaignFit& r, const CampaignFit* b, const std::string& model_label) {
   FigureList out;
   AddExperimentFigures(r, b, model_label, &out);
+  AddArtefactFigures(r, b, model_label, &out);
   Figure footprints = FootprintFigure(r, b, model_label);
   if (!footprints.panels.empty()) {
     out.figures.push_back(std::move(footprints));

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "reports/html_report.h"
 #include "reports/results.h"
 
 namespace mcswift::reports {
@@ -158,6 +159,66 @@ TEST(Tir, WritesStandardKeysAndContourFractions) {
   r.model = model::ExtensionSet::Baseline();
   EXPECT_NE(TirFile(r, {"c.yaml", "t", 1300, 0.12}).find("MC_CONTOUR_A             = 0 "),
             std::string::npos);
+}
+
+// The rig artefacts' evidence in the report: with plank_unevenness and
+// hysteresis in the model, a figure each captioned "the rig, not the
+// tyre", the plank's disturbance over the runs' common-mode residual and
+// the static residual split by loading direction; a model without
+// artefacts shows neither. Hand-made results: a relaxation run whose
+// measured-minus-baseline residual is a bump, a static loop whose
+// residual follows the direction. Broken (AddArtefactFigures not called)
+// the captions are missing.
+TEST(HtmlReport, ArtefactsShowTheirEvidenceAsTheRigNotTheTyre) {
+  pipeline::CampaignFit base;
+  base.value = model::DefaultParams();
+  fit::ExperimentScore relax;
+  relax.id = "relax_1";
+  relax.type = model::ExperimentType::relaxation;
+  fit::ChannelScore fy;
+  fy.channel = "fy";
+  fy.abscissa_name = "x";
+  for (int i = 0; i < 200; ++i) {
+    const double x = 0.002 * i;
+    fy.abscissa.push_back(x);
+    fy.measured.push_back(-100 + 8 * std::exp(-std::pow((x - 0.2) / 0.03, 2)));
+    fy.residual.push_back(-8 * std::exp(-std::pow((x - 0.2) / 0.03, 2)));
+  }
+  relax.channels.push_back(fy);
+  fit::ExperimentScore loop;
+  loop.id = "static_z_0";
+  loop.type = model::ExperimentType::static_load;
+  fit::ChannelScore fz;
+  fz.channel = "fz";
+  fz.abscissa_name = "deflection";
+  for (int i = 0; i < 80; ++i) {
+    const double d = 1e-3 * (i < 40 ? i : 80 - i);
+    fz.abscissa.push_back(d);
+    fz.measured.push_back(180e3 * d);
+    fz.residual.push_back(i < 40 ? -20.0 : 20.0);
+  }
+  loop.channels.push_back(fz);
+  base.experiments = {relax, loop};
+  pipeline::CampaignFit with = base;
+  with.model = model::ExtensionSet::Parse("plank_unevenness,hysteresis");
+  for (int k = 0; k <= 40; ++k) {
+    with.relaxation.plank.x.push_back(0.01 * k);
+    with.relaxation.plank.fy.push_back(8 * std::exp(-std::pow((0.01 * k - 0.2) / 0.03, 2)));
+    with.relaxation.plank.fy_std.push_back(0.5);
+  }
+  with.relaxation.plank.rms = 2.1;
+  with.relaxation.plank.rms_std = 0.2;
+  with.relaxation.plank.runs = 1;
+  ReportInput in;
+  in.model = &with;
+  in.baseline = &base;
+  const std::string html = HtmlReport(in);
+  EXPECT_NE(html.find("<figcaption>the rig, not the tyre: plank_unevenness, rms 2.1"), std::string::npos);
+  EXPECT_NE(html.find("<figcaption>the rig, not the tyre: hysteresis: the static residual split by loading direction"),
+            std::string::npos);
+  ReportInput plain;
+  plain.model = &base;
+  EXPECT_EQ(HtmlReport(plain).find("the rig, not the tyre"), std::string::npos);
 }
 
 }  // namespace
