@@ -1,7 +1,9 @@
 // Result files: property-file conversions both ways, exact numbers, fit.json shape.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -170,40 +172,43 @@ TEST(Tir, WritesStandardKeysAndContourFractions) {
 // residual follows the direction. Broken (AddArtefactFigures not called)
 // the captions are missing.
 TEST(HtmlReport, ArtefactsShowTheirEvidenceAsTheRigNotTheTyre) {
+  // One channel of one experiment, sampled at n points: abscissa, measured, residual (model - measured).
+  const auto experiment = [](const char* id, model::ExperimentType type, const char* channel, const char* abscissa,
+                             int n, const std::function<std::array<double, 3>(int)>& sample) {
+    fit::ExperimentScore e;
+    e.id = id;
+    e.type = type;
+    fit::ChannelScore c;
+    c.channel = channel;
+    c.abscissa_name = abscissa;
+    for (int i = 0; i < n; ++i) {
+      const std::array<double, 3> v = sample(i);
+      c.abscissa.push_back(v[0]);
+      c.measured.push_back(v[1]);
+      c.residual.push_back(v[2]);
+    }
+    e.channels.push_back(c);
+    return e;
+  };
+  const auto bump = [](double x) { return 8 * std::exp(-std::pow((x - 0.2) / 0.03, 2)); };
   pipeline::CampaignFit base;
   base.value = model::DefaultParams();
-  fit::ExperimentScore relax;
-  relax.id = "relax_1";
-  relax.type = model::ExperimentType::relaxation;
-  fit::ChannelScore fy;
-  fy.channel = "fy";
-  fy.abscissa_name = "x";
-  for (int i = 0; i < 200; ++i) {
-    const double x = 0.002 * i;
-    fy.abscissa.push_back(x);
-    fy.measured.push_back(-100 + 8 * std::exp(-std::pow((x - 0.2) / 0.03, 2)));
-    fy.residual.push_back(-8 * std::exp(-std::pow((x - 0.2) / 0.03, 2)));
-  }
-  relax.channels.push_back(fy);
-  fit::ExperimentScore loop;
-  loop.id = "static_z_0";
-  loop.type = model::ExperimentType::static_load;
-  fit::ChannelScore fz;
-  fz.channel = "fz";
-  fz.abscissa_name = "deflection";
-  for (int i = 0; i < 80; ++i) {
-    const double d = 1e-3 * (i < 40 ? i : 80 - i);
-    fz.abscissa.push_back(d);
-    fz.measured.push_back(180e3 * d);
-    fz.residual.push_back(i < 40 ? -20.0 : 20.0);
-  }
-  loop.channels.push_back(fz);
+  const fit::ExperimentScore relax =
+      experiment("relax_1", model::ExperimentType::relaxation, "fy", "x", 200, [&](int i) {
+        const double x = 0.002 * i;
+        return std::array<double, 3>{x, -100 + bump(x), -bump(x)};
+      });
+  const fit::ExperimentScore loop =
+      experiment("static_z_0", model::ExperimentType::static_load, "fz", "deflection", 80, [](int i) {
+        const double d = 1e-3 * (i < 40 ? i : 80 - i);
+        return std::array<double, 3>{d, 180e3 * d, i < 40 ? -20.0 : 20.0};
+      });
   base.experiments = {relax, loop};
   pipeline::CampaignFit with = base;
   with.model = model::ExtensionSet::Parse("plank_unevenness,hysteresis");
   for (int k = 0; k <= 40; ++k) {
     with.relaxation.plank.x.push_back(0.01 * k);
-    with.relaxation.plank.fy.push_back(8 * std::exp(-std::pow((0.01 * k - 0.2) / 0.03, 2)));
+    with.relaxation.plank.fy.push_back(bump(0.01 * k));
     with.relaxation.plank.fy_std.push_back(0.5);
   }
   with.relaxation.plank.rms = 2.1;

@@ -103,7 +103,8 @@ std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, uns
   return runs;
 }
 
-TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
+// A ring that is not the seed's, the fits' start.
+model::RingParams<double> PlantedRing() {
   model::RingParams<double> truth = model::SeedRing();
   truth.f_xz = 170;
   truth.f_y = 60;
@@ -113,6 +114,11 @@ TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
   truth.zeta_y = 0.04;
   truth.zeta_gp = 0.05;
   truth.zeta_theta = 0.02;
+  return truth;
+}
+
+TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
+  const model::RingParams<double> truth = PlantedRing();
   const std::vector<DrumMeasurement> runs = SixRuns(truth, 17);
   const RingFit f = FitRing(runs, model::SeedRing(), 2);
   std::printf("ring fit: %d iterations, rms %.3f (noise units), loaded vertical %.1f Hz\n", f.iterations, f.rms, f.loaded_vertical_hz);
@@ -146,15 +152,7 @@ TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
 // control, the same runs fitted without the mode, takes it for the tyre's:
 // a frequency off by more than 2 % or a residual far above the noise.
 TEST(RingFit, RigModeIsFittedApartFromTheRing) {
-  model::RingParams<double> truth = model::SeedRing();
-  truth.f_xz = 170;
-  truth.f_y = 60;
-  truth.f_gp = 100;
-  truth.f_theta = 200;
-  truth.zeta_xz = 0.35;
-  truth.zeta_y = 0.04;
-  truth.zeta_gp = 0.05;
-  truth.zeta_theta = 0.02;
+  const model::RingParams<double> truth = PlantedRing();
   const PlantedRigMode planted{37, 0.05, {0.3, 0.2, 0.25}};
   const std::vector<DrumMeasurement> runs = SixRuns(truth, 29, &planted);
   RigMode rig;
