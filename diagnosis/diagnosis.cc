@@ -741,9 +741,12 @@ std::string DrumEvidence(const fit::Measurements& campaign, const pipeline::Camp
 }
 
 // The campaign the drum stage of the diagnosis fits: its held-out drum
-// runs, or, when it marks none, every third drum run held out (the
-// held-out gain of a drum artefact needs runs the ring fit did not see);
-// *words says which.
+// runs, or, when it marks none, a third of them held out (the held-out
+// gain of a drum artefact needs runs the ring fit did not see): the k-th
+// drum run where (k + k / 3) % 3 == 2, so that in a campaign ordered by
+// camber and then by three speeds each camber gives one run and the
+// speeds take turns (every third run alone held out only the 70 km/h
+// runs of synth's 18); *words says which.
 fit::Measurements WithDrumHoldouts(const fit::Measurements& campaign, std::string* words) {
   fit::Measurements m = campaign;
   std::vector<fit::ExperimentData*> drums;
@@ -755,11 +758,12 @@ fit::Measurements WithDrumHoldouts(const fit::Measurements& campaign, std::strin
     return m;
   }
   std::string ids;
-  for (std::size_t k = 2; k < drums.size(); k += 3) {
+  for (std::size_t k = 0; k < drums.size(); ++k) {
+    if ((k + k / 3) % 3 != 2) continue;
     drums[k]->holdout = true;
     ids += (ids.empty() ? "" : ", ") + drums[k]->id;
   }
-  *words = "the drum runs' held-out nrmse on every third drum run, held out of the ring fit (" + ids + ")";
+  *words = "the drum runs' held-out nrmse on a third of the drum runs, held out of the ring fit (" + ids + ")";
   return m;
 }
 
