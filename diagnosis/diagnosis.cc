@@ -469,6 +469,14 @@ struct SelectionContext {
   const std::vector<std::vector<double>>& noise;  // per experiment and channel
 };
 
+// The selection's rule: a candidate whose parameters are identified, whose
+// delta-BIC is below -bic_threshold, and that cuts the held-out nrmse of
+// the experiments that reveal it by min_holdout_gain.
+bool PassesSelection(const Options& o, bool identified, const Candidate& c) {
+  return identified && c.delta_bic < -o.bic_threshold &&
+         c.holdout_revealing_after < (1 - o.min_holdout_gain) * c.holdout_revealing_before;
+}
+
 // The candidate row of extension group `g` scored as *s on top of `current`
 // (completes *s's chi^2 and BIC unless its fit failed).
 Candidate JudgeCandidate(const SelectionContext& c, const std::vector<model::Extension>& g, int step,
@@ -501,8 +509,7 @@ Candidate JudgeCandidate(const SelectionContext& c, const std::vector<model::Ext
   bool identified = true;
   for (model::Extension e : g)
     for (model::P p : model::Spec(e).params) identified = identified && s->fit.identified[model::Idx(p)];
-  const bool gains = cand.holdout_revealing_after < (1 - c.opt.min_holdout_gain) * cand.holdout_revealing_before;
-  cand.significant = identified && cand.delta_bic < -c.opt.bic_threshold && gains;
+  cand.significant = PassesSelection(c.opt, identified, cand);
   if (!identified) cand.message = "its parameters are not identified by this campaign";
   return cand;
 }
@@ -690,6 +697,15 @@ struct DrumScore {
 
 bool IsDrum(const fit::ExperimentData& e) { return e.type == model::ExperimentType::drum_cleat && !e.drum_runs.empty(); }
 
+// Adds channel c of drum run e, as the ring fit weighs it (over its
+// measured noise; fy not fitted at camber 0), to *sq and *n.
+void AddDrumSquares(const fit::ExperimentScore& e, const fit::ChannelScore& c, double* sq, int* n) {
+  if (c.channel == "fy" && std::abs(e.camber) <= 1e-3) return;
+  const double noise = fit::RobustNoise(c.measured);
+  if (!(noise > 0)) return;
+  for (double v : c.residual) *sq += (v / noise) * (v / noise), ++*n;
+}
+
 DrumScore ScoreDrums(const fit::Measurements& campaign, const pipeline::CampaignFit& r) {
   DrumScore s;
   std::vector<double> fitted, held;
@@ -698,12 +714,7 @@ DrumScore ScoreDrums(const fit::Measurements& campaign, const pipeline::Campaign
     if (!IsDrum(campaign.experiments[i]) || e.channels.empty()) continue;
     (e.fitted ? fitted : held).push_back(e.nrmse);
     if (!e.fitted) continue;
-    for (const fit::ChannelScore& c : e.channels) {
-      if (c.channel == "fy" && std::abs(e.camber) <= 1e-3) continue;  // not fitted at camber 0
-      const double noise = fit::RobustNoise(c.measured);
-      if (!(noise > 0)) continue;
-      for (double v : c.residual) s.chi2 += (v / noise) * (v / noise), ++s.n;
-    }
+    for (const fit::ChannelScore& c : e.channels) AddDrumSquares(e, c, &s.chi2, &s.n);
   }
   s.nrmse_fit = Mean(fitted);
   s.nrmse_holdout = Mean(held);
@@ -717,25 +728,20 @@ std::string DrumEvidence(const fit::Measurements& campaign, const pipeline::Camp
   std::string out;
   for (const char* channel : {"fx", "fy", "fz"}) {
     double sq[2] = {0, 0};
-    int n = 0;
+    int n[2] = {0, 0};
     for (std::size_t i = 0; i < campaign.experiments.size(); ++i) {
       if (!IsDrum(campaign.experiments[i])) continue;
       const pipeline::CampaignFit* fits[2] = {&before, &after};
       for (int k = 0; k < 2; ++k) {
         const fit::ExperimentScore& e = fits[k]->experiments[i];
-        if (!e.fitted || (channel[1] == 'y' && std::abs(e.camber) <= 1e-3)) continue;
-        for (const fit::ChannelScore& c : e.channels) {
-          if (c.channel != channel) continue;
-          const double noise = fit::RobustNoise(c.measured);
-          if (!(noise > 0)) continue;
-          for (double v : c.residual) sq[k] += (v / noise) * (v / noise);
-          if (k == 0) n += static_cast<int>(c.residual.size());
-        }
+        if (!e.fitted) continue;
+        for (const fit::ChannelScore& c : e.channels)
+          if (c.channel == channel) AddDrumSquares(e, c, &sq[k], &n[k]);
       }
     }
-    if (n == 0) continue;
-    out += (out.empty() ? "drum runs, " : "; ") + std::string(channel) + ": residual " + Significant(std::sqrt(sq[0] / n)) +
-           " -> " + Significant(std::sqrt(sq[1] / n)) + " times the noise";
+    if (n[0] == 0) continue;
+    out += (out.empty() ? "drum runs, " : "; ") + std::string(channel) + ": residual " +
+           Significant(std::sqrt(sq[0] / n[0])) + " -> " + Significant(std::sqrt(sq[1] / n[0])) + " times the noise";
   }
   return out;
 }
@@ -795,7 +801,6 @@ bool DrumArtefact(const model::ExtensionSpec& spec) {
 // seen), and its timing and contact with it.
 void SelectDrumArtefacts(const fit::Measurements& campaign, const Options& o, const pipeline::CampaignFit& before,
                          Diagnosis* d) {
-  model::ExtensionSet with;  // the drum artefacts kept so far
   int step = 1;
   for (const Candidate& k : d->candidates) step = std::max(step, k.step + 1);
   std::vector<model::Extension> pool;
@@ -812,9 +817,7 @@ void SelectDrumArtefacts(const fit::Measurements& campaign, const Options& o, co
       const model::ExtensionSpec& spec = model::Spec(e);
       Say(o, "step " + std::to_string(step) + ": the drum runs refitted with " + std::string(spec.name));
       pipeline::CampaignFit r = before;
-      for (std::size_t k = 0; k < model::kNumExtensions; ++k)
-        if (with.Has(static_cast<model::Extension>(k))) r.model = r.model.With(static_cast<model::Extension>(k));
-      r.model = r.model.With(e);
+      r.model = d->final.fit.model.With(e);  // the selected model and the drum artefacts kept so far
       FitDrumStage(campaign, o, r);
       const DrumScore after = ScoreDrums(campaign, r);
       Candidate cand;
@@ -832,8 +835,7 @@ void SelectDrumArtefacts(const fit::Measurements& campaign, const Options& o, co
       cand.holdout_revealing_after = after.nrmse_holdout;
       cand.delta_chi2 = after.chi2 - current.chi2;
       cand.delta_bic = cand.delta_chi2 + cand.delta_k * std::log(std::max(1, after.n));
-      const bool gains = after.nrmse_holdout < (1 - o.min_holdout_gain) * current.nrmse_holdout;
-      cand.significant = identified && cand.delta_bic < -o.bic_threshold && gains;
+      cand.significant = PassesSelection(o, identified, cand);
       if (!identified) cand.message = "its parameters are not identified by these drum runs";
       if (!std::isfinite(current.nrmse_holdout)) cand.message = "no held-out drum run: the gain cannot be measured";
       Say(o, CandidateLine(cand));
@@ -853,7 +855,6 @@ void SelectDrumArtefacts(const fit::Measurements& campaign, const Options& o, co
     d->artefacts.push_back(std::move(a));
     d->final.fit = std::move(fits[static_cast<std::size_t>(best)]);
     d->final.model = d->final.fit.model;
-    with = with.With(e);
     pool.erase(pool.begin() + best);
   }
 }
