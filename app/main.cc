@@ -251,7 +251,6 @@ int CmdSynth(const std::string& effects, const std::string& artefacts, const std
              double loop_hysteresis) {
   synth::Options o;
   if (loop_hysteresis >= 0) o.noise.hysteresis = loop_hysteresis;
-  o.drum_unevenness = unevenness_mm * 1e-3;
   if (format == "tdx") o.format = synth::Format::tdx;
   else if (format != "csv") throw UserError("--format " + format + ": must be csv or tdx");
   o.effects = effects.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(effects);
@@ -263,6 +262,10 @@ int CmdSynth(const std::string& effects, const std::string& artefacts, const std
   if (rig_hz > 0) {  // the rig artefact rig_resonance at this frequency, the registry's nominal gains
     o.effects = o.effects.With(model::Extension::rig_resonance);
     o.truth[model::Idx(model::P::rig_hz)] = rig_hz;
+  }
+  if (unevenness_mm > 0) {  // the rig artefact drum_unevenness, once per revolution only
+    o.effects = o.effects.With(model::Extension::drum_unevenness);
+    o.truth[model::Idx(model::P::drum_h1_cos)] = unevenness_mm * 1e-3;
   }
   o.seed = seed;
   o.noise_level = noise;
@@ -453,7 +456,7 @@ void AddSynthCommand(CLI::App& app, Args& a) {
   syn->add_option("--format", a.format, "channel files: csv (default) or tdx (TYDEX 1.3)");
   syn->add_option("--rig-resonance", a.rig_hz, "drum runs: a rig mode at this frequency in the forces (Hz): --artefact rig_resonance at that rig_hz")
       ->check(CLI::NonNegativeNumber);
-  syn->add_option("--drum-unevenness", a.unevenness_mm, "drum runs: rms unevenness of the drum surface (mm)")
+  syn->add_option("--drum-unevenness", a.unevenness_mm, "drum runs: the drum out of round once per revolution by this amplitude (mm): --artefact drum_unevenness at that drum_h1_cos")
       ->check(CLI::NonNegativeNumber);
   syn->add_option("--loop-hysteresis", a.loop_hysteresis,
                   "static loops: the rig's own sin-shaped loop, a fraction of the force (default 0.02)")

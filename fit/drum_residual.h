@@ -75,22 +75,59 @@ inline model::DrumSetup DrumSetupOf(const DrumMeasurement& run, const double* la
                               {}, run.source.fz_nominal);
 }
 
+// The rig artefact drum_unevenness's block, in this order (sim::DrumHarmonics).
+inline constexpr model::P kDrumUnevennessParams[4] = {model::P::drum_h1_cos, model::P::drum_h1_sin,
+                                                      model::P::drum_h2_cos, model::P::drum_h2_sin};
+// The pre-roll of a run on an uneven drum (sim::DrumCleat::preroll): the
+// ring's start from rest decays by then, the drum's waves being slow.
+inline constexpr double kUnevennessPreroll = 0.1;  // s
+
+// A run's cleat on a drum with unevenness h (kDrumUnevennessParams), with the pre-roll.
+inline sim::DrumCleat UnevenCleat(sim::DrumCleat cleat, const double* h) {
+  cleat.unevenness = sim::DrumHarmonics(h, 2, cleat.drum_radius);
+  cleat.preroll = kUnevennessPreroll;
+  return cleat;
+}
+
 // One run simulated with a ring and the cleat's position at t = 0; the
 // residual spring follows the ring's f_xz and m_b when the run carries
 // c_total (in T: their derivatives reach the contact). In double by the
-// run's integrator; in a ceres::Jet by RK4.
+// run's integrator; in a ceres::Jet by RK4. uneven: the drum's unevenness
+// in place of the run's (kDrumUnevennessParams).
 template <class T>
 sim::DrumRunT<T> SimulateDrumRun(const DrumMeasurement& run, const model::RingParams<T>& ring, const T& start,
-                                 const double* law = nullptr) {
+                                 const double* law = nullptr, const double* uneven = nullptr) {
   model::DrumSetup s = DrumSetupOf(run, law);
+  sim::DrumCleat cleat = uneven ? UnevenCleat(run.cleat, uneven) : run.cleat;
+  sim::DrumRunT<T> out;
   if constexpr (std::is_same_v<T, double>) {
-    sim::DrumCleat cleat = run.cleat;
     cleat.start = start;
     if (s.c_total > 0) s.contact.c_rz = model::ResidualVerticalStiffness(s.c_total, ring);
-    return sim::SimulateDrumCleat(ring, s.contact, s.tandem, cleat);
+    out = sim::SimulateDrumCleat(ring, s.contact, s.tandem, cleat);
   } else {
     const T c_rz = s.c_total > 0 ? model::ResidualVerticalStiffness(s.c_total, ring) : T(s.contact.c_rz);
-    return sim::SimulateDrumCleatRk4(ring, s.contact, c_rz, s.tandem, run.cleat, start);
+    out = sim::SimulateDrumCleatRk4(ring, s.contact, c_rz, s.tandem, cleat, start);
+  }
+  return out;
+}
+
+// On an uneven drum the record's static level is not the model's: the
+// campaign's reader takes it from the record's head, where the drum's
+// swell already is (and the head's noise with it, an offset of the whole
+// record). Each simulated channel is then shifted to the record's mean
+// over the record, which leaves the level out of the fit (one degree of
+// freedom per channel); a run that ended early is left as it is.
+template <class T>
+void MatchRecordLevels(const DrumMeasurement& run, sim::DrumRunT<T>& s) {
+  if (!s.ok || s.fz.size() < run.fz.size()) return;
+  using Pair = std::pair<std::vector<T>*, const std::vector<double>*>;
+  for (const auto& [simv, meas] : {Pair{&s.fx, &run.fx}, Pair{&s.fy, &run.fy}, Pair{&s.fz, &run.fz}}) {
+    const std::size_t n = std::min(simv->size(), meas->size());
+    if (n == 0) continue;
+    T shift(0);
+    for (std::size_t i = 0; i < n; ++i) shift += (*meas)[i] - (*simv)[i];
+    shift /= static_cast<double>(n);
+    for (T& v : *simv) v += shift;
   }
 }
 
@@ -120,42 +157,51 @@ void ThroughRigMode(const double* rig, double fs, sim::DrumRunT<T>& s) {
 // be simulated loses on its cost. A non-finite residual (a NaN in the
 // record) fails the evaluation. Parameter blocks: q (kRingFitted), the
 // cleat's start, the masses (kRingMasses) and the contact length's camber
-// law (q_ag1, q_ag2; used with law_free only) and, with rig_mode, a fifth:
-// the rig's mode (kRigModeParams), through which the simulated channels are
-// read (ThroughRigMode). Jacobians: q, start and the masses from one run in
-// ceres::Jet (12 derivatives with the masses', 9 without, 1 for the start
-// alone, as in the timing pass; the rig's mode is linear in the forces, so
-// the Jets pass through it), the law by central differences (2 double runs
-// per parameter), the rig's mode by central differences of the mode alone
-// on one double run. A run integrated by CVODE (not the drum's default)
-// gets every Jacobian by central differences.
+// law (q_ag1, q_ag2; used with law_free only), then with rig_mode the rig's
+// mode (kRigModeParams), through which the simulated channels are read
+// (ThroughRigMode), and with unevenness the drum's (kDrumUnevennessParams,
+// in place of the run's). Jacobians: q, start and the masses from one run
+// in ceres::Jet (12 derivatives with the masses', 9 without, 1 for the
+// start alone, as in the timing pass; the rig's mode is linear in the
+// forces, so the Jets pass through it), the law and the unevenness by
+// central differences (2 double runs per parameter), the rig's mode by
+// central differences of the mode alone on one double run. A run
+// integrated by CVODE (not the drum's default) gets every Jacobian by
+// central differences.
 class DrumResidual : public ceres::CostFunction {
  public:
   // The central differences' relative step (the numeric cost function's before the Jet).
   static constexpr double kRelativeStep = 1e-4;
 
   DrumResidual(const DrumMeasurement& run, const model::RingParams<double>& base, const DrumWeights& w, bool use_fy,
-               bool law_free, bool rig_mode = false)
-      : run_(run), base_(base), w_(w), use_fy_(use_fy), law_free_(law_free), rig_mode_(rig_mode) {
+               bool law_free, bool rig_mode = false, bool unevenness = false)
+      : run_(run),
+        base_(base),
+        w_(w),
+        use_fy_(use_fy),
+        law_free_(law_free),
+        rig_(rig_mode ? 4 : -1),
+        uneven_(unevenness ? 4 + rig_mode : -1) {
     set_num_residuals(NumResiduals(run, use_fy));
     *mutable_parameter_block_sizes() = {8, 1, 3, 2};
     if (rig_mode) mutable_parameter_block_sizes()->push_back(5);
+    if (unevenness) mutable_parameter_block_sizes()->push_back(4);
   }
 
-  // The residuals in double (rig: the rig's mode, with rig_mode only).
+  // The residuals in double (rig: the rig's mode, with rig_mode only;
+  // uneven: the drum's unevenness, with unevenness only).
   bool operator()(const double* q, const double* start, const double* mass, const double* law, double* r,
-                  const double* rig = nullptr) const {
-    Assemble(Simulate(WithRingMasses(WithRingQ(base_, q), mass), start[0], law, rig), r);
+                  const double* rig = nullptr, const double* uneven = nullptr) const {
+    Assemble(Simulate(WithRingMasses(WithRingQ(base_, q), mass), start[0], law, rig, uneven), r);
     return AllFinite(r, num_residuals());
   }
 
   bool Evaluate(double const* const* x, double* r, double** jacobians) const override {
-    const double* rig = rig_mode_ ? x[4] : nullptr;
-    if (!jacobians) return (*this)(x[0], x[1], x[2], x[3], r, rig);
+    if (!jacobians) return Residuals(x, r);
     double** J = jacobians;
     bool ok = false;
     if (run_.cleat.integrator.method != sim::IntegrateOptions::Method::rk4) {
-      ok = (*this)(x[0], x[1], x[2], x[3], r, rig);
+      ok = Residuals(x, r);
       for (int b = 0; b < 3 && ok; ++b) ok = !J[b] || CentralJacobian(x, b, J[b]);
     } else if (J[2]) {
       ok = EvaluateJet<12>(x, r, J);
@@ -164,9 +210,10 @@ class DrumResidual : public ceres::CostFunction {
     } else if (J[1]) {
       ok = EvaluateJet<1>(x, r, J);
     } else {
-      ok = (*this)(x[0], x[1], x[2], x[3], r, rig);
+      ok = Residuals(x, r);
     }
-    if (ok && rig_mode_ && J[4]) ok = RigModeJacobian(x, J[4]);
+    if (ok && rig_ >= 0 && J[rig_]) ok = RigModeJacobian(x, J[rig_]);
+    if (ok && uneven_ >= 0 && J[uneven_]) ok = CentralJacobian(x, uneven_, J[uneven_]);
     if (!ok || !J[3]) return ok;
     if (law_free_) return CentralJacobian(x, 3, J[3]);
     std::fill(J[3], J[3] + 2 * num_residuals(), 0.0);  // the law is not read
@@ -178,11 +225,19 @@ class DrumResidual : public ceres::CostFunction {
   }
 
   static ceres::CostFunction* Create(const DrumMeasurement& run, const model::RingParams<double>& base,
-                                     const DrumWeights& w, bool use_fy, bool law_free, bool rig_mode = false) {
-    return new DrumResidual(run, base, w, use_fy, law_free, rig_mode);
+                                     const DrumWeights& w, bool use_fy, bool law_free, bool rig_mode = false,
+                                     bool unevenness = false) {
+    return new DrumResidual(run, base, w, use_fy, law_free, rig_mode, unevenness);
   }
 
  private:
+  const double* Rig(double const* const* x) const { return rig_ >= 0 ? x[rig_] : nullptr; }
+  const double* Uneven(double const* const* x) const { return uneven_ >= 0 ? x[uneven_] : nullptr; }
+
+  bool Residuals(double const* const* x, double* r) const {
+    return (*this)(x[0], x[1], x[2], x[3], r, Rig(x), Uneven(x));
+  }
+
   template <class T>
   void Assemble(const sim::DrumRunT<T>& s, T* r) const {
     const std::size_t n = run_.fz.size();
@@ -212,7 +267,7 @@ class DrumResidual : public ceres::CostFunction {
     const model::RingParams<Jet> ring = WithRingMasses(WithRingQ(model::LiftRing<Jet>(base_), q), mass);
     const int m = num_residuals();
     std::vector<Jet> rj(static_cast<std::size_t>(m));
-    Assemble(Simulate(ring, start, x[3], rig_mode_ ? x[4] : nullptr), rj.data());
+    Assemble(Simulate(ring, start, x[3], Rig(x), Uneven(x)), rj.data());
     for (int i = 0; i < m; ++i) {
       const Jet& v = rj[static_cast<std::size_t>(i)];
       r[i] = v.a;
@@ -227,12 +282,13 @@ class DrumResidual : public ceres::CostFunction {
   }
 
   // The run with a ring (in T) as the cell reads it: the contact law used
-  // with law_free only, the rig's mode when given.
+  // with law_free only, the rig's mode and the drum's unevenness when given.
   template <class T>
-  sim::DrumRunT<T> Simulate(const model::RingParams<T>& ring, const T& start, const double* law,
-                            const double* rig) const {
-    sim::DrumRunT<T> s = SimulateDrumRun(run_, ring, start, law_free_ ? law : nullptr);
+  sim::DrumRunT<T> Simulate(const model::RingParams<T>& ring, const T& start, const double* law, const double* rig,
+                            const double* uneven) const {
+    sim::DrumRunT<T> s = SimulateDrumRun(run_, ring, start, law_free_ ? law : nullptr, uneven);
     ThroughRigMode(rig, run_.cleat.fs, s);
+    if (uneven) MatchRecordLevels(run_, s);
     return s;
   }
 
@@ -241,7 +297,8 @@ class DrumResidual : public ceres::CostFunction {
   // the mode); a failed run, a zero block, as the other blocks get.
   bool RigModeJacobian(double const* const* x, double* J) const {
     const int m = num_residuals();
-    const sim::DrumRun base = Simulate(WithRingMasses(WithRingQ(base_, x[0]), x[2]), x[1][0], x[3], nullptr);
+    const sim::DrumRun base = SimulateDrumRun(run_, WithRingMasses(WithRingQ(base_, x[0]), x[2]), x[1][0],
+                                              law_free_ ? x[3] : nullptr, Uneven(x));
     if (!base.ok) {
       std::fill(J, J + 5 * m, 0.0);
       return true;
@@ -256,6 +313,7 @@ class DrumResidual : public ceres::CostFunction {
         rig[j] = value;
         sim::DrumRun s = base;
         ThroughRigMode(rig, run_.cleat.fs, s);
+        if (uneven_ >= 0) MatchRecordLevels(run_, s);
         Assemble(s, out->data());
       }
       rig[j] = x[4][j];
@@ -271,16 +329,16 @@ class DrumResidual : public ceres::CostFunction {
   bool CentralJacobian(double const* const* x, int b, double* J) const {
     const int m = num_residuals(), n = parameter_block_sizes()[static_cast<std::size_t>(b)];
     std::vector<double> xb(x[b], x[b] + n), plus(static_cast<std::size_t>(m)), minus(plus);
-    const double* p[4] = {x[0], x[1], x[2], x[3]};
-    const double* rig = rig_mode_ ? x[4] : nullptr;
-    p[b] = xb.data();
+    std::vector<const double*> p(x, x + parameter_block_sizes().size());
+    p[static_cast<std::size_t>(b)] = xb.data();
     for (int j = 0; j < n; ++j) {
-      const double delta =
-          std::max(std::sqrt(std::numeric_limits<double>::epsilon()), std::abs(x[b][j]) * kRelativeStep);
+      // The unevenness's amplitudes are zero at its start: an absolute step (1 um).
+      const double floor = b == uneven_ ? 1e-6 : std::sqrt(std::numeric_limits<double>::epsilon());
+      const double delta = std::max(floor, std::abs(x[b][j]) * kRelativeStep);
       xb[static_cast<std::size_t>(j)] = x[b][j] + delta;
-      if (!(*this)(p[0], p[1], p[2], p[3], plus.data(), rig)) return false;
+      if (!Residuals(p.data(), plus.data())) return false;
       xb[static_cast<std::size_t>(j)] = x[b][j] - delta;
-      if (!(*this)(p[0], p[1], p[2], p[3], minus.data(), rig)) return false;
+      if (!Residuals(p.data(), minus.data())) return false;
       xb[static_cast<std::size_t>(j)] = x[b][j];
       double one_over_delta = 1.0 / delta;
       one_over_delta /= 2;
@@ -295,7 +353,8 @@ class DrumResidual : public ceres::CostFunction {
   const DrumWeights w_;
   const bool use_fy_;
   const bool law_free_;  // the contact length's camber law is fitted: build the contact from it
-  const bool rig_mode_;  // a fifth block: the rig's mode
+  const int rig_;        // the rig mode's block (-1: none)
+  const int uneven_;     // the drum unevenness's block (-1: none)
 };
 
 }  // namespace mcswift::fit

@@ -4,6 +4,8 @@
 // footprint images (through footprints/) and its base property file.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,11 +93,16 @@ struct RelaxationRun {
   std::vector<double> fz_measured;  // N, when the run has an fz channel (else empty)
 };
 
+// The head of a drum record of n samples whose mean is its static level:
+// the first 3 % (at least 10 samples), before the cleat.
+inline std::size_t HeadSamples(std::size_t n) { return std::max<std::size_t>(10, n * 3 / 100); }
+
 // A drum cleat run (axle fixed): operating point and axle forces about the
-// static state (the mean of the first 3 % of the record, before the cleat).
+// static state (the mean of the record's head, HeadSamples).
 struct DrumRunData {
   double fz0 = 0, camber = 0, speed = 0;                   // N, rad, m/s
   double cleat_height = 0, cleat_length = 0;               // m
+  double drum_radius = 0;                                  // m
   double fs = 0;                                           // Hz, from the t channel
   double arrival = 0;  // s: first sample where |fz| exceeds 10 times its noise (the cleat's arrival)
   std::vector<double> fx, fy, fz;

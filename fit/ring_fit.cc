@@ -160,6 +160,8 @@ struct RingBlocks {
   bool law_free = false;
   bool rig_on = false;
   double rig[5] = {};  // the rig's mode (kRigModeParams), with rig_on
+  bool uneven_on = false;
+  double uneven[4] = {};  // the drum's unevenness (kDrumUnevennessParams), with uneven_on
 };
 
 // Adds one residual block per run, its start bounded; returns the number of residuals.
@@ -179,7 +181,9 @@ int AddDrumResiduals(const std::vector<DrumMeasurement>& runs, const model::Ring
     n_res += DrumResidual::NumResiduals(r, use_fy);
     std::vector<double*> blocks{b.q, &b.starts[j], b.mass, b.law};
     if (b.rig_on) blocks.push_back(b.rig);
-    problem.AddResidualBlock(DrumResidual::Create(r, start, w, use_fy, b.law_free, b.rig_on), nullptr, blocks);
+    if (b.uneven_on) blocks.push_back(b.uneven);
+    problem.AddResidualBlock(DrumResidual::Create(r, start, w, use_fy, b.law_free, b.rig_on, b.uneven_on), nullptr,
+                             blocks);
     const double step = r.contact.speed / r.cleat.fs;  // one sample of travel
     problem.SetParameterLowerBound(&b.starts[j], 0, r.cleat.start - 20 * step);
     problem.SetParameterUpperBound(&b.starts[j], 0, r.cleat.start + 20 * step);
@@ -219,6 +223,10 @@ void BoundRingBlocks(RingBlocks& b, ceres::Problem& problem) {
   if (b.rig_on) {
     for (int i = 0; i < 5; ++i) BoundByRegistry(problem, b.rig, i, kRigModeParams[i]);
     problem.SetParameterBlockConstant(b.rig);
+  }
+  if (b.uneven_on) {
+    for (int i = 0; i < 4; ++i) BoundByRegistry(problem, b.uneven, i, kDrumUnevennessParams[i]);
+    problem.SetParameterBlockConstant(b.uneven);
   }
   for (int i = 0; i < 4; ++i) {
     BoundWithinWindow(problem, b.q, i, kRingFitted[i].param);
@@ -274,12 +282,18 @@ void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, co
     const std::vector<double> cl = BlockCovariance(problem, b.law, 2);
     for (std::size_t i = 0; i < 2 && !cl.empty(); ++i) out.contact_law_std[i] = std::sqrt(cl[i * 3] * s2);
   }
-  out.rig_std.fill(NAN);
-  if (!b.rig_on || problem.IsParameterBlockConstant(b.rig)) return;
-  for (std::size_t i = 0; i < 5; ++i) out.rig_at_bound[i] = on_bound(b.rig, static_cast<int>(i));
-  if (!summary.IsSolutionUsable()) return;
-  const std::vector<double> cr = BlockCovariance(problem, b.rig, 5);
-  for (std::size_t i = 0; i < 5 && !cr.empty(); ++i) out.rig_std[i] = std::sqrt(cr[i * 6] * s2);
+  // A rig artefact's block fitted: its stds and bounds.
+  const auto artefact = [&](bool on, const double* block, auto& stds, auto& at_bound) {
+    const int n = static_cast<int>(stds.size());
+    stds.fill(NAN);
+    if (!on || problem.IsParameterBlockConstant(block)) return;
+    for (int i = 0; i < n; ++i) at_bound[static_cast<std::size_t>(i)] = on_bound(block, i);
+    if (!summary.IsSolutionUsable()) return;
+    const std::vector<double> cr = BlockCovariance(problem, block, n);
+    for (int i = 0; i < n && !cr.empty(); ++i) stds[static_cast<std::size_t>(i)] = std::sqrt(cr[i * (n + 1)] * s2);
+  };
+  artefact(b.rig_on, b.rig, out.rig_std, out.rig_at_bound);
+  artefact(b.uneven_on, b.uneven, out.uneven_std, out.uneven_at_bound);
 }
 
 // The start of the rig's mode: on a grid of frequencies (10 Hz to an
@@ -290,7 +304,7 @@ void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, co
 // most of the residual's square. A mode the ring does not have shows as a
 // common line in every run's residual; one the ring has, removes little.
 std::array<double, 5> SearchRigMode(const std::vector<DrumMeasurement>& runs, const model::RingParams<double>& ring,
-                                    const std::vector<double>& starts) {
+                                    const std::vector<double>& starts, const double* uneven) {
   struct Channel {
     std::vector<double> sim, residual;  // weighted by 1 / noise
     int gain;                           // index of its gain in the rig block
@@ -300,7 +314,8 @@ std::array<double, 5> SearchRigMode(const std::vector<DrumMeasurement>& runs, co
   double fs_min = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < runs.size(); ++j) {
     const DrumMeasurement& r = runs[j];
-    const sim::DrumRun s = SimulateDrumRun(r, ring, starts[j]);
+    sim::DrumRun s = SimulateDrumRun(r, ring, starts[j], nullptr, uneven);
+    if (uneven) MatchRecordLevels(r, s);
     if (!s.ok) continue;
     fs_min = std::min(fs_min, r.cleat.fs);
     using Trace = std::tuple<const std::vector<double>*, const std::vector<double>*, int>;
@@ -388,6 +403,7 @@ DrumMeasurement MakeDrumMeasurement(const std::string& id, const DrumRunData& d,
   dm.cleat.cleat_height = d.cleat_height;
   dm.cleat.cleat_length = d.cleat_length;
   dm.cleat.fs = d.fs;
+  if (d.drum_radius > 0) dm.cleat.drum_radius = d.drum_radius;
   dm.cleat.duration = static_cast<double>(d.fz.size() - 1) / d.fs;
   // Where the road starts to rise under the drum's tandem, and so where
   // the cleat was at t = 0 for the force to leave its noise at `arrival`.
@@ -450,19 +466,28 @@ bool AdoptNotchLaw(const DrumRunSets& s, const DrumOptions& o, const model::Swit
   return true;
 }
 
+// A drum rig artefact's parameters as fitted into w's state.
+template <std::size_t N>
+void StoreArtefact(const model::P (&params)[N], const DrumArtefactBlock<N>& a, const std::array<double, N>& std,
+                   const std::array<bool, N>& at_bound, DrumWork& w) {
+  ParameterState& r = w.state;
+  for (std::size_t i = 0; i < N && a.on; ++i) {
+    const std::size_t j = model::Idx(params[i]);
+    r.value[j] = a.value[i];
+    r.std[j] = std[i];
+    r.free[j] = true;
+    r.at_bound[j] = at_bound[i];
+    r.identified[j] = std::isfinite(std[i]) && !at_bound[i];
+    w.Determine(params[i]);
+  }
+}
+
 // Fills w's state with the fitted ring, the free masses, (fit_law) the
-// contact law and (f.rig.on) the rig's mode, with their stds.
+// contact law and the drum's rig artefacts that are on, with their stds.
 void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_law, DrumWork& w) {
   ParameterState& r = w.state;
-  for (std::size_t i = 0; i < 5 && f.rig.on; ++i) {
-    const std::size_t j = model::Idx(kRigModeParams[i]);
-    r.value[j] = f.rig.value[i];
-    r.std[j] = f.rig_std[i];
-    r.free[j] = true;
-    r.at_bound[j] = f.rig_at_bound[i];
-    r.identified[j] = std::isfinite(f.rig_std[i]) && !f.rig_at_bound[i];
-    w.Determine(kRigModeParams[i]);
-  }
+  StoreArtefact(kRigModeParams, f.rig, f.rig_std, f.rig_at_bound, w);
+  StoreArtefact(kDrumUnevennessParams, f.uneven, f.uneven_std, f.uneven_at_bound, w);
   if (fit_law) {  // the law the whole drum response prefers, the notch's its start
     for (std::size_t i = 0; i < 2; ++i) {
       const model::P q = i == 0 ? model::P::q_ag1 : model::P::q_ag2;
@@ -494,12 +519,19 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
   }
 }
 
-// The rig's mode of a state: on with rig_resonance, at the state's values.
+// A drum rig artefact of a state: on with its extension, at the state's values.
+template <std::size_t N>
+DrumArtefactBlock<N> ArtefactOf(const ParameterState& state, model::Extension e, const model::P (&params)[N]) {
+  DrumArtefactBlock<N> a;
+  a.on = state.model.Has(e);
+  for (std::size_t i = 0; i < N; ++i) a.value[i] = state.value[model::Idx(params[i])];
+  return a;
+}
 RigMode RigModeOf(const ParameterState& state) {
-  RigMode rig;
-  rig.on = state.model.Has(model::Extension::rig_resonance);
-  for (std::size_t i = 0; i < 5; ++i) rig.value[i] = state.value[model::Idx(kRigModeParams[i])];
-  return rig;
+  return ArtefactOf(state, model::Extension::rig_resonance, kRigModeParams);
+}
+DrumUnevenness UnevennessOf(const ParameterState& state) {
+  return ArtefactOf(state, model::Extension::drum_unevenness, kDrumUnevennessParams);
 }
 
 // The ring fitted to the runs (and the masses asked free, and the notch's law), also stored into w.
@@ -510,17 +542,20 @@ RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const DrumOpti
     free_mass[i] = Listed(o.also_free, kRingMasses[i].param);
   const bool fit_law = w.out.report.sets_contact_length;
   const RingFit f =
-      FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law, RigModeOf(w.state));
+      FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law, RigModeOf(w.state),
+              UnevennessOf(w.state));
   StoreRing(f, free_mass, fit_law, w);
   if (o.progress) o.progress("rigid ring: " + f.message + ", " + std::to_string(f.iterations) + " iterations");
   return f;
 }
 
 // Fills f with the run's score, modal estimates and note for the ring and the run's fitted start.
-void ScoreDrumRun(const DrumMeasurement& run, const model::RingParams<double>& ring, const RigMode& rig, double start,
-                  bool fitted, bool hold_tyre, const std::string& slip, ExperimentFinding& f) {
-  sim::DrumRun s = SimulateDrumRun(run, ring, start);
+void ScoreDrumRun(const DrumMeasurement& run, const RingFit& fit, double start, bool fitted, bool hold_tyre,
+                  const std::string& slip, ExperimentFinding& f) {
+  const RigMode& rig = fit.rig;
+  sim::DrumRun s = SimulateDrumRun(run, fit.value, start, nullptr, fit.uneven.on ? fit.uneven.value.data() : nullptr);
   ThroughRigMode(rig.on ? rig.value.data() : nullptr, run.cleat.fs, s);
+  if (fit.uneven.on) MatchRecordLevels(run, s);
   ExperimentScore e;
   using Channel = std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>;
   for (const auto& [name, meas, simv] :
@@ -557,11 +592,14 @@ DrumFit Finish(DrumWork& w, bool ran) {
 }  // namespace
 
 RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads,
-                bool timing_only, std::array<bool, 3> free_mass, bool fit_contact_length, const RigMode& rig) {
+                bool timing_only, std::array<bool, 3> free_mass, bool fit_contact_length, const RigMode& rig,
+                const DrumUnevenness& uneven) {
   RingFit out;
   out.value = start;
   out.rig = rig;
   out.rig_std.fill(NAN);
+  out.uneven = uneven;
+  out.uneven_std.fill(NAN);
   if (runs.empty()) {
     out.message = "no drum runs";
     return out;
@@ -577,6 +615,8 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   b.law[1] = runs[0].source.x[model::Idx(model::P::q_ag2)];
   b.rig_on = rig.on;
   std::copy(rig.value.begin(), rig.value.end(), b.rig);
+  b.uneven_on = uneven.on;
+  std::copy(uneven.value.begin(), uneven.value.end(), b.uneven);
   ceres::Problem problem;
   const int n_res = AddDrumResiduals(runs, start, b, problem);
   BoundRingBlocks(b, problem);
@@ -587,8 +627,11 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   ceres::Solver::Summary summary;
   // First the timing alone, the ring held: a timing error of a few samples
   // at the start otherwise sends the yaw/camber mode into a wrong basin
-  // (seen: f_gp at its bound, zeta_gp at zero).
+  // (seen: f_gp at its bound, zeta_gp at zero). The drum's unevenness with
+  // it: slow beside the ring's modes, and linear, but a swell the ring
+  // would otherwise bend to.
   problem.SetParameterBlockConstant(b.q);
+  if (b.uneven_on && !timing_only) problem.SetParameterBlockVariable(b.uneven);
   ceres::Solve(so, &problem, &summary);
   if (timing_only) {
     out.converged = summary.termination_type == ceres::CONVERGENCE;
@@ -608,13 +651,15 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   // ring fitted without it when none is given, then fitted with the ring.
   if (b.rig_on) {
     if (b.rig[2] == 0 && b.rig[3] == 0 && b.rig[4] == 0) {
-      const std::array<double, 5> found = SearchRigMode(runs, WithRingMasses(WithRingQ(start, b.q), b.mass), b.starts);
+      const std::array<double, 5> found = SearchRigMode(runs, WithRingMasses(WithRingQ(start, b.q), b.mass), b.starts,
+                                                        b.uneven_on ? b.uneven : nullptr);
       std::copy(found.begin(), found.end(), b.rig);
     }
     problem.SetParameterBlockVariable(b.rig);
     ceres::Solve(so, &problem, &summary);
     std::copy(b.rig, b.rig + 5, out.rig.value.begin());
   }
+  std::copy(b.uneven, b.uneven + 4, out.uneven.value.begin());
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.message = summary.message;
@@ -648,6 +693,7 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
   RingFit f;
   f.value = model::RingOf(w.state.value);
   f.rig = RigModeOf(w.state);
+  f.uneven = UnevennessOf(w.state);
   if (!s.runs.empty()) {
     f = FitAndStoreRing(s.runs, o, w);
     // Every run's contact with the fitted law, for the scores.
@@ -655,7 +701,7 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
   }
   // The held-out runs: the fitted ring, each run's timing alone fitted.
   if (!s.held.empty()) {
-    const RingFit h = FitRing(s.held, f.value, o.threads, true, {}, false, f.rig);
+    const RingFit h = FitRing(s.held, f.value, o.threads, true, {}, false, f.rig, f.uneven);
     for (std::size_t j = 0; j < s.held.size(); ++j) {
       s.runs.push_back(std::move(s.held[j]));
       s.index.push_back(s.held_index[j]);
@@ -666,8 +712,8 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
                               : std::string("linear slip stiffnesses (20, 12, 0.9 per unit load)");
   // Scores with the fitted ring and timing.
   for (std::size_t j = 0; j < s.runs.size(); ++j)
-    ScoreDrumRun(s.runs[j], f.value, f.rig, f.starts[j], !m.experiments[s.index[j]].holdout && !o.hold_tyre,
-                 o.hold_tyre, slip, FindingOf(w.out.experiments, s.index[j]));
+    ScoreDrumRun(s.runs[j], f, f.starts[j], !m.experiments[s.index[j]].holdout && !o.hold_tyre, o.hold_tyre, slip,
+                 FindingOf(w.out.experiments, s.index[j]));
   return Finish(w, true);
 }
 

@@ -42,15 +42,27 @@ struct DrumMeasurement {
   } source;
 };
 
-// The rig artefact rig_resonance in a ring fit (model::RigModeResponse):
-// on, every run's channels are read through the rig's mode, its parameters
-// (fit/drum_residual.h kRigModeParams: hz, zeta, gain_fx, gain_fy,
-// gain_fz) fitted with the ring's. A start whose gains are all zero is
-// searched for in the residuals of the ring fitted without the mode.
-struct RigMode {
+// A rig artefact of the drum runs in a ring fit: on, its parameters fitted
+// with the ring's (held in a timing-only fit).
+template <std::size_t N>
+struct DrumArtefactBlock {
   bool on = false;
-  std::array<double, 5> value{};
+  std::array<double, N> value{};
 };
+
+// rig_resonance (model::RigModeResponse): every run's channels are read
+// through the rig's mode, its parameters fit/drum_residual.h
+// kRigModeParams (hz, zeta, gain_fx, gain_fy, gain_fz). A start whose
+// gains are all zero is searched for in the residuals of the ring fitted
+// without the mode.
+using RigMode = DrumArtefactBlock<5>;
+
+// drum_unevenness (sim::DrumHarmonics): every run rolls on the same
+// out-of-round drum, its harmonics fit/drum_residual.h
+// kDrumUnevennessParams (once and twice per revolution, cos and sin, from
+// the cleat), fitted with the runs' timing first (the response is linear
+// in them), then with the ring.
+using DrumUnevenness = DrumArtefactBlock<4>;
 
 struct RingFit {
   model::RingParams<double> value{};
@@ -68,6 +80,9 @@ struct RingFit {
   RigMode rig;                    // as fitted (as given when held)
   std::array<double, 5> rig_std{};  // NaN when off or held
   std::array<bool, 5> rig_at_bound{};
+  DrumUnevenness uneven;            // as fitted (as given when held)
+  std::array<double, 4> uneven_std{};  // NaN when off or held
+  std::array<bool, 4> uneven_at_bound{};
 };
 
 // start: masses and inertias (held) and the start frequencies/damping ratios.
@@ -81,10 +96,11 @@ struct RingFit {
 // contacts built again from each run's source at every evaluation: the drum
 // response sees the contact length at camber through the whole record,
 // not only through the obstacle notch.
-// rig: the rig's mode (held at rig.value in a timing-only fit).
+// rig, uneven: the rig's mode and the drum's unevenness (held at their
+// values in a timing-only fit).
 RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads = 1,
                 bool timing_only = false, std::array<bool, 3> free_mass = {}, bool fit_contact_length = false,
-                const RigMode& rig = {});
+                const RigMode& rig = {}, const DrumUnevenness& uneven = {});
 
 struct DrumOptions {
   bool fit_ring = true;      // fit the rigid ring (else only the notch evidence)

@@ -110,6 +110,7 @@ DrumRunData DrumRunOf(const data::Experiment& ex) {
   d.speed = ex.Get("speed");
   d.cleat_height = ex.Get("cleat.height");
   d.cleat_length = ex.Get("cleat.length");
+  d.drum_radius = ex.Get("drum_radius");
   const std::size_t n = t.size();
   if (n < 100)
     data::Fail(ch.file, 0, "t", std::to_string(n) + " rows",
@@ -120,7 +121,7 @@ DrumRunData DrumRunOf(const data::Experiment& ex) {
       data::Fail(ch.file, ch.lines[i], "t", std::to_string(t[i]),
                  "drum runs must be sampled uniformly (experiment '" + ex.id + "')");
   d.fs = 1 / dt;
-  const std::size_t head = std::max<std::size_t>(10, n * 3 / 100);
+  const std::size_t head = fit::HeadSamples(n);
   for (const char* name : {"fx", "fy", "fz"}) {
     const auto& v = ch.Get(name);
     double mean = 0;

@@ -17,13 +17,17 @@ DrumRun SimulateDrumCleat(const model::RingParams<double>& ring, const model::Ri
     model::RingDerivative(ring, contact, y, road(t), dy, f0);
   };
   const int samples = static_cast<int>(d.duration * d.fs) + 1;
-  const Trajectory tr = Integrate(f, std::vector<double>(model::kRingStates, 0.0), 0.0, 1.0 / d.fs, samples, d.integrator);
+  const int pre = PrerollSamples(d);
+  const Trajectory tr = Integrate(f, std::vector<double>(model::kRingStates, 0.0), -pre / d.fs, 1.0 / d.fs,
+                                  samples + pre, d.integrator);
   DrumRun out;
   out.ok = tr.ok;
   out.message = tr.message;
   out.steps = tr.steps;
   out.rhs_evals = tr.rhs_evals;
-  for (std::size_t k = 0; k < tr.t.size(); ++k) drum_detail::Sample(ring, contact, road, tr.t[k], tr.y[k].data(), out);
+  for (std::size_t k = static_cast<std::size_t>(pre); k < tr.t.size(); ++k)
+    drum_detail::Sample(ring, contact, road, static_cast<double>(k - static_cast<std::size_t>(pre)) / d.fs,
+                        tr.y[k].data(), out);
   return out;
 }
 

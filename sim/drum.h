@@ -25,13 +25,20 @@ struct DrumCleat {
   double duration = 0.2;      // s
   double fs = 10000;          // Hz
   double drum_factor = 0.85;  // tandem length on the drum / on a flat road
+  double drum_radius = 1.25;  // m (the campaign's drum_radius)
   // Drum unevenness: sinusoids (amplitude m, wavelength m, phase rad) of the
-  // drum's surface, long enough for the tandem to pass them unfiltered;
-  // added to the effective height and slope. Empty: a true drum.
+  // drum's surface against the road coordinate (the cleat at 0), long
+  // enough for the tandem to pass them unfiltered; added to the effective
+  // height and slope. Empty: a true drum.
   struct Wave {
     double amplitude, wavelength, phase;
   };
   std::vector<Wave> unevenness;
+  // With unevenness: the run starts this long before t = 0 (rounded to a
+  // sample), the ring at rest, the waves faded in over it by a raised
+  // cosine, so that at t = 0 the ring rolls in the waves' steady state, as
+  // on a drum that has been turning (the record's samples from t = 0 only).
+  double preroll = 0;  // s
   // The ring on the drum is not stiff: RK4 at 20 kHz (see IntegrateOptions).
   IntegrateOptions integrator{IntegrateOptions::Method::rk4};
 };
@@ -53,6 +60,25 @@ using DrumRun = DrumRunT<double>;
 DrumRun SimulateDrumCleat(const model::RingParams<double>& ring, const model::RingContact& contact,
                           model::Tandem<double> tandem, const DrumCleat& d);
 
+// The drum's unevenness h = {c_1, s_1, c_2, s_2, ...} (m; radius R_d +
+// sum c_k cos(k theta) + s_k sin(k theta), theta = x / R_d from the cleat)
+// as waves of DrumCleat (the parameters drum_h*_cos, drum_h*_sin).
+inline std::vector<DrumCleat::Wave> DrumHarmonics(const double* h, int harmonics, double drum_radius) {
+  constexpr double kPi = 3.14159265358979323846;
+  std::vector<DrumCleat::Wave> w;
+  for (int k = 1; k <= harmonics; ++k) {
+    const double wavelength = 2 * kPi * drum_radius / k;
+    w.push_back({h[2 * k - 2], wavelength, kPi / 2});  // cos
+    w.push_back({h[2 * k - 1], wavelength, 0.0});      // sin
+  }
+  return w;
+}
+
+// Samples of the pre-roll before t = 0 (none without unevenness).
+inline int PrerollSamples(const DrumCleat& d) {
+  return d.unevenness.empty() ? 0 : static_cast<int>(std::lround(d.preroll * d.fs));
+}
+
 namespace drum_detail {
 
 // The road under the tyre at time t: the tandem's envelope over the cleat
@@ -66,19 +92,23 @@ class DrumRoad {
         road_(model::Road::Cleat(d.cleat_height, d.cleat_length)),
         unevenness_(d.unevenness),
         speed_(speed),
-        start_(start) {}
+        start_(start),
+        preroll_(PrerollSamples(d) / d.fs) {}
 
   model::RoadInput<T> operator()(double t) const {
     using std::cos;
     using std::sin;
-    constexpr double kTwoPi = 2 * 3.14159265358979323846;
+    constexpr double kPi = 3.14159265358979323846;
     const T x = start_ + T(speed_ * t);
     const model::Envelope<T> e = model::TandemEnvelope(tandem_, road_, x);
     model::RoadInput<T> in{e.w, e.beta_y};
+    // The waves' fade over the pre-roll (t < 0): a raised cosine, whose
+    // rate is zero at both ends.
+    const double fade = t >= 0 || preroll_ <= 0 ? 1.0 : t <= -preroll_ ? 0.0 : 0.5 * (1 - cos(kPi * (t / preroll_ + 1)));
     for (const DrumCleat::Wave& u : unevenness_) {
-      const double k = kTwoPi / u.wavelength;
-      in.w += u.amplitude * sin(k * x + u.phase);
-      in.beta_y -= u.amplitude * k * cos(k * x + u.phase);  // negative when the front is higher
+      const double k = 2 * kPi / u.wavelength;
+      in.w += fade * u.amplitude * sin(k * x + u.phase);
+      in.beta_y -= fade * u.amplitude * k * cos(k * x + u.phase);  // negative when the front is higher
     }
     return in;
   }
@@ -89,7 +119,10 @@ class DrumRoad {
   const std::vector<DrumCleat::Wave>& unevenness_;
   double speed_;
   T start_;
+  double preroll_;
 };
+
+
 
 // Appends the outputs at time t, state y, to out.
 template <class T>
@@ -130,6 +163,10 @@ DrumRunT<T> SimulateDrumCleatRk4(const model::RingParams<T>& ring, const model::
   std::array<T, 5 * n> work;
   y.fill(T(0));
   DrumRunT<T> out;
+  const int pre = PrerollSamples(d);
+  for (int k = -pre; k < 0; ++k)
+    for (int s = 0; s < substeps; ++s) Rk4Step(f, k * dt + s * h, h, n, y.data(), work.data());
+  out.steps += static_cast<long>(pre) * substeps;
   drum_detail::Sample(ring, contact, road, 0.0, y.data(), out);
   for (int k = 1; k < samples; ++k) {
     for (int s = 0; s < substeps; ++s) Rk4Step(f, (k - 1) * dt + s * h, h, n, y.data(), work.data());

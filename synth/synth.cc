@@ -244,10 +244,16 @@ std::vector<double> RigResonance(const std::vector<double>& f, double fs, const 
   return out;
 }
 
+// The drum's radius in synth's drum campaigns (the seed's).
+constexpr double kDrumRadius = 1.25;  // m
+
 // A drum cleat run at the seed's conditions (cleat 6 x 25 mm, drum 1.25 m):
 // the rigid ring on the drum from the truth with the Magic Formula slip
 // forces of o.slip, 0.2 s at 5 kHz (the cleat 0.3 m ahead at the start),
-// the drum's unevenness, the rig's resonance and force noise.
+// the drum's unevenness (drum_unevenness planted: its harmonics from the
+// cleat, the ring rolled in them for 0.15 s before the record, longer than
+// a fit's pre-roll; the record keeps the swell's level at its start, which
+// the campaign's reader takes off), the rig's resonance and force noise.
 Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& noise, double camber, double speed,
                 std::mt19937& rng) {
   const double fz0 = o.nominal_load;
@@ -258,11 +264,12 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
   cleat.duration = 0.2;
   cleat.fs = 5000;
   std::normal_distribution<double> g(0.0, 1.0);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  if (o.drum_unevenness > 0) {
-    // Eight waves of equal amplitude between 0.15 and 1.5 m: rms = A sqrt(8/2).
-    for (int k = 0; k < 8; ++k)
-      cleat.unevenness.push_back({o.drum_unevenness / 2, 0.15 * std::pow(10.0, u(rng)), 6.283185307 * u(rng)});
+  if (o.effects.Has(model::Extension::drum_unevenness)) {
+    const double h[4] = {truth[model::Idx(model::P::drum_h1_cos)], truth[model::Idx(model::P::drum_h1_sin)],
+                         truth[model::Idx(model::P::drum_h2_cos)], truth[model::Idx(model::P::drum_h2_sin)]};
+    cleat.drum_radius = kDrumRadius;
+    cleat.unevenness = sim::DrumHarmonics(h, 2, kDrumRadius);
+    cleat.preroll = 0.15;
   }
   const sim::DrumRun run = sim::SimulateDrumCleat(model::RingOf(truth), setup.contact, setup.tandem, cleat);
   const std::vector<double> fx = RigResonance(run.fx, cleat.fs, o, truth, model::P::rig_gain_fx),
@@ -523,7 +530,8 @@ void AddDrumRuns(const CampaignContext& c) {
           AddChannelFile(c, "drum/" + id, id, DrumTable(c.o, c.truth, c.noise, camber * kDeg, kmh / 3.6, drng));
       c.yaml << "  - id: " << id << "\n    type: drum_cleat\n    load: " << data::ShortestNumber(c.o.nominal_load)
              << " N\n    camber: " << data::ShortestNumber(camber) << " deg\n    speed: " << data::ShortestNumber(kmh)
-             << " km/h\n    drum_radius: 1.25 m\n    cleat: {height: 6 mm, length: 25 mm}\n    data: " << path << "\n";
+             << " km/h\n    drum_radius: " << data::ShortestNumber(kDrumRadius)
+             << " m\n    cleat: {height: 6 mm, length: 25 mm}\n    data: " << path << "\n";
       MarkHoldout(c, id);
     }
 }
@@ -545,8 +553,7 @@ std::string TruthJson(const Options& o, const model::ParamVector& truth_x, const
                     {"axle_height_m", noise.axle_height}, {"re_m", noise.re},
                     {"hysteresis", noise.hysteresis}, {"position_spread", noise.position_spread},
                     {"footprint_rel", noise.footprint}, {"fx_N", noise.fx},
-                    {"air_spring_N_per_m", noise.air_spring}, {"air_spring_lag_m", noise.air_spring_lag},
-                    {"drum_unevenness_m", o.drum_unevenness}};
+                    {"air_spring_N_per_m", noise.air_spring}, {"air_spring_lag_m", noise.air_spring_lag}};
   return truth.dump(2) + "\n";
 }
 

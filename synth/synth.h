@@ -56,12 +56,12 @@ struct Options {
   std::vector<std::string> holdout;
   Format format = Format::csv;
   // Drum runs: the slip forces' truth (written as base.tir, the campaign's
-  // base property file). A rig resonance is the rig artefact
-  // rig_resonance (effects and truth, PlantArtefacts).
+  // base property file). A rig resonance and an out-of-round drum are the
+  // rig artefacts rig_resonance and drum_unevenness (effects and truth,
+  // PlantArtefacts).
   model::MagicFormula slip = model::TypicalMotorcycleFront();
   // The drum runs' cambers and speeds (every pair a run): the seed's 18.
   std::vector<double> drum_cambers_deg{0, 5, 10, 15, 30, 40}, drum_speeds_kmh{30, 50, 70};
-  double drum_unevenness = 0;  // m rms of the drum's surface (0.15-1.5 m wavelengths); 0: a true drum
 };
 
 // The experiment types synth can write in this version, and the ones it

@@ -165,10 +165,18 @@ TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
   // Every extension tried alone but those only drum runs reveal (the
   // campaign has none: not identifiable), then the pairs that act on the
   // same experiments; none kept.
-  ASSERT_EQ(d.not_identifiable.size(), 1u);
-  EXPECT_EQ(d.not_identifiable[0].extension, "rig_resonance");
+  std::vector<std::string> drum_only, said;
+  for (const model::ExtensionSpec& e : model::Catalogue()) {
+    bool other = false;
+    for (int t = 0; t < model::kNumExperimentTypes; ++t)
+      other = other || (static_cast<model::ExperimentType>(t) != model::ExperimentType::drum_cleat &&
+                        e.revealed_by.Has(static_cast<model::ExperimentType>(t)));
+    if (!other) drum_only.emplace_back(e.name);
+  }
+  for (const NotIdentifiable& n : d.not_identifiable) said.push_back(n.extension);
+  EXPECT_EQ(said, drum_only);
   EXPECT_EQ(std::count_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.step == 1; }),
-            static_cast<long>(model::kNumExtensions) - 1);
+            static_cast<long>(model::kNumExtensions - drum_only.size()));
   for (const Candidate& c : d.candidates) EXPECT_FALSE(c.significant) << c.extension;
 }
 

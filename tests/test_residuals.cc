@@ -448,5 +448,40 @@ TEST(DrumResidual, RigModeBlockAndTheRingThroughItMatchRidders) {
   }
 }
 
+// With the drum's unevenness (a block after the rig's mode when both are
+// on): its columns by central differences, and the ring's and the
+// timing's from the Jets through the faded-in waves and the matched
+// levels, against Ridders' extrapolation of the double residuals. Broken
+// (MatchRecordLevels left out of the Jet run) the columns miss by 1-12 %.
+TEST(DrumResidual, UnevennessBlockAndTheRingOnItMatchRidders) {
+  const DrumMeasurement run = MakeDrumRun();
+  DrumBlocks b(run);
+  for (int k = 0; k < 8; ++k) b.q[k] *= k % 2 ? 0.97 : 1.04;
+  double rig[5] = {61.0, 0.08, 0.3, -0.2, 0.25};
+  double uneven[4] = {0.3e-3, -0.2e-3, 0.1e-3, 0.05e-3};
+  std::unique_ptr<ceres::CostFunction> cf(DrumResidual::Create(run, model::SeedRing(), DrumWeightsOf(), true, false,
+                                                               /*rig_mode=*/true, /*unevenness=*/true));
+  ASSERT_EQ(cf->parameter_block_sizes().size(), 6u);
+  ASSERT_EQ(cf->parameter_block_sizes()[5], 4);
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 2.5e-7;
+  nd.max_num_ridders_extrapolations = 3;
+  ceres::GradientChecker checker(cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults results;
+  std::vector<const double*> params = b.Pointers();
+  params.push_back(rig);
+  params.push_back(uneven);
+  checker.Probe(params.data(), 1e-6, &results);
+  ASSERT_TRUE(results.return_value);
+  for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{5}}) {
+    const Eigen::MatrixXd& ja = results.jacobians[k];
+    const Eigen::MatrixXd& jn = results.numeric_jacobians[k];
+    for (Eigen::Index j = 0; j < ja.cols(); ++j) {
+      ASSERT_GT(jn.col(j).norm(), 0) << "block " << k << " column " << j;
+      EXPECT_LT((ja.col(j) - jn.col(j)).norm() / jn.col(j).norm(), 1e-4) << "block " << k << " column " << j;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mcswift::fit

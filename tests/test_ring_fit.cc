@@ -66,9 +66,12 @@ std::vector<double> ThroughPlantedMode(const std::vector<double>& f, double fs, 
 }
 
 // Six noisy runs of a ring on the default tyre's drum contact: cambers 0,
-// 10, 30 deg at 30 and 70 km/h, 0.1 s at 10 kHz; rig: read through a rig's mode.
+// 10, 30 deg at 30 and 70 km/h, 0.1 s at 10 kHz; rig: read through a rig's
+// mode; uneven: on a drum of radius 1.25 m out of round by these harmonics
+// (sim::DrumHarmonics), rolled in them for 0.15 s before the record and
+// the noisy channels taken about their head, as the campaign's reader does.
 std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, unsigned seed,
-                                     const PlantedRigMode* rig = nullptr) {
+                                     const PlantedRigMode* rig = nullptr, const double* uneven = nullptr) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0, 1);
   std::vector<DrumMeasurement> runs;
@@ -82,7 +85,12 @@ std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, uns
       r.tandem = setup.tandem;
       r.cleat.duration = 0.1;
       r.cleat.start = -0.06;
-      sim::DrumRun s = sim::SimulateDrumCleat(truth, r.contact, r.tandem, r.cleat);
+      sim::DrumCleat planted = r.cleat;
+      if (uneven) {
+        planted.unevenness = sim::DrumHarmonics(uneven, 2, r.cleat.drum_radius);
+        planted.preroll = 0.15;
+      }
+      sim::DrumRun s = sim::SimulateDrumCleat(truth, r.contact, r.tandem, planted);
       EXPECT_TRUE(s.ok) << s.message;
       if (rig) {
         s.fx = ThroughPlantedMode(s.fx, r.cleat.fs, rig->hz, rig->zeta, rig->gain[0]);
@@ -94,6 +102,13 @@ std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, uns
         r.fy.push_back(s.fy[i] + 3 * g(rng));
         r.fz.push_back(s.fz[i] + 5 * g(rng));
       }
+      if (uneven)  // about the head's mean, as pipeline::FromCampaign reads a record
+        for (std::vector<double>* c : {&r.fx, &r.fy, &r.fz}) {
+          const std::size_t head = HeadSamples(c->size());
+          double mean = 0;
+          for (std::size_t i = 0; i < head; ++i) mean += (*c)[i] / static_cast<double>(head);
+          for (double& v : *c) v -= mean;
+        }
       // The fit starts the run's timing a few samples of travel off its
       // truth, as a record's timing against the cleat is never known exactly.
       const double sample = (kmh / 3.6) / r.cleat.fs;
@@ -182,10 +197,50 @@ TEST(RingFit, RigModeIsFittedApartFromTheRing) {
   EXPECT_TRUE(worst > 0.02 || without.rms > 1.5) << "the control: a ring alone should not follow the rig's mode";
 }
 
+// An out-of-round drum (0.3 mm once, 0.1 mm twice per revolution, a
+// sum the ring's fit sees as a swell of fz and fx through each record):
+// fitted with the runs' timing, then with the ring, it leaves the ring as
+// recovered as without it (2 % / 10 % and 3 std) and its own harmonics
+// within 2 std. The control, without it, is left with a residual 53 times
+// the noise. Broken (the fit's waves not faded in, kUnevennessPreroll 0:
+// the ring starts from rest in a moving road) the harmonics miss by up to
+// 50 std and the rms is 1.37; (each record's level compared, not matched:
+// MatchRecordLevels left out) drum_h1_cos misses by 2.8 std.
+TEST(RingFit, DrumUnevennessIsFittedApartFromTheRing) {
+  const model::RingParams<double> truth = PlantedRing();
+  const double planted[4] = {0.3e-3, -0.15e-3, 0.1e-3, 0.06e-3};
+  const std::vector<DrumMeasurement> runs = SixRuns(truth, 31, nullptr, planted);
+  DrumUnevenness uneven;
+  uneven.on = true;
+  const RingFit f = FitRing(runs, model::SeedRing(), 2, false, {}, false, {}, uneven);
+  ASSERT_TRUE(f.uneven.on);
+  for (std::size_t k = 0; k < 4; ++k) {
+    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f mm\n", model::Spec(kDrumUnevennessParams[k]).name.data(),
+                1e3 * planted[k], 1e3 * f.uneven.value[k], 1e3 * f.uneven_std[k]);
+    EXPECT_LT(std::abs(f.uneven.value[k] - planted[k]), 2 * f.uneven_std[k]) << model::Spec(kDrumUnevennessParams[k]).name;
+  }
+  for (int k = 0; k < 8; ++k) {
+    const double t = truth.*kRingFitted[k].field, v = f.value.*kRingFitted[k].field;
+    const double sd = f.std[static_cast<std::size_t>(k)];
+    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f\n", model::Spec(kRingFitted[k].param).name.data(), t, v, sd);
+    EXPECT_NEAR(v / t, 1.0, k < 4 ? 0.02 : 0.10) << model::Spec(kRingFitted[k].param).name;
+    EXPECT_LT(std::abs(v - t), 3 * sd) << model::Spec(kRingFitted[k].param).name;
+  }
+  EXPECT_LT(f.rms, 1.1);
+  const RingFit without = FitRing(runs, model::SeedRing(), 2);
+  std::printf("without the unevenness: rms %.3f of the noise\n", without.rms);
+  EXPECT_GT(without.rms, 1.5) << "the control: a ring alone should not follow the drum's swell";
+}
+
 // synth's rig behaviour, as the seed's data had: a rig mode at 80 Hz shows
-// as a peak in the fz spectrum; drum unevenness as force before the cleat.
+// as a peak in the fz spectrum; an out-of-round drum as the quasi-static
+// swell of the vertical force by hand: 0.3 mm once per revolution from the
+// cleat (w = A cos(x / R), x = -0.3 m + V t), the record about its head, so
+// at its end fz - plain = c_total (w(x_end) - w(x_head)), -74 N at 50 km/h.
+// The same seed gives both records the same noise. Broken (the cos part
+// planted as a sin) it is +64 N against -74.
 TEST(RingFit, SynthRigResonanceAndDrumUnevennessShowInTheRecords) {
-  const auto fz_of = [](synth::Options o, const std::string& name) {
+  const auto run_of = [](synth::Options o, const std::string& name) {
     o.seed = 3;
     o.experiments = {"drum_cleat"};
     const Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(o, name), {}));
@@ -197,8 +252,10 @@ TEST(RingFit, SynthRigResonanceAndDrumUnevennessShowInTheRecords) {
   synth::Options plain, rig, rough;
   rig.effects = rig.effects.With(model::Extension::rig_resonance);
   rig.truth[model::Idx(model::P::rig_hz)] = 80;
-  rough.drum_unevenness = 0.5e-3;
-  const DrumRunData a = fz_of(plain, "rig_plain"), b = fz_of(rig, "rig_80"), c = fz_of(rough, "rig_rough");
+  const double amplitude = 0.3e-3, radius = 1.25;
+  rough.effects = rough.effects.With(model::Extension::drum_unevenness);
+  rough.truth[model::Idx(model::P::drum_h1_cos)] = amplitude;
+  const DrumRunData a = run_of(plain, "rig_plain"), b = run_of(rig, "rig_80"), c = run_of(rough, "rig_rough");
   const auto band = [](const std::vector<double>& y, double fs, double lo, double hi) {
     const Psd p = WelchPsd(y, fs, 512);
     double acc = 0;
@@ -207,15 +264,23 @@ TEST(RingFit, SynthRigResonanceAndDrumUnevennessShowInTheRecords) {
     return acc;
   };
   EXPECT_GT(band(b.fz, b.fs, 70, 90), 2 * band(a.fz, a.fs, 70, 90));
-  // Before the cleat (the first 15 ms) a true drum gives only the noise.
-  const auto spread = [](const std::vector<double>& y, double fs) {
-    double mean = 0, acc = 0;
-    const auto n = static_cast<std::size_t>(0.015 * fs);
-    for (std::size_t i = 0; i < n; ++i) mean += y[i] / static_cast<double>(n);
-    for (std::size_t i = 0; i < n; ++i) acc += (y[i] - mean) * (y[i] - mean) / static_cast<double>(n);
-    return std::sqrt(acc);
-  };
-  EXPECT_GT(spread(c.fz, c.fs), 2 * spread(a.fz, a.fs));
+  EXPECT_EQ(c.drum_radius, radius);
+  const double c_total = model::MakeDrumSetup(synth::PlantedTruth(rough), model::Switches{}, c.fz0, 0, c.speed,
+                                              rough.slip)
+                             .c_total;
+  const std::size_t n = c.fz.size(), head = HeadSamples(n), tail = static_cast<std::size_t>(0.01 * c.fs);
+  const auto w = [&](std::size_t i) { return amplitude * std::cos((-0.3 + c.speed * static_cast<double>(i) / c.fs) / radius); };
+  double w_head = 0, w_tail = 0, f_tail = 0;
+  for (std::size_t i = 0; i < head; ++i) w_head += w(i) / static_cast<double>(head);
+  for (std::size_t i = n - tail; i < n; ++i) {
+    w_tail += w(i) / static_cast<double>(tail);
+    f_tail += (c.fz[i] - a.fz[i]) / static_cast<double>(tail);
+  }
+  const double expected = c_total * (w_tail - w_head);
+  std::printf("fz swell at the record's end: %.1f N, by hand %.1f N (c_total %.0f N/mm)\n", f_tail, expected,
+              1e-3 * c_total);
+  EXPECT_LT(expected, -40);
+  EXPECT_NEAR(f_tail, expected, 0.05 * std::abs(expected));
 }
 
 // camber_contact_length planted and no footprints: the contact length's
