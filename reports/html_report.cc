@@ -281,119 +281,179 @@ Figure ResidualFigure(const CampaignFit& r, const CampaignFit* b, const std::str
   return f;
 }
 
-// The rig artefacts' evidence, "the rig, not the tyre" (one figure per
-// artefact of r's model that has one; b, the baseline, where it shows):
-// - plank_unevenness: the fitted disturbance d(x) +- 1 std along the plank,
-//   over every relaxation run's measured-minus-baseline lateral force
-//   against plank position (the common-mode residual);
-// - hysteresis: the static loops' measured-minus-model vertical force
-//   against deflection, loading and unloading apart (the sign follows the
-//   direction), under the baseline and under r;
-// - rig_resonance: the drum runs' mean residual spectrum per channel,
-//   baseline and r, the fitted mode's frequency marked.
-void AddArtefactFigures(const CampaignFit& r, const CampaignFit* b, const std::string& model_label, FigureList* out) {
-  const auto has = [&](model::Extension e) { return r.model.Has(e); };
-  const auto of_type = [](const CampaignFit& f, model::ExperimentType t) {
-    std::vector<const fit::ExperimentScore*> v;
-    for (const fit::ExperimentScore& e : f.experiments)
-      if (e.type == t && !e.channels.empty()) v.push_back(&e);
-    return v;
-  };
-  if (has(model::Extension::plank_unevenness) && !r.relaxation.plank.x.empty()) {
-    const fit::PlankProfile& pk = r.relaxation.plank;
+// The rig artefacts' evidence, "the rig, not the tyre": one figure per
+// artefact of r's model that has one (b, the baseline, where it shows).
+
+std::vector<const fit::ExperimentScore*> OfType(const CampaignFit& f, model::ExperimentType t) {
+  std::vector<const fit::ExperimentScore*> v;
+  for (const fit::ExperimentScore& e : f.experiments)
+    if (e.type == t && !e.channels.empty()) v.push_back(&e);
+  return v;
+}
+
+// plank_unevenness: the fitted disturbance d(x) +- 1 std along the plank,
+// over every relaxation run's measured-minus-baseline lateral force against
+// plank position (the common-mode residual).
+void AddPlankFigure(const CampaignFit& r, const CampaignFit* b, FigureList* out) {
+  const fit::PlankProfile& pk = r.relaxation.plank;
+  if (pk.x.empty()) return;
+  Panel p;
+  p.title = "plank disturbance along the plank";
+  p.xlabel = "plank position x [m]";
+  p.ylabel = "Fy [N]";
+  if (b)
+    for (const fit::ExperimentScore* e : OfType(*b, model::ExperimentType::relaxation)) {
+      const fit::ChannelScore* c = Channel(*e, "fy");
+      if (!c || c->abscissa.size() != c->residual.size()) continue;
+      Series s{c->abscissa, Scaled(c->residual, -1), p.series.empty() ? "measured - baseline, every run" : "",
+               Series::Style::open_points};
+      Thin(s.x, s.y, 150);
+      p.series.push_back(std::move(s));
+    }
+  std::vector<double> hi, lo;
+  for (std::size_t k = 0; k < pk.fy.size(); ++k) hi.push_back(pk.fy[k] + pk.fy_std[k]), lo.push_back(pk.fy[k] - pk.fy_std[k]);
+  p.series.push_back({pk.x, pk.fy, "d(x), fitted", Series::Style::model});
+  p.series.push_back({pk.x, hi, "+- 1 std", Series::Style::baseline});
+  p.series.push_back({pk.x, lo, "", Series::Style::baseline});
+  Figure f;
+  f.panels.push_back(std::move(p));
+  out->figures.push_back(std::move(f));
+  out->captions.push_back("the rig, not the tyre: plank_unevenness, rms " + Significant(pk.rms) + " +- " +
+                          Significant(pk.rms_std) + " N over " + std::to_string(pk.runs) +
+                          " runs: the disturbance every relaxation run shares at the same plank position");
+}
+
+// hysteresis: the static loops' measured-minus-model vertical force against
+// deflection, loading and unloading apart (the sign follows the
+// direction), under the baseline and under r.
+void AddHysteresisFigure(const CampaignFit& r, const CampaignFit* b, const std::string& model_label,
+                         FigureList* out) {
+  Figure f;
+  for (const CampaignFit* fit : {b, &r}) {
+    if (!fit) continue;
     Panel p;
-    p.title = "plank disturbance along the plank";
-    p.xlabel = "plank position x [m]";
-    p.ylabel = "Fy [N]";
-    if (b)
-      for (const fit::ExperimentScore* e : of_type(*b, model::ExperimentType::relaxation)) {
-        const fit::ChannelScore* c = Channel(*e, "fy");
-        if (!c || c->abscissa.size() != c->residual.size()) continue;
-        Series s{c->abscissa, Scaled(c->residual, -1), p.series.empty() ? "measured - baseline, every run" : "",
-                 Series::Style::open_points};
-        Thin(s.x, s.y, 150);
-        p.series.push_back(std::move(s));
+    p.title = "static loops, fz: " + (fit == b ? std::string("baseline") : model_label);
+    p.xlabel = "deflection or axle travel [mm]";
+    p.ylabel = "measured - model fz [N]";
+    Series up{{}, {}, "loading", Series::Style::model_points}, down{{}, {}, "unloading", Series::Style::open_points};
+    for (const fit::ExperimentScore* e : OfType(*fit, model::ExperimentType::static_load)) {
+      const fit::ChannelScore* c = Channel(*e, "fz");
+      if (!c || c->abscissa.size() != c->residual.size()) continue;
+      for (std::size_t i = 1; i < c->abscissa.size(); ++i) {
+        Series& to = c->abscissa[i] > c->abscissa[i - 1] ? up : down;
+        to.x.push_back(1e3 * c->abscissa[i]);
+        to.y.push_back(-c->residual[i]);
       }
-    std::vector<double> hi, lo;
-    for (std::size_t k = 0; k < pk.fy.size(); ++k) hi.push_back(pk.fy[k] + pk.fy_std[k]), lo.push_back(pk.fy[k] - pk.fy_std[k]);
-    p.series.push_back({pk.x, pk.fy, "d(x), fitted", Series::Style::model});
-    p.series.push_back({pk.x, hi, "+- 1 std", Series::Style::baseline});
-    p.series.push_back({pk.x, lo, "", Series::Style::baseline});
-    Figure f;
-    f.panels.push_back(std::move(p));
-    out->figures.push_back(std::move(f));
-    out->captions.push_back("the rig, not the tyre: plank_unevenness, rms " + Significant(pk.rms) + " +- " +
-                            Significant(pk.rms_std) + " N over " + std::to_string(pk.runs) +
-                            " runs: the disturbance every relaxation run shares at the same plank position");
+    }
+    Thin(up.x, up.y, 300);
+    Thin(down.x, down.y, 300);
+    p.series = {up, down};
+    if (!up.x.empty() || !down.x.empty()) f.panels.push_back(std::move(p));
   }
-  if (has(model::Extension::hysteresis)) {
-    Figure f;
+  if (f.panels.empty()) return;
+  out->figures.push_back(std::move(f));
+  out->captions.push_back(
+      "the rig, not the tyre: hysteresis: the static residual split by loading direction (one sign loading, "
+      "the other unloading, where the tyre's own law would leave noise)");
+}
+
+// rig_resonance: the drum runs' mean residual spectrum per channel,
+// baseline and r.
+void AddRigResonanceFigure(const CampaignFit& r, const CampaignFit* b, const std::string& model_label,
+                           FigureList* out) {
+  Figure f;
+  for (const char* channel : {"fx", "fy", "fz"}) {
+    Panel p;
+    p.title = std::string(channel) + " residual PSD, mean over the drum runs";
+    p.xlabel = "f [Hz]";
+    p.ylabel = std::string(channel) + " PSD [N^2/Hz]";
+    p.log_y = true;
     for (const CampaignFit* fit : {b, &r}) {
       if (!fit) continue;
-      Panel p;
-      p.title = "static loops, fz: " + (fit == b ? std::string("baseline") : model_label);
-      p.xlabel = "deflection or axle travel [mm]";
-      p.ylabel = "measured - model fz [N]";
-      Series up{{}, {}, "loading", Series::Style::model_points}, down{{}, {}, "unloading", Series::Style::open_points};
-      for (const fit::ExperimentScore* e : of_type(*fit, model::ExperimentType::static_load)) {
-        const fit::ChannelScore* c = Channel(*e, "fz");
-        if (!c || c->abscissa.size() != c->residual.size()) continue;
-        for (std::size_t i = 1; i < c->abscissa.size(); ++i) {
-          Series& to = c->abscissa[i] > c->abscissa[i - 1] ? up : down;
-          to.x.push_back(1e3 * c->abscissa[i]);
-          to.y.push_back(-c->residual[i]);
-        }
+      std::vector<double> freq, mean;
+      int runs = 0;
+      for (const fit::ExperimentScore* e : OfType(*fit, model::ExperimentType::drum_cleat)) {
+        const fit::ChannelScore* c = Channel(*e, channel);
+        if (!c || c->abscissa.size() < 64 || (channel[1] == 'y' && std::abs(e->camber) < 1e-3)) continue;
+        int segment = 512;
+        while (segment > static_cast<int>(c->residual.size())) segment /= 2;
+        const fit::Psd psd = fit::WelchPsd(c->residual, 1 / (c->abscissa[1] - c->abscissa[0]), segment);
+        if (runs == 0) freq = psd.f, mean.assign(psd.p.size(), 0.0);
+        if (psd.p.size() != mean.size()) continue;
+        for (std::size_t k = 0; k < mean.size(); ++k) mean[k] += psd.p[k];
+        ++runs;
       }
-      Thin(up.x, up.y, 300);
-      Thin(down.x, down.y, 300);
-      p.series = {up, down};
-      if (!up.x.empty() || !down.x.empty()) f.panels.push_back(std::move(p));
+      Series s{{}, {}, fit == b ? "baseline" : model_label, fit == b ? Series::Style::baseline : Series::Style::model};
+      for (std::size_t k = 1; k < freq.size() && freq[k] <= 250; ++k)
+        if (mean[k] > 0) s.x.push_back(freq[k]), s.y.push_back(mean[k] / runs);
+      if (!s.x.empty()) p.series.push_back(std::move(s));
     }
-    if (!f.panels.empty()) {
-      out->figures.push_back(std::move(f));
-      out->captions.push_back(
-          "the rig, not the tyre: hysteresis: the static residual split by loading direction (one sign loading, "
-          "the other unloading, where the tyre's own law would leave noise)");
-    }
+    if (!p.series.empty()) f.panels.push_back(std::move(p));
   }
-  if (has(model::Extension::rig_resonance)) {
-    Figure f;
-    for (const char* channel : {"fx", "fy", "fz"}) {
-      Panel p;
-      p.title = std::string(channel) + " residual PSD, mean over the drum runs";
-      p.xlabel = "f [Hz]";
-      p.ylabel = std::string(channel) + " PSD [N^2/Hz]";
-      p.log_y = true;
-      for (const CampaignFit* fit : {b, &r}) {
-        if (!fit) continue;
-        std::vector<double> freq, mean;
-        int runs = 0;
-        for (const fit::ExperimentScore* e : of_type(*fit, model::ExperimentType::drum_cleat)) {
-          const fit::ChannelScore* c = Channel(*e, channel);
-          if (!c || c->abscissa.size() < 64 || (channel[1] == 'y' && std::abs(e->camber) < 1e-3)) continue;
-          int segment = 512;
-          while (segment > static_cast<int>(c->residual.size())) segment /= 2;
-          const fit::Psd psd = fit::WelchPsd(c->residual, 1 / (c->abscissa[1] - c->abscissa[0]), segment);
-          if (runs == 0) freq = psd.f, mean.assign(psd.p.size(), 0.0);
-          if (psd.p.size() != mean.size()) continue;
-          for (std::size_t k = 0; k < mean.size(); ++k) mean[k] += psd.p[k];
-          ++runs;
-        }
-        Series s{{}, {}, fit == b ? "baseline" : model_label, fit == b ? Series::Style::baseline : Series::Style::model};
-        for (std::size_t k = 1; k < freq.size() && freq[k] <= 250; ++k)
-          if (mean[k] > 0) s.x.push_back(freq[k]), s.y.push_back(mean[k] / runs);
-        if (!s.x.empty()) p.series.push_back(std::move(s));
+  if (f.panels.empty()) return;
+  out->figures.push_back(std::move(f));
+  out->captions.push_back("the rig, not the tyre: rig_resonance at " +
+                          Significant(r.value[model::Idx(model::P::rig_hz)]) +
+                          " Hz: the line every drum run's residual shares at one frequency, whatever the "
+                          "speed and camber, gone with the rig's mode");
+}
+
+// drum_unevenness: every drum run's slow fz residual (its 20 ms means)
+// against time, under the baseline and under r, beside the drum's fitted
+// radius deviation around one revolution from the cleat.
+void AddDrumUnevennessFigure(const CampaignFit& r, const CampaignFit* b, const std::string& model_label,
+                             FigureList* out) {
+  Figure f;
+  for (const CampaignFit* fit : {b, &r}) {
+    if (!fit) continue;
+    Panel p;
+    p.title = "drum runs, slow fz residual: " + (fit == b ? std::string("baseline") : model_label);
+    p.xlabel = "t [s]";
+    p.ylabel = "measured - model fz, 20 ms means [N]";
+    Series s{{}, {}, "every run", Series::Style::open_points};
+    for (const fit::ExperimentScore* e : OfType(*fit, model::ExperimentType::drum_cleat)) {
+      const fit::ChannelScore* c = Channel(*e, "fz");
+      if (!c || c->abscissa.size() != c->residual.size() || c->abscissa.size() < 2) continue;
+      const double dt = c->abscissa[1] - c->abscissa[0];
+      const auto window = static_cast<std::size_t>(std::max(1.0, std::round(0.02 / dt)));
+      for (std::size_t i = 0; i + window <= c->residual.size(); i += window) {
+        double mean = 0;
+        for (std::size_t k = i; k < i + window; ++k) mean -= c->residual[k] / static_cast<double>(window);
+        s.x.push_back(c->abscissa[i + window / 2]);
+        s.y.push_back(mean);
       }
-      if (!p.series.empty()) f.panels.push_back(std::move(p));
     }
-    if (!f.panels.empty()) {
-      out->figures.push_back(std::move(f));
-      out->captions.push_back("the rig, not the tyre: rig_resonance at " +
-                              Significant(r.value[model::Idx(model::P::rig_hz)]) +
-                              " Hz: the line every drum run's residual shares at one frequency, whatever the "
-                              "speed and camber, gone with the rig's mode");
-    }
+    if (s.x.empty()) continue;
+    p.series.push_back(std::move(s));
+    f.panels.push_back(std::move(p));
   }
+  const double h[4] = {r.value[model::Idx(model::P::drum_h1_cos)], r.value[model::Idx(model::P::drum_h1_sin)],
+                       r.value[model::Idx(model::P::drum_h2_cos)], r.value[model::Idx(model::P::drum_h2_sin)]};
+  Panel radius;
+  radius.title = "the drum's radius deviation, fitted";
+  radius.xlabel = "drum angle from the cleat [deg]";
+  radius.ylabel = "dR [mm]";
+  Series dr{{}, {}, "dR(theta)", Series::Style::model};
+  for (int deg = 0; deg <= 360; deg += 5) {
+    const double t = deg * 3.14159265358979323846 / 180;
+    dr.x.push_back(deg);
+    dr.y.push_back(1e3 * (h[0] * std::cos(t) + h[1] * std::sin(t) + h[2] * std::cos(2 * t) + h[3] * std::sin(2 * t)));
+  }
+  radius.series.push_back(std::move(dr));
+  f.panels.push_back(std::move(radius));
+  const double rms = std::sqrt((h[0] * h[0] + h[1] * h[1] + h[2] * h[2] + h[3] * h[3]) / 2);
+  out->figures.push_back(std::move(f));
+  out->captions.push_back("the rig, not the tyre: drum_unevenness, " + Significant(1e3 * rms) +
+                          " mm rms out of round: the slow swell of fz every drum run shares, tied to the cleat's "
+                          "place on the drum, gone with the drum's radius deviation");
+}
+
+void AddArtefactFigures(const CampaignFit& r, const CampaignFit* b, const std::string& model_label, FigureList* out) {
+  const auto has = [&](model::Extension e) { return r.model.Has(e); };
+  if (has(model::Extension::plank_unevenness)) AddPlankFigure(r, b, out);
+  if (has(model::Extension::hysteresis)) AddHysteresisFigure(r, b, model_label, out);
+  if (has(model::Extension::rig_resonance)) AddRigResonanceFigure(r, b, model_label, out);
+  if (has(model::Extension::drum_unevenness)) AddDrumUnevennessFigure(r, b, model_label, out);
 }
 
 // Every figure of the report with its caption: one per experiment (its

@@ -203,9 +203,17 @@ TEST(HtmlReport, ArtefactsShowTheirEvidenceAsTheRigNotTheTyre) {
         const double d = 1e-3 * (i < 40 ? i : 80 - i);
         return std::array<double, 3>{d, 180e3 * d, i < 40 ? -20.0 : 20.0};
       });
-  base.experiments = {relax, loop};
+  // A drum run whose baseline leaves a slow swell of fz (30 N over 0.2 s).
+  const fit::ExperimentScore drum =
+      experiment("drum_0_50", model::ExperimentType::drum_cleat, "fz", "t", 1000, [](int i) {
+        const double t = 2e-4 * i;
+        return std::array<double, 3>{t, 0.0, -150 * t};
+      });
+  base.experiments = {relax, loop, drum};
   pipeline::CampaignFit with = base;
-  with.model = model::ExtensionSet::Parse("plank_unevenness,hysteresis");
+  with.model = model::ExtensionSet::Parse("plank_unevenness,hysteresis,drum_unevenness");
+  with.value[model::Idx(model::P::drum_h1_cos)] = 0.3e-3;
+  with.value[model::Idx(model::P::drum_h2_sin)] = 0.1e-3;
   for (int k = 0; k <= 40; ++k) {
     with.relaxation.plank.x.push_back(0.01 * k);
     with.relaxation.plank.fy.push_back(bump(0.01 * k));
@@ -220,6 +228,9 @@ TEST(HtmlReport, ArtefactsShowTheirEvidenceAsTheRigNotTheTyre) {
   const std::string html = HtmlReport(in);
   EXPECT_NE(html.find("<figcaption>the rig, not the tyre: plank_unevenness, rms 2.1"), std::string::npos);
   EXPECT_NE(html.find("<figcaption>the rig, not the tyre: hysteresis: the static residual split by loading direction"),
+            std::string::npos);
+  // sqrt((0.3^2 + 0.1^2) / 2) mm
+  EXPECT_NE(html.find("<figcaption>the rig, not the tyre: drum_unevenness, 0.224 mm rms out of round"),
             std::string::npos);
   ReportInput plain;
   plain.model = &base;
