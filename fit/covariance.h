@@ -55,6 +55,30 @@ inline Eigen::MatrixXd NormalMatrix(const ceres::CRSMatrix& jac) {
   return h;
 }
 
+// B^-1 m B^-1 (B = J^T J of jac, over the tangent spaces of the blocks jac
+// was evaluated for) on the first block `first`, mapped to its ambient
+// coordinates through its manifold's PlusJacobian: row-major n x n, empty
+// when it cannot be formed.
+inline std::vector<double> SandwichOnFirstBlock(ceres::Problem& problem, double* first, const ceres::CRSMatrix& jac,
+                                                const Eigen::MatrixXd& m) {
+  const int n = problem.ParameterBlockSize(first);
+  const int t = problem.ParameterBlockTangentSize(first);
+  if (jac.num_cols == 0 || t == 0 || t > jac.num_cols) return {};
+  const Eigen::MatrixXd bi = ScaledPseudoInverse(NormalMatrix(jac));
+  if (bi.size() == 0) return {};
+  const Eigen::MatrixXd tangent = (bi * m * bi).topLeftCorner(t, t);
+  // Ambient = P tangent P^T, P = d Plus(x, delta)/d delta at delta = 0 (n x t).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus =
+      Eigen::MatrixXd::Identity(n, t);
+  if (const ceres::Manifold* manifold = problem.GetManifold(first))
+    if (!manifold->PlusJacobian(first, plus.data())) return {};
+  const Eigen::MatrixXd ambient = plus * tangent * plus.transpose();
+  std::vector<double> out(static_cast<std::size_t>(n * n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out[static_cast<std::size_t>(i * n + j)] = ambient(i, j);
+  return out;
+}
+
 // The block-sandwich covariance of the first of the parameter blocks
 // `blocks` (the others are nuisances it is marginalised over) of a solved
 // problem whose residuals are unit-weighted: B^-1 M B^-1 on the blocks'
@@ -74,9 +98,7 @@ inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, cons
   ceres::CRSMatrix jac;
   if (blocks.empty() || !problem.Evaluate(eo, &cost, &r, nullptr, &jac)) return {};
   const int k = jac.num_cols;
-  const int n = problem.ParameterBlockSize(blocks[0]);
-  const int t = problem.ParameterBlockTangentSize(blocks[0]);
-  if (k == 0 || t == 0 || t > k) return {};
+  if (k == 0) return {};
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(k, k);
   Eigen::VectorXd score = Eigen::VectorXd::Zero(k);
   int in_group = 0, groups = 0;
@@ -92,19 +114,27 @@ inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, cons
   }
   if (groups < 2) return {};
   m *= static_cast<double>(groups) / (groups - 1);
-  const Eigen::MatrixXd bi = ScaledPseudoInverse(NormalMatrix(jac));
-  if (bi.size() == 0) return {};
-  const Eigen::MatrixXd tangent = (bi * m * bi).topLeftCorner(t, t);
-  // Ambient = P tangent P^T, P = d Plus(x, delta)/d delta at delta = 0 (n x t).
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus =
-      Eigen::MatrixXd::Identity(n, t);
-  if (const ceres::Manifold* manifold = problem.GetManifold(blocks[0]))
-    if (!manifold->PlusJacobian(blocks[0], plus.data())) return {};
-  const Eigen::MatrixXd ambient = plus * tangent * plus.transpose();
-  std::vector<double> out(static_cast<std::size_t>(n * n));
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) out[static_cast<std::size_t>(i * n + j)] = ambient(i, j);
-  return out;
+  return SandwichOnFirstBlock(problem, blocks[0], jac, m);
+}
+
+// The covariance of the first of the parameter blocks `blocks` of a solved
+// problem whose residuals are unit-weighted but correlated as `corr` (the
+// residuals' correlation matrix, in the order they were added): B^-1 J^T
+// C J B^-1, B = J^T J, in the first block's ambient coordinates. With C =
+// I it is B^-1. Row-major n x n; empty when it cannot be formed or corr
+// is not the residuals' size.
+inline std::vector<double> CorrelatedResidualCovariance(ceres::Problem& problem, const std::vector<double*>& blocks,
+                                                        const Eigen::MatrixXd& corr) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  double cost = 0;
+  ceres::CRSMatrix jac;
+  if (blocks.empty() || !problem.Evaluate(eo, &cost, nullptr, nullptr, &jac)) return {};
+  if (corr.rows() != jac.num_rows || corr.cols() != jac.num_rows) return {};
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+  for (int row = 0; row < jac.num_rows; ++row)
+    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) j(row, jac.cols[a]) = jac.values[a];
+  return SandwichOnFirstBlock(problem, blocks[0], jac, j.transpose() * corr * j);
 }
 
 // The covariance a fit reports from its model-based one c and the block

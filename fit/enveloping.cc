@@ -77,20 +77,6 @@ EnvelopeWeights Reestimate(const std::vector<const EnvelopeRun*>& runs, const do
   return out;
 }
 
-// The contact-length law's parameters (MODEL.md section 5).
-constexpr P kContactLength[4] = {P::q_a1, P::q_a2, P::q_ag1, P::q_ag2};
-using HalfLength = ceres::Jet<double, 4>;
-
-// The contact half-length at a run's load and camber and its gradient with
-// respect to kContactLength, through the model's own law (autodiff), so the
-// tandem's uncertainty follows whatever that law is.
-HalfLength HalfLengthWithGradient(const model::ParamVector& x, const model::Switches& sw, double fz, double camber) {
-  std::array<HalfLength, model::kNumParams> xj;
-  for (std::size_t i = 0; i < model::kNumParams; ++i) xj[i] = HalfLength(x[i]);
-  for (int k = 0; k < 4; ++k) xj[Idx(kContactLength[k])].v[k] = 1.0;
-  return model::ContactHalfLength(model::Unpack(xj.data()), sw, HalfLength(fz), HalfLength(camber));
-}
-
 // The envelope runs of the experiments not held out.
 std::vector<const EnvelopeRun*> FittedRuns(const Measurements& m) {
   std::vector<const EnvelopeRun*> runs;
@@ -161,6 +147,7 @@ struct Polish {
   ceres::Solver::Summary summary;
   std::unique_ptr<ceres::Problem> problem;
   int n_res = 0;
+  EnvelopeWeights w;  // the last pass's channel weights
 };
 
 // Fills p with the last pass's problem, summary, residual count and point, started from p.qv.
@@ -192,12 +179,88 @@ void PolishTandem(const std::vector<const EnvelopeRun*>& runs, const model::Para
     so.max_num_iterations = 100;
     so.num_threads = std::max(1, threads);
     ceres::Solve(so, p.problem.get(), &p.summary);
+    p.w = w;
     if (pass == 0) w = Reestimate(runs, p.qv, x, sw, w, tau);
   }
 }
 
-// Fills out with the polished tandem, its stds and correlations (where the covariance has them), at_bound.
-void StoreTandem(Polish& p, const TandemDomain& d, EnvelopingFit& out) {
+// Every run's weighted residuals (as the polish has them) at tandem q with the other parameters x.
+Eigen::VectorXd AllResiduals(const std::vector<const EnvelopeRun*>& runs, const double* q, const model::ParamVector& x,
+                             const model::Switches& sw, const EnvelopeWeights& w, double tau) {
+  std::vector<double> r;
+  for (const EnvelopeRun* run : runs) {
+    std::vector<double> v(static_cast<std::size_t>(NumResiduals(*run, 1)));
+    EnvelopeRunResidual(*run, x, sw, w, tau)(q, v.data());
+    r.insert(r.end(), v.begin(), v.end());
+  }
+  return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
+}
+
+// The tandem's covariance c (4 x 4 row-major) with the uncertainty of what
+// the enveloping fit holds at the earlier stages' values (the radial law,
+// the contact length's laws, R0, ...: every identified parameter of the
+// state the runs' residuals depend on), by two-step estimation: c += S
+// Sigma_h S^T, S = -(J_q^T J_q)^-1 J_q^T J_h over the free tandem
+// parameters, the residuals' sensitivities J_q, J_h by central differences
+// (steps of a tenth of each std), Sigma_h the state's covariance. The
+// tandem otherwise claims the precision of a fit whose contact and
+// stiffness were known (calibration: p_ae, p_be, c_e at an rms z of 1.3).
+void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const ParameterState& state,
+                        const model::Switches& sw, const TandemDomain& d, const Polish& p, double tau,
+                        std::vector<double>& c) {
+  std::vector<std::size_t> q_free, held;
+  for (std::size_t i = 0; i < 4; ++i)
+    if (d.free[i]) q_free.push_back(i);
+  const auto column = [&](const auto& perturbed, double step) -> Eigen::VectorXd {
+    return (perturbed(step) - perturbed(-step)) / (2 * step);
+  };
+  std::vector<Eigen::VectorXd> jh;
+  for (std::size_t k = 0; k < model::kNumParams; ++k) {
+    if (!state.identified[k] || !(state.std[k] > 0) || std::find(std::begin(kTandem), std::end(kTandem), static_cast<P>(k)) != std::end(kTandem))
+      continue;
+    const Eigen::VectorXd col = column(
+        [&](double h) {
+          model::ParamVector x = state.value;
+          x[k] += h;
+          return AllResiduals(runs, p.qv, x, sw, p.w, tau);
+        },
+        0.1 * state.std[k]);
+    if (col.squaredNorm() == 0 || !col.allFinite()) continue;
+    held.push_back(k);
+    jh.push_back(col);
+  }
+  if (held.empty() || q_free.empty()) return;
+  const Eigen::VectorXd r0 = AllResiduals(runs, p.qv, state.value, sw, p.w, tau);
+  Eigen::MatrixXd jq(r0.size(), static_cast<Eigen::Index>(q_free.size()));
+  for (std::size_t a = 0; a < q_free.size(); ++a)
+    jq.col(static_cast<Eigen::Index>(a)) = column(
+        [&](double h) {
+          double q[4] = {p.qv[0], p.qv[1], p.qv[2], p.qv[3]};
+          q[q_free[a]] += h;
+          return AllResiduals(runs, q, state.value, sw, p.w, tau);
+        },
+        1e-6 * std::max(1.0, std::abs(p.qv[q_free[a]])));
+  Eigen::MatrixXd jhm(r0.size(), static_cast<Eigen::Index>(held.size()));
+  for (std::size_t b = 0; b < held.size(); ++b) jhm.col(static_cast<Eigen::Index>(b)) = jh[b];
+  const Eigen::MatrixXd s_mat = -(jq.transpose() * jq).ldlt().solve(jq.transpose() * jhm);
+  Eigen::MatrixXd sigma(static_cast<Eigen::Index>(held.size()), static_cast<Eigen::Index>(held.size()));
+  for (std::size_t a = 0; a < held.size(); ++a)
+    for (std::size_t b = 0; b < held.size(); ++b) {
+      double rho = a == b ? 1.0 : state.correlation(static_cast<Eigen::Index>(held[a]), static_cast<Eigen::Index>(held[b]));
+      if (!std::isfinite(rho)) rho = 0;
+      sigma(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = rho * state.std[held[a]] * state.std[held[b]];
+    }
+  const Eigen::MatrixXd add = s_mat * sigma * s_mat.transpose();
+  if (!add.allFinite()) return;
+  for (std::size_t a = 0; a < q_free.size(); ++a)
+    for (std::size_t b = 0; b < q_free.size(); ++b)
+      c[q_free[a] * 4 + q_free[b]] += add(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+}
+
+// Fills out with the polished tandem, its stds and correlations (where the
+// covariance has them, with the held parameters' uncertainty), at_bound.
+void StoreTandem(const std::vector<const EnvelopeRun*>& runs, const ParameterState& state, const model::Switches& sw,
+                 double tau, Polish& p, const TandemDomain& d, EnvelopingFit& out) {
   const int n_free = static_cast<int>(std::count(d.free.begin(), d.free.end(), true));
   for (std::size_t i = 0; i < 4; ++i) {
     out.params.push_back({kTandem[i], p.qv[i], kNaN, d.free[i], false});
@@ -214,8 +277,9 @@ void StoreTandem(Polish& p, const TandemDomain& d, EnvelopingFit& out) {
   // counts that correlation, J^T J s^2 does not (calibration over 50 seeds:
   // z of p_ae, p_be, c_e spread 2.0-2.4, docs/discovery.md). Each std is the
   // larger of the two, the correlations the sandwich's.
-  const std::vector<double> c =
+  std::vector<double> c =
       LargerOfTheTwo(model_based, BlockSandwichCovariance(*p.problem, {p.qv}, kSandwichBlock), 4);
+  AddHeldUncertainty(runs, state, sw, d, p, tau, c);
   std::vector<ParamEstimate>& e = out.params;
   for (std::size_t i = 0; i < 4; ++i) {
     const double v = c[i * 4 + i];
@@ -227,30 +291,6 @@ void StoreTandem(Polish& p, const TandemDomain& d, EnvelopingFit& out) {
     for (std::size_t j = 0; j < 4; ++j)
       if (e[i].identified && e[j].identified)
         out.correlations.push_back({kTandem[i], kTandem[j], c[i * 4 + j] / (e[i].std * e[j].std)});
-}
-
-// p_ls's std in s with the contact length's own relative uncertainty added.
-// Only ls = p_ls 2a enters the model: the contact length's own
-// uncertainty (from the footprint laws, when they were identified) adds to
-// p_ls's, in relative terms, as the RMS over the runs.
-double WithContactLengthUncertainty(const std::vector<const EnvelopeRun*>& runs, const model::Switches& sw,
-                                    const ParameterState& s) {
-  double acc = 0;
-  for (const EnvelopeRun* run : runs) {
-    const HalfLength a = HalfLengthWithGradient(s.value, sw, run->fz0, run->camber);
-    double var = 0;
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) {
-        const std::size_t ki = Idx(kContactLength[i]), kj = Idx(kContactLength[j]);
-        if (!s.identified[ki] || !s.identified[kj]) continue;
-        const double rho = ki == kj ? 1.0 : s.correlation(static_cast<Eigen::Index>(ki), static_cast<Eigen::Index>(kj));
-        if (std::isfinite(rho)) var += a.v[i] * a.v[j] * rho * s.std[ki] * s.std[kj];
-      }
-    acc += var / (a.a * a.a);
-  }
-  const double rel_a = std::sqrt(acc / static_cast<double>(runs.size()));
-  const std::size_t k = Idx(P::p_ls);
-  return std::sqrt(s.std[k] * s.std[k] + s.value[k] * s.value[k] * rel_a * rel_a);
 }
 
 }  // namespace
@@ -270,12 +310,7 @@ EnvelopingFit FitEnveloping(const Measurements& m, const EnvelopingOptions& o, c
   for (std::size_t i = 0; i < 4; ++i) p.qv[i] = q[i];
   PolishTandem(runs, state.value, sw, d, es.tau, o.threads, p);
   if (rep.message.empty()) rep.message = p.summary.BriefReport();
-  StoreTandem(p, d, out);
-  if (out.params[3].identified) {  // p_ls
-    ParameterState s = state;
-    Write(out.params, out.correlations, s);
-    out.params[3].std = WithContactLengthUncertainty(runs, sw, s);
-  }
+  StoreTandem(runs, state, sw, es.tau, p, d, out);
   if (o.progress)
     o.progress("fitted the tandem to " + std::to_string(runs.size()) + " step/cleat runs: " + es.algorithm + " " +
                std::to_string(rep.evaluations) + " evaluations in " + std::to_string(rep.seconds) +

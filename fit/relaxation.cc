@@ -90,6 +90,9 @@ RunFit FitRun(const RelaxationRun& run) {
 struct PlankJoint {
   PlankProfile profile;
   std::vector<RunFit> runs;  // the runs' estimates beside the disturbance, in the order given
+  // The correlation of the runs' sigma_y estimates (in that order): they
+  // share the disturbance they were fitted beside.
+  Eigen::MatrixXd sigma_corr;
   double bic = std::numeric_limits<double>::infinity();
   bool usable = false;
 };
@@ -218,6 +221,13 @@ PlankJoint FitPlankOn(const std::vector<const RelaxationRun*>& runs, const std::
     Judge(*runs[r], f);
     out.runs.push_back(f);
   }
+  out.sigma_corr = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(nr), static_cast<Eigen::Index>(nr));
+  for (std::size_t a = 0; a < nr; ++a)
+    for (std::size_t b = 0; b < nr; ++b) {
+      const auto ia = static_cast<Eigen::Index>(4 * a + 3), ib = static_cast<Eigen::Index>(4 * b + 3);
+      const double v = cov(ia, ia) * cov(ib, ib);
+      if (a != b && v > 0) out.sigma_corr(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = cov(ia, ib) / std::sqrt(v);
+    }
   PlankProfile& p = out.profile;
   p.grid = grid;
   p.coefficients = c;
@@ -284,17 +294,22 @@ struct LawFit {
   bool usable = false;
 };
 
+// corr: the correlation of the runs' sigma_y estimates (in the order of
+// runs; nullptr: independent), which the law's covariance counts.
 LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, const model::ParamVector& x,
-              bool camber, double fz0) {
+              bool camber, double fz0, const Eigen::MatrixXd* corr = nullptr) {
   LawFit out;
   out.q[0] = x[Idx(P::PTY1)], out.q[1] = x[Idx(P::PTY2)], out.q[2] = camber ? x[Idx(P::p_tyg)] : 0.0;
   model::Switches sw;
   sw.camber_relaxation = camber;
   ceres::Problem problem;
   int n = 0;
-  for (const auto& [run, fit] : runs) {
+  std::vector<Eigen::Index> used;
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const auto& [run, fit] = runs[j];
     if (!fit.identifiable) continue;
     problem.AddResidualBlock(RelaxationLawResidual::Create(LengthSample(*run, fit), fz0, x, sw), nullptr, out.q);
+    used.push_back(static_cast<Eigen::Index>(j));
     ++n;
   }
   const int k = camber ? 3 : 2;
@@ -314,7 +329,20 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   const double chi2 = 2 * summary.final_cost;
   out.bic = chi2 + k * std::log(static_cast<double>(n));
   out.usable = summary.IsSolutionUsable();
-  const std::vector<double> c = out.usable ? BlockCovariance(problem, out.q, 3) : std::vector<double>{};
+  // With correlated runs (an uneven plank's shared disturbance), the
+  // weighted least squares' sandwich B^-1 J^T C J B^-1: a disturbance that
+  // moves every run's sigma_y the same way moves the law, which the
+  // independent-run covariance B^-1 does not see (seen: PTY1 and p_tyg at
+  // an rms z of 1.9 over the calibration's plank seeds).
+  std::vector<double> c;
+  if (out.usable && corr && corr->rows() == static_cast<Eigen::Index>(runs.size())) {
+    Eigen::MatrixXd sub(n, n);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) sub(a, b) = (*corr)(used[static_cast<std::size_t>(a)], used[static_cast<std::size_t>(b)]);
+    c = CorrelatedResidualCovariance(problem, {out.q}, sub);
+  } else if (out.usable) {
+    c = BlockCovariance(problem, out.q, 3);
+  }
   if (!c.empty()) {
     // The runs' own standard deviations set the scale unless the law misses
     // them by more (chi^2 per degree of freedom above one).
@@ -470,6 +498,9 @@ RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, c
   // without it (the held-out ones refitted on their data less it).
   std::vector<std::vector<double>> disturbance(fits.size());
   PlankProfile plank;
+  // The runs' sigma_y correlation (identity but where the joint plank fit correlates them).
+  Eigen::MatrixXd corr = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(fits.size()),
+                                                   static_cast<Eigen::Index>(fits.size()));
   if (sw.plank_unevenness) {
     std::vector<const RelaxationRun*> all, informing;
     std::vector<RunFit> start;
@@ -487,6 +518,10 @@ RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, c
       plank = joint.profile;
       std::vector<bool> done(fits.size(), false);
       for (std::size_t r = 0; r < which.size(); ++r) fits[which[r]].second = joint.runs[r], done[which[r]] = true;
+      for (std::size_t a = 0; a < which.size(); ++a)
+        for (std::size_t b = 0; b < which.size(); ++b)
+          corr(static_cast<Eigen::Index>(which[a]), static_cast<Eigen::Index>(which[b])) =
+              joint.sigma_corr(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
       for (std::size_t k = 0; k < fits.size(); ++k) {
         const RelaxationRun& run = *fits[k].first;
         for (double xi : run.x)
@@ -502,10 +537,15 @@ RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, c
   }
   // Laws over the runs that are not held out.
   RunFits fitted;
+  std::vector<Eigen::Index> kept;
   for (std::size_t k = 0; k < fits.size(); ++k)
-    if (!m.experiments[index[k]].holdout) fitted.push_back(fits[k]);
-  const LawFit base = FitLaw(fitted, state.value, false, fz0);
-  const LawFit cam = FitLaw(fitted, state.value, true, fz0);
+    if (!m.experiments[index[k]].holdout) fitted.push_back(fits[k]), kept.push_back(static_cast<Eigen::Index>(k));
+  Eigen::MatrixXd fitted_corr(static_cast<Eigen::Index>(kept.size()), static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t a = 0; a < kept.size(); ++a)
+    for (std::size_t b = 0; b < kept.size(); ++b)
+      fitted_corr(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = corr(kept[a], kept[b]);
+  const LawFit base = FitLaw(fitted, state.value, false, fz0, &fitted_corr);
+  const LawFit cam = FitLaw(fitted, state.value, true, fz0, &fitted_corr);
   const PhysicalLawFit phys = FitPhysicalLaw(fitted, state.value, sw, m.cornering, fz0);
   out.report = LawReport(fits.size(), fitted, base, cam, phys);
   out.report.plank = std::move(plank);

@@ -6,6 +6,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <utility>
+
+#include <Eigen/Dense>
 
 #include "data/campaign.h"
 #include "data/error.h"
@@ -74,6 +78,73 @@ TEST(Enveloping, RecoversAnUnseenTandem) {
   const Measurements m = Campaign(truth, 8, "unseen");
   const pipeline::CampaignFit r = pipeline::FitCampaign(m, pipeline::CampaignOptions{});
   ExpectRecovered(r, truth);
+}
+
+// The tandem's stds count what the enveloping fit holds at the earlier
+// stages' values (two-step estimation: the radial law, the contact
+// length). Checked against refits by hand: the tandem refitted with a held
+// parameter moved by +-1 std gives dq per std; the variance the held
+// parameter adds to a tandem std is the linearised (Gauss-Newton) one,
+// which leaves out the curvature of the cam model's misfit: the refits see
+// 1.2-1.5 times it for p_ae, p_be, c_e, and exactly it for p_ls (ls = p_ls
+// 2a is algebraic in the contact length). So: between half and all of dq^2
+// (where dq^2 is at least a tenth of the fit's own variance), within 5 %
+// for p_ls against q_a2. Broken (AddHeldUncertainty left out) nothing is
+// added. The calibration benchmark (docs/discovery.md) has the tandem's z
+// at an rms of 0.86 with it, 1.34 without.
+constexpr P kTandemParams[4] = {P::p_ae, P::p_be, P::c_e, P::p_ls};
+
+TEST(Enveloping, TheTandemsStdsCountTheHeldStiffnessAndContactLength) {
+  const model::ParamVector truth = model::DefaultParams();
+  const Measurements m = Campaign(truth, 5, "held");
+  ParameterState base;
+  base.value = truth;
+  base.std.fill(std::numeric_limits<double>::quiet_NaN());
+  base.correlation = Eigen::MatrixXd::Constant(model::kNumParams, model::kNumParams,
+                                               std::numeric_limits<double>::quiet_NaN());
+  EnvelopingOptions o;
+  o.threads = 2;
+  const auto tandem = [&](const ParameterState& s) {
+    const EnvelopingFit f = FitEnveloping(m, o, s);
+    std::array<std::pair<double, double>, 4> q{};
+    for (const ParamEstimate& e : f.params)
+      for (std::size_t i = 0; i < 4; ++i)
+        if (e.param == kTandemParams[i]) q[i] = {e.value, e.std};
+    return q;
+  };
+  const auto alone = tandem(base);
+  int checked = 0;
+  // Ten times the stds a default campaign gives them (0.03 % and 1.4 %).
+  for (const auto& [held, rel] : {std::pair{P::c_z0, 0.0003}, std::pair{P::q_a2, 0.015}}) {
+    const std::size_t k = Idx(held);
+    const double sd = rel * truth[k];
+    ParameterState with = base;
+    with.identified[k] = true;
+    with.std[k] = sd;
+    with.correlation(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)) = 1;
+    const auto counted = tandem(with);
+    ParameterState up = base, down = base;
+    up.value[k] += sd;
+    down.value[k] -= sd;
+    const auto qu = tandem(up), qd = tandem(down);
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double dq = (qu[i].first - qd[i].first) / 2;
+      const double added = counted[i].second * counted[i].second - alone[i].second * alone[i].second;
+      std::printf("%-6s held %-5s: refits dq %.4g (dq^2 %.3g), added variance %.3g, own %.3g\n",
+                  model::Spec(kTandemParams[i]).name.data(), model::Spec(held).name.data(),
+                  dq, dq * dq, added, alone[i].second * alone[i].second);
+      EXPECT_GE(added, 0);
+      if (dq * dq < 0.1 * alone[i].second * alone[i].second) continue;
+      if (kTandemParams[i] == P::p_ls) {
+        EXPECT_NEAR(added, dq * dq, 0.05 * dq * dq);
+      } else {
+        EXPECT_GT(added, 0.5 * dq * dq) << model::Spec(kTandemParams[i]).name;
+        EXPECT_LT(added, 1.1 * dq * dq) << model::Spec(kTandemParams[i]).name;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 2);
 }
 
 // Seed section 6.3: the car domain (around 1.0, 1.0, 1.8, 0.8) cannot hold

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "fit/covariance.h"
 #include "fit/drum_residual.h"
 #include "fit/enveloping_residual.h"
 #include "fit/measurements.h"
@@ -414,6 +415,43 @@ TEST(DrumResidual, FailedSimulationIsPenalisedNotNaN) {
   const DrumResidual g(bad, model::SeedRing(), DrumWeightsOf(), true, false);
   EXPECT_FALSE(g(b.q, b.start, b.mass, b.law, r.data()));
   EXPECT_FALSE(g.Evaluate(b.Pointers().data(), r.data(), jp.data()));
+}
+
+// A mean fitted to n unit-weighted samples whose errors are equicorrelated
+// (rho): by hand, var = (1 + (n - 1) rho) / n; with independent errors
+// 1 / n, as ceres::Covariance has it. And a manifold that holds a
+// coordinate leaves it a zero row and column. Broken (J^T J in place of
+// J^T C J) the correlated variance is 1 / n, 3.4 times too small here.
+struct MeanResidual {
+  double y;
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    r[0] = q[0] + 0.5 * q[1] - T(y);
+    return true;
+  }
+};
+
+TEST(Covariance, CorrelatedResidualsByHand) {
+  const int n = 9;
+  const double rho = 0.3;
+  double q[2] = {0, 0};
+  ceres::Problem problem;
+  for (int i = 0; i < n; ++i)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MeanResidual, 1, 2>(new MeanResidual{0.1 * i}), nullptr, q);
+  problem.SetManifold(q, new ceres::SubsetManifold(2, {1}));
+  ceres::Solver::Options so;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  Eigen::MatrixXd corr = Eigen::MatrixXd::Constant(n, n, rho);
+  corr.diagonal().setOnes();
+  const std::vector<double> c = CorrelatedResidualCovariance(problem, {q}, corr);
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_NEAR(c[0], (1 + (n - 1) * rho) / n, 1e-12);
+  EXPECT_EQ(c[1], 0);
+  EXPECT_EQ(c[3], 0);
+  const std::vector<double> independent = CorrelatedResidualCovariance(problem, {q}, Eigen::MatrixXd::Identity(n, n));
+  EXPECT_NEAR(independent[0], 1.0 / n, 1e-12);
+  EXPECT_TRUE(CorrelatedResidualCovariance(problem, {q}, Eigen::MatrixXd::Identity(n - 1, n - 1)).empty());
 }
 
 // With the rig's mode (a fifth block): its columns, by central differences
