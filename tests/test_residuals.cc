@@ -454,6 +454,28 @@ TEST(Covariance, CorrelatedResidualsByHand) {
   EXPECT_TRUE(CorrelatedResidualCovariance(problem, {q}, Eigen::MatrixXd::Identity(n - 1, n - 1)).empty());
 }
 
+// The cost function's Jacobian blocks `blocks` at params against Ridders'
+// extrapolation of its residuals, column by column within 1e-4 (relative
+// 2-norms), every column non-zero.
+void ExpectBlocksMatchRidders(ceres::CostFunction& cf, const std::vector<const double*>& params,
+                              const std::vector<std::size_t>& blocks) {
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 2.5e-7;
+  nd.max_num_ridders_extrapolations = 3;
+  ceres::GradientChecker checker(&cf, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults results;
+  checker.Probe(params.data(), 1e-6, &results);
+  ASSERT_TRUE(results.return_value);
+  for (std::size_t k : blocks) {
+    const Eigen::MatrixXd& ja = results.jacobians[k];
+    const Eigen::MatrixXd& jn = results.numeric_jacobians[k];
+    for (Eigen::Index j = 0; j < ja.cols(); ++j) {
+      ASSERT_GT(jn.col(j).norm(), 0) << "block " << k << " column " << j;
+      EXPECT_LT((ja.col(j) - jn.col(j)).norm() / jn.col(j).norm(), 1e-4) << "block " << k << " column " << j;
+    }
+  }
+}
+
 // With the rig's mode (a fifth block): its columns, by central differences
 // of the mode alone on one double run, and the ring's through the mode (the
 // Jets pass the linear filter) against Ridders' extrapolation of the double
@@ -467,23 +489,9 @@ TEST(DrumResidual, RigModeBlockAndTheRingThroughItMatchRidders) {
   std::unique_ptr<ceres::CostFunction> cf(
       DrumResidual::Create(run, model::SeedRing(), DrumWeightsOf(), true, false, /*rig_mode=*/true));
   ASSERT_EQ(cf->parameter_block_sizes().size(), 5u);
-  ceres::NumericDiffOptions nd;
-  nd.ridders_relative_initial_step_size = 2.5e-7;
-  nd.max_num_ridders_extrapolations = 3;
-  ceres::GradientChecker checker(cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
-  ceres::GradientChecker::ProbeResults results;
   std::vector<const double*> params = b.Pointers();
   params.push_back(rig);
-  checker.Probe(params.data(), 1e-6, &results);
-  ASSERT_TRUE(results.return_value);
-  for (std::size_t k : {std::size_t{0}, std::size_t{4}}) {
-    const Eigen::MatrixXd& ja = results.jacobians[k];
-    const Eigen::MatrixXd& jn = results.numeric_jacobians[k];
-    for (Eigen::Index j = 0; j < ja.cols(); ++j) {
-      ASSERT_GT(jn.col(j).norm(), 0) << "block " << k << " column " << j;
-      EXPECT_LT((ja.col(j) - jn.col(j)).norm() / jn.col(j).norm(), 1e-4) << "block " << k << " column " << j;
-    }
-  }
+  ExpectBlocksMatchRidders(*cf, params, {0, 4});
 }
 
 // With the drum's unevenness (a block after the rig's mode when both are
@@ -501,24 +509,10 @@ TEST(DrumResidual, UnevennessBlockAndTheRingOnItMatchRidders) {
                                                                /*rig_mode=*/true, /*unevenness=*/true));
   ASSERT_EQ(cf->parameter_block_sizes().size(), 6u);
   ASSERT_EQ(cf->parameter_block_sizes()[5], 4);
-  ceres::NumericDiffOptions nd;
-  nd.ridders_relative_initial_step_size = 2.5e-7;
-  nd.max_num_ridders_extrapolations = 3;
-  ceres::GradientChecker checker(cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
-  ceres::GradientChecker::ProbeResults results;
   std::vector<const double*> params = b.Pointers();
   params.push_back(rig);
   params.push_back(uneven);
-  checker.Probe(params.data(), 1e-6, &results);
-  ASSERT_TRUE(results.return_value);
-  for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{5}}) {
-    const Eigen::MatrixXd& ja = results.jacobians[k];
-    const Eigen::MatrixXd& jn = results.numeric_jacobians[k];
-    for (Eigen::Index j = 0; j < ja.cols(); ++j) {
-      ASSERT_GT(jn.col(j).norm(), 0) << "block " << k << " column " << j;
-      EXPECT_LT((ja.col(j) - jn.col(j)).norm() / jn.col(j).norm(), 1e-4) << "block " << k << " column " << j;
-    }
-  }
+  ExpectBlocksMatchRidders(*cf, params, {0, 1, 5});
 }
 
 }  // namespace

@@ -119,6 +119,18 @@ std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, uns
 }
 
 // A ring that is not the seed's, the fits' start.
+// The ring's frequencies within 2 % and damping ratios within 10 % of the
+// truth, and each within 3 of its stds.
+void ExpectRingRecovered(const model::RingParams<double>& truth, const RingFit& f) {
+  for (int k = 0; k < 8; ++k) {
+    const double t = truth.*kRingFitted[k].field, v = f.value.*kRingFitted[k].field;
+    const double sd = f.std[static_cast<std::size_t>(k)];
+    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f\n", model::Spec(kRingFitted[k].param).name.data(), t, v, sd);
+    EXPECT_NEAR(v / t, 1.0, k < 4 ? 0.02 : 0.10) << model::Spec(kRingFitted[k].param).name;
+    EXPECT_LT(std::abs(v - t), 3 * sd) << model::Spec(kRingFitted[k].param).name;
+  }
+}
+
 model::RingParams<double> PlantedRing() {
   model::RingParams<double> truth = model::SeedRing();
   truth.f_xz = 170;
@@ -181,13 +193,7 @@ TEST(RingFit, RigModeIsFittedApartFromTheRing) {
     EXPECT_LT(std::abs(f.rig.value[static_cast<std::size_t>(k)] - rig_truth[k]), 2 * f.rig_std[static_cast<std::size_t>(k)])
         << model::Spec(kRigModeParams[k]).name;
   }
-  for (int k = 0; k < 8; ++k) {
-    const double t = truth.*kRingFitted[k].field, v = f.value.*kRingFitted[k].field;
-    const double sd = f.std[static_cast<std::size_t>(k)];
-    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f\n", model::Spec(kRingFitted[k].param).name.data(), t, v, sd);
-    EXPECT_NEAR(v / t, 1.0, k < 4 ? 0.02 : 0.10) << model::Spec(kRingFitted[k].param).name;
-    EXPECT_LT(std::abs(v - t), 3 * sd) << model::Spec(kRingFitted[k].param).name;
-  }
+  ExpectRingRecovered(truth, f);
   EXPECT_LT(f.rms, 1.1);
   const RingFit without = FitRing(runs, model::SeedRing(), 2);
   double worst = 0;
@@ -219,13 +225,7 @@ TEST(RingFit, DrumUnevennessIsFittedApartFromTheRing) {
                 1e3 * planted[k], 1e3 * f.uneven.value[k], 1e3 * f.uneven_std[k]);
     EXPECT_LT(std::abs(f.uneven.value[k] - planted[k]), 2 * f.uneven_std[k]) << model::Spec(kDrumUnevennessParams[k]).name;
   }
-  for (int k = 0; k < 8; ++k) {
-    const double t = truth.*kRingFitted[k].field, v = f.value.*kRingFitted[k].field;
-    const double sd = f.std[static_cast<std::size_t>(k)];
-    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f\n", model::Spec(kRingFitted[k].param).name.data(), t, v, sd);
-    EXPECT_NEAR(v / t, 1.0, k < 4 ? 0.02 : 0.10) << model::Spec(kRingFitted[k].param).name;
-    EXPECT_LT(std::abs(v - t), 3 * sd) << model::Spec(kRingFitted[k].param).name;
-  }
+  ExpectRingRecovered(truth, f);
   EXPECT_LT(f.rms, 1.1);
   const RingFit without = FitRing(runs, model::SeedRing(), 2);
   std::printf("without the unevenness: rms %.3f of the noise\n", without.rms);
