@@ -76,8 +76,7 @@ inline model::DrumSetup DrumSetupOf(const DrumMeasurement& run, const double* la
 }
 
 // The rig artefact drum_unevenness's block, in this order (sim::DrumHarmonics).
-inline constexpr model::P kDrumUnevennessParams[4] = {model::P::drum_h1_cos, model::P::drum_h1_sin,
-                                                      model::P::drum_h2_cos, model::P::drum_h2_sin};
+inline constexpr auto& kDrumUnevennessParams = model::kDrumHarmonicParams;
 // The pre-roll of a run on an uneven drum (sim::DrumCleat::preroll): the
 // ring's start from rest decays by then, the drum's waves being slow.
 inline constexpr double kUnevennessPreroll = 0.1;  // s
@@ -99,16 +98,14 @@ sim::DrumRunT<T> SimulateDrumRun(const DrumMeasurement& run, const model::RingPa
                                  const double* law = nullptr, const double* uneven = nullptr) {
   model::DrumSetup s = DrumSetupOf(run, law);
   sim::DrumCleat cleat = uneven ? UnevenCleat(run.cleat, uneven) : run.cleat;
-  sim::DrumRunT<T> out;
   if constexpr (std::is_same_v<T, double>) {
     cleat.start = start;
     if (s.c_total > 0) s.contact.c_rz = model::ResidualVerticalStiffness(s.c_total, ring);
-    out = sim::SimulateDrumCleat(ring, s.contact, s.tandem, cleat);
+    return sim::SimulateDrumCleat(ring, s.contact, s.tandem, cleat);
   } else {
     const T c_rz = s.c_total > 0 ? model::ResidualVerticalStiffness(s.c_total, ring) : T(s.contact.c_rz);
-    out = sim::SimulateDrumCleatRk4(ring, s.contact, c_rz, s.tandem, cleat, start);
+    return sim::SimulateDrumCleatRk4(ring, s.contact, c_rz, s.tandem, cleat, start);
   }
-  return out;
 }
 
 // On an uneven drum the record's static level is not the model's: the
@@ -148,6 +145,15 @@ void ThroughRigMode(const double* rig, double fs, sim::DrumRunT<T>& s) {
   s.fx = model::RigModeResponse(s.fx, fs, rig[0], rig[1], rig[2]);
   s.fy = model::RigModeResponse(s.fy, fs, rig[0], rig[1], rig[3]);
   s.fz = model::RigModeResponse(s.fz, fs, rig[0], rig[1], rig[4]);
+}
+
+// A simulated run as the campaign has it: read through the rig's mode
+// (ThroughRigMode; rig nullptr: none) and, on an uneven drum, at the
+// record's levels (MatchRecordLevels).
+template <class T>
+void AsRecorded(const DrumMeasurement& run, const double* rig, bool uneven, sim::DrumRunT<T>& s) {
+  ThroughRigMode(rig, run.cleat.fs, s);
+  if (uneven) MatchRecordLevels(run, s);
 }
 
 // Residuals of one run: (simulated - measured) / noise for fx, fz and, with
@@ -287,8 +293,7 @@ class DrumResidual : public ceres::CostFunction {
   sim::DrumRunT<T> Simulate(const model::RingParams<T>& ring, const T& start, const double* law, const double* rig,
                             const double* uneven) const {
     sim::DrumRunT<T> s = SimulateDrumRun(run_, ring, start, law_free_ ? law : nullptr, uneven);
-    ThroughRigMode(rig, run_.cleat.fs, s);
-    if (uneven) MatchRecordLevels(run_, s);
+    AsRecorded(run_, rig, uneven != nullptr, s);
     return s;
   }
 
@@ -312,8 +317,7 @@ class DrumResidual : public ceres::CostFunction {
       for (auto [value, out] : {std::pair{x[4][j] + delta, &plus}, std::pair{x[4][j] - delta, &minus}}) {
         rig[j] = value;
         sim::DrumRun s = base;
-        ThroughRigMode(rig, run_.cleat.fs, s);
-        if (uneven_ >= 0) MatchRecordLevels(run_, s);
+        AsRecorded(run_, rig, uneven_ >= 0, s);
         Assemble(s, out->data());
       }
       rig[j] = x[4][j];

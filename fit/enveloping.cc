@@ -216,8 +216,8 @@ void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const Param
   };
   std::vector<Eigen::VectorXd> jh;
   for (std::size_t k = 0; k < model::kNumParams; ++k) {
-    if (!state.identified[k] || !(state.std[k] > 0) || std::find(std::begin(kTandem), std::end(kTandem), static_cast<P>(k)) != std::end(kTandem))
-      continue;
+    const bool tandem = std::find(std::begin(kTandem), std::end(kTandem), static_cast<P>(k)) != std::end(kTandem);
+    if (!state.identified[k] || !(state.std[k] > 0) || tandem) continue;
     const Eigen::VectorXd col = column(
         [&](double h) {
           model::ParamVector x = state.value;
@@ -230,8 +230,8 @@ void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const Param
     jh.push_back(col);
   }
   if (held.empty() || q_free.empty()) return;
-  const Eigen::VectorXd r0 = AllResiduals(runs, p.qv, state.value, sw, p.w, tau);
-  Eigen::MatrixXd jq(r0.size(), static_cast<Eigen::Index>(q_free.size()));
+  const Eigen::Index m = jh.front().size();
+  Eigen::MatrixXd jq(m, static_cast<Eigen::Index>(q_free.size()));
   for (std::size_t a = 0; a < q_free.size(); ++a)
     jq.col(static_cast<Eigen::Index>(a)) = column(
         [&](double h) {
@@ -240,7 +240,7 @@ void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const Param
           return AllResiduals(runs, q, state.value, sw, p.w, tau);
         },
         1e-6 * std::max(1.0, std::abs(p.qv[q_free[a]])));
-  Eigen::MatrixXd jhm(r0.size(), static_cast<Eigen::Index>(held.size()));
+  Eigen::MatrixXd jhm(m, static_cast<Eigen::Index>(held.size()));
   for (std::size_t b = 0; b < held.size(); ++b) jhm.col(static_cast<Eigen::Index>(b)) = jh[b];
   const Eigen::MatrixXd s_mat = -(jq.transpose() * jq).ldlt().solve(jq.transpose() * jhm);
   Eigen::MatrixXd sigma(static_cast<Eigen::Index>(held.size()), static_cast<Eigen::Index>(held.size()));

@@ -294,10 +294,20 @@ struct LawFit {
   bool usable = false;
 };
 
+// The rows and columns `keep` of the square matrix m.
+Eigen::MatrixXd Submatrix(const Eigen::MatrixXd& m, const std::vector<Eigen::Index>& keep) {
+  const auto n = static_cast<Eigen::Index>(keep.size());
+  Eigen::MatrixXd out(n, n);
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b < n; ++b)
+      out(a, b) = m(keep[static_cast<std::size_t>(a)], keep[static_cast<std::size_t>(b)]);
+  return out;
+}
+
 // corr: the correlation of the runs' sigma_y estimates (in the order of
-// runs; nullptr: independent), which the law's covariance counts.
+// runs), which the law's covariance counts.
 LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, const model::ParamVector& x,
-              bool camber, double fz0, const Eigen::MatrixXd* corr = nullptr) {
+              bool camber, double fz0, const Eigen::MatrixXd& corr) {
   LawFit out;
   out.q[0] = x[Idx(P::PTY1)], out.q[1] = x[Idx(P::PTY2)], out.q[2] = camber ? x[Idx(P::p_tyg)] : 0.0;
   model::Switches sw;
@@ -334,15 +344,8 @@ LawFit FitLaw(const std::vector<std::pair<const RelaxationRun*, RunFit>>& runs, 
   // moves every run's sigma_y the same way moves the law, which the
   // independent-run covariance B^-1 does not see (seen: PTY1 and p_tyg at
   // an rms z of 1.9 over the calibration's plank seeds).
-  std::vector<double> c;
-  if (out.usable && corr && corr->rows() == static_cast<Eigen::Index>(runs.size())) {
-    Eigen::MatrixXd sub(n, n);
-    for (int a = 0; a < n; ++a)
-      for (int b = 0; b < n; ++b) sub(a, b) = (*corr)(used[static_cast<std::size_t>(a)], used[static_cast<std::size_t>(b)]);
-    c = CorrelatedResidualCovariance(problem, {out.q}, sub);
-  } else if (out.usable) {
-    c = BlockCovariance(problem, out.q, 3);
-  }
+  const std::vector<double> c =
+      out.usable ? CorrelatedResidualCovariance(problem, {out.q}, Submatrix(corr, used)) : std::vector<double>{};
   if (!c.empty()) {
     // The runs' own standard deviations set the scale unless the law misses
     // them by more (chi^2 per degree of freedom above one).
@@ -540,12 +543,9 @@ RelaxationFit FitRelaxation(const Measurements& m, const RelaxationOptions& o, c
   std::vector<Eigen::Index> kept;
   for (std::size_t k = 0; k < fits.size(); ++k)
     if (!m.experiments[index[k]].holdout) fitted.push_back(fits[k]), kept.push_back(static_cast<Eigen::Index>(k));
-  Eigen::MatrixXd fitted_corr(static_cast<Eigen::Index>(kept.size()), static_cast<Eigen::Index>(kept.size()));
-  for (std::size_t a = 0; a < kept.size(); ++a)
-    for (std::size_t b = 0; b < kept.size(); ++b)
-      fitted_corr(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = corr(kept[a], kept[b]);
-  const LawFit base = FitLaw(fitted, state.value, false, fz0, &fitted_corr);
-  const LawFit cam = FitLaw(fitted, state.value, true, fz0, &fitted_corr);
+  const Eigen::MatrixXd fitted_corr = Submatrix(corr, kept);
+  const LawFit base = FitLaw(fitted, state.value, false, fz0, fitted_corr);
+  const LawFit cam = FitLaw(fitted, state.value, true, fz0, fitted_corr);
   const PhysicalLawFit phys = FitPhysicalLaw(fitted, state.value, sw, m.cornering, fz0);
   out.report = LawReport(fits.size(), fitted, base, cam, phys);
   out.report.plank = std::move(plank);

@@ -315,7 +315,7 @@ std::array<double, 5> SearchRigMode(const std::vector<DrumMeasurement>& runs, co
   for (std::size_t j = 0; j < runs.size(); ++j) {
     const DrumMeasurement& r = runs[j];
     sim::DrumRun s = SimulateDrumRun(r, ring, starts[j], nullptr, uneven);
-    if (uneven) MatchRecordLevels(r, s);
+    AsRecorded(r, nullptr, uneven != nullptr, s);
     if (!s.ok) continue;
     fs_min = std::min(fs_min, r.cleat.fs);
     using Trace = std::tuple<const std::vector<double>*, const std::vector<double>*, int>;
@@ -554,8 +554,7 @@ void ScoreDrumRun(const DrumMeasurement& run, const RingFit& fit, double start, 
                   const std::string& slip, ExperimentFinding& f) {
   const RigMode& rig = fit.rig;
   sim::DrumRun s = SimulateDrumRun(run, fit.value, start, nullptr, fit.uneven.on ? fit.uneven.value.data() : nullptr);
-  ThroughRigMode(rig.on ? rig.value.data() : nullptr, run.cleat.fs, s);
-  if (fit.uneven.on) MatchRecordLevels(run, s);
+  AsRecorded(run, rig.on ? rig.value.data() : nullptr, fit.uneven.on, s);
   ExperimentScore e;
   using Channel = std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>;
   for (const auto& [name, meas, simv] :

@@ -6,6 +6,7 @@
 // Formula (or linear slip stiffnesses without one). Shared by the fit and synth.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <optional>
 
@@ -16,6 +17,22 @@
 #include "model/tandem.h"
 
 namespace mcswift::model {
+
+// The rig artefact drum_unevenness: the drum's radius R_d + sum over k =
+// 1, 2 of c_k cos(k theta) + s_k sin(k theta), theta the drum's angle from
+// the cleat; its parameters in the order {c_1, s_1, c_2, s_2}.
+inline constexpr P kDrumHarmonicParams[4] = {P::drum_h1_cos, P::drum_h1_sin, P::drum_h2_cos, P::drum_h2_sin};
+
+// The harmonics h (kDrumHarmonicParams' order) of x.
+inline std::array<double, 4> DrumHarmonicsOf(const ParamVector& x) {
+  return {x[Idx(kDrumHarmonicParams[0])], x[Idx(kDrumHarmonicParams[1])], x[Idx(kDrumHarmonicParams[2])],
+          x[Idx(kDrumHarmonicParams[3])]};
+}
+
+// The drum's radius deviation (m) at angle theta (rad) from the cleat.
+inline double DrumRadiusDeviation(const std::array<double, 4>& h, double theta) {
+  return h[0] * std::cos(theta) + h[1] * std::sin(theta) + h[2] * std::cos(2 * theta) + h[3] * std::sin(2 * theta);
+}
 
 inline RingParams<double> RingOf(const ParamVector& x) { return RingOf(x.data()); }
 

@@ -1,11 +1,13 @@
 #include "reports/html_report.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
 #include "data/text.h"
 #include "fit/modal.h"
+#include "model/drum_contact.h"
 #include "reports/findings.h"
 #include "reports/plots.h"
 
@@ -427,8 +429,7 @@ void AddDrumUnevennessFigure(const CampaignFit& r, const CampaignFit* b, const s
     p.series.push_back(std::move(s));
     f.panels.push_back(std::move(p));
   }
-  const double h[4] = {r.value[model::Idx(model::P::drum_h1_cos)], r.value[model::Idx(model::P::drum_h1_sin)],
-                       r.value[model::Idx(model::P::drum_h2_cos)], r.value[model::Idx(model::P::drum_h2_sin)]};
+  const std::array<double, 4> h = model::DrumHarmonicsOf(r.value);
   Panel radius;
   radius.title = "the drum's radius deviation, fitted";
   radius.xlabel = "drum angle from the cleat [deg]";
@@ -437,7 +438,7 @@ void AddDrumUnevennessFigure(const CampaignFit& r, const CampaignFit* b, const s
   for (int deg = 0; deg <= 360; deg += 5) {
     const double t = deg * 3.14159265358979323846 / 180;
     dr.x.push_back(deg);
-    dr.y.push_back(1e3 * (h[0] * std::cos(t) + h[1] * std::sin(t) + h[2] * std::cos(2 * t) + h[3] * std::sin(2 * t)));
+    dr.y.push_back(1e3 * model::DrumRadiusDeviation(h, t));
   }
   radius.series.push_back(std::move(dr));
   f.panels.push_back(std::move(radius));

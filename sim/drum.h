@@ -104,7 +104,9 @@ class DrumRoad {
     model::RoadInput<T> in{e.w, e.beta_y};
     // The waves' fade over the pre-roll (t < 0): a raised cosine, whose
     // rate is zero at both ends.
-    const double fade = t >= 0 || preroll_ <= 0 ? 1.0 : t <= -preroll_ ? 0.0 : 0.5 * (1 - cos(kPi * (t / preroll_ + 1)));
+    const double fade = t >= 0 || preroll_ <= 0 ? 1.0
+                        : t <= -preroll_        ? 0.0
+                                                : 0.5 * (1 - cos(kPi * (t / preroll_ + 1)));
     for (const DrumCleat::Wave& u : unevenness_) {
       const double k = 2 * kPi / u.wavelength;
       in.w += fade * u.amplitude * sin(k * x + u.phase);
@@ -121,8 +123,6 @@ class DrumRoad {
   T start_;
   double preroll_;
 };
-
-
 
 // Appends the outputs at time t, state y, to out.
 template <class T>

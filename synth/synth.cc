@@ -265,10 +265,8 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
   cleat.fs = 5000;
   std::normal_distribution<double> g(0.0, 1.0);
   if (o.effects.Has(model::Extension::drum_unevenness)) {
-    const double h[4] = {truth[model::Idx(model::P::drum_h1_cos)], truth[model::Idx(model::P::drum_h1_sin)],
-                         truth[model::Idx(model::P::drum_h2_cos)], truth[model::Idx(model::P::drum_h2_sin)]};
     cleat.drum_radius = kDrumRadius;
-    cleat.unevenness = sim::DrumHarmonics(h, 2, kDrumRadius);
+    cleat.unevenness = sim::DrumHarmonics(model::DrumHarmonicsOf(truth).data(), 2, kDrumRadius);
     cleat.preroll = 0.15;
   }
   const sim::DrumRun run = sim::SimulateDrumCleat(model::RingOf(truth), setup.contact, setup.tandem, cleat);
