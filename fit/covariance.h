@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace mcswift::fit {
@@ -154,6 +155,42 @@ inline std::vector<double> LargerOfTheTwo(const std::vector<double>& c, const st
       if (!std::isfinite(rho)) rho = 0;
       out[i * n + j] = rho * std::max(sd(c, i), sd(robust, i)) * std::max(sd(c, j), sd(robust, j));
     }
+  return out;
+}
+
+// The rms sqrt(c^T Q c) of a quantity quadratic in estimated coefficients
+// c (Q symmetric positive semi-definite; an rms about a mean, say) whose
+// covariance is cov. For Gaussian errors, c^T Q c is biased up by tr(Q
+// cov) and has the variance 4 c^T Q cov Q c + 2 tr(Q cov Q cov) (the
+// moments of a Gaussian quadratic form), estimated without the bias of its
+// first term at the estimate. The rms is sqrt(c^T Q c - tr(Q
+// cov)), floored at zero, and its std sd / (2 rms) while rms^2 stands
+// clear of sd, the square's standard deviation, sqrt(sd) within it (the
+// scale of an rms indistinguishable from zero); NaN without a variance.
+// The delta method keeps the first term of the variance alone, which
+// vanishes where the gradient Q c does: along a poorly determined
+// direction in which the estimate sits at the bottom of the square.
+struct RmsEstimate {
+  double rms = 0, std = 0;
+  double square = 0, square_std = 0;  // the mean square's estimate (not floored) and std
+};
+inline RmsEstimate RmsOfQuadraticForm(const Eigen::MatrixXd& q, const Eigen::VectorXd& c, const Eigen::MatrixXd& cov) {
+  const Eigen::MatrixXd qc = q * cov;
+  const double square = c.dot(q * c) - qc.trace();
+  // 4 c^T QCQ c at the estimate reads 4 tr(QCQC) high on average: taken
+  // out, the variance is floored at 2 tr(QCQC), its least at any c.
+  const double second = 2 * (qc * qc).trace();
+  const double variance = std::max(4 * c.dot(qc * q * c) - second, second);
+  RmsEstimate out;
+  out.square = square;
+  out.rms = std::sqrt(std::max(0.0, square));
+  if (!(variance > 0)) {
+    out.std = out.square_std = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  const double sd = std::sqrt(variance);
+  out.square_std = sd;
+  out.std = out.rms * out.rms > sd ? sd / (2 * out.rms) : std::sqrt(sd);
   return out;
 }
 

@@ -118,8 +118,16 @@ Eigen::MatrixXd BasisAt(const model::PlankGrid& grid, const std::vector<double>&
 }
 
 // The disturbance sampled along its stretch, and its rms about its mean
-// over [lo, hi], with standard deviations from the coefficients'
-// covariance (delta method for the rms).
+// over [lo, hi] with standard deviations from the coefficients' covariance
+// C. The mean square over n points of the stretch is the quadratic form
+// c^T Q c, Q = B^T (I - 11^T/n) B / n, and RmsOfQuadraticForm takes out
+// its bias and counts its second-order variance. Not the delta method:
+// along the joint fit's weak direction (a disturbance shaped like the
+// runs' common exponential, traded against their Fy_nl) the rms is curved
+// and its gradient small where the estimate sits low. Seen on 30 seeds of
+// one planted plank (10 N rms, 3 N noise): the delta method's stds ranged
+// 0.04-2.6 N, the smallest where the estimate was lowest, against a spread
+// of 0.88 N and a mean of 10.29 N (docs/discovery.md).
 void Summarise(const Eigen::MatrixXd& cov_c, PlankProfile& p) {
   const Eigen::Map<const Eigen::VectorXd> c(p.coefficients.data(), p.grid.size);
   const int samples = 2 * p.grid.size;
@@ -135,16 +143,10 @@ void Summarise(const Eigen::MatrixXd& cov_c, PlankProfile& p) {
   std::vector<double> xs;
   for (int i = 0; i < kPoints; ++i) xs.push_back(p.lo + (p.hi - p.lo) * (i + 0.5) / kPoints);
   const Eigen::MatrixXd basis = BasisAt(p.grid, xs);
-  const Eigen::VectorXd d = basis * c;
-  const Eigen::VectorXd dev = d.array() - d.mean();
-  p.rms = std::sqrt(dev.squaredNorm() / kPoints);
-  if (!(p.rms > 0)) {
-    p.rms_std = kNaN;
-    return;
-  }
-  // d rms / d c = (d - mean)^T B / (n rms); the mean's own derivative sums to zero against d - mean.
-  const Eigen::VectorXd g = basis.transpose() * dev / (kPoints * p.rms);
-  p.rms_std = std::sqrt(std::max(0.0, g.dot(cov_c * g)));
+  const Eigen::MatrixXd centred = basis.rowwise() - basis.colwise().mean();  // (I - 11^T/n) B
+  const RmsEstimate rms = RmsOfQuadraticForm(centred.transpose() * centred / kPoints, c, cov_c);
+  p.rms = rms.rms;
+  p.rms_std = rms.std;
 }
 
 // One joint fit at a given resolution: per sample, the run's exponential

@@ -216,6 +216,30 @@ TEST(Relaxation, SynthPlankLengthsAndRmsWithinThreeStd) {
   }
 }
 
+// The plank's rms over twelve seeds of one planted plank (10 N, synth's
+// three sines, 3 N of noise; seeds 10-21): within 3 std on every one. Its
+// estimate is a quadratic form of the profile's coefficients, taken
+// without its bias and with its second-order variance
+// (fit::RmsOfQuadraticForm). Broken (back to the delta method on the
+// biased rms) seeds 10, 15 and 19 are 3.0, 4.9 and 4.0 std low.
+TEST(Relaxation, PlankRmsCoversItsTruthOverTwelveSeeds) {
+  for (unsigned seed = 10; seed <= 21; ++seed) {
+    synth::Options o;
+    o.seed = seed;
+    o.effects = model::ExtensionSet::Parse("mcswift").With(model::Extension::plank_unevenness);
+    o.truth[Idx(P::plank_unevenness)] = 10.0;
+    o.experiments = {"relaxation"};
+    const Measurements m = pipeline::FromCampaign(
+        data::LoadCampaign(testing::WriteSynth(o, "plank_rms_" + std::to_string(seed)), {}));
+    pipeline::CampaignOptions f;
+    f.static_fit.model = o.effects;
+    const pipeline::CampaignFit r = pipeline::FitCampaign(m, f);
+    const std::size_t k = Idx(P::plank_unevenness);
+    ASSERT_TRUE(r.identified[k]) << seed;
+    EXPECT_LT(std::abs(r.value[k] - 10.0), 3 * r.std[k]) << "seed " << seed << ": " << r.value[k] << " +- " << r.std[k];
+  }
+}
+
 // Lengths planted from sigma_y = C_Falpha(Fz)/c_ch(g) with the MF cornering
 // stiffness of a base property file and this tyre's default carcass: with the
 // file the law has nothing free and is preferred; without it PKY1 and PKY2 are

@@ -454,6 +454,49 @@ TEST(Covariance, CorrelatedResidualsByHand) {
   EXPECT_TRUE(CorrelatedResidualCovariance(problem, {q}, Eigen::MatrixXd::Identity(n - 1, n - 1)).empty());
 }
 
+// The rms of a quadratic form of Gaussian estimates, over 4000 seeded
+// draws of c ~ N(c_true, C): the mean square it implies is unbiased and its
+// std covers the truth. The case is the plank's: a direction of large
+// variance (std 2 here) along which the true gradient Q c vanishes, so the
+// delta method's std at the truth (0.1) is a ninth of the rms's spread.
+// Tolerances are five of the draws' own standard errors. Broken (the
+// second-order variance dropped: the delta method at the estimate) the
+// share of |z| <= 2 falls from 0.998 to 0.845; broken (the bias tr(QC)
+// kept) the mean square comes out 4.1 too high.
+TEST(Covariance, RmsOfAQuadraticFormCoversItsTruth) {
+  const Eigen::Matrix2d q = Eigen::Matrix2d::Identity();
+  const Eigen::Vector2d truth(3.0, 0.0);
+  const Eigen::Matrix2d cov = Eigen::Vector2d(0.01, 4.0).asDiagonal();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int n = 4000;
+  double sum_square = 0, sum_square2 = 0, sum_sd = 0;
+  int within = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d c = truth + Eigen::Vector2d(0.1 * g(rng), 2.0 * g(rng));
+    const RmsEstimate e = RmsOfQuadraticForm(q, c, cov);
+    ASSERT_TRUE(std::isfinite(e.std) && e.std > 0);
+    sum_square += e.square, sum_square2 += e.square * e.square;
+    sum_sd += e.square_std;
+    within += std::abs((e.rms - 3.0) / e.std) <= 2;
+  }
+  const double mean = sum_square / n, sd = std::sqrt(sum_square2 / n - mean * mean);
+  // At the truth: var = 4 c^T QCQ c + 2 tr(QCQC) = 0.36 + 2 (1e-4 + 16).
+  const double sd_truth = std::sqrt(0.36 + 2 * (1e-4 + 16.0));
+  EXPECT_NEAR(mean, 9.0, 5 * sd_truth / std::sqrt(n));
+  // The draws' spread against the truth's within 10 %, and the mean of
+  // the estimated ones not below it (the floor and the square root make
+  // them read high in a case this extreme: 1.29).
+  EXPECT_NEAR(sd / sd_truth, 1.0, 0.1);
+  EXPECT_GT(sum_sd / n / sd_truth, 0.9);
+  EXPECT_LT(sum_sd / n / sd_truth, 1.5);
+  EXPECT_GE(within, 0.95 * n);
+  // Nothing to take a variance from: NaN, and a zero rms.
+  const RmsEstimate none = RmsOfQuadraticForm(q, Eigen::Vector2d::Zero(), Eigen::Matrix2d::Zero());
+  EXPECT_EQ(none.rms, 0.0);
+  EXPECT_TRUE(std::isnan(none.std));
+}
+
 // The cost function's Jacobian blocks `blocks` at params against Ridders'
 // extrapolation of its residuals, column by column within 1e-4 (relative
 // 2-norms), every column non-zero.
