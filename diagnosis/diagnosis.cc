@@ -34,6 +34,13 @@ double Mean(const std::vector<double>& v) {
   return n ? acc / n : kNaN;
 }
 
+// An experiment's held-out score: the nrmse of its channels that carry a
+// signal (fit::SignalNrmse), its own nrmse when none does.
+double HeldOutScore(const fit::ExperimentScore& e) {
+  const double s = fit::SignalNrmse(e.channels);
+  return std::isfinite(s) ? s : e.nrmse;
+}
+
 // The operating variables of an experiment (NaN where it has none).
 struct Operating {
   double camber = kNaN, load = kNaN, load_case = kNaN, height = kNaN;
@@ -218,12 +225,12 @@ class Scorer {
       s.holdout_by_experiment.assign(m_.experiments.size(), kNaN);
       if (has_holdout_) {
         for (std::size_t i = 0; i < m_.experiments.size(); ++i)
-          if (m_.experiments[i].holdout) s.holdout_by_experiment[i] = s.fit.experiments[i].nrmse;
+          if (m_.experiments[i].holdout) s.holdout_by_experiment[i] = HeldOutScore(s.fit.experiments[i]);
       } else {
         for (int f = 0; f < o_.folds; ++f) {
           const pipeline::CampaignFit& rf = fits[base + 1 + static_cast<std::size_t>(f)];
           for (std::size_t i = 0; i < m_.experiments.size(); ++i)
-            if (fold_[i] == f && i < rf.experiments.size()) s.holdout_by_experiment[i] = rf.experiments[i].nrmse;
+            if (fold_[i] == f && i < rf.experiments.size()) s.holdout_by_experiment[i] = HeldOutScore(rf.experiments[i]);
         }
       }
       s.nrmse_fit = s.fit.nrmse;
@@ -688,7 +695,8 @@ std::vector<Discrepancy> Unexplained(const SelectionContext& c, const pipeline::
 
 // The drum runs' share of a fit: chi^2 of the fitted runs (fx, fz and, at
 // camber, fy, each over its measured noise, fit::RobustNoise, as the ring
-// fit weighs them), their mean nrmse, and the held-out runs' mean nrmse.
+// fit weighs them), their mean nrmse, and the held-out runs' mean score
+// (HeldOutScore: the Fy of a run at camber 0 is noise, and left out).
 struct DrumScore {
   double chi2 = 0;
   int n = 0;
@@ -712,8 +720,11 @@ DrumScore ScoreDrums(const fit::Measurements& campaign, const pipeline::Campaign
   for (std::size_t i = 0; i < campaign.experiments.size() && i < r.experiments.size(); ++i) {
     const fit::ExperimentScore& e = r.experiments[i];
     if (!IsDrum(campaign.experiments[i]) || e.channels.empty()) continue;
-    (e.fitted ? fitted : held).push_back(e.nrmse);
-    if (!e.fitted) continue;
+    if (!e.fitted) {
+      held.push_back(HeldOutScore(e));
+      continue;
+    }
+    fitted.push_back(e.nrmse);
     for (const fit::ChannelScore& c : e.channels) AddDrumSquares(e, c, &s.chi2, &s.n);
   }
   s.nrmse_fit = Mean(fitted);

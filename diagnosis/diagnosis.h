@@ -11,7 +11,8 @@
 //    it is listed apart from the causes): every entry the campaign can
 //    reveal (its `revealed_by` types present at camber) is switched on in
 //    turn and refitted; each candidate is scored by fit nrmse, held-out nrmse
-//    (holdout experiments, else k-fold over the experiments), and delta-BIC
+//    (holdout experiments, else k-fold over the experiments; each over the
+//    channels that carry a signal, fit::SignalNrmse), and delta-BIC
 //    of a chi^2 whose per-channel noise comes from the measurements
 //    themselves (robust second differences of each sampled channel, the
 //    pooled scatter of repeated footprints). A candidate is significant when
@@ -84,7 +85,7 @@ struct ModelScore {
   int n = 0, k = 0;            // residuals in chi2, free identified parameters
   double bic = 0;
   double nrmse_fit = 0;        // mean nrmse of the fitted experiments
-  double nrmse_holdout = 0;    // mean over types of the held-out experiments' nrmse
+  double nrmse_holdout = 0;    // mean over types of the held-out experiments' nrmse (SignalNrmse)
   std::vector<double> holdout_by_experiment;  // per experiment of the campaign (NaN: not scored)
   bool failed = false;
   std::string message;

@@ -2,6 +2,7 @@
 
 #include "fit/covariance.h"
 #include "fit/manifold.h"
+#include "fit/modal.h"
 #include "model/contact_patch.h"
 #include "model/tandem.h"
 
@@ -474,6 +475,24 @@ double CombinedNrmse(const std::vector<ChannelScore>& channels) {
   int k = 0;
   for (const ChannelScore& c : channels)
     if (std::isfinite(c.nrmse)) acc += c.nrmse * c.nrmse, ++k;
+  return k ? std::sqrt(acc / k) : kNaN;
+}
+
+double SignalNrmse(const std::vector<ChannelScore>& channels) {
+  double acc = 0;
+  int k = 0;
+  for (const ChannelScore& c : channels) {
+    if (!std::isfinite(c.nrmse)) continue;
+    const double noise = RobustNoise(c.measured);
+    if (std::isfinite(noise)) {
+      const double n = static_cast<double>(c.measured.size());
+      const double mean = std::accumulate(c.measured.begin(), c.measured.end(), 0.0) / n;
+      double var = 0;
+      for (double v : c.measured) var += (v - mean) * (v - mean);
+      if (!(std::sqrt(var / n) > kSignalToNoise * noise)) continue;
+    }
+    acc += c.nrmse * c.nrmse, ++k;
+  }
   return k ? std::sqrt(acc / k) : kNaN;
 }
 

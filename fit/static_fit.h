@@ -77,6 +77,16 @@ ChannelScore MakeChannel(const std::string& name, const std::vector<double>& res
 // An experiment's nrmse: the root mean square of its channels' nrmse.
 double CombinedNrmse(const std::vector<ChannelScore>& channels);
 
+// The same over the channels that carry a signal: whose measured values
+// scatter by more than kSignalToNoise times their noise (RobustNoise, from
+// their second differences; channels of fewer than 8 samples count). A
+// channel that is noise alone (the Fy and Mx of a static loop at camber 0,
+// the Fy of a drum run at camber 0) has an nrmse of about 0.2 whatever the
+// model, which would dilute any model's gain on the others. NaN when no
+// channel carries one.
+inline constexpr double kSignalToNoise = 3.0;
+double SignalNrmse(const std::vector<ChannelScore>& channels);
+
 // Scores every experiment of m with the given parameters and model, and the
 // circumferential position factors of a fit (empty: all positions alike).
 std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVector& x,

@@ -312,6 +312,30 @@ TEST(Holdout, ScoredNotFitted) {
   EXPECT_TRUE(seen);
 }
 
+// The held-out score leaves out a channel that is noise alone: a loop of
+// 200 samples (a ramp of 3000 N with 3 N of noise, residual 10 N rms) beside
+// an Fy of noise only (residual at the noise): SignalNrmse is the ramp's
+// nrmse alone, CombinedNrmse five times more, nearly all of it the noise
+// channel's. A channel of fewer than 8 samples (no noise estimate) counts;
+// noise everywhere is NaN. Broken (no channel left out) the first
+// expectation fails by a factor of 5.
+TEST(Holdout, SignalNrmseLeavesOutChannelsThatAreNoise) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> fz, fy, rz, ry;
+  for (int i = 0; i < 200; ++i) {
+    const double ramp = 3000.0 * (i < 100 ? i : 199 - i) / 99.0;
+    fz.push_back(ramp + 3 * g(rng)), rz.push_back(10 * g(rng));
+    fy.push_back(3 * g(rng)), ry.push_back(3 * g(rng));
+  }
+  const ChannelScore z = MakeChannel("fz", rz, fz), y = MakeChannel("fy", ry, fy);
+  EXPECT_NEAR(SignalNrmse({z, y}), z.nrmse, 1e-15);
+  EXPECT_GT(CombinedNrmse({z, y}), 5 * SignalNrmse({z, y}));
+  const ChannelScore few = MakeChannel("a", {0.001, -0.002, 0.001}, {0.05, 0.06, 0.07});
+  EXPECT_NEAR(SignalNrmse({y, few}), few.nrmse, 1e-15);
+  EXPECT_TRUE(std::isnan(SignalNrmse({y})));
+}
+
 // A fit that runs out of iterations is a result, not an exception.
 TEST(NonConvergence, IsReportedNotThrown) {
   synth::Options o;
