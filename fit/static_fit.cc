@@ -470,31 +470,36 @@ ChannelScore MakeChannel(const std::string& name, const std::vector<double>& res
   return c;
 }
 
-double CombinedNrmse(const std::vector<ChannelScore>& channels) {
+namespace {
+
+// The root mean square of the finite nrmse of the channels `keep` accepts (NaN if none).
+double RmsOfNrmse(const std::vector<ChannelScore>& channels, bool (*keep)(const ChannelScore&)) {
   double acc = 0;
   int k = 0;
   for (const ChannelScore& c : channels)
-    if (std::isfinite(c.nrmse)) acc += c.nrmse * c.nrmse, ++k;
+    if (std::isfinite(c.nrmse) && keep(c)) acc += c.nrmse * c.nrmse, ++k;
   return k ? std::sqrt(acc / k) : kNaN;
 }
 
-double SignalNrmse(const std::vector<ChannelScore>& channels) {
-  double acc = 0;
-  int k = 0;
-  for (const ChannelScore& c : channels) {
-    if (!std::isfinite(c.nrmse)) continue;
-    const double noise = RobustNoise(c.measured);
-    if (std::isfinite(noise)) {
-      const double n = static_cast<double>(c.measured.size());
-      const double mean = std::accumulate(c.measured.begin(), c.measured.end(), 0.0) / n;
-      double var = 0;
-      for (double v : c.measured) var += (v - mean) * (v - mean);
-      if (!(std::sqrt(var / n) > kSignalToNoise * noise)) continue;
-    }
-    acc += c.nrmse * c.nrmse, ++k;
-  }
-  return k ? std::sqrt(acc / k) : kNaN;
+// Whether the channel's measured values scatter by more than
+// kSignalToNoise times their own noise (true when too short to tell).
+bool CarriesSignal(const ChannelScore& c) {
+  const double noise = RobustNoise(c.measured);
+  if (!std::isfinite(noise)) return true;
+  const double n = static_cast<double>(c.measured.size());
+  const double mean = std::accumulate(c.measured.begin(), c.measured.end(), 0.0) / n;
+  double var = 0;
+  for (double v : c.measured) var += (v - mean) * (v - mean);
+  return std::sqrt(var / n) > kSignalToNoise * noise;
 }
+
+}  // namespace
+
+double CombinedNrmse(const std::vector<ChannelScore>& channels) {
+  return RmsOfNrmse(channels, [](const ChannelScore&) { return true; });
+}
+
+double SignalNrmse(const std::vector<ChannelScore>& channels) { return RmsOfNrmse(channels, CarriesSignal); }
 
 StaticFit FitStatic(const Measurements& m, const StaticOptions& o) {
   StaticFit res;
