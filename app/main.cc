@@ -4,6 +4,7 @@
 #include <glog/logging.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -117,6 +118,21 @@ reports::RunInfo InfoOf(const data::Campaign& campaign, const std::string& label
   return info;
 }
 
+// Where every fit of a campaign starts, and what it holds where the
+// campaign does not inform a parameter (INTERFACES.md): the base property
+// file's values for the keys it has (each brought inside the fit's
+// bounds), the defaults for the rest; none without a base file.
+std::optional<model::ParamVector> StartOf(const data::Campaign& campaign) {
+  if (campaign.tire.base_property_file.empty()) return std::nullopt;
+  const data::TirFile tir = data::TirFile::Read(campaign.tire.base_property_file);
+  reports::TirParams p = reports::ParamsFromTir(tir, campaign.tire.nominal_load);
+  if (!p.present[model::Idx(model::P::R0)] && campaign.tire.unloaded_radius)
+    p.value[model::Idx(model::P::R0)] = *campaign.tire.unloaded_radius;
+  for (std::size_t i = 0; i < model::kNumParams; ++i)
+    p.value[i] = std::clamp(p.value[i], model::kParamSpecs[i].lower, model::kParamSpecs[i].upper);
+  return p.value;
+}
+
 FitRun RunFit(const data::Campaign& campaign, const pipeline::CampaignOptions& options) {
   const fit::Measurements m = pipeline::FromCampaign(campaign);
   pipeline::RequireSlipModel(m, options.linear_slip);
@@ -150,6 +166,7 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
   so.progress = [](const std::string& m) { std::cerr << m << "\n"; };
   o.linear_slip = c.linear_slip;
   const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
+  so.start = StartOf(campaign);
   const FitRun run = RunFit(campaign, o);
   if (out.empty()) out = DefaultOut(campaign.tire.name);
   WriteAll(out, {{"fit.json", reports::FitJson(run.result, run.info)},
@@ -196,6 +213,7 @@ void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campai
   pipeline::RequireSlipModel(m, linear_slip);
   diagnosis::Options o;
   o.fit.linear_slip = linear_slip;
+  o.fit.static_fit.start = StartOf(campaign);
   o.threads = threads;
   o.source = campaign.file;
   o.progress = [](const std::string& s) { std::cerr << s << "\n"; };
@@ -245,7 +263,8 @@ int CmdDemo(std::string out, const Common& c, int threads) {
   return 0;
 }
 
-int CmdSynth(const std::string& effects, const std::string& artefacts, const std::string& experiments, unsigned seed,
+int CmdSynth(const std::string& effects, const std::string& artefacts, const std::string& vary,
+             const std::string& experiments, unsigned seed,
              double noise, const std::vector<std::string>& sets, const std::string& holdout,
              const std::string& format, const std::string& out, double rig_hz, double unevenness_mm,
              double loop_hysteresis) {
@@ -256,6 +275,7 @@ int CmdSynth(const std::string& effects, const std::string& artefacts, const std
   o.effects = effects.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(effects);
   try {
     synth::PlantArtefacts(artefacts, o);
+    if (!vary.empty()) synth::PlantVariation(vary, o);
   } catch (const std::invalid_argument& e) {
     throw UserError(e.what());
   }
@@ -396,7 +416,7 @@ int CmdFootprint(const FootprintArgs& a) {
 struct Args {
   Common common;
   std::string out, model_text = "mcswift", campaign, free_text, fixed_text, loss = "none";
-  std::string effects, artefacts, experiments, format = "csv", holdout;
+  std::string effects, artefacts, vary, experiments, format = "csv", holdout;
   unsigned seed = 1;
   double noise = 1.0;
   std::vector<std::string> sets;
@@ -448,6 +468,9 @@ void AddSynthCommand(CLI::App& app, Args& a) {
   CLI::App* syn = a.synth = app.add_subcommand("synth", "write a synthetic campaign from known parameters");
   syn->add_option("--effect", a.effects, "planted extensions NAME[,NAME] (default none)");
   syn->add_option("--artefact", a.artefacts, "planted rig artefacts NAME[=VALUE in SI][,NAME...] (default none)");
+  syn->add_option("--vary", a.vary,
+                  "a law beyond the catalogue PARAM~CONDITION[^2]=K: PARAM (c_z0, c_y, b_s, c_s) times 1 + K (x - x0), "
+                  "x the load fz (N, x0 the nominal load) or |camber| (rad, x0 = 0)");
   syn->add_option("--experiments", a.experiments, "experiment types TYPE,... (default all supported)");
   syn->add_option("--seed", a.seed, "random seed");
   syn->add_option("--noise", a.noise, "noise level, 1 = default rig noise");
@@ -510,7 +533,7 @@ int Run(const CLI::App& app, const Args& a) {
     if (*a.eval) return CmdTirEval(a.tir_file, a.eval_loads);
     if (*a.merge) return CmdTirMerge(a.tir_base, a.tir_fit, a.tir_out);
     if (*a.synth)
-      return CmdSynth(a.effects, a.artefacts, a.experiments, a.seed, a.noise, a.sets, a.holdout, a.format, a.out, a.rig_hz,
+      return CmdSynth(a.effects, a.artefacts, a.vary, a.experiments, a.seed, a.noise, a.sets, a.holdout, a.format, a.out, a.rig_hz,
                       a.unevenness_mm, a.loop_hysteresis);
     if (*a.simulate) return CmdSimulate(a.campaign, a.sim_tir, a.model_text, a.out, a.common);
     if (*a.footprint) return CmdFootprint(a.fp);

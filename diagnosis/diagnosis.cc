@@ -121,8 +121,20 @@ int FreeIdentified(const pipeline::CampaignFit& r) {
   return k;
 }
 
-// chi^2 of the fitted experiments with the measured noise levels; channels
-// whose noise is unknown stay out.
+}  // namespace
+
+double ChannelDeviance(double rss, int n, double sigma) {
+  if (n <= 0 || !(sigma > 0)) return 0;
+  const double s2 = std::max(rss / n, sigma * sigma);
+  return n * std::log(s2 / (sigma * sigma)) + rss / s2;
+}
+
+namespace {
+
+// The deviance (ChannelDeviance) of the fitted experiments, summed over
+// each experiment's channels with the measured noise levels; channels whose
+// noise is unknown stay out. It is the chi^2 where every residual is at its
+// noise.
 void Chi2(const pipeline::CampaignFit& r, const std::vector<std::vector<double>>& noise, double* chi2, int* n) {
   *chi2 = 0;
   *n = 0;
@@ -132,7 +144,11 @@ void Chi2(const pipeline::CampaignFit& r, const std::vector<std::vector<double>>
     for (std::size_t c = 0; c < e.channels.size() && c < noise[i].size(); ++c) {
       const double s = noise[i][c];
       if (!(s > 0)) continue;
-      for (double v : e.channels[c].residual) *chi2 += (v / s) * (v / s), ++*n;
+      double rss = 0;
+      for (double v : e.channels[c].residual) rss += v * v;
+      const int k = static_cast<int>(e.channels[c].residual.size());
+      *chi2 += ChannelDeviance(rss, k, s);
+      *n += k;
     }
   }
 }
@@ -398,9 +414,10 @@ fit::Measurements WithoutDrumRuns(const fit::Measurements& campaign, int* drum) 
   return m;
 }
 
-// The number of experiments the diagnosis fits. Input checks: throws
-// data::InputError when that leaves too little to diagnose.
-int FittedExperiments(const fit::Measurements& m, const Options& o) {
+// The number of experiments the diagnosis fits before the drum stage.
+// Input checks: throws data::InputError when that leaves too little to
+// diagnose (a campaign of drum runs alone goes to the drum stage).
+int FittedExperiments(const fit::Measurements& m, int drum_runs, const Options& o) {
   int fitted = 0, held = 0;
   for (const auto& e : m.experiments) {
     if (!e.supported) continue;
@@ -408,6 +425,7 @@ int FittedExperiments(const fit::Measurements& m, const Options& o) {
   }
   if (fitted == 0 && held > 0)
     data::Fail(o.source, 0, "holdout", "true", "every experiment is held out: nothing is left to fit");
+  if (fitted == 0 && held == 0 && drum_runs >= 2 && o.drum) return 0;
   if (fitted < 2)
     data::Fail(o.source, 0, "experiments", std::to_string(fitted),
                "too few experiments for a diagnosis: it needs at least two that are fitted");
@@ -450,6 +468,7 @@ std::vector<model::Extension> CandidatePool(const fit::Measurements& m,
   for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
     const auto ext = static_cast<model::Extension>(k);
     const model::ExtensionSpec& spec = model::Spec(ext);
+    if (spec.kind == model::MechanismKind::parameter_variation) continue;  // SelectVariations generates them
     bool seen = false;
     for (const auto& e : m.experiments) seen = seen || (!e.holdout && e.supported && Reveals(spec, e));
     if (seen) {
@@ -484,15 +503,28 @@ bool PassesSelection(const Options& o, bool identified, const Candidate& c) {
          c.holdout_revealing_after < (1 - o.min_holdout_gain) * c.holdout_revealing_before;
 }
 
+// The parameters of extension e that model `set` uses: its own, and of a
+// law beyond the catalogue the coefficients of its order.
+std::vector<model::P> OwnParams(model::Extension e, const model::ExtensionSet& set) {
+  if (e != model::Extension::parameter_variation) return model::Spec(e).params;
+  if (set.variation() && set.variation()->order > 1) return {model::P::var_k1, model::P::var_k2};
+  return {model::P::var_k1};
+}
+
+// Extension e's name in model `set` (a law beyond the catalogue: "c_y~fz").
+std::string NameIn(model::Extension e, const model::ExtensionSet& set) {
+  if (e == model::Extension::parameter_variation && set.variation()) return model::VariationName(*set.variation());
+  return std::string(model::Spec(e).name);
+}
+
 // The candidate row of extension group `g` scored as *s on top of `current`
 // (completes *s's chi^2 and BIC unless its fit failed).
 Candidate JudgeCandidate(const SelectionContext& c, const std::vector<model::Extension>& g, int step,
                          const ModelScore& current, ModelScore* s) {
   Candidate cand;
   for (model::Extension e : g) {
-    const model::ExtensionSpec& spec = model::Spec(e);
-    cand.extension += (cand.extension.empty() ? "" : "+") + std::string(spec.name);
-    for (model::P p : spec.params) cand.params.push_back(std::string(model::Spec(p).name));
+    cand.extension += (cand.extension.empty() ? "" : "+") + NameIn(e, s->model);
+    for (model::P p : OwnParams(e, s->model)) cand.params.push_back(std::string(model::Spec(p).name));
   }
   cand.step = step;
   cand.failed = s->failed;
@@ -515,7 +547,7 @@ Candidate JudgeCandidate(const SelectionContext& c, const std::vector<model::Ext
   // pin down is not a cause.
   bool identified = true;
   for (model::Extension e : g)
-    for (model::P p : model::Spec(e).params) identified = identified && s->fit.identified[model::Idx(p)];
+    for (model::P p : OwnParams(e, s->model)) identified = identified && s->fit.identified[model::Idx(p)];
   cand.significant = PassesSelection(c.opt, identified, cand);
   if (!identified) cand.message = "its parameters are not identified by this campaign";
   return cand;
@@ -636,8 +668,12 @@ ModelScore SelectForward(const SelectionContext& c, std::vector<model::Extension
   return current;
 }
 
-// Removes the selected entry of e from *d's causes or artefacts.
+// Removes the selected entry of e from *d's causes, artefacts or variations.
 void Unselect(model::Extension e, Diagnosis* d) {
+  if (e == model::Extension::parameter_variation) {
+    d->variations.clear();
+    return;
+  }
   const std::string name(model::Spec(e).name);
   for (std::size_t i = 0; i < d->causes.size(); ++i)
     if (d->causes[i] == name) {
@@ -683,6 +719,116 @@ ModelScore EliminateBackward(const SelectionContext& c, ModelScore current, int 
     current = std::move(scores[static_cast<std::size_t>(worst)]);
     ++step;
   }
+}
+
+// The laws beyond the catalogue this campaign can test on top of fit r:
+// each static parameter of model::kVariationTargets that r fits and
+// identifies, with each condition the fitted static experiments vary (the
+// load always, within every loop; the camber where they hold two or more).
+std::vector<model::Variation> VariationCandidates(const fit::Measurements& m, const pipeline::CampaignFit& r) {
+  bool static_data = false;
+  std::vector<double> cambers;
+  for (const fit::ExperimentData& e : m.experiments) {
+    if (e.holdout || !e.supported || e.static_samples.empty()) continue;
+    static_data = true;
+    const double g = std::abs(e.camber);
+    if (std::none_of(cambers.begin(), cambers.end(), [&](double x) { return std::abs(x - g) < kCamberShown; }))
+      cambers.push_back(g);
+  }
+  std::vector<model::Variation> out;
+  if (!static_data) return out;
+  for (model::P p : model::kVariationTargets) {
+    if (!r.free[model::Idx(p)] || !r.identified[model::Idx(p)]) continue;
+    out.push_back({p, model::Condition::load, 1, m.nominal_load});
+    if (cambers.size() >= 2) out.push_back({p, model::Condition::camber, 1, 0.0});
+  }
+  return out;
+}
+
+// Scores the laws on top of `current` as candidates of round `step`, each
+// judged with opt's threshold; the index of the best significant one (-1:
+// none), the scores in *scores.
+int EvaluateVariations(const SelectionContext& c, const std::vector<model::Variation>& laws, int step,
+                       const ModelScore& current, std::vector<ModelScore>* scores, Diagnosis* d) {
+  std::vector<model::ExtensionSet> models;
+  for (const model::Variation& v : laws) models.push_back(current.model.With(v));
+  Say(c.o, "step " + std::to_string(step) + ": refitting " + std::to_string(models.size()) +
+               " law(s) beyond the catalogue (a parameter varying with a condition)");
+  *scores = c.scorer.Score(models);
+  int best = -1;
+  for (std::size_t k = 0; k < laws.size(); ++k) {
+    ModelScore& sc = (*scores)[k];
+    Candidate cand = JudgeCandidate(c, {model::Extension::parameter_variation}, step, current, &sc);
+    if (cand.significant && (best < 0 || sc.bic < (*scores)[static_cast<std::size_t>(best)].bic))
+      best = static_cast<int>(k);
+    Say(c.o, CandidateLine(cand));
+    d->candidates.push_back(std::move(cand));
+  }
+  return best;
+}
+
+// Beyond the catalogue (MODEL.md, last section): every law
+// VariationCandidates proposes on top of the catalogue's selection,
+// judged as a candidate with the threshold raised by 2 ln(number tested)
+// (Bonferroni in BIC's units: each law tested is one more chance of a
+// false one). The best significant one is kept, its quadratic form tried on
+// top of it; with a law kept, the catalogue's entries it may have masked
+// (their gain drowned in its misfit) are judged again, forward then
+// backward.
+ModelScore SelectVariations(const SelectionContext& c, ModelScore current, Diagnosis* d) {
+  const std::vector<model::Variation> laws = VariationCandidates(c.m, current.fit);
+  d->variation_candidates = static_cast<int>(laws.size());
+  if (laws.empty()) return current;
+  Options strict = c.opt;
+  strict.bic_threshold += 2 * std::log(static_cast<double>(laws.size()));
+  const SelectionContext cs{c.m, c.o, strict, c.scorer, c.noise};
+  int step = 1;
+  for (const Candidate& k : d->candidates) step = std::max(step, k.step + 1);
+  std::vector<ModelScore> scores;
+  const int best = EvaluateVariations(cs, laws, step, current, &scores, d);
+  if (best < 0) return current;
+  VariationFound found;
+  found.law = laws[static_cast<std::size_t>(best)];
+  found.candidate = static_cast<int>(d->candidates.size() - laws.size()) + best;
+  current = std::move(scores[static_cast<std::size_t>(best)]);
+  // "Linear first, quadratic where warranted": its square term on top.
+  model::Variation square = found.law;
+  square.order = 2;
+  if (EvaluateVariations(c, {square}, ++step, current, &scores, d) == 0) {
+    found.law = square;
+    found.candidate = static_cast<int>(d->candidates.size()) - 1;
+    current = std::move(scores[0]);
+  }
+  d->variations.push_back(found);
+  // The catalogue again on top of the law.
+  std::vector<NotIdentifiable> unused;
+  std::vector<model::Extension> pool;
+  for (model::Extension e : CandidatePool(c.m, &unused))
+    if (!current.model.Has(e)) pool.push_back(e);
+  current = SelectForward(c, std::move(pool), std::move(current), d);
+  for (const Candidate& k : d->candidates) step = std::max(step, k.step + 1);
+  return EliminateBackward(c, std::move(current), step, d);
+}
+
+// The kept laws' coefficients in the final fit, in the condition's units.
+void FillVariations(const pipeline::CampaignFit& r, Diagnosis* d) {
+  d->variations.clear();
+  const std::optional<model::Variation>& v = r.model.variation();
+  if (!v || !r.model.Has(model::Extension::parameter_variation)) return;
+  VariationFound f;
+  f.law = *v;
+  f.parameter = std::string(model::Spec(v->target).name);
+  f.with = std::string(model::ConditionKey(v->with));
+  f.form = v->order > 1 ? "quadratic" : "linear";
+  const model::VariationCoefficient k = model::CoefficientOf(*v, r.value);
+  f.coefficient = k.value;
+  f.coefficient_std = k.per_model_unit * r.std[model::Idx(v->order > 1 ? model::P::var_k2 : model::P::var_k1)];
+  f.unit = k.unit;
+  // The candidate that selected it: the last one of that name.
+  const std::string name = model::VariationName(*v);
+  for (std::size_t i = 0; i < d->candidates.size(); ++i)
+    if (d->candidates[i].extension == name && d->candidates[i].significant) f.candidate = static_cast<int>(i);
+  d->variations.push_back(f);
 }
 
 // The residual structure fit `r` still shows above the noise.
@@ -884,6 +1030,31 @@ void FitDrums(const fit::Measurements& campaign, const Options& o, Diagnosis* d)
   SelectDrumArtefacts(campaign, o, before, d);
 }
 
+// The baseline's parameter groups that fit r identifies nothing of, in
+// words ("static contact (R0, c_z0, c_z1, c_y)").
+std::vector<std::string> HeldGroups(const pipeline::CampaignFit& r) {
+  struct Group {
+    model::ParamGroup group;
+    const char* words;
+  };
+  std::vector<std::string> out;
+  for (const Group g : {Group{model::ParamGroup::static_contact, "static contact"},
+                        Group{model::ParamGroup::contact_patch, "contact patch"},
+                        Group{model::ParamGroup::tandem, "tandem"}, Group{model::ParamGroup::relaxation, "relaxation"},
+                        Group{model::ParamGroup::ring, "rigid ring"}}) {
+    std::string names;
+    bool any_identified = false;
+    for (std::size_t i = 0; i < model::kNumParams; ++i) {
+      const model::ParamSpec& spec = model::kParamSpecs[i];
+      if (spec.group != g.group || spec.owner || !model::OfTheTyre(static_cast<model::P>(i))) continue;
+      any_identified = any_identified || r.identified[i];
+      names += (names.empty() ? "" : ", ") + std::string(spec.name);
+    }
+    if (!any_identified && !names.empty()) out.push_back(std::string(g.words) + " (" + names + ")");
+  }
+  return out;
+}
+
 }  // namespace
 
 Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
@@ -892,7 +1063,7 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   // candidate refit would cost minutes each. They are fitted after it.
   int drum = 0;
   const fit::Measurements m = WithoutDrumRuns(campaign, &drum);
-  const int fitted = FittedExperiments(m, o);
+  const int fitted = FittedExperiments(m, drum, o);
   Options opt = o;
   opt.folds = std::max(2, std::min(o.folds, fitted));
 
@@ -918,6 +1089,8 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
   int steps = 0;
   for (const Candidate& k : d.candidates) steps = std::max(steps, k.step);
   d.final = EliminateBackward(c, std::move(d.final), steps + 1, &d);
+  if (o.variations) d.final = SelectVariations(c, std::move(d.final), &d);
+  FillVariations(d.final.fit, &d);
   d.unexplained = Unexplained(c, d.final.fit);
   d.gain = {d.baseline.nrmse_fit, d.final.nrmse_fit, d.baseline.nrmse_holdout, d.final.nrmse_holdout};
 
@@ -930,6 +1103,10 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
     if (!words.empty()) d.validation += "; " + words;
     FitDrums(with_holdouts, o, &d);
   }
+  d.held = HeldGroups(d.final.fit);
+  d.held_at = o.fit.static_fit.start && !campaign.base_property_file.empty()
+                  ? "the base property file's values (" + campaign.base_property_file + ")"
+                  : "the defaults";
   d.fitted_experiments = fitted;
   d.drum_runs = drum;
   d.drum_fitted = drum && o.drum;

@@ -45,6 +45,10 @@ struct Options {
   int threads = 2;      // candidate refits run in parallel
   int folds = 3;        // k-fold over the experiments when none is held out
   double bic_threshold = 10.0;    // "very strong" evidence (Kass & Raftery)
+  // Laws beyond the catalogue (parameter variations) after the catalogue's
+  // selection; each is held to bic_threshold + 2 ln(number tested), the
+  // Bonferroni correction in BIC's units.
+  bool variations = true;
   double min_holdout_gain = 0.10;  // relative cut of the revealing experiments' held-out nrmse
   double trend_p = 0.01;           // a trend is reported below this p-value
   double noise_factor = 2.0;       // unexplained: residual rms above this times the noise
@@ -81,7 +85,7 @@ struct Discrepancy {
 struct ModelScore {
   model::ExtensionSet model;
   pipeline::CampaignFit fit;   // on the non-holdout experiments
-  double chi2 = 0;             // noise-normalised, over the fitted experiments
+  double chi2 = 0;             // deviance over the fitted experiments (ChannelDeviance; chi^2 at the noise)
   int n = 0, k = 0;            // residuals in chi2, free identified parameters
   double bic = 0;
   double nrmse_fit = 0;        // mean nrmse of the fitted experiments
@@ -117,6 +121,16 @@ struct Artefact {
   std::string evidence;
 };
 
+// A law beyond the catalogue the selection kept (mechanism
+// parameter_variation): parameter `parameter` varying with `with`.
+struct VariationFound {
+  model::Variation law;
+  std::string parameter, with, form;  // "c_y", "fz" | "camber", "linear" | "quadratic"
+  double coefficient = 0, coefficient_std = 0;  // relative change per unit of the condition
+  std::string unit;                             // "1/N", "1/rad", ...
+  int candidate = -1;                           // the candidate that selected it
+};
+
 struct Gain {
   double nrmse_before = 0, nrmse_after = 0, holdout_before = 0, holdout_after = 0;
 };
@@ -129,6 +143,8 @@ struct Diagnosis {
   std::vector<std::string> causes;  // selected tyre mechanisms, best first
   std::vector<int> cause_candidate;  // per cause, the candidate that selected it (a pair selects two)
   std::vector<Artefact> artefacts;   // selected rig artefacts, best first
+  std::vector<VariationFound> variations;  // laws beyond the catalogue (at most one in this version)
+  int variation_candidates = 0;      // how many were tested (the multiple-testing correction's count)
   // Kept by the forward selection but not significant once the others were
   // on (backward elimination): each judged, as a candidate, on top of the
   // selected model without it.
@@ -136,6 +152,10 @@ struct Diagnosis {
   std::vector<NotIdentifiable> not_identifiable;
   Gain gain;
   std::string validation;  // how the held-out nrmse was obtained
+  // The baseline's parameter groups the campaign does not inform, each
+  // "static contact (R0, c_z0, ...)": held at `held_at`'s values.
+  std::vector<std::string> held;
+  std::string held_at;  // "the base property file's values (FILE)" or "the defaults"
   int fitted_experiments = 0;  // in the selection
   int drum_runs = 0;           // left out of the selection
   bool drum_fitted = false;    // the ring fitted to them after it (Options::drum)
@@ -150,6 +170,15 @@ Diagnosis Diagnose(const fit::Measurements& m, const Options& o);
 std::vector<Discrepancy> Discrepancies(const fit::Measurements& m, const pipeline::CampaignFit& r,
                                        const std::vector<std::vector<double>>& noise, const Options& o);
 
+
+// What the selection's BIC sums per channel: -2 log-likelihood, less its
+// constant, of n Gaussian residuals with sum of squares rss, their variance
+// the measured noise sigma^2 or their own mean square where that is larger:
+// rss / sigma^2 (the chi^2) while the residual is at the noise, n ln(rss /
+// (n sigma^2)) + n above it. A model that misses something is judged
+// against its own misfit, not against a noise far below it (whose chi^2
+// gave delta-BICs of -1e8).
+double ChannelDeviance(double rss, int n, double sigma);
 
 // Two-sided permutation p-value of the Pearson correlation of x and y.
 double PermutationP(const std::vector<double>& x, const std::vector<double>& y, unsigned seed,

@@ -151,10 +151,17 @@ model::StaticResponse<T> Predict(model::TireParams<T> p, const model::Switches& 
   p.c_y *= position_factor;
   const T camber = model::RigCamber(p, sw, s.load_case, s.camber);
   const T h(s.hub_height), v(s.axle_height_or_deflection);
-  const T delta = s.from_axle_height
-                      ? model::DeflectionFromAxleHeight(p, sw, s.load_case, camber, h, v)
-                      : v;
-  model::StaticResponse<T> y = model::StaticLoad(p, sw, s.load_case, camber, h, delta);
+  const auto respond = [&](const model::TireParams<T>& q) {
+    const T delta = s.from_axle_height ? model::DeflectionFromAxleHeight(q, sw, s.load_case, camber, h, v) : v;
+    return model::StaticLoad(q, sw, s.load_case, camber, h, delta);
+  };
+  model::StaticResponse<T> y = respond(p);
+  // A law beyond the catalogue: the parameter at the tyre's own load.
+  for (int pass = 0; sw.parameter_variation && pass < model::kVariationPasses; ++pass) {
+    model::TireParams<T> q = p;
+    model::ApplyVariation(sw, y.fz, s.camber, q);
+    y = respond(q);
+  }
   const T loop = model::RigHysteresis(p, sw, s.branch, s.branch_position);
   y.fz *= loop;
   y.fy *= loop;
@@ -164,8 +171,8 @@ model::StaticResponse<T> Predict(model::TireParams<T> p, const model::Switches& 
 }
 
 template <class T>
-T Predict(const model::TireParams<T>& p, const model::Switches& sw, const RollingSample& s,
-          double fz0) {
+T Predict(model::TireParams<T> p, const model::Switches& sw, const RollingSample& s, double fz0) {
+  model::ApplyVariation(sw, s.fz, s.camber, p);
   return model::EffectiveRollingRadius(p, sw, T(s.camber), T(s.fz), fz0);
 }
 

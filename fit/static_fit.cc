@@ -518,7 +518,12 @@ StaticFit FitStatic(const Measurements& m, const StaticOptions& o) {
   // at their nominal size when they start at zero).
   const std::optional<std::array<bool, kNumParams>> used = Visible(m, sw, model::WithNominalPlants(o.model, x));
   if (!used) {
-    rep.message = "no experiment in the campaign can be fitted by the static model";
+    // Nothing to fit is not a failure: the later stages fit what the
+    // campaign informs on these values (a campaign of relaxation runs, of
+    // footprints, ...), and fit.json marks the static parameters held.
+    rep.converged = rep.usable = true;
+    rep.message = o.start ? "no static experiment: the static parameters are held at their start values"
+                          : "no static experiment: the static parameters are held at their defaults";
     res.experiments = Score(m, x, o.model, {});
     st.value = x;
     return res;

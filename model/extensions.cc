@@ -4,6 +4,10 @@
 
 namespace mcswift::model {
 
+// ExtensionSet::Names writes the variation's name in its place.
+static_assert(static_cast<std::size_t>(Extension::parameter_variation) + 1 == kNumExtensions,
+              "parameter_variation must stay the last entry of mechanisms.def");
+
 namespace {
 
 std::vector<P> OwnedBy(Extension e) {
@@ -66,7 +70,38 @@ ExtensionSet ExtensionSet::With(Extension e) const {
 ExtensionSet ExtensionSet::Without(Extension e) const {
   ExtensionSet s = *this;
   s.bits_.reset(static_cast<std::size_t>(e));
+  if (e == Extension::parameter_variation) s.variation_.reset();
   return s;
+}
+
+ExtensionSet ExtensionSet::With(const Variation& v) const {
+  ExtensionSet s = *this;
+  s.bits_.set(static_cast<std::size_t>(Extension::parameter_variation));
+  s.variation_ = v;
+  return s;
+}
+
+std::string_view ConditionKey(Condition c) {
+  switch (c) {
+    case Condition::load: return "fz";
+    case Condition::camber: return "camber";
+    case Condition::speed: return "speed";
+  }
+  return "";
+}
+
+VariationCoefficient CoefficientOf(const Variation& v, const ParamVector& x) {
+  const bool square = v.order > 1;
+  const double k = x[Idx(square ? P::var_k2 : P::var_k1)];
+  if (v.with == Condition::load) {
+    const double per = square ? 1.0 / (v.x0 * v.x0) : 1.0 / v.x0;
+    return {k * per, square ? "1/N^2" : "1/N", per};
+  }
+  return {k, square ? "1/rad^2" : "1/rad", 1.0};
+}
+
+std::string VariationName(const Variation& v) {
+  return std::string(Spec(v.target).name) + "~" + std::string(ConditionKey(v.with)) + (v.order > 1 ? "^2" : "");
 }
 
 ExtensionSet ExtensionSet::Parse(std::string_view text) {
@@ -79,6 +114,9 @@ ExtensionSet ExtensionSet::Parse(std::string_view text) {
     if (end == std::string_view::npos) end = text.size();
     std::string_view item = text.substr(start, end - start);
     const std::optional<Extension> e = ExtensionByName(item);
+    if (e == Extension::parameter_variation)
+      throw std::invalid_argument("'parameter_variation' needs its parameter and condition: the diagnosis proposes "
+                                  "one (diagnosis.json variations), synth plants one with --vary PARAM~CONDITION=K");
     if (e) s.bits_.set(static_cast<std::size_t>(*e));
     else if (item == "mcswift") s.bits_ |= All().bits_;  // e.g. "mcswift,camber_offset"
     else if (item != "baseline") {
@@ -95,7 +133,9 @@ ExtensionSet ExtensionSet::Parse(std::string_view text) {
 std::vector<std::string> ExtensionSet::Names(MechanismKind kind) const {
   std::vector<std::string> names;
   for (std::size_t i = 0; i < kNumExtensions; ++i)
-    if (bits_[i] && Catalogue()[i].kind == kind) names.emplace_back(Catalogue()[i].name);
+    if (bits_[i] && Catalogue()[i].kind == kind)
+      names.emplace_back(kind == MechanismKind::parameter_variation && variation_ ? VariationName(*variation_)
+                                                                                    : std::string(Catalogue()[i].name));
   return names;
 }
 
@@ -103,6 +143,7 @@ std::vector<std::string> ExtensionSet::Names() const {
   std::vector<std::string> names;
   for (std::size_t i = 0; i < kNumExtensions; ++i)
     if (bits_[i]) names.emplace_back(Catalogue()[i].name);
+  if (variation_) names.back() = VariationName(*variation_);  // parameter_variation is the last entry
   return names;
 }
 

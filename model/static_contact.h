@@ -92,14 +92,35 @@ struct Switches {
 #define MCSWIFT_MECHANISM(name, ...) bool name = false;
 #include "model/mechanisms.def"
 #undef MCSWIFT_MECHANISM
+  std::optional<Variation> variation;  // parameter_variation's law
   static Switches From(const ExtensionSet& s) {
     Switches sw;
 #define MCSWIFT_MECHANISM(name, ...) sw.name = s.Has(Extension::name);
 #include "model/mechanisms.def"
 #undef MCSWIFT_MECHANISM
+    sw.variation = s.variation();
     return sw;
   }
 };
+
+// A law beyond the catalogue (Variation) at a sample of load fz and
+// camber: p's target times 1 + var_k1 u (+ var_k2 u^2). No-op without one.
+template <class T, class S>
+void ApplyVariation(const Switches& sw, const S& fz, double camber, TireParams<T>& p) {
+  if (!sw.parameter_variation || !sw.variation) return;
+  const Variation& v = *sw.variation;
+  const T u = VariationArgument<T>(v, T(fz), camber);
+  T factor = T(1) + p.var_k1 * u;
+  if (v.order > 1) factor += p.var_k2 * (u * u);
+  p.*kFieldOf<T>[Idx(v.target)] *= factor;
+}
+
+// Passes of the fixed point load -> varied parameter -> load of a static
+// response under a load-dependent law (the tyre's own load, not the
+// measured one, which carries the rig's loop and noise): each pass shrinks
+// the error by the law's share of the response (0.13 for c_y at 30 deg and
+// 30 % per 1.3 kN, test Variation.TheParameterFollowsItsLawAtTheTyresOwnLoad).
+inline constexpr int kVariationPasses = 8;
 
 enum class LoadCase { Z, R, C };
 

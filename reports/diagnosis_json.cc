@@ -85,6 +85,25 @@ std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
                      {"delta_bic", NumOrNull(c.delta_bic)}}}});
   }
   j["artefacts"] = art;
+  nlohmann::ordered_json var = nlohmann::ordered_json::array();
+  for (const diagnosis::VariationFound& v : d.variations) {
+    nlohmann::ordered_json gain = nlohmann::ordered_json::object();
+    if (v.candidate >= 0) {
+      const diagnosis::Candidate& c = d.candidates[static_cast<std::size_t>(v.candidate)];
+      gain = {{"holdout_before", NumOrNull(c.holdout_revealing_before)},
+              {"holdout_after", NumOrNull(c.holdout_revealing_after)},
+              {"delta_bic", NumOrNull(c.delta_bic)}};
+    }
+    var.push_back({{"parameter", v.parameter},
+                   {"with", v.with},
+                   {"form", v.form},
+                   {"coefficient", {{"value", NumOrNull(v.coefficient)}, {"std", NumOrNull(v.coefficient_std)},
+                                    {"unit", v.unit}}},
+                   {"gain", gain},
+                   {"sentence", VariationSentence(d, v)}});
+  }
+  j["variations"] = var;
+  j["variations_tested"] = d.variation_candidates;
   j["dropped"] = CandidatesJson(d.dropped);
   j["unexplained"] = DiscrepanciesJson(d.unexplained);
   nlohmann::ordered_json ni = nlohmann::ordered_json::array();
@@ -95,6 +114,7 @@ std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
                {"holdout_before", NumOrNull(d.gain.holdout_before)},
                {"holdout_after", NumOrNull(d.gain.holdout_after)}};
   j["validation"] = d.validation;
+  j["held"] = {{"at", d.held_at}, {"groups", d.held}};
   j["final"] = ModelJson(d.final);
   j["findings"] = Findings(d);
   return j.dump(2) + "\n";

@@ -14,6 +14,15 @@ namespace {
 
 using data::Significant;
 
+// What switching on candidate c gains, on the held-out data and in BIC.
+std::string GainWords(const diagnosis::Candidate& c) {
+  return " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
+         Significant(c.holdout_revealing_before) + " to " + Significant(c.holdout_revealing_after) + " (" +
+         Significant(100 * (1 - c.holdout_revealing_after / c.holdout_revealing_before), 3) +
+         " % less), delta-BIC " + Significant(c.delta_bic, 4) + " with " + std::to_string(c.delta_k) +
+         " more parameter(s)";
+}
+
 // What switching on the mechanism(s) of candidate c gains, and the fitted
 // parameters of mechanism e: the tail of a cause's or an artefact's finding.
 std::string GainAndParameters(const diagnosis::Diagnosis& d, const diagnosis::Candidate& c, model::Extension e) {
@@ -26,12 +35,34 @@ std::string GainAndParameters(const diagnosis::Diagnosis& d, const diagnosis::Ca
               Significant(show.factor * d.final.fit.value[k], 4) + " +- " +
               Significant(show.factor * d.final.fit.std[k], 2) + (unitless ? "" : " " + std::string(show.unit));
   }
-  return " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
-         Significant(c.holdout_revealing_before) + " to " + Significant(c.holdout_revealing_after) + " (" +
-         Significant(100 * (1 - c.holdout_revealing_after / c.holdout_revealing_before), 3) +
-         " % less), delta-BIC " + Significant(c.delta_bic, 4) + " with " + std::to_string(c.delta_k) +
-         " more parameter(s)" + (params.empty() ? "." : "; " + params + ".");
+  return GainWords(c) + (params.empty() ? "." : "; " + params + ".");
 }
+
+// What a law beyond the catalogue means, in words: the parameter and what
+// MF readers or the catalogue have of the kind.
+struct Reading {
+  const char* what;
+  const char* note;
+};
+Reading ReadingOf(const model::Variation& v) {
+  const bool load = v.with == model::Condition::load;
+  switch (v.target) {
+    case model::P::c_y:
+      return {"the axial (lateral) carcass stiffness c_y",
+              load ? " MF-Tyre 6.x has the same law for its lateral stiffness: LATERAL_STIFFNESS (1 + PCFY1 dfz + "
+                     "PCFY2 dfz^2), dfz = (Fz - FNOMIN) / FNOMIN; the linear coefficient here is that PCFY1."
+                   : ""};
+    case model::P::c_z0:
+      return {"the radial stiffness c_z0",
+              load ? " The radial law is already quadratic in the deflection (Q_FZ2); this is a stiffening beyond it."
+                   : " MF-Tyre 6.x has a camber term in the vertical stiffness (Q_FCY); mcswift's cambered carcass "
+                     "already lowers it with camber, and this goes beyond that."};
+    case model::P::b_s: return {"the contour's axial semi-axis b_s", " The cross-section changes shape under load."};
+    case model::P::c_s: return {"the contour's radial semi-axis c_s", " The cross-section changes shape under load."};
+    default: return {"the parameter", ""};
+  }
+}
+
 
 // The finding on cause i: its mechanism, what switching it on gains, and its fitted parameters.
 std::string CauseSentence(const diagnosis::Diagnosis& d, std::size_t i) {
@@ -84,6 +115,24 @@ std::string DrumNotchSentence(const fit::DrumNotch& n, const std::vector<std::st
 
 }  // namespace
 
+// The finding on a law beyond the catalogue the selection kept.
+std::string VariationSentence(const diagnosis::Diagnosis& d, const diagnosis::VariationFound& v) {
+  const bool load = v.law.with == model::Condition::load;
+  const double per = load ? 1e3 : 10 * 3.14159265358979323846 / 180;  // per kN; per 10 deg
+  const bool square = v.law.order > 1;
+  const Reading r = ReadingOf(v.law);
+  std::string s = "Beyond the catalogue: " + std::string(r.what) + " " + (v.coefficient >= 0 ? "grows" : "falls") +
+                  " with " + (load ? "the load" : "the camber") + ", by " +
+                  Significant(100 * std::abs(v.coefficient) * (square ? per * per : per), 3) + " % " +
+                  (square ? "times the square of each " : "per ") + (load ? "kN" : "10 deg") +
+                  (load ? " from the nominal load" : " of camber") + " (" + v.parameter + " ~ " + v.with + ", " +
+                  v.form + ": coefficient " + Significant(v.coefficient, 4) + " +- " +
+                  Significant(v.coefficient_std, 2) + " " + v.unit +
+                  "), a law no catalogued mechanism has: proposed as a model extension." + r.note;
+  if (v.candidate >= 0) s += GainWords(d.candidates[static_cast<std::size_t>(v.candidate)]) + ".";
+  return s;
+}
+
 std::string ModelName(const model::ExtensionSet& s) {
   if (s.Empty()) return "baseline";
   std::string out;
@@ -109,19 +158,34 @@ std::vector<std::string> Findings(const diagnosis::Diagnosis& d) {
   if (drum && !d.drum_fitted)
     f.push_back(std::to_string(drum) +
                 " drum cleat run(s) are left out of the diagnosis; `mcswift fit` fits the rigid ring to them.");
-  f.push_back("The baseline (MF-Swift 6.0-like) fitted to " + std::to_string(d.fitted_experiments) +
-              " experiments leaves a mean nrmse of " + Significant(d.baseline.nrmse_fit) + " (held out: " +
-              Significant(d.baseline.nrmse_holdout) + ").");
+  if (d.fitted_experiments > 0)
+    f.push_back("The baseline (MF-Swift 6.0-like) fitted to " + std::to_string(d.fitted_experiments) +
+                " experiments leaves a mean nrmse of " + Significant(d.baseline.nrmse_fit) + " (held out: " +
+                Significant(d.baseline.nrmse_holdout) + ").");
+  else
+    f.push_back("The campaign has only drum cleat runs: the selection over the static, contact-patch, tandem "
+                "and relaxation mechanisms has nothing to fit, and the diagnosis is the drum stage's.");
+  if (!d.held.empty()) {
+    std::string groups;
+    for (std::size_t i = 0; i < d.held.size(); ++i)
+      groups += (i == 0 ? "" : i + 1 == d.held.size() ? " and " : ", ") + d.held[i];
+    f.push_back("Not informed by this campaign, held at " + d.held_at + ": " + groups + ".");
+  }
   int shown = 0;
   for (const diagnosis::Discrepancy& x : d.discrepancies)
     if (shown < 4 && x.structured)
       f.push_back("Where it is wrong: " + DiscrepancySentence(x) + "."), ++shown;
-  if (d.causes.empty() && d.artefacts.empty())
+  if (d.causes.empty() && d.artefacts.empty() && d.variations.empty())
     f.push_back("No catalogued mechanism improves the fit significantly: the baseline is kept.");
   else if (d.causes.empty())
     f.push_back("No tyre mechanism improves the fit significantly beyond the rig's artefacts.");
   for (std::size_t i = 0; i < d.causes.size(); ++i) f.push_back(CauseSentence(d, i));
   for (const diagnosis::Artefact& a : d.artefacts) f.push_back(ArtefactSentence(d, a));
+  for (const diagnosis::VariationFound& v : d.variations) f.push_back(VariationSentence(d, v));
+  if (d.variations.empty() && d.variation_candidates > 0 && !d.unexplained.empty())
+    f.push_back("No law beyond the catalogue (" + std::to_string(d.variation_candidates) +
+                " tested: each identified static parameter varying with each condition the static runs vary) "
+                "explains what is left; what it correlates with, and where it shows, follows.");
   for (const diagnosis::Candidate& c : d.dropped)
     f.push_back(c.extension + " was kept early in the selection and dropped: on top of the others it adds nothing "
                 "significant (delta-BIC " + Significant(c.delta_bic, 4) + ", held-out nrmse of the experiments that "
@@ -132,7 +196,8 @@ std::vector<std::string> Findings(const diagnosis::Diagnosis& d) {
     if (c.failed) f.push_back("The refit with " + c.extension + " failed: " + c.message + ".");
   for (const diagnosis::Discrepancy& x : d.unexplained)
     f.push_back("Not explained by any catalogued mechanism: " + DiscrepancySentence(x) + ".");
-  f.push_back("Model selected: " + ModelName(d.final.model) + "; mean nrmse " + Significant(d.gain.nrmse_before) +
+  if (d.fitted_experiments > 0)
+    f.push_back("Model selected: " + ModelName(d.final.model) + "; mean nrmse " + Significant(d.gain.nrmse_before) +
               " -> " + Significant(d.gain.nrmse_after) + ", held out " + Significant(d.gain.holdout_before) + " -> " +
               Significant(d.gain.holdout_after) + " (" + d.validation + ").");
   if (drum && d.drum_fitted) {

@@ -17,6 +17,9 @@ std::string ModelName(const model::ExtensionSet& s);
 // The sentence a tyre engineer reads about a discrepancy.
 std::string DiscrepancySentence(const diagnosis::Discrepancy& d);
 
+// The finding on a law beyond the catalogue the diagnosis kept.
+std::string VariationSentence(const diagnosis::Diagnosis& d, const diagnosis::VariationFound& v);
+
 // The diagnosis in sentences, in the order the report shows them.
 std::vector<std::string> Findings(const diagnosis::Diagnosis& d);
 

@@ -63,18 +63,31 @@ Table StaticTable(const Options& o, const model::ParamVector& truth, const Noise
     xp[model::Idx(model::P::c_y)] *= k;
     const model::TireParams<double> p = model::Unpack(xp.data());
     const double set = model::RigCamber(p, sw, lc, camber);  // the file records `camber`
-    const double d_lo = model::TravelForLoad(p, sw, lc, set, kFzLow);
-    const double d_hi = model::TravelForLoad(p, sw, lc, set, kFzTop);
+    // A planted law beyond the catalogue (--vary): the parameter at the
+    // tyre's own load, the response and the load solved together.
+    const auto varied = [&](double fz) {
+      model::TireParams<double> q = p;
+      model::ApplyVariation(sw, fz, set, q);
+      return q;
+    };
+    const auto respond = [&](double delta) {
+      model::StaticResponse<double> y = model::StaticLoad(p, sw, lc, set, 0.0, delta);
+      for (int pass = 0; sw.parameter_variation && pass < 2 * model::kVariationPasses; ++pass)
+        y = model::StaticLoad(varied(y.fz), sw, lc, set, 0.0, delta);
+      return y;
+    };
+    const double d_lo = model::TravelForLoad(varied(kFzLow), sw, lc, set, kFzLow);
+    const double d_hi = model::TravelForLoad(varied(kFzTop), sw, lc, set, kFzTop);
     // Where each branch starts and ends, on the recorded abscissa (the axle height).
-    const double h_lo = model::StaticLoad(p, sw, lc, set, 0.0, d_lo).axle_height;
-    const double h_hi = model::StaticLoad(p, sw, lc, set, 0.0, d_hi).axle_height;
+    const double h_lo = respond(d_lo).axle_height;
+    const double h_hi = respond(d_hi).axle_height;
     for (int loop = 0; loop < kLoops; ++loop) {
       for (int i = 0; i < 2 * kStepsPerRamp; ++i) {
         const bool loading = i < kStepsPerRamp;
         const double s = loading ? double(i) / kStepsPerRamp
                                  : double(2 * kStepsPerRamp - i) / kStepsPerRamp;
         const double delta = d_lo + s * (d_hi - d_lo);
-        const model::StaticResponse<double> y = model::StaticLoad(p, sw, lc, set, 0.0, delta);
+        const model::StaticResponse<double> y = respond(delta);
         // The hysteresis artefact (planted with --artefact hysteresis): the
         // registry's model; beside it, the rig's own loop (Noise::hysteresis,
         // a shape the model does not have): forces higher while loading,
@@ -106,8 +119,9 @@ Table RollingTable(const Options& o, const model::ParamVector& truth, const Nois
       const double camber = camber_deg * kDeg;
       cols[0].push_back(fz);
       cols[1].push_back(camber);
-      cols[2].push_back(model::EffectiveRollingRadius(p, sw, camber, fz, o.nominal_load) +
-                        noise.re * g(rng));
+      model::TireParams<double> q = p;
+      model::ApplyVariation(sw, fz, camber, q);
+      cols[2].push_back(model::EffectiveRollingRadius(q, sw, camber, fz, o.nominal_load) + noise.re * g(rng));
       cols[3].push_back(10.0);
     }
   }
@@ -540,6 +554,17 @@ std::string TruthJson(const Options& o, const model::ParamVector& truth_x, const
   truth["seed"] = o.seed;
   truth["extensions"] = o.effects.Names(model::MechanismKind::tyre_mechanism);
   truth["artefacts"] = o.effects.Names(model::MechanismKind::rig_artefact);
+  // A planted law beyond the catalogue, as diagnosis.json's `variations`
+  // reports one: the relative change per unit of the condition.
+  nlohmann::ordered_json variations = nlohmann::ordered_json::array();
+  if (const std::optional<model::Variation>& v = o.effects.variation()) {
+    const model::VariationCoefficient c = model::CoefficientOf(*v, truth_x);
+    variations.push_back({{"parameter", std::string(model::Spec(v->target).name)},
+                          {"with", std::string(model::ConditionKey(v->with))},
+                          {"form", v->order > 1 ? "quadratic" : "linear"},
+                          {"coefficient", {{"value", c.value}, {"unit", c.unit}}}});
+  }
+  truth["variations"] = variations;
   nlohmann::ordered_json params;
   for (std::size_t i = 0; i < model::kNumParams; ++i) {
     const model::ParamSpec& s = model::kParamSpecs[i];
@@ -589,6 +614,7 @@ model::ParamVector PlantedTruth(const Options& o) {
   for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
     const model::ExtensionSpec& spec = model::Catalogue()[k];
     if (!o.effects.Has(static_cast<model::Extension>(k)) || spec.params.empty()) continue;
+    if (spec.kind == model::MechanismKind::parameter_variation) continue;  // PlantVariation sets its size
     // Its sizes (the planted parameters whose default is zero: no effect)
     // all zero: the nominal size, and the nominal of every other planted
     // parameter still at its default (a rig mode's frequency).
@@ -645,6 +671,39 @@ void PlantArtefacts(std::string_view text, Options& o) {
     }
     start = end + 1;
   }
+}
+
+void PlantVariation(std::string_view text, Options& o) {
+  const auto fail = [&](const std::string& why) {
+    throw std::invalid_argument("--vary " + std::string(text) + ": " + why);
+  };
+  const std::size_t tilde = text.find('~'), eq = text.find('=');
+  if (tilde == std::string_view::npos || eq == std::string_view::npos || eq < tilde)
+    fail("expected PARAM~CONDITION=K, e.g. c_y~fz=3e-4 (K per N of load, or per rad of camber)");
+  const std::string name(text.substr(0, tilde));
+  std::string cond(text.substr(tilde + 1, eq - tilde - 1));
+  model::Variation v;
+  if (cond.size() > 2 && cond.compare(cond.size() - 2, 2, "^2") == 0) v.order = 2, cond.resize(cond.size() - 2);
+  const std::optional<model::P> target = model::ParamByName(name);
+  if (!target || std::find(model::kVariationTargets.begin(), model::kVariationTargets.end(), *target) ==
+                     model::kVariationTargets.end()) {
+    std::string known;
+    for (model::P p : model::kVariationTargets) known += " " + std::string(model::Spec(p).name);
+    fail("'" + name + "' is not a parameter a variation acts on (known:" + known + ")");
+  }
+  v.target = *target;
+  if (cond == "fz") v.with = model::Condition::load, v.x0 = o.nominal_load;
+  else if (cond == "camber") v.with = model::Condition::camber;
+  else fail("'" + cond + "' is not a condition of the static experiments (known: fz, camber)");
+  const std::string value(text.substr(eq + 1));
+  char* rest = nullptr;
+  const double k = std::strtod(value.c_str(), &rest);
+  if (value.empty() || *rest != '\0' || !std::isfinite(k)) fail("'" + value + "' is not a number");
+  // K is the relative change per unit of the condition (INTERFACES.md); the
+  // model's coefficient is per unit of its argument u = (Fz - Fz0) / Fz0.
+  const double per_u = v.with == model::Condition::load ? v.x0 : 1.0;
+  o.effects = o.effects.With(v);
+  o.truth[model::Idx(v.order > 1 ? model::P::var_k2 : model::P::var_k1)] = k * per_u * (v.order > 1 ? per_u : 1.0);
 }
 
 }  // namespace mcswift::synth

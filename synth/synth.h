@@ -95,4 +95,12 @@ std::vector<model::P> PlantDrawn(model::Extension e, std::mt19937& rng, Options&
 // value that is not a number.
 void PlantArtefacts(std::string_view text, Options& o);
 
+// `synth --vary PARAM~CONDITION[^2]=K`: plants a law beyond the catalogue
+// (mechanism parameter_variation), PARAM of model::kVariationTargets times
+// 1 + K (x - x0) (or + K (x - x0)^2 with ^2), x the load (fz, N, x0 the
+// nominal load) or |camber| (rad, x0 = 0): K the relative change per unit
+// of the condition, as diagnosis.json's `variations` reports it. Throws
+// std::invalid_argument naming what is wrong.
+void PlantVariation(std::string_view text, Options& o);
+
 }  // namespace mcswift::synth

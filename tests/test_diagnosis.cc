@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <random>
 
 #include "data/campaign.h"
@@ -134,11 +136,13 @@ TEST_P(OnePlanted, IsNamedFirstRecoveredAndHalvesTheHeldOutError) {
   }
 }
 
-// Every mechanism of the registry (model/mechanisms.def), not a hand list:
-// a new entry is planted and must be found without touching this test.
+// Every catalogued mechanism of the registry (model/mechanisms.def), not a
+// hand list: a new entry is planted and must be found without touching
+// this test. A law beyond the catalogue has its own test (Variations).
 std::vector<Extension> EveryMechanism() {
   std::vector<Extension> out;
-  for (std::size_t k = 0; k < model::kNumExtensions; ++k) out.push_back(static_cast<Extension>(k));
+  for (std::size_t k = 0; k < model::kNumExtensions; ++k)
+    if (model::Catalogue()[k].kind != model::MechanismKind::parameter_variation) out.push_back(static_cast<Extension>(k));
   return out;
 }
 
@@ -166,7 +170,12 @@ TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
   // campaign has none: not identifiable), then the pairs that act on the
   // same experiments; none kept.
   std::vector<std::string> drum_only, said;
+  int laws = 0;  // the parameter_variation entry: generated candidates, tested after the catalogue
   for (const model::ExtensionSpec& e : model::Catalogue()) {
+    if (e.kind == model::MechanismKind::parameter_variation) {
+      ++laws;
+      continue;
+    }
     bool other = false;
     for (int t = 0; t < model::kNumExperimentTypes; ++t)
       other = other || (static_cast<model::ExperimentType>(t) != model::ExperimentType::drum_cleat &&
@@ -176,7 +185,11 @@ TEST(Diagnosis, EffectFreeCampaignHasNoCause) {
   for (const NotIdentifiable& n : d.not_identifiable) said.push_back(n.extension);
   EXPECT_EQ(said, drum_only);
   EXPECT_EQ(std::count_if(d.candidates.begin(), d.candidates.end(), [](const Candidate& c) { return c.step == 1; }),
-            static_cast<long>(model::kNumExtensions - drum_only.size()));
+            static_cast<long>(model::kNumExtensions - drum_only.size() - laws));
+  // The laws beyond the catalogue were tested too (the identified static
+  // parameters with the load and the camber), none kept.
+  EXPECT_GE(d.variation_candidates, 4);
+  EXPECT_TRUE(d.variations.empty()) << d.variations.front().parameter;
   for (const Candidate& c : d.candidates) EXPECT_FALSE(c.significant) << c.extension;
 }
 
@@ -194,6 +207,10 @@ TEST(Diagnosis, CleanDataWithANoisyAbscissaLeaveNothingUnexplained) {
   const Diagnosis d = DiagnoseSynth(s, "clean");
   EXPECT_EQ(d.causes.size(), 2u);
   EXPECT_TRUE(d.artefacts.empty()) << d.artefacts.front().name;
+  // The control of Variations.AnAxialStiffnessGrowingWithLoadIsProposed:
+  // the same static data without the law propose none.
+  EXPECT_GE(d.variation_candidates, 8);
+  EXPECT_TRUE(d.variations.empty()) << d.variations.front().parameter << " ~ " << d.variations.front().with;
   for (const Discrepancy& x : d.unexplained) ADD_FAILURE() << reports::DiscrepancySentence(x);
 }
 
@@ -299,6 +316,65 @@ TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
   }
 }
 
+// Beyond the catalogue: static data with both static mechanisms and an
+// axial stiffness that grows with load (30 % per kN, which no catalogue
+// entry models) give both mechanisms and the law c_y ~ fz, its coefficient
+// within 5 % of the truth (the rig's loop and the positions' spread are
+// not in the fit's law: its own std, 0.1 %, does not cover that). The
+// control is CleanDataWithANoisyAbscissaLeaveNothingUnexplained.
+TEST(Variations, AnAxialStiffnessGrowingWithLoadIsProposed) {
+  synth::Options s = CleanRig();
+  s.seed = 61;
+  s.experiments = {"static_load", "rolling_radius"};
+  s.effects = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
+  synth::PlantVariation("c_y~fz=3e-4", s);
+  const Diagnosis d = DiagnoseSynth(s, "law");
+  for (const char* cause : {"elliptic_contour", "cambered_carcass"})
+    EXPECT_NE(std::find(d.causes.begin(), d.causes.end(), cause), d.causes.end()) << cause;
+  ASSERT_EQ(d.variations.size(), 1u);
+  const VariationFound& v = d.variations.front();
+  EXPECT_EQ(v.parameter, "c_y");
+  EXPECT_EQ(v.with, "fz");
+  EXPECT_EQ(v.form, "linear");
+  EXPECT_EQ(v.unit, "1/N");
+  EXPECT_NEAR(v.coefficient, 3e-4, 0.05 * 3e-4);
+  EXPECT_GT(v.coefficient_std, 0);
+  ASSERT_GE(v.candidate, 0);
+  const Candidate& c = d.candidates[static_cast<std::size_t>(v.candidate)];
+  EXPECT_LT(c.holdout_revealing_after, 0.5 * c.holdout_revealing_before);
+  EXPECT_EQ(reports::VariationSentence(d, v).rfind("Beyond the catalogue: the axial (lateral) carcass stiffness c_y grows", 0), 0u);
+}
+
+// A campaign without static loading is diagnosed on what it holds: the
+// relaxation runs alone name the relaxation's camber law, the footprints
+// alone the contact length's, an effect-free set of either names nothing,
+// and each says which groups of parameters it held and where from.
+TEST(Diagnosis, PartialCampaignsAreDiagnosedOnWhatTheyHold) {
+  struct Case {
+    const char* experiments;
+    std::optional<Extension> planted;
+  };
+  for (const Case& k : {Case{"relaxation", Extension::camber_relaxation}, Case{"relaxation", std::nullopt},
+                        Case{"footprint", Extension::camber_contact_length}, Case{"footprint", std::nullopt}}) {
+    std::mt19937 rng(4);
+    Planted p;
+    p.synth.seed = 23;
+    p.synth.experiments = {k.experiments};
+    if (k.planted) Plant(*k.planted, rng, p);
+    const std::string label = std::string(k.experiments) + (k.planted ? "_planted" : "_free");
+    const Diagnosis d = DiagnoseSynth(p.synth, label);
+    if (k.planted) {
+      EXPECT_EQ(Named(d), std::vector<std::string>{std::string(model::Spec(*k.planted).name)}) << label;
+      ExpectFound(d, p, std::string(model::Spec(*k.planted).name));
+    } else {
+      EXPECT_TRUE(Named(d).empty()) << label << ": " << Named(d).front();
+    }
+    ASSERT_FALSE(d.held.empty()) << label;
+    EXPECT_EQ(d.held.front().rfind("static contact (R0", 0), 0u) << label << ": " << d.held.front();
+    EXPECT_EQ(d.held_at, "the defaults");
+  }
+}
+
 TEST(Diagnosis, RefusesCampaignsItCannotDiagnose) {
   synth::Options s;
   s.experiments = {"rolling_radius"};  // one experiment
@@ -320,6 +396,22 @@ TEST(Diagnosis, RefusesCampaignsItCannotDiagnose) {
   } catch (const data::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("every experiment is held out"), std::string::npos) << e.what();
   }
+}
+
+// The BIC's deviance per channel: the chi^2 while the residual is at the
+// noise, the residual's own variance above it (continuous where they meet),
+// so a cut of a misfit ten thousand times the noise counts by its ratio, not
+// by its size in units of a noise far below it. Replacing it with the chi^2
+// fails the second and third checks.
+TEST(Diagnosis, ChannelDevianceIsTheChi2AtTheNoise) {
+  const int n = 200;
+  const double sigma = 3.0;
+  EXPECT_DOUBLE_EQ(ChannelDeviance(0.8 * n * sigma * sigma, n, sigma), 0.8 * n);
+  EXPECT_NEAR(ChannelDeviance(1.0 * n * sigma * sigma, n, sigma), n, 1e-9);
+  EXPECT_NEAR(ChannelDeviance(100.0 * n * sigma * sigma, n, sigma), n * std::log(100.0) + n, 1e-9);
+  const double cut = ChannelDeviance(0.9e4 * n * sigma * sigma, n, sigma) - ChannelDeviance(1e4 * n * sigma * sigma, n, sigma);
+  EXPECT_NEAR(cut, n * std::log(0.9), 1e-9);  // -21, where the chi^2 said -2e5
+  EXPECT_EQ(ChannelDeviance(5.0, 0, sigma), 0.0);
 }
 
 TEST(Diagnosis, PermutationTestSeesATrendAndNotNoise) {

@@ -42,10 +42,14 @@ double ChannelRms(const StaticFit& r, const std::string& channel) {
 }
 
 TEST(GradientChecker, EveryResidualFunctor) {
-  const StaticBlock x = GatherStatic(Perturbed(3, 0.1));
+  model::ParamVector start = Perturbed(3, 0.1);
+  start[Idx(P::var_k1)] = 0.2;  // a law beyond the catalogue, in the last model
+  start[Idx(P::var_k2)] = -0.1;
+  const StaticBlock x = GatherStatic(start);
   std::array<double, kPositionBlock> e{0.01, -0.02, 0, 0, 0};
   for (const model::ExtensionSet& ext :
-       {model::ExtensionSet::Baseline(), model::ExtensionSet::All()}) {
+       {model::ExtensionSet::Baseline(), model::ExtensionSet::All(),
+        model::ExtensionSet::All().With(model::Variation{P::c_y, model::Condition::load, 2, 1300.0})}) {
     const model::Switches sw = model::Switches::From(ext);
     for (model::LoadCase lc : {model::LoadCase::Z, model::LoadCase::R, model::LoadCase::C}) {
       for (double camber_deg : {0.0, 17.0, 44.0}) {
@@ -67,6 +71,44 @@ TEST(GradientChecker, EveryResidualFunctor) {
     std::unique_ptr<ceres::CostFunction> cf(RollingRadiusResidual::Create(rs, sw, {}, 1300.0));
     testing::ExpectJacobiansAgree(*cf, {x.data()}, "RollingRadiusResidual");
   }
+}
+
+// A law beyond the catalogue acts at the tyre's own load: the response
+// under c_y(Fz) = c_y0 (1 + k (Fz - Fz0) / Fz0) is the response of the
+// model without the law at c_y evaluated, by hand, at that response's Fz
+// (the fixed point), and it differs from the one at c_y0. Reading the law
+// at the measured Fz instead (which carries the rig's loop and noise), or
+// without the passes, fails the first check.
+TEST(Variation, TheParameterFollowsItsLawAtTheTyresOwnLoad) {
+  model::ParamVector x = model::DefaultParams();
+  x[Idx(P::c_y)] = 140e3;
+  x[Idx(P::var_k1)] = 0.3;
+  const model::Switches plain = model::Switches::From(model::ExtensionSet::All());
+  const model::Switches law =
+      model::Switches::From(model::ExtensionSet::All().With(model::Variation{P::c_y, model::Condition::load, 1, 1300.0}));
+  for (model::LoadCase lc : {model::LoadCase::Z, model::LoadCase::R}) {
+    StaticSample s;
+    s.load_case = lc;
+    s.camber = 30 * kDeg;
+    s.from_axle_height = false;
+    s.axle_height_or_deflection = 0.016;  // about 3 kN
+    s.fz = 1000;                          // what a rig recorded: not the law's load
+    const model::StaticResponse<double> y = Predict(model::Unpack(x.data()), law, s, 1.0);
+    ASSERT_GT(y.fz, 2000);
+    model::ParamVector by_hand = x;
+    by_hand[Idx(P::c_y)] *= 1 + 0.3 * (y.fz - 1300) / 1300;
+    const model::StaticResponse<double> z = Predict(model::Unpack(by_hand.data()), plain, s, 1.0);
+    EXPECT_NEAR(y.fy, z.fy, 1e-6 * std::abs(z.fy));
+    EXPECT_NEAR(y.fz, z.fz, 1e-6 * z.fz);
+    // Case R loads along the wheel's radial line: the axial spring, and c_y's law, have no part in it.
+    const model::StaticResponse<double> without = Predict(model::Unpack(x.data()), plain, s, 1.0);
+    if (lc == model::LoadCase::Z) EXPECT_GT(std::abs(y.fy - without.fy), 0.05 * std::abs(without.fy));
+  }
+  // The coefficient as diagnosis.json reports it: per N of load.
+  const model::VariationCoefficient k =
+      model::CoefficientOf(model::Variation{P::c_y, model::Condition::load, 1, 1300.0}, x);
+  EXPECT_DOUBLE_EQ(k.value, 0.3 / 1300);
+  EXPECT_EQ(k.unit, "1/N");
 }
 
 TEST(Residuals, NonFiniteIsRejected) {

@@ -82,7 +82,13 @@ TEST(Extensions, EveryMechanismIsDeclaredWhole) {
     const Extension e = static_cast<Extension>(k);
     const ExtensionSpec& spec = Spec(e);
     EXPECT_EQ(ExtensionByName(spec.name), std::optional<Extension>(e));
-    EXPECT_TRUE(ExtensionSet::Parse(std::string(spec.name)).Has(e));
+    if (spec.kind == MechanismKind::parameter_variation) {  // a law needs its parameter and condition
+      EXPECT_THROW(ExtensionSet::Parse(std::string(spec.name)), std::invalid_argument);
+      EXPECT_TRUE(ExtensionSet().With(Variation{}).Has(e));
+      EXPECT_FALSE(ExtensionSet().With(Variation{}).Without(e).variation());
+    } else {
+      EXPECT_TRUE(ExtensionSet::Parse(std::string(spec.name)).Has(e));
+    }
     EXPECT_FALSE(spec.revealed_by.Empty()) << spec.name;
     EXPECT_FALSE(spec.mechanism.empty()) << spec.name;
     EXPECT_FALSE(spec.plants.empty()) << spec.name << ": synth cannot plant it";
