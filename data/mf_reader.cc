@@ -89,6 +89,13 @@ MfReader::MfReader(std::map<std::string, double> keys,
   q_fz1_ = std::sqrt(radicand);
 }
 
+double MfReader::LateralStiffness(double fz) const {
+  const auto it = keys_.find("LATERAL_STIFFNESS");
+  if (it == keys_.end()) throw std::invalid_argument("LATERAL_STIFFNESS is missing: no lateral stiffness to evaluate");
+  const double dfz = (fz - fz0_) / fz0_;
+  return it->second * (1.0 + Get("PCFY1", 0.0) * dfz + Get("PCFY2", 0.0) * dfz * dfz);
+}
+
 double MfReader::Get(const std::string& key, double fallback) const {
   auto it = keys_.find(key);
   return it == keys_.end() ? fallback : it->second;

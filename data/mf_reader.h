@@ -149,6 +149,13 @@ class MfReader {
   double ContactHalfLength(double fz) const;
   double ContactHalfWidth(double fz) const;
 
+  // The tyre's lateral stiffness at load fz: LATERAL_STIFFNESS (1 + PCFY1
+  // dfz + PCFY2 dfz^2) (1 + PCFY3 dpi) -> LATERAL_STIFFNESS (1 + PCFY1 dfz
+  // + PCFY2 dfz^2), dfz = (fz - FNOMIN) / FNOMIN ([P] (A3.10), as TyreDyn's
+  // MF 6.x stiffness module has it; PCFY1, PCFY2 default to 0). Throws
+  // std::invalid_argument when LATERAL_STIFFNESS is missing.
+  double LateralStiffness(double fz) const;
+
   // Belt modes in the order longitudinal, vertical (FREQ_LONG, BELT_MASS),
   // lateral (FREQ_LAT, BELT_MASS), yaw, camber (FREQ_YAW, BELT_IXX), windup
   // (FREQ_WINDUP, BELT_IYY). A mode whose FREQ_* or inertia key is missing is

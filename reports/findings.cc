@@ -49,8 +49,8 @@ Reading ReadingOf(const model::Variation& v) {
   switch (v.target) {
     case model::P::c_y:
       return {"the axial (lateral) carcass stiffness c_y",
-              load ? " MF-Tyre 6.x has the same law for its lateral stiffness: LATERAL_STIFFNESS (1 + PCFY1 dfz + "
-                     "PCFY2 dfz^2), dfz = (Fz - FNOMIN) / FNOMIN; the linear coefficient here is that PCFY1."
+              load ? " MF-Tyre 6.x has the same law for its lateral stiffness, LATERAL_STIFFNESS (1 + PCFY1 dfz + "
+                     "PCFY2 dfz^2) with dfz = (Fz - FNOMIN) / FNOMIN: tire.tir carries it as PCFY1, PCFY2."
                    : ""};
     case model::P::c_z0:
       return {"the radial stiffness c_z0",

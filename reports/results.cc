@@ -311,6 +311,40 @@ TirContext WrittenContext(const pipeline::CampaignFit& r, const data::TirFile* b
 
 }  // namespace
 
+namespace {
+
+// The law of the lateral stiffness with the load: MF 6.x's own
+// (LATERAL_STIFFNESS (1 + PCFY1 dfz + PCFY2 dfz^2), dfz = (Fz - FNOMIN) /
+// FNOMIN, [P] (A3.10)), so a kept c_y ~ fz law (the diagnosis's, a
+// parameter_variation about the campaign's nominal load x0) is written in
+// the file's normalisation fz0: with u = (Fz - x0) / x0 = d + e dfz,
+// c0 (1 + k1 u + k2 u^2) = c0 C0 (1 + PCFY1 dfz + PCFY2 dfz^2). A fit that
+// identified c_y without the law means a constant one: a merged base's
+// PCFY1, PCFY2 are set to 0 so a reader computes the fitted tyre.
+void WriteLateralStiffnessLaw(const pipeline::CampaignFit& r, bool merge, double fz0, data::TirFile& tir) {
+  const std::optional<model::Variation>& law = r.model.variation();
+  const bool has_law = law && r.model.Has(model::Extension::parameter_variation) && law->target == P::c_y &&
+                       law->with == model::Condition::load && law->x0 > 0 && fz0 > 0;
+  if (!has_law) {
+    if (merge && r.identified[Idx(P::c_y)])
+      for (const char* key : {"PCFY1", "PCFY2"})
+        if (tir.Si("STRUCTURAL", key).value_or(0.0) != 0.0)
+          tir.SetSi("STRUCTURAL", key, 0.0, "No load dependence of the fitted lateral stiffness");
+    return;
+  }
+  if (merge && !r.identified[Idx(P::var_k1)]) return;
+  const double c0 = r.value[Idx(P::c_y)], k1 = r.value[Idx(P::var_k1)];
+  const double k2 = law->order > 1 ? r.value[Idx(P::var_k2)] : 0.0;
+  const double d = (fz0 - law->x0) / law->x0, e = fz0 / law->x0;
+  const double at_fz0 = 1 + k1 * d + k2 * d * d;
+  tir.SetSi("STRUCTURAL", "LATERAL_STIFFNESS", c0 * at_fz0, "Lateral stiffness at FNOMIN (mcswift: c_y ~ fz)");
+  tir.SetSi("STRUCTURAL", "PCFY1", (k1 * e + 2 * k2 * d * e) / at_fz0,
+            "Lateral stiffness: linear dependence on dfz (mcswift diagnose: c_y ~ fz)");
+  tir.SetSi("STRUCTURAL", "PCFY2", k2 * e * e / at_fz0, "Lateral stiffness: quadratic dependence on dfz");
+}
+
+}  // namespace
+
 std::string TirFile(const pipeline::CampaignFit& r, const RunInfo& info, const std::string& base_path) {
   const auto v = [&](P p) { return r.value[Idx(p)]; };
   const bool contour = r.model.Has(model::Extension::elliptic_contour);
@@ -375,6 +409,7 @@ std::string TirFile(const pipeline::CampaignFit& r, const RunInfo& info, const s
     tir.SetSi(section, key, KeyValue(p, v(p), ctx), what);
   }
   if (!merge && width > 0) tir.SetSi("DIMENSION", "WIDTH", width, "Nominal section width of the tyre");
+  WriteLateralStiffnessLaw(r, merge, fz0, tir);
   // Q_FZ1 is derived from VERTICAL_STIFFNESS by MF 6.1/6.2 readers and never
   // written by mcswift; a base file that carries it (for readers that take
   // it as given) gets the value of the same law.

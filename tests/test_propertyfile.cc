@@ -119,6 +119,40 @@ TEST(PropertyFile, AnMfReaderOfAMergedFileWithAnotherFnominComputesTheFittedTyre
   }
 }
 
+// A law beyond the catalogue that MF 6.x has, the lateral stiffness growing
+// with the load (the diagnosis's c_y ~ fz), is written as its PCFY1, PCFY2:
+// an MF reader computes c_y(Fz) of the fit over 300-3000 N, in a fresh file
+// and in a merge with another FNOMIN (the law re-normalised). A fit without
+// the law that identified c_y zeroes a base's PCFY1 (the constant stiffness
+// it fitted). Without WriteLateralStiffnessLaw the reader's stiffness is
+// constant (or the base's law) and every check fails.
+TEST(PropertyFile, AKeptLawOfTheLateralStiffnessIsMfsPcfy) {
+  const auto dir = testing::ScratchDir("pcfy");
+  testing::WriteFile(dir / "base.tir",
+                     "[MDI_HEADER]\nFILE_TYPE='tir'\n[UNITS]\nLENGTH='mm'\nFORCE='kN'\nANGLE='deg'\nMASS='kg'\n"
+                     "TIME='second'\n[MODEL]\nFITTYP=62\n[DIMENSION]\nUNLOADED_RADIUS=300\nWIDTH=120\n[VERTICAL]\n"
+                     "FNOMIN=2.0\nVERTICAL_STIFFNESS=170\n[STRUCTURAL]\nLATERAL_STIFFNESS=150\nPCFY1=0.5\n");
+  model::ParamVector v = model::DefaultParams();
+  v[Idx(P::var_k1)] = 0.3;
+  v[Idx(P::var_k2)] = -0.1;
+  pipeline::CampaignFit r = ResultAt(v);
+  r.model = model::ExtensionSet::All().With(model::Variation{P::c_y, model::Condition::load, 2, 1300.0});
+  for (const std::string& base : {std::string(), (dir / "base.tir").string()}) {
+    SCOPED_TRACE(base.empty() ? "fresh file" : "merged file, FNOMIN 2 kN");
+    const data::MfReader reader(
+        data::TirFile::Parse(reports::TirFile(r, {"c.yaml", "t", 1300, 0.12}, base), "tire.tir").SiNumbers());
+    for (double fz = 300; fz <= 3000; fz += 270) {
+      const double u = (fz - 1300) / 1300;
+      const double c_y = v[Idx(P::c_y)] * (1 + 0.3 * u - 0.1 * u * u);
+      EXPECT_NEAR(reader.LateralStiffness(fz), c_y, 1e-9 * c_y) << fz;
+    }
+  }
+  pipeline::CampaignFit constant = ResultAt(v);
+  const data::MfReader reader(data::TirFile::Parse(
+      reports::TirFile(constant, {"c.yaml", "t", 1300, 0.12}, (dir / "base.tir").string()), "tire.tir").SiNumbers());
+  for (double fz : {500.0, 2500.0}) EXPECT_NEAR(reader.LateralStiffness(fz), v[Idx(P::c_y)], 1e-6 * v[Idx(P::c_y)]);
+}
+
 // What the old writer did (VERTICAL_STIFFNESS = c_z0) is caught: at the
 // seed's law the reader's force is 11-15 % low, far outside 0.5 %.
 TEST(PropertyFile, ZeroDeflectionSlopeAsCzIsCaught) {
