@@ -668,12 +668,9 @@ ModelScore SelectForward(const SelectionContext& c, std::vector<model::Extension
   return current;
 }
 
-// Removes the selected entry of e from *d's causes, artefacts or variations.
+// Removes the selected entry of e from *d's causes or artefacts (a law
+// beyond the catalogue is read off the final model, FillVariations).
 void Unselect(model::Extension e, Diagnosis* d) {
-  if (e == model::Extension::parameter_variation) {
-    d->variations.clear();
-    return;
-  }
   const std::string name(model::Spec(e).name);
   for (std::size_t i = 0; i < d->causes.size(); ++i)
     if (d->causes[i] == name) {
@@ -787,20 +784,13 @@ ModelScore SelectVariations(const SelectionContext& c, ModelScore current, Diagn
   std::vector<ModelScore> scores;
   const int best = EvaluateVariations(cs, laws, step, current, &scores, d);
   if (best < 0) return current;
-  VariationFound found;
-  found.law = laws[static_cast<std::size_t>(best)];
-  found.candidate = static_cast<int>(d->candidates.size() - laws.size()) + best;
   current = std::move(scores[static_cast<std::size_t>(best)]);
   // "Linear first, quadratic where warranted": its square term on top.
-  model::Variation square = found.law;
+  model::Variation square = laws[static_cast<std::size_t>(best)];
   square.order = 2;
-  if (EvaluateVariations(c, {square}, ++step, current, &scores, d) == 0) {
-    found.law = square;
-    found.candidate = static_cast<int>(d->candidates.size()) - 1;
-    current = std::move(scores[0]);
-  }
-  d->variations.push_back(found);
-  // The catalogue again on top of the law.
+  if (EvaluateVariations(c, {square}, ++step, current, &scores, d) == 0) current = std::move(scores[0]);
+  // The catalogue again on top of the law (FillVariations reports the law
+  // the final model keeps).
   std::vector<NotIdentifiable> unused;
   std::vector<model::Extension> pool;
   for (model::Extension e : CandidatePool(c.m, &unused))
@@ -810,9 +800,9 @@ ModelScore SelectVariations(const SelectionContext& c, ModelScore current, Diagn
   return EliminateBackward(c, std::move(current), step, d);
 }
 
-// The kept laws' coefficients in the final fit, in the condition's units.
+// The law the final fit keeps, its coefficient in the condition's units,
+// and the candidate that selected it.
 void FillVariations(const pipeline::CampaignFit& r, Diagnosis* d) {
-  d->variations.clear();
   const std::optional<model::Variation>& v = r.model.variation();
   if (!v || !r.model.Has(model::Extension::parameter_variation)) return;
   VariationFound f;

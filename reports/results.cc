@@ -309,10 +309,6 @@ TirContext WrittenContext(const pipeline::CampaignFit& r, const data::TirFile* b
   return c;
 }
 
-}  // namespace
-
-namespace {
-
 // The law of the lateral stiffness with the load: MF 6.x's own
 // (LATERAL_STIFFNESS (1 + PCFY1 dfz + PCFY2 dfz^2), dfz = (Fz - FNOMIN) /
 // FNOMIN, [P] (A3.10)), so a kept c_y ~ fz law (the diagnosis's, a

@@ -700,10 +700,10 @@ void PlantVariation(std::string_view text, Options& o) {
   const double k = std::strtod(value.c_str(), &rest);
   if (value.empty() || *rest != '\0' || !std::isfinite(k)) fail("'" + value + "' is not a number");
   // K is the relative change per unit of the condition (INTERFACES.md); the
-  // model's coefficient is per unit of its argument u = (Fz - Fz0) / Fz0.
-  const double per_u = v.with == model::Condition::load ? v.x0 : 1.0;
+  // model's coefficient is per unit of its argument u (model::CoefficientOf).
   o.effects = o.effects.With(v);
-  o.truth[model::Idx(v.order > 1 ? model::P::var_k2 : model::P::var_k1)] = k * per_u * (v.order > 1 ? per_u : 1.0);
+  o.truth[model::Idx(v.order > 1 ? model::P::var_k2 : model::P::var_k1)] =
+      k / model::CoefficientOf(v, o.truth).per_model_unit;
 }
 
 }  // namespace mcswift::synth
