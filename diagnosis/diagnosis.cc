@@ -41,6 +41,14 @@ double HeldOutScore(const fit::ExperimentScore& e) {
   return std::isfinite(s) ? s : e.nrmse;
 }
 
+// An experiment's held-out nrmse per channel that carries a signal.
+std::map<std::string, double> HeldOutChannels(const fit::ExperimentScore& e) {
+  std::map<std::string, double> out;
+  for (const fit::ChannelScore& c : e.channels)
+    if (std::isfinite(c.nrmse) && fit::CarriesSignal(c)) out[c.channel] = c.nrmse;
+  return out;
+}
+
 // The operating variables of an experiment (NaN where it has none).
 struct Operating {
   double camber = kNaN, load = kNaN, load_case = kNaN, height = kNaN;
@@ -239,14 +247,19 @@ class Scorer {
         s.message = "the fit did not give a usable solution: " + s.fit.static_fit.message;
       }
       s.holdout_by_experiment.assign(m_.experiments.size(), kNaN);
+      s.holdout_channels.assign(m_.experiments.size(), {});
+      const auto held_out = [&s](std::size_t i, const fit::ExperimentScore& e) {
+        s.holdout_by_experiment[i] = HeldOutScore(e);
+        s.holdout_channels[i] = HeldOutChannels(e);
+      };
       if (has_holdout_) {
         for (std::size_t i = 0; i < m_.experiments.size(); ++i)
-          if (m_.experiments[i].holdout) s.holdout_by_experiment[i] = HeldOutScore(s.fit.experiments[i]);
+          if (m_.experiments[i].holdout) held_out(i, s.fit.experiments[i]);
       } else {
         for (int f = 0; f < o_.folds; ++f) {
           const pipeline::CampaignFit& rf = fits[base + 1 + static_cast<std::size_t>(f)];
           for (std::size_t i = 0; i < m_.experiments.size(); ++i)
-            if (fold_[i] == f && i < rf.experiments.size()) s.holdout_by_experiment[i] = HeldOutScore(rf.experiments[i]);
+            if (fold_[i] == f && i < rf.experiments.size()) held_out(i, rf.experiments[i]);
         }
       }
       s.nrmse_fit = s.fit.nrmse;
@@ -495,12 +508,50 @@ struct SelectionContext {
   const std::vector<std::vector<double>>& noise;  // per experiment and channel
 };
 
+// Whether candidate c cuts the held-out nrmse by min_holdout_gain: of the
+// experiments that reveal it, pooled, or of one of their channels (per
+// experiment type) while it raises none by as much.
+bool CutsHeldOut(const Options& o, const Candidate& c) {
+  const double keep = 1 - o.min_holdout_gain;
+  if (c.holdout_revealing_after < keep * c.holdout_revealing_before) return true;
+  return !c.channel_best.empty() && c.channel_best_after < keep * c.channel_best_before &&
+         c.channel_worst_after <= (1 + o.min_holdout_gain) * c.channel_worst_before;
+}
+
 // The selection's rule: a candidate whose parameters are identified, whose
-// delta-BIC is below -bic_threshold, and that cuts the held-out nrmse of
-// the experiments that reveal it by min_holdout_gain.
+// delta-BIC is below -bic_threshold, and that cuts the held-out nrmse where
+// it shows (CutsHeldOut).
 bool PassesSelection(const Options& o, bool identified, const Candidate& c) {
-  return identified && c.delta_bic < -o.bic_threshold &&
-         c.holdout_revealing_after < (1 - o.min_holdout_gain) * c.holdout_revealing_before;
+  return identified && c.delta_bic < -o.bic_threshold && CutsHeldOut(o, c);
+}
+
+// Sets c's evidence per experiment type and channel: the held-out nrmse of
+// each channel that carries a signal, averaged over the type's experiments
+// that `use` accepts, before (model `before`) and after (`after`); the
+// channel cut most and the one raised most.
+void ChannelEvidence(const fit::Measurements& m, const ModelScore& before, const ModelScore& after,
+                     const std::function<bool(std::size_t)>& use, Candidate* c) {
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by;  // "type channel"
+  for (std::size_t i = 0; i < m.experiments.size(); ++i) {
+    if (!use(i) || i >= before.holdout_channels.size() || i >= after.holdout_channels.size()) continue;
+    for (const auto& [channel, b] : before.holdout_channels[i]) {
+      const auto a = after.holdout_channels[i].find(channel);
+      if (a == after.holdout_channels[i].end()) continue;
+      auto& v = by[std::string(model::TypeName(m.experiments[i].type)) + " " + channel];
+      v.first.push_back(b);
+      v.second.push_back(a->second);
+    }
+  }
+  double best = 0, worst = 0;
+  for (const auto& [key, v] : by) {
+    const double b = Mean(v.first), a = Mean(v.second);
+    if (!(b > 0) || !std::isfinite(a)) continue;
+    const double ratio = a / b;
+    if (c->channel_best.empty() || ratio < best)
+      best = ratio, c->channel_best = key, c->channel_best_before = b, c->channel_best_after = a;
+    if (c->channel_worst.empty() || ratio > worst)
+      worst = ratio, c->channel_worst = key, c->channel_worst_before = b, c->channel_worst_after = a;
+  }
 }
 
 // The parameters of extension e that model `set` uses: its own, and of a
@@ -543,6 +594,7 @@ Candidate JudgeCandidate(const SelectionContext& c, const std::vector<model::Ext
   };
   cand.holdout_revealing_before = TypeMean(c.m, current.holdout_by_experiment, revealing);
   cand.holdout_revealing_after = TypeMean(c.m, s->holdout_by_experiment, revealing);
+  ChannelEvidence(c.m, current, *s, revealing, &cand);
   // Its own parameters must be identified: a mechanism the fit cannot
   // pin down is not a cause.
   bool identified = true;
@@ -558,7 +610,13 @@ std::string CandidateLine(const Candidate& cand) {
   if (cand.failed) return "  " + cand.extension + ": FAILED: " + cand.message;
   return "  " + cand.extension + ": delta-BIC " + Significant(cand.delta_bic, 4) +
          ", held-out nrmse of the revealing experiments " + Significant(cand.holdout_revealing_before) + " -> " +
-         Significant(cand.holdout_revealing_after) + (cand.significant ? " (significant)" : "");
+         Significant(cand.holdout_revealing_after) +
+         (cand.channel_best.empty() ? ""
+                                    : "; its " + cand.channel_best + " " + Significant(cand.channel_best_before) +
+                                          " -> " + Significant(cand.channel_best_after) + ", " +
+                                          cand.channel_worst + " " + Significant(cand.channel_worst_before) +
+                                          " -> " + Significant(cand.channel_worst_after)) +
+         (cand.significant ? " (significant)" : "");
 }
 
 // The index of the best significant group (-1: none), after scoring each

@@ -17,7 +17,9 @@
 //    themselves (robust second differences of each sampled channel, the
 //    pooled scatter of repeated footprints). A candidate is significant when
 //    delta-BIC < -bic_threshold and it cuts the held-out nrmse of the
-//    experiments that reveal it by min_holdout_gain; the best significant one
+//    experiments that reveal it by min_holdout_gain, pooled or on one
+//    channel of one experiment type while raising none by as much (evidence
+//    where it acts, which another channel's misfit cannot mask); the best significant one
 //    is kept and the search repeats until none is. When no single extension
 //    is significant, the pairs of remaining ones that show in the same
 //    experiment types are tried once.
@@ -31,6 +33,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -91,6 +94,9 @@ struct ModelScore {
   double nrmse_fit = 0;        // mean nrmse of the fitted experiments
   double nrmse_holdout = 0;    // mean over types of the held-out experiments' nrmse (SignalNrmse)
   std::vector<double> holdout_by_experiment;  // per experiment of the campaign (NaN: not scored)
+  // Per experiment, the held-out nrmse of each of its channels that carries
+  // a signal (fit::CarriesSignal), by channel name (empty: not scored).
+  std::vector<std::map<std::string, double>> holdout_channels;
   bool failed = false;
   std::string message;
 };
@@ -103,6 +109,14 @@ struct Candidate {
   double holdout_revealing_before = 0, holdout_revealing_after = 0;  // on the experiments that reveal it
   double delta_bic = 0, delta_chi2 = 0;
   int delta_k = 0;
+  // Evidence per experiment type and channel ("static_load fz"): over the
+  // revealing experiments' channels that carry a signal, the one whose
+  // held-out nrmse (mean over the type's experiments) it cuts most and the
+  // one it raises most, before -> after. A gain where the candidate acts
+  // counts even when another channel's misfit dominates the pooled score.
+  std::string channel_best, channel_worst;
+  double channel_best_before = 0, channel_best_after = 0;
+  double channel_worst_before = 0, channel_worst_after = 0;
   bool significant = false, failed = false;
   std::string message;
 };

@@ -481,8 +481,8 @@ double RmsOfNrmse(const std::vector<ChannelScore>& channels, bool (*keep)(const 
   return k ? std::sqrt(acc / k) : kNaN;
 }
 
-// Whether the channel's measured values scatter by more than
-// kSignalToNoise times their own noise (true when too short to tell).
+}  // namespace
+
 bool CarriesSignal(const ChannelScore& c) {
   const double noise = RobustNoise(c.measured);
   if (!std::isfinite(noise)) return true;
@@ -492,8 +492,6 @@ bool CarriesSignal(const ChannelScore& c) {
   for (double v : c.measured) var += (v - mean) * (v - mean);
   return std::sqrt(var / n) > kSignalToNoise * noise;
 }
-
-}  // namespace
 
 double CombinedNrmse(const std::vector<ChannelScore>& channels) {
   return RmsOfNrmse(channels, [](const ChannelScore&) { return true; });

@@ -87,6 +87,10 @@ double CombinedNrmse(const std::vector<ChannelScore>& channels);
 inline constexpr double kSignalToNoise = 3.0;
 double SignalNrmse(const std::vector<ChannelScore>& channels);
 
+// Whether the channel's measured values scatter by more than kSignalToNoise
+// times their own noise (true when too short to tell): SignalNrmse's rule.
+bool CarriesSignal(const ChannelScore& c);
+
 // Scores every experiment of m with the given parameters and model, and the
 // circumferential position factors of a fit (empty: all positions alike).
 std::vector<ExperimentScore> Score(const Measurements& m, const model::ParamVector& x,

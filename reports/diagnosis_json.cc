@@ -51,6 +51,13 @@ nlohmann::ordered_json CandidatesJson(const std::vector<diagnosis::Candidate>& l
                              {"delta_bic", NumOrNull(c.delta_bic)},
                              {"significant", c.significant},
                              {"failed", c.failed}};
+    if (!c.channel_best.empty())
+      o["channels"] = {{"best", {{"channel", c.channel_best},
+                                 {"before", NumOrNull(c.channel_best_before)},
+                                 {"after", NumOrNull(c.channel_best_after)}}},
+                       {"worst", {{"channel", c.channel_worst},
+                                  {"before", NumOrNull(c.channel_worst_before)},
+                                  {"after", NumOrNull(c.channel_worst_after)}}}};
     if (!c.message.empty()) o["message"] = c.message;
     cands.push_back(o);
   }

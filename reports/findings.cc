@@ -15,12 +15,20 @@ namespace {
 using data::Significant;
 
 // What switching on candidate c gains, on the held-out data and in BIC.
+// Where the pooled cut is smaller than the cut of the channel it acts on
+// most, that channel's too: the evidence a misfit elsewhere would mask.
 std::string GainWords(const diagnosis::Candidate& c) {
+  const auto cut = [](double before, double after) { return Significant(100 * (1 - after / before), 3); };
+  const double pooled = c.holdout_revealing_after / c.holdout_revealing_before;
+  const bool by_channel = !c.channel_best.empty() && c.channel_best_after / c.channel_best_before < pooled;
   return " Switched on, it cuts the held-out nrmse of the experiments that reveal it from " +
          Significant(c.holdout_revealing_before) + " to " + Significant(c.holdout_revealing_after) + " (" +
-         Significant(100 * (1 - c.holdout_revealing_after / c.holdout_revealing_before), 3) +
-         " % less), delta-BIC " + Significant(c.delta_bic, 4) + " with " + std::to_string(c.delta_k) +
-         " more parameter(s)";
+         cut(c.holdout_revealing_before, c.holdout_revealing_after) + " % less" +
+         (by_channel ? "; of their " + c.channel_best + " from " + Significant(c.channel_best_before) + " to " +
+                           Significant(c.channel_best_after) + ", " +
+                           cut(c.channel_best_before, c.channel_best_after) + " % less"
+                     : "") +
+         "), delta-BIC " + Significant(c.delta_bic, 4) + " with " + std::to_string(c.delta_k) + " more parameter(s)";
 }
 
 // What switching on the mechanism(s) of candidate c gains, and the fitted

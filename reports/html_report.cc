@@ -508,7 +508,11 @@ std::string DiagnosisSection(const diagnosis::Diagnosis& d) {
     }
     h << "<td>" << Significant(c.delta_bic, 4) << "</td><td>" << c.delta_k << "</td><td>" << Significant(c.nrmse_fit)
       << "</td><td>" << Significant(c.nrmse_holdout) << "</td><td>" << Significant(c.holdout_revealing_before)
-      << " &rarr; " << Significant(c.holdout_revealing_after) << "</td><td class=\""
+      << " &rarr; " << Significant(c.holdout_revealing_after)
+      << (c.channel_best.empty() ? std::string()
+                                 : "<br><small>" + Escape(c.channel_best) + " " + Significant(c.channel_best_before) +
+                                       " &rarr; " + Significant(c.channel_best_after) + "</small>")
+      << "</td><td class=\""
       << (c.significant ? "ok\">significant" : "\">not significant")
       << (c.message.empty() ? "" : ": " + Escape(c.message)) << "</td></tr>\n";
   }

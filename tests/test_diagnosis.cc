@@ -47,9 +47,8 @@ void Plant(Extension e, std::mt19937& rng, Planted& p) {
   for (P q : synth::PlantDrawn(e, rng, p.synth)) p.params.push_back(q);
 }
 
-Diagnosis DiagnoseSynth(const synth::Options& s, const std::string& name) {
+Diagnosis DiagnoseSynth(const synth::Options& s, const std::string& name, Options o = {}) {
   const fit::Measurements m = pipeline::FromCampaign(data::LoadCampaign(testing::WriteSynth(s, name), {}));
-  Options o;
   o.threads = 2;
   // MCSWIFT_TEST_PROGRESS set: the diagnosis's progress lines on stderr.
   if (std::getenv("MCSWIFT_TEST_PROGRESS"))
@@ -343,6 +342,33 @@ TEST(Variations, AnAxialStiffnessGrowingWithLoadIsProposed) {
   const Candidate& c = d.candidates[static_cast<std::size_t>(v.candidate)];
   EXPECT_LT(c.holdout_revealing_after, 0.5 * c.holdout_revealing_before);
   EXPECT_EQ(reports::VariationSentence(d, v).rfind("Beyond the catalogue: the axial (lateral) carcass stiffness c_y grows", 0), 0u);
+}
+
+// Evidence per channel: the same static data as above on synth's default
+// rig (its 2 % loading loop), the law left out of the search
+// (Options::variations off), so c_y's growth with load stays an Fy misfit
+// that no candidate explains and that dominates the loops' pooled held-out
+// nrmse. The loop's own gain is in Fz: it must still be named
+// `hysteresis`, by the cut of that channel (pooled, the cut is about 1.5 %,
+// below the 10 % the rule asks), beside both static mechanisms.
+TEST(Diagnosis, AnArtefactMaskedByAnotherChannelsMisfitIsStillFound) {
+  synth::Options s;  // the default rig, its loop included
+  s.seed = 61;
+  s.experiments = {"static_load", "rolling_radius"};
+  s.effects = model::ExtensionSet::Parse("elliptic_contour,cambered_carcass");
+  synth::PlantVariation("c_y~fz=3e-4", s);
+  Options o;
+  o.variations = false;
+  const Diagnosis d = DiagnoseSynth(s, "masked", o);
+  EXPECT_EQ(d.causes, (std::vector<std::string>{"elliptic_contour", "cambered_carcass"}));
+  ASSERT_EQ(d.artefacts.size(), 1u);
+  EXPECT_EQ(d.artefacts.front().name, "hysteresis");
+  EXPECT_TRUE(d.variations.empty());
+  const Candidate& c = Selected(d, "hysteresis");
+  EXPECT_GT(c.holdout_revealing_after, 0.9 * c.holdout_revealing_before);  // masked, pooled
+  EXPECT_EQ(c.channel_best, "static_load fz");
+  EXPECT_LT(c.channel_best_after, 0.9 * c.channel_best_before);
+  EXPECT_LE(c.channel_worst_after, 1.1 * c.channel_worst_before) << c.channel_worst;
 }
 
 // A campaign without static loading is diagnosed on what it holds: the

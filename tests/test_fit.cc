@@ -102,7 +102,9 @@ TEST(Variation, TheParameterFollowsItsLawAtTheTyresOwnLoad) {
     EXPECT_NEAR(y.fz, z.fz, 1e-6 * z.fz);
     // Case R loads along the wheel's radial line: the axial spring, and c_y's law, have no part in it.
     const model::StaticResponse<double> without = Predict(model::Unpack(x.data()), plain, s, 1.0);
-    if (lc == model::LoadCase::Z) EXPECT_GT(std::abs(y.fy - without.fy), 0.05 * std::abs(without.fy));
+    if (lc == model::LoadCase::Z) {
+      EXPECT_GT(std::abs(y.fy - without.fy), 0.05 * std::abs(without.fy));
+    }
   }
   // The coefficient as diagnosis.json reports it: per N of load.
   const model::VariationCoefficient k =
