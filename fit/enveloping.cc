@@ -23,11 +23,18 @@ using model::P;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::array<P, 4> kTandem{P::p_ae, P::p_be, P::c_e, P::p_ls};
+constexpr std::size_t kBlock = kTandemBlock;  // the tandem's four and the contact length's camber law
+
+// The block q of the tandem fit from its four tandem values and the law's.
+std::array<double, kBlock> BlockOf(const double* tandem, const double* law) {
+  return {tandem[0], tandem[1], tandem[2], tandem[3], law[0], law[1]};
+}
 
 struct Global {
   const std::vector<const EnvelopeRun*>* runs;
   const model::ParamVector* x;
   model::Switches sw;
+  double law[2];  // q_ag1, q_ag2: held at their start in the global stage
   EnvelopeWeights w;
   int stride;
   int evaluations = 0;
@@ -39,9 +46,10 @@ double GlobalCost(const std::vector<double>& q, std::vector<double>& grad, void*
   ++g.evaluations;
   double cost = 0;
   std::vector<double> r;
+  const std::array<double, kBlock> block = BlockOf(q.data(), g.law);
   for (const EnvelopeRun* run : *g.runs) {
     r.assign(static_cast<std::size_t>(NumResiduals(*run, g.stride)), 0.0);
-    RunResiduals(q.data(), *g.x, g.sw, *run, g.w, 0.0, g.stride, r.data());
+    RunResiduals(block.data(), *g.x, g.sw, *run, g.w, 0.0, g.stride, r.data());
     for (double v : r) cost += v * v;
   }
   return std::isfinite(cost) ? 0.5 * cost : 1e300;
@@ -86,22 +94,42 @@ std::vector<const EnvelopeRun*> FittedRuns(const Measurements& m) {
   return runs;
 }
 
-// The search domain of the tandem parameters; a fixed one spans only its value.
+// The search domain of the block's parameters; a fixed one spans only its value.
 struct TandemDomain {
-  std::array<double, 4> lo{}, hi{};
-  std::array<bool, 4> free{};
+  std::array<double, kBlock> lo{}, hi{};
+  std::array<bool, kBlock> free{};
 };
 
-// The domain from the options (the parameters' bounds where none is given), fixed ones at x.
-TandemDomain SearchDomain(const EnvelopingOptions& o, const model::ParamVector& x) {
+// How many distinct |camber| (to 0.1 deg) the runs are at.
+int DistinctCambers(const std::vector<const EnvelopeRun*>& runs) {
+  std::vector<long> seen;
+  for (const EnvelopeRun* run : runs) {
+    const long g = std::lround(std::abs(run->camber) * 1800 / 3.14159265358979323846);
+    if (std::find(seen.begin(), seen.end(), g) == seen.end()) seen.push_back(g);
+  }
+  return static_cast<int>(seen.size());
+}
+
+// The domain from the options (the parameters' bounds where none is given),
+// fixed ones at the state's values. The contact length's camber law is free
+// when camber_contact_length is on, nothing before identified it (no
+// footprints) and the runs are at enough cambers: q_ag1 at two or more
+// distinct |camber| (p_ls and q_ag1), q_ag2 at three or more (as the
+// footprint fit, fit/contact_fit.cc); else held.
+TandemDomain SearchDomain(const EnvelopingOptions& o, const ParameterState& state,
+                          const std::vector<const EnvelopeRun*>& runs) {
   TandemDomain d;
-  d.lo = o.search.lower;
-  d.hi = o.search.upper;
-  for (std::size_t i = 0; i < 4; ++i) {
-    const model::ParamSpec& s = model::Spec(kTandem[i]);
+  const bool on = state.model.Has(model::Extension::camber_contact_length);
+  const int cambers = DistinctCambers(runs);
+  for (std::size_t i = 0; i < kBlock; ++i) {
+    const P q = kTandemBlockParams[i];
+    const model::ParamSpec& s = model::Spec(q);
+    d.lo[i] = i < 4 ? o.search.lower[i] : 0.0;
+    d.hi[i] = i < 4 ? o.search.upper[i] : 0.0;
     if (d.lo[i] == 0 && d.hi[i] == 0) d.lo[i] = s.lower, d.hi[i] = s.upper;
-    d.free[i] = !o.IsFixed(kTandem[i]);
-    if (!d.free[i]) d.lo[i] = d.hi[i] = x[Idx(kTandem[i])];
+    const bool law = on && cambers >= static_cast<int>(i) - 2;  // i = 4: two cambers, i = 5: three
+    d.free[i] = !o.IsFixed(q) && (i < 4 || (law && !state.identified[Idx(q)]));
+    if (!d.free[i]) d.lo[i] = d.hi[i] = state.value[Idx(q)];
   }
   return d;
 }
@@ -111,15 +139,15 @@ TandemDomain SearchDomain(const EnvelopingOptions& o, const model::ParamVector& 
 std::vector<double> GlobalSearch(const std::vector<const EnvelopeRun*>& runs, const model::ParamVector& x,
                                  const model::Switches& sw, const EnvelopingSearch& es, const TandemDomain& d,
                                  EnvelopingReport& rep) {
-  Global g{&runs, &x, sw, EnvelopeWeights{}, std::max(1, es.subsample)};
+  Global g{&runs, &x, sw, {x[Idx(P::q_ag1)], x[Idx(P::q_ag2)]}, EnvelopeWeights{}, std::max(1, es.subsample)};
   std::vector<double> q(4);
   for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(x[Idx(kTandem[i])], d.lo[i], d.hi[i]);
   const auto t0 = std::chrono::steady_clock::now();
   if (es.algorithm != "none") {
     nlopt::srand(es.seed);
     nlopt::opt opt(Algorithm(es.algorithm), 4);
-    opt.set_lower_bounds(std::vector<double>(d.lo.begin(), d.lo.end()));
-    opt.set_upper_bounds(std::vector<double>(d.hi.begin(), d.hi.end()));
+    opt.set_lower_bounds(std::vector<double>(d.lo.begin(), d.lo.begin() + 4));
+    opt.set_upper_bounds(std::vector<double>(d.hi.begin(), d.hi.begin() + 4));
     opt.set_min_objective(GlobalCost, &g);
     opt.set_maxeval(es.max_evaluations);
     opt.set_ftol_rel(1e-10);
@@ -143,7 +171,7 @@ constexpr int kSandwichBlock = 128;
 // The polish's state: Ceres holds a pointer into qv, and the covariance is
 // taken from the last pass's problem.
 struct Polish {
-  double qv[4];
+  double qv[kBlock];
   ceres::Solver::Summary summary;
   std::unique_ptr<ceres::Problem> problem;
   int n_res = 0;
@@ -164,7 +192,7 @@ void PolishTandem(const std::vector<const EnvelopeRun*>& runs, const model::Para
       p.problem->AddResidualBlock(EnvelopeRunResidual::Create(*run, x, sw, w, tau), nullptr, p.qv);
     }
     std::vector<int> fixed;
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < static_cast<int>(kBlock); ++i) {
       if (!d.free[static_cast<std::size_t>(i)]) {
         fixed.push_back(i);
         continue;
@@ -172,8 +200,8 @@ void PolishTandem(const std::vector<const EnvelopeRun*>& runs, const model::Para
       p.problem->SetParameterLowerBound(p.qv, i, d.lo[static_cast<std::size_t>(i)]);
       p.problem->SetParameterUpperBound(p.qv, i, d.hi[static_cast<std::size_t>(i)]);
     }
-    if (fixed.size() == 4) p.problem->SetParameterBlockConstant(p.qv);
-    else if (!fixed.empty()) p.problem->SetManifold(p.qv, new ceres::SubsetManifold(4, fixed));
+    if (fixed.size() == kBlock) p.problem->SetParameterBlockConstant(p.qv);
+    else if (!fixed.empty()) p.problem->SetManifold(p.qv, new ceres::SubsetManifold(kBlock, fixed));
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_QR;
     so.max_num_iterations = 100;
@@ -196,7 +224,7 @@ Eigen::VectorXd AllResiduals(const std::vector<const EnvelopeRun*>& runs, const 
   return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
 }
 
-// The tandem's covariance c (4 x 4 row-major) with the uncertainty of what
+// The block's covariance c (kBlock x kBlock row-major) with the uncertainty of what
 // the enveloping fit holds at the earlier stages' values (the radial law,
 // the contact length's laws, R0, ...: every identified parameter of the
 // state the runs' residuals depend on), by two-step estimation: c += S
@@ -209,15 +237,17 @@ void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const Param
                         const model::Switches& sw, const TandemDomain& d, const Polish& p, double tau,
                         std::vector<double>& c) {
   std::vector<std::size_t> q_free, held;
-  for (std::size_t i = 0; i < 4; ++i)
+  for (std::size_t i = 0; i < kBlock; ++i)
     if (d.free[i]) q_free.push_back(i);
   const auto column = [&](const auto& perturbed, double step) -> Eigen::VectorXd {
     return (perturbed(step) - perturbed(-step)) / (2 * step);
   };
   std::vector<Eigen::VectorXd> jh;
   for (std::size_t k = 0; k < model::kNumParams; ++k) {
-    const bool tandem = std::find(std::begin(kTandem), std::end(kTandem), static_cast<P>(k)) != std::end(kTandem);
-    if (!state.identified[k] || !(state.std[k] > 0) || tandem) continue;
+    // The block's parameters are fitted here, not held (the law's where it is free).
+    bool fitted = std::find(std::begin(kTandem), std::end(kTandem), static_cast<P>(k)) != std::end(kTandem);
+    for (std::size_t i = 4; i < kBlock; ++i) fitted = fitted || (d.free[i] && Idx(kTandemBlockParams[i]) == k);
+    if (!state.identified[k] || !(state.std[k] > 0) || fitted) continue;
     const Eigen::VectorXd col = column(
         [&](double h) {
           model::ParamVector x = state.value;
@@ -235,9 +265,10 @@ void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const Param
   for (std::size_t a = 0; a < q_free.size(); ++a)
     jq.col(static_cast<Eigen::Index>(a)) = column(
         [&](double h) {
-          double q[4] = {p.qv[0], p.qv[1], p.qv[2], p.qv[3]};
+          std::array<double, kBlock> q;
+          std::copy(std::begin(p.qv), std::end(p.qv), q.begin());
           q[q_free[a]] += h;
-          return AllResiduals(runs, q, state.value, sw, p.w, tau);
+          return AllResiduals(runs, q.data(), state.value, sw, p.w, tau);
         },
         1e-6 * std::max(1.0, std::abs(p.qv[q_free[a]])));
   Eigen::MatrixXd jhm(m, static_cast<Eigen::Index>(held.size()));
@@ -254,21 +285,25 @@ void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const Param
   if (!add.allFinite()) return;
   for (std::size_t a = 0; a < q_free.size(); ++a)
     for (std::size_t b = 0; b < q_free.size(); ++b)
-      c[q_free[a] * 4 + q_free[b]] += add(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+      c[q_free[a] * kBlock + q_free[b]] += add(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
 }
 
-// Fills out with the polished tandem, its stds and correlations (where the
-// covariance has them, with the held parameters' uncertainty), at_bound.
+// Fills out with the polished tandem (and the contact length's camber law
+// where it was free), its stds and correlations (where the covariance has
+// them, with the held parameters' uncertainty), at_bound.
 void StoreTandem(const std::vector<const EnvelopeRun*>& runs, const ParameterState& state, const model::Switches& sw,
                  double tau, Polish& p, const TandemDomain& d, EnvelopingFit& out) {
   const int n_free = static_cast<int>(std::count(d.free.begin(), d.free.end(), true));
-  for (std::size_t i = 0; i < 4; ++i) {
-    out.params.push_back({kTandem[i], p.qv[i], kNaN, d.free[i], false});
+  std::vector<std::size_t> slots;  // block index of each entry of out.params
+  for (std::size_t i = 0; i < kBlock; ++i) {
+    if (i >= 4 && !d.free[i]) continue;  // a held law stays the earlier stages'
+    slots.push_back(i);
+    out.params.push_back({kTandemBlockParams[i], p.qv[i], kNaN, d.free[i], false});
     const double span = d.hi[i] - d.lo[i];
     if (d.free[i] && (p.qv[i] - d.lo[i] < 1e-3 * span || d.hi[i] - p.qv[i] < 1e-3 * span)) out.report.at_bound = true;
   }
   if (!(p.summary.IsSolutionUsable() && n_free > 0 && p.n_res > n_free)) return;
-  std::vector<double> model_based = BlockCovariance(*p.problem, p.qv, 4);
+  std::vector<double> model_based = BlockCovariance(*p.problem, p.qv, kBlock);
   if (model_based.empty()) return;
   const double s2 = 2 * p.summary.final_cost / (p.n_res - n_free);
   for (double& v : model_based) v *= s2;
@@ -278,19 +313,20 @@ void StoreTandem(const std::vector<const EnvelopeRun*>& runs, const ParameterSta
   // z of p_ae, p_be, c_e spread 2.0-2.4, docs/discovery.md). Each std is the
   // larger of the two, the correlations the sandwich's.
   std::vector<double> c =
-      LargerOfTheTwo(model_based, BlockSandwichCovariance(*p.problem, {p.qv}, kSandwichBlock), 4);
+      LargerOfTheTwo(model_based, BlockSandwichCovariance(*p.problem, {p.qv}, kSandwichBlock), kBlock);
   AddHeldUncertainty(runs, state, sw, d, p, tau, c);
   std::vector<ParamEstimate>& e = out.params;
-  for (std::size_t i = 0; i < 4; ++i) {
-    const double v = c[i * 4 + i];
-    if (!d.free[i] || !(v > 0)) continue;
-    e[i].std = std::sqrt(v);
-    e[i].identified = true;
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const double v = c[slots[k] * kBlock + slots[k]];
+    if (!d.free[slots[k]] || !(v > 0)) continue;
+    e[k].std = std::sqrt(v);
+    e[k].identified = true;
   }
-  for (std::size_t i = 0; i < 4; ++i)
-    for (std::size_t j = 0; j < 4; ++j)
-      if (e[i].identified && e[j].identified)
-        out.correlations.push_back({kTandem[i], kTandem[j], c[i * 4 + j] / (e[i].std * e[j].std)});
+  for (std::size_t a = 0; a < slots.size(); ++a)
+    for (std::size_t b = 0; b < slots.size(); ++b)
+      if (e[a].identified && e[b].identified)
+        out.correlations.push_back(
+            {e[a].param, e[b].param, c[slots[a] * kBlock + slots[b]] / (e[a].std * e[b].std)});
 }
 
 }  // namespace
@@ -301,13 +337,13 @@ EnvelopingFit FitEnveloping(const Measurements& m, const EnvelopingOptions& o, c
   if (runs.empty()) return out;
   const model::Switches sw = model::Switches::From(state.model);
   const EnvelopingSearch& es = o.search;
-  const TandemDomain d = SearchDomain(o, state.value);
+  const TandemDomain d = SearchDomain(o, state, runs);
   EnvelopingReport& rep = out.report;
   rep.fitted = true;
   rep.algorithm = es.algorithm;
   const std::vector<double> q = GlobalSearch(runs, state.value, sw, es, d, rep);
   Polish p;
-  for (std::size_t i = 0; i < 4; ++i) p.qv[i] = q[i];
+  for (std::size_t i = 0; i < kBlock; ++i) p.qv[i] = i < 4 ? q[i] : std::clamp(state.value[Idx(kTandemBlockParams[i])], d.lo[i], d.hi[i]);
   PolishTandem(runs, state.value, sw, d, es.tau, o.threads, p);
   if (rep.message.empty()) rep.message = p.summary.BriefReport();
   StoreTandem(runs, state, sw, es.tau, p, d, out);

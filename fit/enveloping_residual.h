@@ -1,12 +1,14 @@
 // The tandem's residual functor (MODEL.md section 6, STYLE.md item 5): one
 // step or fixed-axle cleat run against the cam model, for the four tandem
-// parameters q = {p_ae, p_be, c_e, p_ls}. The weighted residuals of a run
+// parameters q = {p_ae, p_be, c_e, p_ls} and the contact length's camber
+// law q_ag1, q_ag2 (kTandemBlockParams). The weighted residuals of a run
 // (RunResiduals) are shared by the Ceres polish (EnvelopeRunResidual, smooth
 // max) and the derivative-free global search (double, exact max, thinned).
 #pragma once
 
 #include <ceres/ceres.h>
 
+#include <cmath>
 #include <cstddef>
 
 #include "fit/measurements.h"
@@ -21,13 +23,26 @@ struct EnvelopeWeights {
   double rise = 5e-5, fz = 5.0, fx = 5.0;  // m, N, N: nominal, then re-estimated
 };
 
-// The tandem at run `run` for parameters q (the other parameters from x).
+// The parameters of the tandem fit's block q: the tandem's four and the
+// contact length's camber law (q_ag1, q_ag2; with camber_contact_length on,
+// ls = p_ls 2 a(Fz, 0) (1 + q_ag1 |g| + q_ag2 g^2)), which the fit frees
+// where nothing before it identified them (no footprints) and holds at x's
+// values otherwise.
+inline constexpr int kTandemBlock = 6;
+inline constexpr model::P kTandemBlockParams[kTandemBlock] = {model::P::p_ae, model::P::p_be,  model::P::c_e,
+                                                              model::P::p_ls, model::P::q_ag1, model::P::q_ag2};
+
+// The tandem at run `run` for the block q (the other parameters from x).
 template <class T>
 model::Tandem<T> TandemOf(const T* q, const model::ParamVector& x, const model::Switches& sw,
                           const EnvelopeRun& run) {
   const model::TireParams<double> p = model::Unpack(x.data());
-  const double a = model::ContactHalfLength(p, sw, run.fz0, run.camber);
-  return {q[0] * p.R0, q[1] * p.R0, q[2], q[3] * T(2 * a)};
+  model::Switches at_zero = sw;  // the contact length without its camber law
+  at_zero.camber_contact_length = false;
+  const double a0 = model::ContactHalfLength(p, at_zero, run.fz0, 0.0);
+  const double g = std::abs(run.camber);
+  const T law = sw.camber_contact_length ? T(1) + q[4] * g + q[5] * (g * g) : T(1);
+  return {q[0] * p.R0, q[1] * p.R0, q[2], q[3] * T(2 * a0) * law};
 }
 
 // All residuals of one run, weighted: the step's axle rise, or the cleat's Fz
@@ -67,7 +82,7 @@ inline int NumResiduals(const EnvelopeRun& run, int stride) {
 // law that sets ls = p_ls 2a).
 class EnvelopeRunResidual {
  public:
-  static constexpr int kParams = 4;
+  static constexpr int kParams = kTandemBlock;
   EnvelopeRunResidual(const EnvelopeRun& run, const model::ParamVector& x, const model::Switches& sw,
                       const EnvelopeWeights& w, double tau)
       : run_(run), x_(x), sw_(sw), w_(w), tau_(tau) {}

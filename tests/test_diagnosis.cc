@@ -72,7 +72,10 @@ const Candidate& Selected(const Diagnosis& d, const std::string& ext) {
   return d.candidates.front();
 }
 
-void ExpectFound(const Diagnosis& d, const Planted& p, const std::string& ext) {
+// With `on_its_channel`, the halving is asked of the channel the mechanism
+// acts on most (Candidate::channel_best) rather than of the revealing
+// experiments pooled.
+void ExpectFound(const Diagnosis& d, const Planted& p, const std::string& ext, bool on_its_channel = false) {
   const std::vector<std::string> named = Named(d);
   ASSERT_NE(std::find(named.begin(), named.end(), ext), named.end()) << ext;
   const bool artefact = model::Spec(*model::ExtensionByName(ext)).kind == model::MechanismKind::rig_artefact;
@@ -92,7 +95,11 @@ void ExpectFound(const Diagnosis& d, const Planted& p, const std::string& ext) {
   // it reveals itself in every static run, at camber 0 too, where Fy and Mx
   // are noise over a small range and their nrmse cannot fall.
   const Candidate& c = Selected(d, ext);
-  EXPECT_LT(c.holdout_revealing_after, (artefact ? 0.9 : 0.5) * c.holdout_revealing_before) << ext;
+  if (on_its_channel) {
+    EXPECT_LT(c.channel_best_after, 0.5 * c.channel_best_before) << ext << ": " << c.channel_best;
+  } else {
+    EXPECT_LT(c.holdout_revealing_after, (artefact ? 0.9 : 0.5) * c.holdout_revealing_before) << ext;
+  }
 }
 
 class OnePlanted : public ::testing::TestWithParam<Extension> {};
@@ -373,25 +380,32 @@ TEST(Diagnosis, AnArtefactMaskedByAnotherChannelsMisfitIsStillFound) {
 
 // A campaign without static loading is diagnosed on what it holds: the
 // relaxation runs alone name the relaxation's camber law, the footprints
-// alone the contact length's, an effect-free set of either names nothing,
-// and each says which groups of parameters it held and where from.
+// alone the contact length's, and so do steps and fixed-axle cleats alone
+// (the tandem fit frees the law where no footprint identified it: cleats
+// at four cambers); an effect-free set of each names nothing, and each
+// says which groups of parameters it held and where from.
 TEST(Diagnosis, PartialCampaignsAreDiagnosedOnWhatTheyHold) {
   struct Case {
-    const char* experiments;
+    std::vector<std::string> experiments;
     std::optional<Extension> planted;
   };
-  for (const Case& k : {Case{"relaxation", Extension::camber_relaxation}, Case{"relaxation", std::nullopt},
-                        Case{"footprint", Extension::camber_contact_length}, Case{"footprint", std::nullopt}}) {
+  const std::vector<std::string> relaxation{"relaxation"}, footprint{"footprint"},
+      enveloping{"step", "cleat_fixed_axle"};
+  for (const Case& k : {Case{relaxation, Extension::camber_relaxation}, Case{relaxation, std::nullopt},
+                        Case{footprint, Extension::camber_contact_length}, Case{footprint, std::nullopt},
+                        Case{enveloping, Extension::camber_contact_length}, Case{enveloping, std::nullopt}}) {
     std::mt19937 rng(4);
     Planted p;
     p.synth.seed = 23;
-    p.synth.experiments = {k.experiments};
+    p.synth.experiments = k.experiments;
     if (k.planted) Plant(*k.planted, rng, p);
-    const std::string label = std::string(k.experiments) + (k.planted ? "_planted" : "_free");
+    const std::string label = k.experiments.back() + (k.planted ? "_planted" : "_free");
     const Diagnosis d = DiagnoseSynth(p.synth, label);
     if (k.planted) {
       EXPECT_EQ(Named(d), std::vector<std::string>{std::string(model::Spec(*k.planted).name)}) << label;
-      ExpectFound(d, p, std::string(model::Spec(*k.planted).name));
+      // Steps and cleats: the steps at camber 0 are scored with the cleats
+      // and dilute the pooled cut (about 47 %); the cleats' Fz is halved.
+      ExpectFound(d, p, std::string(model::Spec(*k.planted).name), k.experiments == enveloping);
     } else {
       EXPECT_TRUE(Named(d).empty()) << label << ": " << Named(d).front();
     }

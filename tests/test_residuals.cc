@@ -125,16 +125,18 @@ EnvelopeRun CleatRun(const model::Switches& sw, std::mt19937& rng) {
   return run;
 }
 
-// The tandem parameters 3 % off the defaults the runs were made with.
-std::array<double, 4> TandemGuess() {
+// The tandem parameters 3 % off the defaults the runs were made with, and
+// the contact length's camber law off its defaults (the block's last two).
+std::array<double, kTandemBlock> TandemGuess() {
   const model::ParamVector x = model::DefaultParams();
-  return {1.03 * x[Idx(P::p_ae)], 0.97 * x[Idx(P::p_be)], 1.03 * x[Idx(P::c_e)], 0.97 * x[Idx(P::p_ls)]};
+  return {1.03 * x[Idx(P::p_ae)], 0.97 * x[Idx(P::p_be)], 1.03 * x[Idx(P::c_e)], 0.97 * x[Idx(P::p_ls)],
+          x[Idx(P::q_ag1)] + 0.05, x[Idx(P::q_ag2)] + 0.2};
 }
 
 TEST(GradientChecker, EnvelopeRunFunctor) {
   std::mt19937 rng(3);
   const model::ParamVector x = model::DefaultParams();
-  const std::array<double, 4> q = TandemGuess();
+  const std::array<double, kTandemBlock> q = TandemGuess();
   const double tau = 2e-5;  // the polish's smooth max (EnvelopingSearch::tau)
   for (const model::ExtensionSet& ext : {model::ExtensionSet::Baseline(), model::ExtensionSet::All()}) {
     const model::Switches sw = model::Switches::From(ext);
@@ -150,7 +152,7 @@ TEST(Residuals, EnvelopeRunRejectsNaN) {
   std::mt19937 rng(4);
   const model::ParamVector x = model::DefaultParams();
   const model::Switches sw;
-  std::array<double, 4> q = TandemGuess();
+  std::array<double, kTandemBlock> q = TandemGuess();
   const EnvelopeRun cleat = CleatRun(sw, rng);
   std::vector<double> r(static_cast<std::size_t>(NumResiduals(cleat, 1)));
   EXPECT_TRUE(EnvelopeRunResidual(cleat, x, sw, {}, 2e-5)(q.data(), r.data()));
