@@ -996,22 +996,38 @@ bool DrumArtefact(const model::ExtensionSpec& spec) {
   return true;
 }
 
-// Each drum artefact as a candidate on top of the final model's drum fit,
-// judged like the selection's (delta-BIC of the drum runs' chi^2, the cut
+// Whether tyre mechanism e shows in the campaign's fitted drum runs (its
+// registry entry names drum_cleat and a run has its condition): the drum
+// stage judges it when the selection without drum runs did not keep it.
+bool DrumRevealsMechanism(const fit::Measurements& campaign, model::Extension e) {
+  const model::ExtensionSpec& spec = model::Spec(e);
+  if (spec.kind != model::MechanismKind::tyre_mechanism || !spec.revealed_by.Has(model::ExperimentType::drum_cleat))
+    return false;
+  for (const fit::ExperimentData& x : campaign.experiments)
+    if (IsDrum(x) && !x.holdout && Reveals(spec, x)) return true;
+  return false;
+}
+
+// The drum runs in the selection: each drum artefact, and each tyre
+// mechanism the drum runs reveal that the selection did not keep
+// (DrumRevealsMechanism: camber_contact_length on runs at camber, its law
+// from the obstacle notch and the ring fit), as a candidate on top of the
+// final model's drum fit, judged like the selection's (delta-BIC of the drum runs' chi^2, the cut
 // of their held-out nrmse, its parameters identified); a significant one
 // is kept (the best first, then the rest judged again on top of it). Each
 // refit starts where the selected model's drum fit did (`before`, the
 // final fit without its drum runs), not from its ring: a ring fitted
 // without a rig's mode can be far from the tyre's (f_xz 6 Hz against 185
 // seen), and its timing and contact with it.
-void SelectDrumArtefacts(const fit::Measurements& campaign, const Options& o, const pipeline::CampaignFit& before,
-                         Diagnosis* d) {
+void SelectOnDrums(const fit::Measurements& campaign, const Options& o, const pipeline::CampaignFit& before,
+                   Diagnosis* d) {
   int step = 1;
   for (const Candidate& k : d->candidates) step = std::max(step, k.step + 1);
   std::vector<model::Extension> pool;
   for (std::size_t k = 0; k < model::kNumExtensions; ++k) {
     const auto e = static_cast<model::Extension>(k);
-    if (DrumArtefact(model::Spec(e)) && !d->final.fit.model.Has(e)) pool.push_back(e);
+    if (!d->final.fit.model.Has(e) && (DrumArtefact(model::Spec(e)) || DrumRevealsMechanism(campaign, e)))
+      pool.push_back(e);
   }
   for (; !pool.empty(); ++step) {
     const DrumScore current = ScoreDrums(campaign, d->final.fit);
@@ -1051,13 +1067,24 @@ void SelectDrumArtefacts(const fit::Measurements& campaign, const Options& o, co
     }
     if (best < 0) return;
     const model::Extension e = pool[static_cast<std::size_t>(best)];
-    Artefact a;
-    a.name = std::string(model::Spec(e).name);
-    a.candidate = static_cast<int>(d->candidates.size() - pool.size()) + best;
-    for (const fit::ExperimentData& x : campaign.experiments)
-      if (IsDrum(x) && !x.holdout) a.experiments.push_back(x.id);
-    a.evidence = DrumEvidence(campaign, d->final.fit, fits[static_cast<std::size_t>(best)]);
-    d->artefacts.push_back(std::move(a));
+    const int candidate = static_cast<int>(d->candidates.size() - pool.size()) + best;
+    if (model::Spec(e).kind == model::MechanismKind::tyre_mechanism) {
+      // A cause the drum runs alone reveal: no longer "not identifiable".
+      d->causes.emplace_back(model::Spec(e).name);
+      d->cause_candidate.push_back(candidate);
+      std::vector<NotIdentifiable>& ni = d->not_identifiable;
+      ni.erase(std::remove_if(ni.begin(), ni.end(),
+                              [&](const NotIdentifiable& n) { return n.extension == d->causes.back(); }),
+               ni.end());
+    } else {
+      Artefact a;
+      a.name = std::string(model::Spec(e).name);
+      a.candidate = candidate;
+      for (const fit::ExperimentData& x : campaign.experiments)
+        if (IsDrum(x) && !x.holdout) a.experiments.push_back(x.id);
+      a.evidence = DrumEvidence(campaign, d->final.fit, fits[static_cast<std::size_t>(best)]);
+      d->artefacts.push_back(std::move(a));
+    }
     d->final.fit = std::move(fits[static_cast<std::size_t>(best)]);
     d->final.model = d->final.fit.model;
     pool.erase(pool.begin() + best);
@@ -1067,7 +1094,7 @@ void SelectDrumArtefacts(const fit::Measurements& campaign, const Options& o, co
 // Fits the rigid ring to the campaign's drum runs under the baseline's
 // contact and under the selected model's (the report shows both beside the
 // measurement, and the obstacle notch as evidence), then judges the drum
-// artefacts on top of the selected model.
+// artefacts and the drum-revealed mechanisms on top of the selected model.
 void FitDrums(const fit::Measurements& campaign, const Options& o, Diagnosis* d) {
   const pipeline::CampaignFit before = d->final.fit;
   FitDrumStage(campaign, o, d->baseline.fit);
@@ -1075,7 +1102,7 @@ void FitDrums(const fit::Measurements& campaign, const Options& o, Diagnosis* d)
     d->final.fit = d->baseline.fit;
   else
     FitDrumStage(campaign, o, d->final.fit);
-  SelectDrumArtefacts(campaign, o, before, d);
+  SelectOnDrums(campaign, o, before, d);
 }
 
 // The baseline's parameter groups that fit r identifies nothing of, in

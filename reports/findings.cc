@@ -113,9 +113,8 @@ std::string DrumNotchSentence(const fit::DrumNotch& n, const std::vector<std::st
                   Significant(1e3 * n.ls0) + " mm at camber 0 and " + (grow >= 0 ? "+" : "") +
                   Significant(100 * grow) + " +- " + Significant(100 * grow_std) + " % at 30 deg";
   if (std::abs(grow) > 3 * grow_std)
-    s += selected ? ", which agrees in kind with the selected camber_contact_length"
-                  : ": drum data alone say the contact length grows with camber (camber_contact_length), "
-                    "which the selection did not take up";
+    s += std::string(": drum data alone say the contact length grows with camber (camber_contact_length)") +
+         (selected ? ", as the selected model has it" : ", which the selection did not take up");
   else
     s += ": no camber dependence the drum data can resolve";
   return s + ".";
@@ -209,11 +208,11 @@ std::vector<std::string> Findings(const diagnosis::Diagnosis& d) {
               " -> " + Significant(d.gain.nrmse_after) + ", held out " + Significant(d.gain.holdout_before) + " -> " +
               Significant(d.gain.holdout_after) + " (" + d.validation + ").");
   if (drum && d.drum_fitted) {
-    f.push_back(std::to_string(drum) +
-                " drum cleat run(s) do not take part in the selection (a rigid-ring fit in every candidate refit "
-                "would cost minutes); after it the ring is fitted to them under the baseline's contact (mean nrmse " +
+    f.push_back("The rigid ring is fitted to " + std::to_string(drum) +
+                " drum cleat run(s) after the selection on the other runs, under the baseline's contact (mean nrmse " +
                 Significant(DrumNrmse(d.baseline.fit)) + ") and under the selected model's (" +
-                Significant(DrumNrmse(d.final.fit)) + ").");
+                Significant(DrumNrmse(d.final.fit)) +
+                "); then the drum artefacts and the tyre mechanisms the drum runs reveal are judged on them.");
     if (d.final.fit.drum_notch.fitted) f.push_back(DrumNotchSentence(d.final.fit.drum_notch, d.causes));
   }
   return f;

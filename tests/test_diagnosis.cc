@@ -261,9 +261,10 @@ TEST(Diagnosis, MissingRevealingExperimentIsNotIdentifiable) {
 // Drum runs: fitted after the selection under the baseline and the selected
 // model, shown with their spectra in the report, and the obstacle notch
 // read as evidence. With the contact length planted to grow with camber
-// and no footprints to show it, the drum data alone must say so; on an
-// effect-free tyre they must not. Six runs at 50 km/h keep it quick. No
-// rig artefact is named on either.
+// and no footprints to show it, the drum data alone must say so and the
+// drum stage of the selection name it as a cause; on an effect-free tyre
+// they must not. Six runs at 50 km/h keep it quick. No rig artefact is
+// named on either.
 TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
   for (const bool planted : {true, false}) {
     Planted p;
@@ -302,7 +303,9 @@ TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
                                  : "no camber dependence the drum data can resolve"),
               std::string::npos)
         << notch;
-    EXPECT_TRUE(std::find(d.causes.begin(), d.causes.end(), "camber_contact_length") == d.causes.end());
+    // The drum runs take part in the selection: the contact length's camber
+    // law is named from them when planted, and not when not.
+    EXPECT_EQ(std::find(d.causes.begin(), d.causes.end(), "camber_contact_length") != d.causes.end(), planted);
     // The drum artefacts' control: a true drum on a rig without a mode
     // names none (rig_resonance was judged on the drum runs and rejected).
     EXPECT_TRUE(d.artefacts.empty()) << d.artefacts.front().name;
