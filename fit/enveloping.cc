@@ -22,8 +22,8 @@ using model::Idx;
 using model::P;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::array<P, 4> kTandem{P::p_ae, P::p_be, P::c_e, P::p_ls};
 constexpr std::size_t kBlock = kTandemBlock;  // the tandem's four and the contact length's camber law
+constexpr std::size_t kOwn = 4;               // the tandem's own four, first in kTandemBlockParams
 
 // The block q of the tandem fit from its four tandem values and the law's.
 std::array<double, kBlock> BlockOf(const double* tandem, const double* law) {
@@ -124,11 +124,11 @@ TandemDomain SearchDomain(const EnvelopingOptions& o, const ParameterState& stat
   for (std::size_t i = 0; i < kBlock; ++i) {
     const P q = kTandemBlockParams[i];
     const model::ParamSpec& s = model::Spec(q);
-    d.lo[i] = i < 4 ? o.search.lower[i] : 0.0;
-    d.hi[i] = i < 4 ? o.search.upper[i] : 0.0;
+    d.lo[i] = i < kOwn ? o.search.lower[i] : 0.0;
+    d.hi[i] = i < kOwn ? o.search.upper[i] : 0.0;
     if (d.lo[i] == 0 && d.hi[i] == 0) d.lo[i] = s.lower, d.hi[i] = s.upper;
     const bool law = on && cambers >= static_cast<int>(i) - 2;  // i = 4: two cambers, i = 5: three
-    d.free[i] = !o.IsFixed(q) && (i < 4 || (law && !state.identified[Idx(q)]));
+    d.free[i] = !o.IsFixed(q) && (i < kOwn || (law && !state.identified[Idx(q)]));
     if (!d.free[i]) d.lo[i] = d.hi[i] = state.value[Idx(q)];
   }
   return d;
@@ -140,14 +140,14 @@ std::vector<double> GlobalSearch(const std::vector<const EnvelopeRun*>& runs, co
                                  const model::Switches& sw, const EnvelopingSearch& es, const TandemDomain& d,
                                  EnvelopingReport& rep) {
   Global g{&runs, &x, sw, {x[Idx(P::q_ag1)], x[Idx(P::q_ag2)]}, EnvelopeWeights{}, std::max(1, es.subsample)};
-  std::vector<double> q(4);
-  for (std::size_t i = 0; i < 4; ++i) q[i] = std::clamp(x[Idx(kTandem[i])], d.lo[i], d.hi[i]);
+  std::vector<double> q(kOwn);
+  for (std::size_t i = 0; i < kOwn; ++i) q[i] = std::clamp(x[Idx(kTandemBlockParams[i])], d.lo[i], d.hi[i]);
   const auto t0 = std::chrono::steady_clock::now();
   if (es.algorithm != "none") {
     nlopt::srand(es.seed);
-    nlopt::opt opt(Algorithm(es.algorithm), 4);
-    opt.set_lower_bounds(std::vector<double>(d.lo.begin(), d.lo.begin() + 4));
-    opt.set_upper_bounds(std::vector<double>(d.hi.begin(), d.hi.begin() + 4));
+    nlopt::opt opt(Algorithm(es.algorithm), kOwn);
+    opt.set_lower_bounds(std::vector<double>(d.lo.begin(), d.lo.begin() + kOwn));
+    opt.set_upper_bounds(std::vector<double>(d.hi.begin(), d.hi.begin() + kOwn));
     opt.set_min_objective(GlobalCost, &g);
     opt.set_maxeval(es.max_evaluations);
     opt.set_ftol_rel(1e-10);
@@ -158,7 +158,7 @@ std::vector<double> GlobalSearch(const std::vector<const EnvelopeRun*>& runs, co
       rep.message = std::string("global search stopped: ") + e.what();  // q holds its best point
     }
   }
-  for (std::size_t i = 0; i < 4; ++i) rep.global_point[i] = q[i];
+  for (std::size_t i = 0; i < kOwn; ++i) rep.global_point[i] = q[i];
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.evaluations = g.evaluations;
   return q;
@@ -245,8 +245,9 @@ void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const Param
   std::vector<Eigen::VectorXd> jh;
   for (std::size_t k = 0; k < model::kNumParams; ++k) {
     // The block's parameters are fitted here, not held (the law's where it is free).
-    bool fitted = std::find(std::begin(kTandem), std::end(kTandem), static_cast<P>(k)) != std::end(kTandem);
-    for (std::size_t i = 4; i < kBlock; ++i) fitted = fitted || (d.free[i] && Idx(kTandemBlockParams[i]) == k);
+    bool fitted = false;
+    for (std::size_t i = 0; i < kBlock; ++i)
+      fitted = fitted || ((i < kOwn || d.free[i]) && Idx(kTandemBlockParams[i]) == k);
     if (!state.identified[k] || !(state.std[k] > 0) || fitted) continue;
     const Eigen::VectorXd col = column(
         [&](double h) {
@@ -296,7 +297,7 @@ void StoreTandem(const std::vector<const EnvelopeRun*>& runs, const ParameterSta
   const int n_free = static_cast<int>(std::count(d.free.begin(), d.free.end(), true));
   std::vector<std::size_t> slots;  // block index of each entry of out.params
   for (std::size_t i = 0; i < kBlock; ++i) {
-    if (i >= 4 && !d.free[i]) continue;  // a held law stays the earlier stages'
+    if (i >= kOwn && !d.free[i]) continue;  // a held law stays the earlier stages'
     slots.push_back(i);
     out.params.push_back({kTandemBlockParams[i], p.qv[i], kNaN, d.free[i], false});
     const double span = d.hi[i] - d.lo[i];
@@ -343,7 +344,7 @@ EnvelopingFit FitEnveloping(const Measurements& m, const EnvelopingOptions& o, c
   rep.algorithm = es.algorithm;
   const std::vector<double> q = GlobalSearch(runs, state.value, sw, es, d, rep);
   Polish p;
-  for (std::size_t i = 0; i < kBlock; ++i) p.qv[i] = i < 4 ? q[i] : std::clamp(state.value[Idx(kTandemBlockParams[i])], d.lo[i], d.hi[i]);
+  for (std::size_t i = 0; i < kBlock; ++i) p.qv[i] = i < kOwn ? q[i] : std::clamp(state.value[Idx(kTandemBlockParams[i])], d.lo[i], d.hi[i]);
   PolishTandem(runs, state.value, sw, d, es.tau, o.threads, p);
   if (rep.message.empty()) rep.message = p.summary.BriefReport();
   StoreTandem(runs, state, sw, es.tau, p, d, out);
