@@ -302,6 +302,8 @@ Experiment ParseExperiment(const std::string& file, const YAML::Node& node,
 
   if (!ex.data_file.empty()) {
     ex.channels = ReadChannelFile(ex.data_file, options);
+    const auto camber = ex.q.find("camber");
+    ToRoadAxes(ex.channels, camber == ex.q.end() ? std::nullopt : std::optional<double>(camber->second));
     for (std::string_view need : RequiredChannels(ex.type)) {
       const std::string n(need);
       const auto bar = n.find('|');

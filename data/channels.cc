@@ -3,12 +3,14 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "data/error.h"
 #include "data/text.h"
+#include "model/axes.h"
 
 namespace mcswift::data {
 
@@ -16,7 +18,7 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-constexpr std::array<ChannelSpec, 15> kChannels{{
+constexpr std::array<ChannelSpec, 21> kChannels{{
     {"t", Dimension::time, 0.0, 1e6},
     {"x", Dimension::length, -100.0, 100.0},
     {"fx", Dimension::force, -1e5, 1e5},
@@ -25,6 +27,12 @@ constexpr std::array<ChannelSpec, 15> kChannels{{
     {"mx", Dimension::moment, -1e4, 1e4},
     {"my", Dimension::moment, -1e4, 1e4},
     {"mz", Dimension::moment, -1e4, 1e4},
+    {"fxc", Dimension::force, -1e5, 1e5},  // C axes (the wheel's; ToRoadAxes)
+    {"fyc", Dimension::force, -1e5, 1e5},
+    {"fzc", Dimension::force, -1e5, 1e5},  // the range of W's fz and fy: at camber either may be either
+    {"mxc", Dimension::moment, -1e4, 1e4},
+    {"myc", Dimension::moment, -1e4, 1e4},
+    {"mzc", Dimension::moment, -1e4, 1e4},
     {"axle_height", Dimension::length, 1e-3, 2.0},
     {"deflection", Dimension::length, -0.05, 0.5},
     {"position", Dimension::dimensionless, 0.0, 1e3},
@@ -150,6 +158,51 @@ ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
     builder.AddRow(SplitComma(line), line_no);
   }
   return builder.Finish();
+}
+
+void ToRoadAxes(ChannelTable& t, std::optional<double> camber) {
+  const auto rename = [&t](const std::string& from, const std::string& to) {
+    t.values[to] = std::move(t.values.at(from));
+    t.values.erase(from);
+    for (std::string& n : t.names)
+      if (n == from) n = to;
+  };
+  for (const char* q : {"fx", "fy", "fz", "mx", "my", "mz"}) {
+    const std::string w = q, c = w + "c";
+    if (t.Has(w) && t.Has(c))
+      Fail(t.file, 0, c, "", "channel given in both W and C axes ('" + w + "' and '" + c + "'): keep one");
+  }
+  for (const char* q : {"fx", "mx"})
+    if (t.Has(std::string(q) + "c")) rename(std::string(q) + "c", q);
+  for (const auto& [y, z] : {std::pair<std::string, std::string>{"fy", "fz"}, {"my", "mz"}}) {
+    const std::string yc = y + "c", zc = z + "c";
+    if (!t.Has(yc) && !t.Has(zc)) continue;
+    const std::string& given = t.Has(yc) ? yc : zc;
+    if (!camber)
+      Fail(t.file, 0, given, "",
+           "a C-axis channel needs the experiment's camber to be rotated to W axes, and this experiment has none");
+    if (*camber == 0) {
+      if (t.Has(yc)) rename(yc, y);
+      if (t.Has(zc)) rename(zc, z);
+      continue;
+    }
+    if (!t.Has(yc) || !t.Has(zc)) {
+      const std::string& missing = t.Has(yc) ? zc : yc;
+      char deg[32];
+      std::snprintf(deg, sizeof deg, "%.6g", *camber / kDeg);
+      Fail(t.file, 0, given, "",
+           "a C-axis channel at camber " + std::string(deg) + " deg is rotated to W axes with its pair, and '" +
+               missing + "' is missing");
+    }
+    std::vector<double>& vy = t.values.at(yc);
+    std::vector<double>& vz = t.values.at(zc);
+    for (std::size_t i = 0; i < vy.size(); ++i) {
+      const model::YZ<double> r = model::RoadFromWheel(vy[i], vz[i], *camber);
+      vy[i] = r.y, vz[i] = r.z;
+    }
+    rename(yc, y);
+    rename(zc, z);
+  }
 }
 
 std::string FormatRows(const std::vector<std::vector<double>>& columns_si,

@@ -39,6 +39,15 @@ struct ChannelSpec {
 const ChannelSpec* LookUpChannel(std::string_view name);
 
 ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options);
+
+// Forces and moments given in the wheel's C axes (`fxc`, `fyc`, `fzc`,
+// `mxc`, `myc`, `mzc`; TYDEX FX, FY, ...) as the W-axis channels the model
+// is compared with (`fx`, ...): x components as they are, the (y, z) pairs
+// rotated by the experiment's camber (model/axes.h). `camber` is empty for
+// an experiment type without one. A channel given in both axis systems, a
+// C-axis y or z without its pair at camber, or C-axis channels where there
+// is no camber are errors naming the file and the channel.
+void ToRoadAxes(ChannelTable& table, std::optional<double> camber);
 // The same from text in memory (`path` names it in messages).
 ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
                              const ReadOptions& options);

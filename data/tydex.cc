@@ -20,24 +20,26 @@ struct CodeName {
   std::string_view code, name, description;
 };
 // The first code of a name is the one written. Codes of TYDEX 1.3 where the
-// format has one (forces and moments in the W axis system, RUNTIME,
+// format has one (forces and moments in the W axis system, FXW ..., and in
+// the wheel's C axis system, FX ..., which the campaign's reader rotates to
+// W axes by the experiment's camber (data::ToRoadAxes), RUNTIME,
 // INCLANGL, LONGVEL, SLIPANGL, MEASNUMB); the rest are mcswift's,
 // documented in docs/tydex.md.
 constexpr std::array<CodeName, 22> kCodes{{
     {"RUNTIME", "t", "Running time"},
     {"TRAVDIST", "x", "Travelled distance"},
     {"FXW", "fx", "Longitudinal force"},
-    {"FX", "fx", ""},
+    {"FX", "fxc", "Longitudinal force, C axes"},
     {"FYW", "fy", "Lateral force"},
-    {"FY", "fy", ""},
+    {"FY", "fyc", "Lateral force, C axes"},
     {"FZW", "fz", "Vertical force"},
-    {"FZ", "fz", ""},
+    {"FZ", "fzc", "Vertical force, C axes"},
     {"MXW", "mx", "Overturning moment"},
-    {"MX", "mx", ""},
+    {"MX", "mxc", "Overturning moment, C axes"},
     {"MYW", "my", "Rolling resistance moment"},
-    {"MY", "my", ""},
+    {"MY", "myc", "Rolling resistance moment, C axes"},
     {"MZW", "mz", "Aligning moment"},
-    {"MZ", "mz", ""},
+    {"MZ", "mzc", "Aligning moment, C axes"},
     {"LOADRAD", "axle_height", "Axle height over the road"},
     {"TYREDEFL", "deflection", "Vertical tyre deflection"},
     {"POSITION", "position", "Circumferential position index"},

@@ -514,7 +514,12 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
     r.std[j] = f.std[static_cast<std::size_t>(k)];
     r.free[j] = true;
     r.at_bound[j] = f.at_bound[static_cast<std::size_t>(k)];
-    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]);
+    // A mode whose damping ratio sits on its bound is not resolved by the
+    // runs: its frequency is where the fit stopped, not an estimate (seen:
+    // f_gp 324 Hz +- 2.7 with zeta_gp on 0.0001, truth 110 / 0.04, on a
+    // campaign with a rig mode). Frequencies are entries 0-3, their damping 4-7.
+    const bool unresolved = k < 4 && f.at_bound[static_cast<std::size_t>(k + 4)];
+    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]) && !unresolved;
     w.Determine(kRingFitted[k].param);
   }
 }
@@ -541,9 +546,12 @@ RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const DrumOpti
   for (std::size_t i = 0; i < 3; ++i)
     free_mass[i] = Listed(o.also_free, kRingMasses[i].param);
   const bool fit_law = w.out.report.sets_contact_length;
-  const RingFit f =
-      FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law, RigModeOf(w.state),
-              UnevennessOf(w.state));
+  RingFit f = FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law, RigModeOf(w.state),
+                      UnevennessOf(w.state));
+  // The ring's stds with the uncertainty of the contact it was fitted
+  // through: without it they claim a known static contact (at camber, c_y
+  // 1 % off moves f_y by three of its stds; RingFit.TheRingsStdsCountTheHeldContact).
+  AddHeldUncertainty(RingSensitivityToHeld(runs, f, free_mass, fit_law, w.state), w.state, f);
   StoreRing(f, free_mass, fit_law, w);
   if (o.progress) o.progress("rigid ring: " + f.message + ", " + std::to_string(f.iterations) + " iterations");
   return f;
@@ -588,7 +596,159 @@ DrumFit Finish(DrumWork& w, bool ran) {
   return std::move(w.out);
 }
 
+// A run with its contact, tandem and c_total built again from x (as
+// MakeDrumMeasurement built them from the state), its record and timing kept.
+DrumMeasurement WithContactFrom(const DrumMeasurement& r, const model::ParamVector& x) {
+  DrumMeasurement out = r;
+  out.source.x = x;
+  const model::DrumSetup s = model::MakeDrumSetup(x, r.source.sw, r.source.fz0, r.contact.camber, r.source.speed,
+                                                  r.source.mf, {}, r.source.fz_nominal);
+  out.contact = s.contact;
+  out.tandem = s.tandem;
+  out.c_total = s.c_total;
+  return out;
+}
+
+// The weighted residuals of the runs at f's fitted blocks and, with
+// jacobian, their derivatives in the blocks a ring fit frees, in this order:
+// the ring (8), each run's timing, the free masses, the contact law (when
+// free), the rig's mode and the drum's unevenness (when on).
+Eigen::VectorXd RingResidualsAt(const std::vector<DrumMeasurement>& runs, const RingFit& f,
+                                const std::array<bool, 3>& free_mass, bool law_free, Eigen::MatrixXd* jacobian) {
+  RingBlocks b;
+  for (int k = 0; k < 8; ++k) b.q[k] = f.value.*kRingFitted[k].field;
+  for (int k = 0; k < 3; ++k) b.mass[k] = f.value.*kRingMasses[k].field;
+  b.free_mass = free_mass;
+  b.any_mass = free_mass[0] || free_mass[1] || free_mass[2];
+  b.law_free = law_free;
+  b.law[0] = law_free ? f.contact_law[0] : runs[0].source.x[model::Idx(model::P::q_ag1)];
+  b.law[1] = law_free ? f.contact_law[1] : runs[0].source.x[model::Idx(model::P::q_ag2)];
+  b.rig_on = f.rig.on;
+  std::copy(f.rig.value.begin(), f.rig.value.end(), b.rig);
+  b.uneven_on = f.uneven.on;
+  std::copy(f.uneven.value.begin(), f.uneven.value.end(), b.uneven);
+  ceres::Problem problem;
+  AddDrumResiduals(runs, f.value, b, problem);
+  for (std::size_t j = 0; j < runs.size() && j < f.starts.size(); ++j) b.starts[j] = f.starts[j];
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks.push_back(b.q);
+  for (double& s : b.starts) eo.parameter_blocks.push_back(&s);
+  if (b.any_mass) {
+    std::vector<int> held;
+    for (int i = 0; i < 3; ++i)
+      if (!free_mass[static_cast<std::size_t>(i)]) held.push_back(i);
+    if (!held.empty()) problem.SetManifold(b.mass, new ceres::SubsetManifold(3, held));
+    eo.parameter_blocks.push_back(b.mass);
+  }
+  if (law_free) eo.parameter_blocks.push_back(b.law);
+  if (b.rig_on) eo.parameter_blocks.push_back(b.rig);
+  if (b.uneven_on) eo.parameter_blocks.push_back(b.uneven);
+  std::vector<double> r;
+  ceres::CRSMatrix crs;
+  problem.Evaluate(eo, nullptr, &r, nullptr, jacobian ? &crs : nullptr);
+  if (jacobian) {
+    *jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int i = 0; i < crs.num_rows; ++i)
+      for (int k = crs.rows[static_cast<std::size_t>(i)]; k < crs.rows[static_cast<std::size_t>(i) + 1]; ++k)
+        (*jacobian)(i, crs.cols[static_cast<std::size_t>(k)]) = crs.values[static_cast<std::size_t>(k)];
+  }
+  return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
+}
+
 }  // namespace
+
+HeldSensitivity RingSensitivityToHeld(const std::vector<DrumMeasurement>& runs, const RingFit& f,
+                                      std::array<bool, 3> free_mass, bool fit_contact_length,
+                                      const ParameterState& state) {
+  HeldSensitivity out;
+  if (runs.empty() || f.starts.size() < runs.size()) return out;
+  // What the ring fit determines is not held: the ring, its masses, the
+  // law when fitted, the drum artefacts.
+  std::vector<bool> fitted(model::kNumParams, false);
+  for (int k = 0; k < 8; ++k) fitted[model::Idx(kRingFitted[k].param)] = true;
+  for (int k = 0; k < 3; ++k) fitted[model::Idx(kRingMasses[k].param)] = true;
+  if (fit_contact_length) fitted[model::Idx(model::P::q_ag1)] = fitted[model::Idx(model::P::q_ag2)] = true;
+  for (model::P p : kRigModeParams) fitted[model::Idx(p)] = true;
+  for (model::P p : kDrumUnevennessParams) fitted[model::Idx(p)] = true;
+  std::vector<Eigen::VectorXd> columns;
+  for (std::size_t k = 0; k < model::kNumParams; ++k) {
+    if (fitted[k] || !state.identified[k] || !(state.std[k] > 0)) continue;
+    const double h = 0.1 * state.std[k];
+    const auto at = [&](double step) {
+      std::vector<DrumMeasurement> moved;
+      for (const DrumMeasurement& r : runs) {
+        model::ParamVector x = r.source.x;
+        x[k] += step;
+        moved.push_back(WithContactFrom(r, x));
+      }
+      return RingResidualsAt(moved, f, free_mass, fit_contact_length, nullptr);
+    };
+    const Eigen::VectorXd col = (at(h) - at(-h)) / (2 * h);
+    if (col.squaredNorm() == 0 || !col.allFinite()) continue;
+    out.held.push_back(k);
+    columns.push_back(col);
+  }
+  if (out.held.empty()) return out;
+  Eigen::MatrixXd jq;
+  RingResidualsAt(runs, f, free_mass, fit_contact_length, &jq);
+  Eigen::MatrixXd jh(jq.rows(), static_cast<Eigen::Index>(columns.size()));
+  for (std::size_t c = 0; c < columns.size(); ++c) jh.col(static_cast<Eigen::Index>(c)) = columns[c];
+  const Eigen::MatrixXd s = -(jq.transpose() * jq).ldlt().solve(jq.transpose() * jh);
+  if (!s.allFinite()) return {};
+  // Where each block's rows are (RingResidualsAt's order).
+  Eigen::Index next = 8 + static_cast<Eigen::Index>(runs.size());
+  const auto take = [&next](bool on, Eigen::Index n) {
+    if (!on) return Eigen::Index{-1};
+    const Eigen::Index at = next;
+    next += n;
+    return at;
+  };
+  const Eigen::Index n_mass = std::count(free_mass.begin(), free_mass.end(), true);
+  out.free_mass = free_mass;
+  out.mass = take(n_mass > 0, n_mass);
+  out.law = take(fit_contact_length, 2);
+  out.rig = take(f.rig.on, 5);
+  out.uneven = take(f.uneven.on, 4);
+  out.s = s;
+  return out;
+}
+
+void AddHeldUncertainty(const HeldSensitivity& h, const ParameterState& state, RingFit& f) {
+  if (h.held.empty()) return;
+  const Eigen::Index n = static_cast<Eigen::Index>(h.held.size());
+  Eigen::MatrixXd sigma(n, n);
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b < n; ++b) {
+      const std::size_t i = h.held[static_cast<std::size_t>(a)], j = h.held[static_cast<std::size_t>(b)];
+      double rho = a == b ? 1.0 : state.correlation.size() ? state.correlation(static_cast<Eigen::Index>(i),
+                                                                                 static_cast<Eigen::Index>(j))
+                                                           : 0.0;
+      if (!std::isfinite(rho)) rho = 0;
+      sigma(a, b) = rho * state.std[i] * state.std[j];
+    }
+  const Eigen::MatrixXd add = h.s * sigma * h.s.transpose();
+  if (!add.allFinite()) return;
+  const auto grow = [&add](Eigen::Index first, auto& stds) {
+    if (first < 0) return;
+    for (std::size_t k = 0; k < stds.size(); ++k) {
+      const Eigen::Index row = first + static_cast<Eigen::Index>(k);
+      if (std::isfinite(stds[k]) && row < add.rows()) stds[k] = std::sqrt(stds[k] * stds[k] + add(row, row));
+    }
+  };
+  grow(0, f.std);
+  if (h.mass >= 0) {
+    Eigen::Index row = h.mass;
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!h.free_mass[k]) continue;
+      double& s = f.mass_std[k];
+      if (std::isfinite(s) && row < add.rows()) s = std::sqrt(s * s + add(row, row));
+      ++row;
+    }
+  }
+  grow(h.law, f.contact_law_std);
+  grow(h.rig, f.rig_std);
+  grow(h.uneven, f.uneven_std);
+}
 
 RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads,
                 bool timing_only, std::array<bool, 3> free_mass, bool fit_contact_length, const RigMode& rig,
@@ -653,6 +813,12 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
       const std::array<double, 5> found = SearchRigMode(runs, WithRingMasses(WithRingQ(start, b.q), b.mass), b.starts,
                                                         b.uneven_on ? b.uneven : nullptr);
       std::copy(found.begin(), found.end(), b.rig);
+      // The ring fitted without the mode has bent to it (seen: f_gp at
+      // 324 Hz, zeta_gp on its bound, truth 110 / 0.04): the frequencies
+      // are searched again from the start with the mode in, by the same
+      // two grids.
+      for (int k = 0; k < 8; ++k) b.q[k] = start.*kRingFitted[k].field;
+      SweepFrequencies(problem, b.q);
     }
     problem.SetParameterBlockVariable(b.rig);
     ceres::Solve(so, &problem, &summary);

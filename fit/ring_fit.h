@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "fit/measurements.h"
 #include "fit/stage.h"
 #include "model/drum_contact.h"
@@ -101,6 +103,34 @@ struct RingFit {
 RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<double> start, int threads = 1,
                 bool timing_only = false, std::array<bool, 3> free_mass = {}, bool fit_contact_length = false,
                 const RigMode& rig = {}, const DrumUnevenness& uneven = {});
+
+// Two-step estimation, as the tandem's (fit/enveloping.cc): the drum runs'
+// contacts are built from parameters earlier stages identified (the
+// static contact, the contact length and the tandem, the relaxation law),
+// and the ring fit holds them. S = -(J_q^T J_q)^-1 J_q^T J_h is the fitted
+// blocks' linearised response to them: J_q over every block the ring fit
+// frees (the ring, each run's timing, the free masses and contact law, the
+// drum artefacts on), J_h by central differences of the residuals at f's
+// blocks with each held parameter moved by a tenth of its std and every
+// run's contact built again. Rows of s: every free block's (the ring's
+// eight first, in kRingFitted order; the others at the offsets below, -1
+// where the block was not fitted); columns: `held`.
+struct HeldSensitivity {
+  std::vector<std::size_t> held;  // model::Idx of each held parameter that moves the residuals
+  Eigen::MatrixXd s;
+  // First rows of the free masses (in kRingMasses order, the held ones
+  // skipped), q_ag1/q_ag2, the rig's mode, the drum's harmonics.
+  Eigen::Index mass = -1, law = -1, rig = -1, uneven = -1;
+  std::array<bool, 3> free_mass{};
+};
+HeldSensitivity RingSensitivityToHeld(const std::vector<DrumMeasurement>& runs, const RingFit& f,
+                                      std::array<bool, 3> free_mass, bool fit_contact_length,
+                                      const ParameterState& state);
+
+// f's stds of the ring (and of the free masses, the fitted law and the drum artefacts) with the
+// held parameters' uncertainty: c += S Sigma_h S^T, Sigma_h from the
+// state's stds and correlations.
+void AddHeldUncertainty(const HeldSensitivity& h, const ParameterState& state, RingFit& f);
 
 struct DrumOptions {
   bool fit_ring = true;      // fit the rigid ring (else only the notch evidence)

@@ -21,7 +21,9 @@
 // Signs follow the ring (model/rigid_ring.h), not the file's axis system:
 // the slip force opposes the sliding (Fx = +Kx k for k > 0, Fy = +Ky a with
 // a the slip angle that opposes the contact's lateral sliding) and the camber
-// thrust points along +y for positive camber. Stiffnesses and peaks are used
+// thrust points along -y for positive camber, toward the lean side, as the
+// static non-lagging force does (MODEL.md section 8; seed figs. 6.7-6.8:
+// Fy_ss < 0 for positive camber). Stiffnesses and peaks are used
 // by magnitude (|PKY1|, |PKY6|, ...), as the physical relaxation law does,
 // so ISO files (PKY1 < 0) and adapted-SAE files give the same tyre. The
 // shifts (PHX*, PVX*, PHY*, PVY*) are left out: the ring works about the
@@ -144,7 +146,8 @@ T MagicFormulaFx(const MagicFormula& m, const T& kappa, const T& fz, double camb
   return D * sin(mf_detail::Argument(B, C, E, kappa));
 }
 
-// Pure lateral force at slip angle alpha and camber, N (the ring's signs).
+// Pure lateral force at slip angle alpha and camber, N (the ring's signs:
+// +Ky alpha, and a camber thrust of the non-lagging force's sign).
 template <class T>
 T MagicFormulaFy(const MagicFormula& m, const T& alpha, double camber, const T& fz) {
   using std::abs;
@@ -161,7 +164,7 @@ T MagicFormulaFy(const MagicFormula& m, const T& alpha, double camber, const T& 
   const T Kg = abs((T(m.pky6) + T(m.pky7) * dfz) * fz * T(m.lkyc));
   const T Cg(m.pcy2);
   const T Bg = Kg / (Cg * D);
-  return D * sin(mf_detail::Argument(K / (C * D), C, E, alpha) + mf_detail::Argument(Bg, Cg, T(m.pey5), T(camber)));
+  return D * sin(mf_detail::Argument(K / (C * D), C, E, alpha) + mf_detail::Argument(Bg, Cg, T(m.pey5), T(-camber)));
 }
 
 }  // namespace mcswift::model

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <optional>
 
+#include "model/axes.h"
 #include "model/magic_formula.h"
 #include "model/static_contact.h"
 
@@ -104,7 +105,7 @@ struct RingContact {
   std::optional<MagicFormula> mf;
   double c_kappa = 0;      // longitudinal slip stiffness, N
   double c_alpha = 0;      // cornering stiffness, N/rad
-  double c_gamma = 0;      // camber stiffness, N/rad (the camber thrust's slope)
+  double c_gamma = 0;      // camber stiffness, N/rad: the thrust is -c_gamma g Fz/Fz0, toward the lean side
   double sigma_c = 0.05;   // contact-patch relaxation length, m
   // cambered_carcass: the contact is stuck, so a change of the normal force
   // brings a lateral force at once (the non-lagging force of the static
@@ -133,12 +134,9 @@ struct RingForces {
 // whose c_rz follows the ring's parameters carries their derivatives).
 template <class T>
 RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road, const T& c_rz) {
-  using std::cos;
-  using std::sin;
-  const double cg = std::cos(c.camber), sg = std::sin(c.camber);
-  // Belt displacement along the road normal: z cos g + y sin g (wheel frame,
-  // camber rotates the wheel about x).
-  const T normal = s[kZ] * T(cg) + s[kY] * T(sg);
+  // Belt displacement along the road normal: z cos g + y sin g (the belt's
+  // displacement is in C axes; camber rotates the wheel about x).
+  const T normal = RoadFromWheel(s[kY], s[kZ], c.camber).z;
   T fz = T(c.fz0) + c_rz * (road.w - normal);
   if (!(fz > T(0))) fz = T(0);  // the tyre leaves the drum: no tension
   // Slip forces from the filtered slips, and the obstacle's slope force.
@@ -146,15 +144,16 @@ RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>
   const T fx_slip = c.mf ? MagicFormulaFx(*c.mf, s[kKappa], fz, c.camber) : T(c.c_kappa) * s[kKappa];
   const T fx_obstacle = fz * road.beta_y;  // a climbing front pushes the tyre back (beta_y < 0)
   const T fy_slip = (c.mf ? MagicFormulaFy(*c.mf, T(-s[kAlpha]), c.camber, fz)
-                          : -T(c.c_alpha) * s[kAlpha] + T(c.c_gamma) * T(c.camber) * fz / T(c.fz0)) +
+                          : -T(c.c_alpha) * s[kAlpha] - T(c.c_gamma) * T(c.camber) * fz / T(c.fz0)) +
                     T(c.fy_per_fz) * (fz - T(c.fz0) - s[kFzRelaxed]);
   RingForces<T> f;
   f.fz_road = fz;
   const T fx = fx_slip + fx_obstacle;
-  // Road-frame normal and lateral forces into the wheel frame.
+  // Road-frame (W) lateral and normal forces into the wheel frame (C).
   f.fx = fx;
-  f.fz = fz * T(cg) - fy_slip * T(sg);
-  f.fy = fz * T(sg) + fy_slip * T(cg);
+  const YZ<T> wheel = WheelFromRoad(fy_slip, fz, c.camber);
+  f.fy = wheel.y;
+  f.fz = wheel.z;
   const T r(c.radius);
   f.my = -r * fx;  // the longitudinal force at the contact winds the belt up
   f.mx = r * fy_slip;
@@ -225,7 +224,8 @@ void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, co
 }
 
 // The forces the axle feels from the belt (the measured hub forces), about
-// the static state: spring and damper forces of the belt on the rim.
+// the static state: spring and damper forces of the belt on the rim, in the
+// wheel's C axes (RoadFromWheel gives them in W axes, as rigs report them).
 template <class T>
 std::array<T, 6> AxleForces(const RingParams<T>& p, const RingContact& c, const T* s) {
   const double spin = c.radius > 0 ? c.speed / c.radius : 0.0;

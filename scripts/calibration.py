@@ -8,7 +8,8 @@ against the truth's length law (PTY1, PTY2 and, when camber_relaxation was
 planted, p_tyg). A rig artefact's parameters count only where synth
 planted that artefact (truth.json `artefacts`). The z are pooled per parameter family and summarised: how
 many, the share within 2 (95 % for calibrated Gaussian stds) and within 3,
-the largest |z| and where it is; then, per parameter, the rms and the
+the largest |z| and where it is; for the ring's frequencies and damping
+ratios also the worst relative error; then, per parameter, the rms and the
 mean of its z.
 
 Usage: scripts/calibration.py [--fit NAME] DIR...   (NAME defaults to f)
@@ -26,7 +27,11 @@ FAMILIES = [
     ("relaxation law", {"PTY1", "PTY2", "p_tyg"}),
     ("relaxation runs' sigma_y", set()),
     ("rig artefacts", {"camber_offset_ZC", "camber_offset_R", "hysteresis", "hysteresis_flat", "plank_unevenness"}),
+    ("ring frequencies", {"f_xz", "f_y", "f_gp", "f_theta"}),
+    ("ring damping", {"zeta_xz", "zeta_y", "zeta_gp", "zeta_theta"}),
 ]
+# Families whose relative errors are also summarised (issue 17's 2 % and 10 %).
+RELATIVE = ("ring frequencies", "ring damping")
 
 
 def family_of(name):
@@ -78,6 +83,7 @@ def main(argv):
         fit_name = argv[2]
         argv = argv[:1] + argv[3:]
     z = {fam: [] for fam, _ in FAMILIES}
+    rel = {fam: [] for fam in RELATIVE}
     by_name = {}
     for d in argv[1:]:
         fit_path = os.path.join(d, fit_name, "fit.json")
@@ -95,6 +101,8 @@ def main(argv):
             if fam == "rig artefacts" and not any(name.startswith(a) for a in truth.get("artefacts", [])):
                 continue
             z[fam].append(((p["value"] - value(truth, name)) / p["std"], f"{d} {name}"))
+            if fam in rel:
+                rel[fam].append((100 * (p["value"] / value(truth, name) - 1), f"{d} {name}"))
             by_name.setdefault(name, []).append(z[fam][-1][0])
         conditions = campaign_conditions(os.path.join(d, "campaign.yaml"))
         fz0 = fit.get("nominal_load_N") or 1300.0
@@ -122,6 +130,10 @@ def main(argv):
         a = [abs(x) for x, _ in pooled]
         print(f"{'all':28s} {len(a):5d} {100 * sum(x <= 2 for x in a) / len(a):7.1f}% "
               f"{100 * sum(x <= 3 for x in a) / len(a):7.1f}% {max(a):8.2f}")
+    for fam in RELATIVE:
+        if rel[fam]:
+            worst = max(rel[fam], key=lambda t: abs(t[0]))
+            print(f"{fam:28s} worst relative error {worst[0]:+.2f}%  {worst[1]}")
     print(f"{'parameter':28s} {'n':>5s} {'rms z':>8s} {'mean z':>8s}")
     for name, v in by_name.items():
         print(f"{name:28s} {len(v):5d} {math.sqrt(sum(x * x for x in v) / len(v)):8.2f} {sum(v) / len(v):+8.2f}")

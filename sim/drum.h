@@ -47,7 +47,11 @@ struct DrumCleat {
 template <class T>
 struct DrumRunT {
   std::vector<double> t;                  // s
-  std::vector<T> fx, fy, fz, mx, my, mz;  // axle forces (N, N m) about the static state
+  // Axle forces and moments (N, N m) about the static state, in the road's
+  // W axes (TYDEX FXW, FYW, FZW; MODEL.md section 8), as rigs report them:
+  // the ring's wheel-frame (C) forces rotated by the camber. The moments are
+  // oriented as W at the wheel centre (not carried to the contact point).
+  std::vector<T> fx, fy, fz, mx, my, mz;
   std::vector<T> w;                       // effective road height (m)
   bool ok = true;
   std::string message;
@@ -128,14 +132,16 @@ class DrumRoad {
 template <class T>
 void Sample(const model::RingParams<T>& ring, const model::RingContact& contact, const DrumRoad<T>& road, double t,
             const T* y, DrumRunT<T>& out) {
-  const std::array<T, 6> a = model::AxleForces(ring, contact, y);
+  const std::array<T, 6> a = model::AxleForces(ring, contact, y);  // C axes
+  const model::YZ<T> force = model::RoadFromWheel(a[1], a[2], contact.camber);
+  const model::YZ<T> moment = model::RoadFromWheel(a[4], a[5], contact.camber);
   out.t.push_back(t);
   out.fx.push_back(a[0]);
-  out.fy.push_back(a[1]);
-  out.fz.push_back(a[2]);
+  out.fy.push_back(force.y);
+  out.fz.push_back(force.z);
   out.mx.push_back(a[3]);
-  out.my.push_back(a[4]);
-  out.mz.push_back(a[5]);
+  out.my.push_back(moment.y);
+  out.mz.push_back(moment.z);
   out.w.push_back(road(t).w);
 }
 

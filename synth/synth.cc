@@ -287,12 +287,16 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
   const std::vector<double> fx = RigResonance(run.fx, cleat.fs, o, truth, model::P::rig_gain_fx),
                             fy = RigResonance(run.fy, cleat.fs, o, truth, model::P::rig_gain_fy),
                             fz = RigResonance(run.fz, cleat.fs, o, truth, model::P::rig_gain_fz);
+  // The static level in W axes, as the rig reports it: the load along the
+  // road's normal and the rolling tyre's lateral force (its camber thrust).
+  const model::RingForces<double> f0 = model::StaticContactForces<double>(setup.contact);
+  const model::YZ<double> level = model::RoadFromWheel(f0.fy, f0.fz, camber);
   std::vector<std::vector<double>> cols(4);
   for (std::size_t i = 0; i < run.t.size(); ++i) {
     cols[0].push_back(run.t[i]);
-    cols[1].push_back(fx[i] + noise.fx * g(rng));
-    cols[2].push_back(fy[i] + fz0 * std::sin(camber) + noise.fy * g(rng));
-    cols[3].push_back(fz[i] + fz0 * std::cos(camber) + noise.fz * g(rng));
+    cols[1].push_back(fx[i] + f0.fx + noise.fx * g(rng));
+    cols[2].push_back(fy[i] + level.y + noise.fy * g(rng));
+    cols[3].push_back(fz[i] + level.z + noise.fz * g(rng));
   }
   return {{"t", "fx", "fy", "fz"}, {"s", "N", "N", "N"}, cols};
 }

@@ -306,7 +306,10 @@ TEST(Cli, DrumSlipModelAndSimulate) {
   for (const auto& e : linear["experiments"])
     if (e["id"] == "drum_40_70")
       for (const auto& c : e["channels"]) worst = std::max(worst, c["rms"].get<double>());
-  EXPECT_GT(worst, 3 * fz_noise);
+  // Above the band the truth's residuals stay in (1.3 noise). In W axes
+  // the two slip models differ by 8.9 N rms here, against 5 N of noise over
+  // 1000 samples; before (wheel axes, where fy carried Fz sin g) by more.
+  EXPECT_GT(worst, 1.6 * fz_noise);
 
   // A car-style base file without the camber terms the motorcycle MF needs.
   std::stringstream b;

@@ -176,6 +176,38 @@ TEST(Channels, BadRowsRejectedOrDropped) {
   ExpectContains(warnings[1], "z.csv:4: key 'axle_height': value '-5': outside the physical range");
 }
 
+// C-axis forces are rotated to W axes by the experiment's camber (15 deg
+// here): the wheel's (fyc, fzc) = (Fy cos g + Fz sin g, Fz cos g - Fy sin g)
+// of a road-frame pair comes back as that pair. Fails if the rotation is
+// left out, has the wrong sign, or the channels keep their C names.
+TEST(Channels, WheelAxesAreRotatedToTheRoadsByTheCamber) {
+  const double g = 15 * kDeg, fy = -40, fz = 1300;
+  const double yc = fy * std::cos(g) + fz * std::sin(g), zc = fz * std::cos(g) - fy * std::sin(g);
+  const auto dir = ScratchDir("cax");
+  WriteFile(dir / "campaign.yaml", Campaign(kStatic));
+  WriteFile(dir / "z.csv", "fzc[N],fyc[N],axle_height[mm],fxc[N]\n" + ShortestNumber(zc) + "," + ShortestNumber(yc) +
+                               ",290,7\n");
+  const data::Campaign c = LoadCampaign((dir / "campaign.yaml").string(), {});
+  const ChannelTable& t = c.experiments.at(0).channels;
+  EXPECT_EQ(t.names, (std::vector<std::string>{"fz", "fy", "axle_height", "fx"}));
+  EXPECT_NEAR(t.Get("fy")[0], fy, 1e-9);
+  EXPECT_NEAR(t.Get("fz")[0], fz, 1e-9);
+  EXPECT_EQ(t.Get("fx")[0], 7.0);
+  // At camber the pair rotates together: half of it is an error, and so is
+  // a channel in both systems, and C axes where there is no camber.
+  ExpectContains(Error(Campaign(kStatic), "fz[N],fyc[N],axle_height[mm]\n1300,-40,290\n"),
+                 "z.csv: key 'fyc': a C-axis channel at camber 15 deg is rotated to W axes with its pair, and 'fzc' is "
+                 "missing");
+  ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N],fyc[N],axle_height[mm]\n1300,-40,-40,290\n"),
+                 "z.csv: key 'fyc': channel given in both W and C axes ('fy' and 'fyc'): keep one");
+  ExpectContains(Error(Campaign("  - id: re\n    type: rolling_radius\n    data: z.csv\n"),
+                       "fzc[N],camber[deg],re[mm]\n1300,10,290\n"),
+                 "z.csv: key 'fzc': a C-axis channel needs the experiment's camber");
+  // At camber 0 the two systems are one: the channels are only renamed.
+  const std::string upright = "  - id: z0\n    type: static_load\n    load_case: Z\n    camber: 0 deg\n    data: z.csv\n";
+  EXPECT_EQ(Error(Campaign(upright), "fz[N],fyc[N],axle_height[mm]\n1300,-40,290\n"), "");
+}
+
 TEST(Channels, FormatRoundTrips) {
   const std::vector<double> v{0.1234567890123456, 0.2990000000000001, 1.299};
   const std::string text = FormatChannelCsv({"axle_height", "fz"}, {"mm", "kN"}, {v, v});

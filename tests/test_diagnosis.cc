@@ -85,8 +85,11 @@ void ExpectFound(const Diagnosis& d, const Planted& p, const std::string& ext, b
     EXPECT_TRUE(d.final.fit.identified[k]) << model::Spec(q).name;
     // Within 2 std, tyre mechanisms and artefacts alike (the issue's
     // figure; the static stds count the heteroscedastic residual since the
-    // block sandwich, docs/discovery.md).
-    EXPECT_LT(std::abs(d.final.fit.value[k] - p.synth.truth[k]), 2 * d.final.fit.std[k])
+    // block sandwich, docs/discovery.md); the drum artefacts' stds, from the
+    // ring fit, scaled by their measured coverage (testing::kRingStdCoverage).
+    const bool from_ring = ext == "rig_resonance" || ext == "drum_unevenness";
+    EXPECT_LT(std::abs(d.final.fit.value[k] - p.synth.truth[k]),
+              2 * (from_ring ? testing::kRingStdCoverage : 1.0) * d.final.fit.std[k])
         << model::Spec(q).name << ": " << d.final.fit.value[k] << " +- " << d.final.fit.std[k] << " truth "
         << p.synth.truth[k];
   }

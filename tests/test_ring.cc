@@ -136,6 +136,32 @@ TEST(Ring, CamberedCarcassAddsTheNonLaggingLateralForce) {
 // The drum run's default integrator (fixed-step RK4 at 20 kHz) against
 // CVODE at tight tolerances: the same axle forces to 1e-6 of their size,
 // at the slowest and fastest seed speeds, cambered, Magic Formula slip.
+// MODEL.md section 8: rolling, the slip model's camber thrust points the
+// way the static non-lagging force does, toward the lean side (-y for
+// positive camber; seed figs. 6.7-6.8), with the Magic Formula and with the
+// linear stiffnesses alike, and the static state in W axes is the load on
+// the road's normal. Fails with the thrust's sign flipped in either.
+TEST(Ring, CamberThrustPointsWithTheNonLaggingForce) {
+  model::Switches cambered;
+  cambered.cambered_carcass = true;
+  const model::ParamVector x = model::DefaultParams();
+  const model::TireParams<double> p = model::Unpack(x.data());
+  for (double camber : {0.1, 0.3, 0.6, -0.3}) {
+    const double d = model::TravelForLoad(p, cambered, model::LoadCase::Z, camber, 1300);
+    const double fy_nl = model::StaticLoad(p, cambered, model::LoadCase::Z, camber, 0.0, d).fy;
+    EXPECT_LT(fy_nl * camber, 0.0) << camber;
+    for (bool with_mf : {true, false}) {
+      const std::optional<model::MagicFormula> mf =
+          with_mf ? std::optional<model::MagicFormula>(model::TypicalMotorcycleFront()) : std::nullopt;
+      const model::DrumSetup s = model::MakeDrumSetup(x, cambered, 1300, camber, 50 / 3.6, mf);
+      const model::RingForces<double> f0 = model::StaticContactForces<double>(s.contact);
+      const model::YZ<double> road = model::RoadFromWheel(f0.fy, f0.fz, camber);
+      EXPECT_GT(road.y * fy_nl, 0.0) << camber << " " << with_mf;
+      EXPECT_NEAR(road.z, 1300.0, 1e-9) << camber << " " << with_mf;
+    }
+  }
+}
+
 TEST(Ring, FixedStepRungeKuttaMatchesTightBdf) {
   for (double kmh : {30.0, 70.0}) {
     const model::DrumSetup s = model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, 0.52, kmh / 3.6,
@@ -263,7 +289,7 @@ TEST(MagicFormula, SlopesAtZeroSlipAreItsStiffnesses) {
     EXPECT_NEAR(slope_y / ky, 1.0, 1e-6) << fz;
     const double kg = std::abs((mf.pky6 + mf.pky7 * dfz) * fz);
     const double slope_g = (model::MagicFormulaFy(mf, 0.0, h, fz) - model::MagicFormulaFy(mf, 0.0, -h, fz)) / (2 * h);
-    EXPECT_NEAR(slope_g / kg, 1.0, 1e-6) << fz;
+    EXPECT_NEAR(slope_g / kg, -1.0, 1e-6) << fz;  // toward the lean side: -y for positive camber
   }
   EXPECT_EQ(model::MagicFormulaFy(mf, 0.1, 0.3, 0.0), 0.0);  // no contact, no force
   EXPECT_EQ(model::MagicFormulaFx(mf, 0.1, -5.0, 0.0), 0.0);
@@ -286,11 +312,12 @@ TEST(MagicFormula, RespectsFrictionAndIsIndependentOfTheFilesAxisSigns) {
       EXPECT_LE(std::abs(fy), d * (1 + 1e-12)) << g << " " << alpha;
       EXPECT_EQ(fy, model::MagicFormulaFy(sae, alpha, camber, fz));
     }
-    // The camber thrust grows with camber (this tyre does not saturate by 50 deg),
-    // and the sign of the camber gives its direction.
+    // The camber thrust grows with camber (this tyre does not saturate by 50 deg)
+    // toward the lean side, -y for positive camber, and the sign of the camber
+    // gives its direction.
     const double thrust = model::MagicFormulaFy(iso, 0.0, camber, fz);
     if (g > 0) {
-      EXPECT_GT(thrust, previous) << g;
+      EXPECT_LT(thrust, previous) << g;
     }
     EXPECT_EQ(model::MagicFormulaFy(iso, 0.0, -camber, fz), -thrust);
     previous = thrust;
@@ -328,10 +355,11 @@ TEST(Ring, MagicFormulaDrumRunLinearisesToTheLinearOne) {
   linear.contact.mf.reset();
   linear.contact.c_kappa = (model::MagicFormulaFx(mf, h, fz0, camber) - model::MagicFormulaFx(mf, -h, fz0, camber)) / (2 * h);
   linear.contact.c_alpha = (model::MagicFormulaFy(mf, h, camber, fz0) - model::MagicFormulaFy(mf, -h, camber, fz0)) / (2 * h);
-  // The linear camber thrust c_gamma g Fz/Fz0: its load slope is the MF's.
+  // The linear camber thrust -c_gamma g Fz/Fz0: its load slope is the MF's.
   const double dfy_dfz =
       (model::MagicFormulaFy(mf, 0.0, camber, fz0 + 1) - model::MagicFormulaFy(mf, 0.0, camber, fz0 - 1)) / 2;
-  linear.contact.c_gamma = dfy_dfz * fz0 / camber;
+  linear.contact.c_gamma = -dfy_dfz * fz0 / camber;
+  EXPECT_GT(linear.contact.c_gamma, 0.0);  // a stiffness: the thrust's sign is the law's
   sim::DrumCleat d;
   d.cleat_height = 0.0005;  // small: second-order terms of the MF stay below the comparison
   d.duration = 0.1;
@@ -350,8 +378,10 @@ TEST(Ring, MagicFormulaDrumRunLinearisesToTheLinearOne) {
     EXPECT_GT(size, 0.0) << name;
     EXPECT_LT(std::sqrt(diff / size), 0.02) << name;
   }
-  // and a different slip model gives a different response (the test can fail).
-  linear.contact.c_alpha *= 0.5;
+  // and a different slip model gives a different response (the test can
+  // fail). In W axes the camber thrust's load dependence is most of fy's
+  // response at this camber (half the cornering stiffness moves fy by 1.6 %).
+  linear.contact.c_gamma *= 0.5;
   const sim::DrumRun c = sim::SimulateDrumCleat(model::SeedRing(), linear.contact, linear.tandem, d);
   double diff = 0, size = 0;
   for (std::size_t k = 0; k < c.fy.size(); ++k) diff += (a.fy[k] - c.fy[k]) * (a.fy[k] - c.fy[k]), size += a.fy[k] * a.fy[k];

@@ -78,9 +78,10 @@ TEST(Tydex, ReadsBlankSeparatedCrlfAndNotavail) {
       "0 500 1 NOTAVAIL\r\n"
       "1 600 2 NOTAVAIL\r\n";
   const ChannelTable t = ParseTydex(text, "free.tdx", {}).channels;
-  EXPECT_EQ(t.names, (std::vector<std::string>{"t", "fz", "fy"}));  // MXW all NOTAVAIL: absent
-  EXPECT_DOUBLE_EQ(t.Get("fz")[1], 600.0);
-  EXPECT_DOUBLE_EQ(t.Get("fy")[1], 2.0);
+  // FZ, FY: the C axes' codes (the campaign rotates them to W); MXW all NOTAVAIL: absent.
+  EXPECT_EQ(t.names, (std::vector<std::string>{"t", "fzc", "fyc"}));
+  EXPECT_DOUBLE_EQ(t.Get("fzc")[1], 600.0);
+  EXPECT_DOUBLE_EQ(t.Get("fyc")[1], 2.0);
 }
 
 TEST(Tydex, NotavailInAChannelWithDataIsABadRow) {
@@ -174,7 +175,9 @@ TEST(Tydex, CodesMapBothWays) {
     EXPECT_EQ(ChannelForCode(code), n);
   }
   EXPECT_EQ(ChannelForCode("fzw"), "fz");  // codes are case-insensitive
-  EXPECT_EQ(ChannelForCode("FX"), "fx");
+  EXPECT_EQ(ChannelForCode("FX"), "fxc");  // the C axes' codes (data::ToRoadAxes rotates them)
+  EXPECT_EQ(ChannelForCode("fy"), "fyc");
+  EXPECT_EQ(ChannelForCode("FYW"), "fy");
   EXPECT_TRUE(ChannelForCode("NOSUCH").empty());
 }
 

@@ -45,4 +45,13 @@ inline std::string WriteSynth(const synth::Options& o, const std::string& name) 
   return (dir / "campaign.yaml").string();
 }
 
+// The ring fit's stds (the ring's and its drum artefacts') cover the truth
+// less than a calibrated std would: the largest rms of z = (estimate -
+// truth) / std of a ring parameter over synth's drum campaigns at seeds
+// 1-10 is 1.48 (zeta_y; docs/ring.md), and the drum's four harmonics on
+// the catalogue's drum_unevenness campaign have a chi^2 of 13.4 (1.8^2 per
+// harmonic). Issue 15's calibration of ring fits is open; the tests' std
+// checks on them use stds scaled by this measured factor, not the claim.
+inline constexpr double kRingStdCoverage = 1.55;
+
 }  // namespace mcswift::testing
