@@ -48,6 +48,22 @@ inline Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& h) {
 }
 
 // J^T J of a Jacobian evaluated by ceres::Problem::Evaluate.
+// A Jacobian from Problem::Evaluate as a dense matrix.
+inline Eigen::MatrixXd DenseOf(const ceres::CRSMatrix& jac) {
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+  for (int row = 0; row < jac.num_rows; ++row)
+    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) j(row, jac.cols[a]) = jac.values[a];
+  return j;
+}
+
+// Two-step estimation: the fitted parameters' linearised response to
+// parameters a fit held at earlier stages' values, S = -(J_q^T J_q)^-1
+// J_q^T J_h (J_q the residuals' Jacobian in what the fit frees, J_h in
+// what it holds); their uncertainty adds S Sigma_h S^T to its covariance.
+inline Eigen::MatrixXd TwoStepSensitivity(const Eigen::MatrixXd& jq, const Eigen::MatrixXd& jh) {
+  return -(jq.transpose() * jq).ldlt().solve(jq.transpose() * jh);
+}
+
 inline Eigen::MatrixXd NormalMatrix(const ceres::CRSMatrix& jac) {
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(jac.num_cols, jac.num_cols);
   for (int row = 0; row < jac.num_rows; ++row)
@@ -132,9 +148,7 @@ inline std::vector<double> CorrelatedResidualCovariance(ceres::Problem& problem,
   ceres::CRSMatrix jac;
   if (blocks.empty() || !problem.Evaluate(eo, &cost, nullptr, nullptr, &jac)) return {};
   if (corr.rows() != jac.num_rows || corr.cols() != jac.num_rows) return {};
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
-  for (int row = 0; row < jac.num_rows; ++row)
-    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) j(row, jac.cols[a]) = jac.values[a];
+  const Eigen::MatrixXd j = DenseOf(jac);
   return SandwichOnFirstBlock(problem, blocks[0], jac, j.transpose() * corr * j);
 }
 

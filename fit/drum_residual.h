@@ -64,6 +64,13 @@ model::RingParams<T> WithRingMasses(model::RingParams<T> p, const T* mass) {
   return p;
 }
 
+// A run's contact, tandem and c_total built from x at the run's operating
+// point (its source's switches, load, speed and slip model).
+inline model::DrumSetup DrumSetupFrom(const DrumMeasurement& run, const model::ParamVector& x) {
+  return model::MakeDrumSetup(x, run.source.sw, run.source.fz0, run.contact.camber, run.source.speed, run.source.mf,
+                              {}, run.source.fz_nominal);
+}
+
 // A run's contact, tandem and c_total; law (q_ag1, q_ag2), when given: the
 // contact built again with it.
 inline model::DrumSetup DrumSetupOf(const DrumMeasurement& run, const double* law) {
@@ -71,8 +78,7 @@ inline model::DrumSetup DrumSetupOf(const DrumMeasurement& run, const double* la
   model::ParamVector x = run.source.x;
   x[model::Idx(model::P::q_ag1)] = law[0];
   x[model::Idx(model::P::q_ag2)] = law[1];
-  return model::MakeDrumSetup(x, run.source.sw, run.source.fz0, run.contact.camber, run.source.speed, run.source.mf,
-                              {}, run.source.fz_nominal);
+  return DrumSetupFrom(run, x);
 }
 
 // The rig artefact drum_unevenness's block, in this order (sim::DrumHarmonics).

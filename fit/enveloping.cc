@@ -274,15 +274,8 @@ void AddHeldUncertainty(const std::vector<const EnvelopeRun*>& runs, const Param
         1e-6 * std::max(1.0, std::abs(p.qv[q_free[a]])));
   Eigen::MatrixXd jhm(m, static_cast<Eigen::Index>(held.size()));
   for (std::size_t b = 0; b < held.size(); ++b) jhm.col(static_cast<Eigen::Index>(b)) = jh[b];
-  const Eigen::MatrixXd s_mat = -(jq.transpose() * jq).ldlt().solve(jq.transpose() * jhm);
-  Eigen::MatrixXd sigma(static_cast<Eigen::Index>(held.size()), static_cast<Eigen::Index>(held.size()));
-  for (std::size_t a = 0; a < held.size(); ++a)
-    for (std::size_t b = 0; b < held.size(); ++b) {
-      double rho = a == b ? 1.0 : state.correlation(static_cast<Eigen::Index>(held[a]), static_cast<Eigen::Index>(held[b]));
-      if (!std::isfinite(rho)) rho = 0;
-      sigma(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = rho * state.std[held[a]] * state.std[held[b]];
-    }
-  const Eigen::MatrixXd add = s_mat * sigma * s_mat.transpose();
+  const Eigen::MatrixXd s_mat = TwoStepSensitivity(jq, jhm);
+  const Eigen::MatrixXd add = s_mat * HeldCovariance(state, held) * s_mat.transpose();
   if (!add.allFinite()) return;
   for (std::size_t a = 0; a < q_free.size(); ++a)
     for (std::size_t b = 0; b < q_free.size(); ++b)

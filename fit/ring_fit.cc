@@ -164,6 +164,28 @@ struct RingBlocks {
   double uneven[4] = {};  // the drum's unevenness (kDrumUnevennessParams), with uneven_on
 };
 
+// The contact length's camber law (q_ag1, q_ag2) a run's contact was built with.
+std::array<double, 2> LawOf(const DrumMeasurement& r) {
+  return {r.source.x[model::Idx(model::P::q_ag1)], r.source.x[model::Idx(model::P::q_ag2)]};
+}
+
+// b's values from a ring (its frequencies, damping ratios and masses), the
+// law and the drum artefacts, and which of them a fit frees.
+void FillRingBlocks(const model::RingParams<double>& ring, const std::array<bool, 3>& free_mass, bool any_mass,
+                    bool law_free, const std::array<double, 2>& law, const RigMode& rig, const DrumUnevenness& uneven,
+                    RingBlocks& b) {
+  for (int k = 0; k < 8; ++k) b.q[k] = ring.*kRingFitted[k].field;
+  for (int k = 0; k < 3; ++k) b.mass[k] = ring.*kRingMasses[k].field;
+  b.free_mass = free_mass;
+  b.any_mass = any_mass;
+  b.law_free = law_free;
+  std::copy(law.begin(), law.end(), b.law);
+  b.rig_on = rig.on;
+  std::copy(rig.value.begin(), rig.value.end(), b.rig);
+  b.uneven_on = uneven.on;
+  std::copy(uneven.value.begin(), uneven.value.end(), b.uneven);
+}
+
 // Adds one residual block per run, its start bounded; returns the number of residuals.
 int AddDrumResiduals(const std::vector<DrumMeasurement>& runs, const model::RingParams<double>& start, RingBlocks& b,
                      ceres::Problem& problem) {
@@ -207,13 +229,18 @@ void BoundByRegistry(ceres::Problem& problem, double* block, int i, model::P p) 
   problem.SetParameterUpperBound(block, i, model::Spec(p).upper);
 }
 
+// The masses not asked free held within their block (a subset manifold).
+void HoldMassesNotFree(RingBlocks& b, ceres::Problem& problem) {
+  std::vector<int> held;
+  for (int i = 0; i < 3; ++i)
+    if (!b.free_mass[static_cast<std::size_t>(i)]) held.push_back(i);
+  if (!held.empty()) problem.SetManifold(b.mass, new ceres::SubsetManifold(3, held));
+}
+
 // Bounds every block; holds the masses and the law (freed after the timing pass when asked).
 void BoundRingBlocks(RingBlocks& b, ceres::Problem& problem) {
   if (b.any_mass) {
-    std::vector<int> held;
-    for (int i = 0; i < 3; ++i)
-      if (!b.free_mass[static_cast<std::size_t>(i)]) held.push_back(i);
-    if (!held.empty()) problem.SetManifold(b.mass, new ceres::SubsetManifold(3, held));
+    HoldMassesNotFree(b, problem);
     for (int i = 0; i < 3; ++i) BoundWithinWindow(problem, b.mass, i, kRingMasses[i].param);
   }
   problem.SetParameterBlockConstant(b.mass);
@@ -601,8 +628,7 @@ DrumFit Finish(DrumWork& w, bool ran) {
 DrumMeasurement WithContactFrom(const DrumMeasurement& r, const model::ParamVector& x) {
   DrumMeasurement out = r;
   out.source.x = x;
-  const model::DrumSetup s = model::MakeDrumSetup(x, r.source.sw, r.source.fz0, r.contact.camber, r.source.speed,
-                                                  r.source.mf, {}, r.source.fz_nominal);
+  const model::DrumSetup s = DrumSetupFrom(r, x);
   out.contact = s.contact;
   out.tandem = s.tandem;
   out.c_total = s.c_total;
@@ -616,17 +642,8 @@ DrumMeasurement WithContactFrom(const DrumMeasurement& r, const model::ParamVect
 Eigen::VectorXd RingResidualsAt(const std::vector<DrumMeasurement>& runs, const RingFit& f,
                                 const std::array<bool, 3>& free_mass, bool law_free, Eigen::MatrixXd* jacobian) {
   RingBlocks b;
-  for (int k = 0; k < 8; ++k) b.q[k] = f.value.*kRingFitted[k].field;
-  for (int k = 0; k < 3; ++k) b.mass[k] = f.value.*kRingMasses[k].field;
-  b.free_mass = free_mass;
-  b.any_mass = free_mass[0] || free_mass[1] || free_mass[2];
-  b.law_free = law_free;
-  b.law[0] = law_free ? f.contact_law[0] : runs[0].source.x[model::Idx(model::P::q_ag1)];
-  b.law[1] = law_free ? f.contact_law[1] : runs[0].source.x[model::Idx(model::P::q_ag2)];
-  b.rig_on = f.rig.on;
-  std::copy(f.rig.value.begin(), f.rig.value.end(), b.rig);
-  b.uneven_on = f.uneven.on;
-  std::copy(f.uneven.value.begin(), f.uneven.value.end(), b.uneven);
+  FillRingBlocks(f.value, free_mass, free_mass[0] || free_mass[1] || free_mass[2], law_free,
+                 law_free ? f.contact_law : LawOf(runs[0]), f.rig, f.uneven, b);
   ceres::Problem problem;
   AddDrumResiduals(runs, f.value, b, problem);
   for (std::size_t j = 0; j < runs.size() && j < f.starts.size(); ++j) b.starts[j] = f.starts[j];
@@ -634,10 +651,7 @@ Eigen::VectorXd RingResidualsAt(const std::vector<DrumMeasurement>& runs, const 
   eo.parameter_blocks.push_back(b.q);
   for (double& s : b.starts) eo.parameter_blocks.push_back(&s);
   if (b.any_mass) {
-    std::vector<int> held;
-    for (int i = 0; i < 3; ++i)
-      if (!free_mass[static_cast<std::size_t>(i)]) held.push_back(i);
-    if (!held.empty()) problem.SetManifold(b.mass, new ceres::SubsetManifold(3, held));
+    HoldMassesNotFree(b, problem);
     eo.parameter_blocks.push_back(b.mass);
   }
   if (law_free) eo.parameter_blocks.push_back(b.law);
@@ -646,12 +660,7 @@ Eigen::VectorXd RingResidualsAt(const std::vector<DrumMeasurement>& runs, const 
   std::vector<double> r;
   ceres::CRSMatrix crs;
   problem.Evaluate(eo, nullptr, &r, nullptr, jacobian ? &crs : nullptr);
-  if (jacobian) {
-    *jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-    for (int i = 0; i < crs.num_rows; ++i)
-      for (int k = crs.rows[static_cast<std::size_t>(i)]; k < crs.rows[static_cast<std::size_t>(i) + 1]; ++k)
-        (*jacobian)(i, crs.cols[static_cast<std::size_t>(k)]) = crs.values[static_cast<std::size_t>(k)];
-  }
+  if (jacobian) *jacobian = DenseOf(crs);
   return Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size()));
 }
 
@@ -693,7 +702,7 @@ HeldSensitivity RingSensitivityToHeld(const std::vector<DrumMeasurement>& runs, 
   RingResidualsAt(runs, f, free_mass, fit_contact_length, &jq);
   Eigen::MatrixXd jh(jq.rows(), static_cast<Eigen::Index>(columns.size()));
   for (std::size_t c = 0; c < columns.size(); ++c) jh.col(static_cast<Eigen::Index>(c)) = columns[c];
-  const Eigen::MatrixXd s = -(jq.transpose() * jq).ldlt().solve(jq.transpose() * jh);
+  const Eigen::MatrixXd s = TwoStepSensitivity(jq, jh);
   if (!s.allFinite()) return {};
   // Where each block's rows are (RingResidualsAt's order).
   Eigen::Index next = 8 + static_cast<Eigen::Index>(runs.size());
@@ -715,36 +724,21 @@ HeldSensitivity RingSensitivityToHeld(const std::vector<DrumMeasurement>& runs, 
 
 void AddHeldUncertainty(const HeldSensitivity& h, const ParameterState& state, RingFit& f) {
   if (h.held.empty()) return;
-  const Eigen::Index n = static_cast<Eigen::Index>(h.held.size());
-  Eigen::MatrixXd sigma(n, n);
-  for (Eigen::Index a = 0; a < n; ++a)
-    for (Eigen::Index b = 0; b < n; ++b) {
-      const std::size_t i = h.held[static_cast<std::size_t>(a)], j = h.held[static_cast<std::size_t>(b)];
-      double rho = a == b ? 1.0 : state.correlation.size() ? state.correlation(static_cast<Eigen::Index>(i),
-                                                                                 static_cast<Eigen::Index>(j))
-                                                           : 0.0;
-      if (!std::isfinite(rho)) rho = 0;
-      sigma(a, b) = rho * state.std[i] * state.std[j];
-    }
-  const Eigen::MatrixXd add = h.s * sigma * h.s.transpose();
+  const Eigen::MatrixXd add = h.s * HeldCovariance(state, h.held) * h.s.transpose();
   if (!add.allFinite()) return;
-  const auto grow = [&add](Eigen::Index first, auto& stds) {
+  // A block's stds from its first row on; with `in`, only the entries it
+  // marks have rows (the free masses).
+  const auto grow = [&add](Eigen::Index first, auto& stds, const std::array<bool, 3>* in = nullptr) {
     if (first < 0) return;
+    Eigen::Index row = first;
     for (std::size_t k = 0; k < stds.size(); ++k) {
-      const Eigen::Index row = first + static_cast<Eigen::Index>(k);
+      if (in && !(*in)[k]) continue;
       if (std::isfinite(stds[k]) && row < add.rows()) stds[k] = std::sqrt(stds[k] * stds[k] + add(row, row));
+      ++row;
     }
   };
   grow(0, f.std);
-  if (h.mass >= 0) {
-    Eigen::Index row = h.mass;
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (!h.free_mass[k]) continue;
-      double& s = f.mass_std[k];
-      if (std::isfinite(s) && row < add.rows()) s = std::sqrt(s * s + add(row, row));
-      ++row;
-    }
-  }
+  grow(h.mass, f.mass_std, &h.free_mass);
   grow(h.law, f.contact_law_std);
   grow(h.rig, f.rig_std);
   grow(h.uneven, f.uneven_std);
@@ -765,17 +759,8 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   }
   if (!timing_only) out.loaded_vertical_hz = SeedVerticalFromLoadedMode(runs, start);
   RingBlocks b;
-  for (int k = 0; k < 8; ++k) b.q[k] = start.*kRingFitted[k].field;
-  for (int k = 0; k < 3; ++k) b.mass[k] = start.*kRingMasses[k].field;
-  b.free_mass = free_mass;
-  b.any_mass = !timing_only && (free_mass[0] || free_mass[1] || free_mass[2]);
-  b.law_free = !timing_only && fit_contact_length;
-  b.law[0] = runs[0].source.x[model::Idx(model::P::q_ag1)];
-  b.law[1] = runs[0].source.x[model::Idx(model::P::q_ag2)];
-  b.rig_on = rig.on;
-  std::copy(rig.value.begin(), rig.value.end(), b.rig);
-  b.uneven_on = uneven.on;
-  std::copy(uneven.value.begin(), uneven.value.end(), b.uneven);
+  FillRingBlocks(start, free_mass, !timing_only && (free_mass[0] || free_mass[1] || free_mass[2]),
+                 !timing_only && fit_contact_length, LawOf(runs[0]), rig, uneven, b);
   ceres::Problem problem;
   const int n_res = AddDrumResiduals(runs, start, b, problem);
   BoundRingBlocks(b, problem);

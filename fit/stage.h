@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <limits>
@@ -44,6 +45,23 @@ struct ParameterState {
   std::array<bool, model::kNumParams> at_bound{};
   Eigen::MatrixXd correlation;  // kNumParams square, NaN where not identified
 };
+
+// The covariance of the parameters `held` (indices) of s from their stds
+// and correlations; a correlation s does not have counts as 0.
+inline Eigen::MatrixXd HeldCovariance(const ParameterState& s, const std::vector<std::size_t>& held) {
+  const Eigen::Index n = static_cast<Eigen::Index>(held.size());
+  Eigen::MatrixXd sigma(n, n);
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b < n; ++b) {
+      const std::size_t i = held[static_cast<std::size_t>(a)], j = held[static_cast<std::size_t>(b)];
+      double rho = a == b                   ? 1.0
+                   : s.correlation.size() > 0 ? s.correlation(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j))
+                                              : 0.0;
+      if (!std::isfinite(rho)) rho = 0;
+      sigma(a, b) = rho * s.std[i] * s.std[j];
+    }
+  return sigma;
+}
 
 // Whether v sits on a bound of [lo, hi] (a bounded solver stops exactly
 // there, or within its tolerances).
