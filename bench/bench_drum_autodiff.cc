@@ -4,7 +4,7 @@
 // used before, ceres::NumericDiffCostFunction<DrumResidual, CENTRAL, ...>
 // with a relative step of 1e-4 (2 double runs per parameter). One 0.2 s run
 // at 10 kHz, 1300 N, 10 deg camber (fy fitted), 50 km/h, its residual
-// vertical spring following the ring (c_total > 0), measured with the seed
+// springs following the ring, measured with the seed
 // ring and evaluated 5 % off it. Args: slip forces (0 linear stiffnesses, 1
 // the Magic Formula), blocks differentiated (0 the start alone, as in the
 // timing pass; 1 q and the start; 2 q, the start and the masses). Before
@@ -59,7 +59,6 @@ std::unique_ptr<DrumCase> MakeCase(bool magic_formula) {
   fit::DrumMeasurement& run = c->run;
   run.contact = setup.contact;
   run.tandem = setup.tandem;
-  run.c_total = setup.c_total;
   run.source = {x, model::Switches{}, 1300, speed, 0, mf};
   const model::RingParams<double> seed = model::SeedRing();
   const sim::DrumRun s = fit::SimulateDrumRun(run, seed, run.cleat.start);

@@ -37,7 +37,7 @@ void BM_RunRoadInputs(benchmark::State& state) {
   const model::DrumSetup s = model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, 0.1745, 50 / 3.6);
   const model::Road road = model::Road::Cleat(0.006, 0.025);
   model::Tandem<double> t = s.tandem;
-  t.ls *= 0.85;
+  t.ls *= sim::DrumCleat{}.TandemFactor();
   for (auto _ : state) {
     double acc = 0;
     for (int k = 0; k < 3500; ++k) acc += model::TandemEnvelope(t, road, -0.25 + s.contact.speed * 0.2 * k / 3500).w;
@@ -48,12 +48,13 @@ BENCHMARK(BM_RunRoadInputs)->Unit(benchmark::kMillisecond);
 
 void BM_RunDerivatives(benchmark::State& state) {
   const model::DrumSetup s = model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, 0.1745, 50 / 3.6);
-  const auto f0 = model::StaticContactForces<double>(s.contact);
-  double y[model::kRingStates] = {1e-4, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3, 0, 0, 0, 0, 0, 0, 1e-3, 1e-3, 0}, dy[model::kRingStates];
+  const auto k0 = model::PrepareContact(model::SeedRing(), s.contact);
+  const auto f0 = model::StaticContactForces(s.contact, k0);
+  double y[model::kRingStates] = {1e-4, 1e-4, 1e-4, 1e-3, 1e-3, 1e-3, 0, 0, 0, 0, 0, 0, 1e-3, 1e-5}, dy[model::kRingStates];
   for (auto _ : state) {
     for (int k = 0; k < 3500; ++k) {
       y[0] += 1e-9;
-      model::RingDerivative(model::SeedRing(), s.contact, y, model::RoadInput<double>{1e-3, -0.01}, dy, f0);
+      model::RingDerivative(model::SeedRing(), s.contact, y, model::RoadInput<double>{1e-3, -0.01}, dy, k0, f0);
     }
     benchmark::DoNotOptimize(dy[0]);
   }

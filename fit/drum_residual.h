@@ -64,17 +64,17 @@ model::RingParams<T> WithRingMasses(model::RingParams<T> p, const T* mass) {
   return p;
 }
 
-// A run's contact, tandem and c_total built from x at the run's operating
+// A run's contact and tandem built from x at the run's operating
 // point (its source's switches, load, speed and slip model).
 inline model::DrumSetup DrumSetupFrom(const DrumMeasurement& run, const model::ParamVector& x) {
   return model::MakeDrumSetup(x, run.source.sw, run.source.fz0, run.contact.camber, run.source.speed, run.source.mf,
                               {}, run.source.fz_nominal);
 }
 
-// A run's contact, tandem and c_total; law (q_ag1, q_ag2), when given: the
+// A run's contact and tandem; law (q_ag1, q_ag2), when given: the
 // contact built again with it.
 inline model::DrumSetup DrumSetupOf(const DrumMeasurement& run, const double* law) {
-  if (!law) return {run.contact, run.tandem, run.c_total};
+  if (!law) return {run.contact, run.tandem};
   model::ParamVector x = run.source.x;
   x[model::Idx(model::P::q_ag1)] = law[0];
   x[model::Idx(model::P::q_ag2)] = law[1];
@@ -95,8 +95,8 @@ inline sim::DrumCleat UnevenCleat(sim::DrumCleat cleat, const double* h) {
 }
 
 // One run simulated with a ring and the cleat's position at t = 0; the
-// residual spring follows the ring's f_xz and m_b when the run carries
-// c_total (in T: their derivatives reach the contact). In double by the
+// residual springs follow the ring (model::ResidualStiffness; in T their
+// derivatives reach the contact). In double by the
 // run's integrator; in a ceres::Jet by RK4. uneven: the drum's unevenness
 // in place of the run's (kDrumUnevennessParams).
 template <class T>
@@ -106,11 +106,9 @@ sim::DrumRunT<T> SimulateDrumRun(const DrumMeasurement& run, const model::RingPa
   sim::DrumCleat cleat = uneven ? UnevenCleat(run.cleat, uneven) : run.cleat;
   if constexpr (std::is_same_v<T, double>) {
     cleat.start = start;
-    if (s.c_total > 0) s.contact.c_rz = model::ResidualVerticalStiffness(s.c_total, ring);
     return sim::SimulateDrumCleat(ring, s.contact, s.tandem, cleat);
   } else {
-    const T c_rz = s.c_total > 0 ? model::ResidualVerticalStiffness(s.c_total, ring) : T(s.contact.c_rz);
-    return sim::SimulateDrumCleatRk4(ring, s.contact, c_rz, s.tandem, cleat, start);
+    return sim::SimulateDrumCleatRk4(ring, s.contact, s.tandem, cleat, start);
   }
 }
 

@@ -44,7 +44,7 @@ struct DrumWork {
 // with its std: the loaded tyre's modes on the drum, which are not FREQ_*
 // (MODEL.md section 8). start: the cleat's fitted position at t = 0.
 void ModalEstimates(const DrumMeasurement& run, double start, double rig_hz, std::vector<Estimate>& estimates) {
-  const double ls = run.tandem.ls * run.cleat.drum_factor;
+  const double ls = run.tandem.ls * run.cleat.TandemFactor();
   const double t_free = (run.cleat.cleat_length + 0.5 * ls + run.tandem.a_e - start) / run.contact.speed;
   const auto first = static_cast<std::size_t>(std::max(0.0, std::ceil(t_free * run.cleat.fs)));
   for (const auto& [name, y] : {std::pair<const char*, const std::vector<double>*>{"fx", &run.fx},
@@ -77,7 +77,7 @@ void NotchEvidence(const std::vector<DrumMeasurement>& runs, const std::vector<s
   std::vector<double> ls(runs.size(), NAN);
   for (std::size_t j = 0; j < runs.size(); ++j) {
     const DrumMeasurement& d = runs[j];
-    const double ls_model = d.tandem.ls * d.cleat.drum_factor;
+    const double ls_model = d.tandem.ls * d.cleat.TandemFactor();
     const double f = ObstacleNotch(d.fz, d.cleat.fs, d.contact.speed / (2 * ls_model));
     if (!std::isfinite(f)) continue;
     ls[j] = d.contact.speed / (2 * f);
@@ -123,7 +123,12 @@ void NotchEvidence(const std::vector<DrumMeasurement>& runs, const std::vector<s
 // f_xz. The strongest mode of fz need not be that one (slip and lateral
 // modes show in fz at camber). Returns the loaded frequency (0 if none).
 double SeedVerticalFromLoadedMode(const std::vector<DrumMeasurement>& runs, model::RingParams<double>& start) {
-  const double c_rz = runs[0].contact.c_rz;
+  // The residual spring along the wheel's radial line (C axes' z).
+  const model::RingContact& c0 = runs[0].contact;
+  const model::PlaneStiffness<double> k = model::ResidualStiffness(start, c0);
+  const model::YZ<double> n = model::RoadFromWheel(0.0, 1.0, c0.camber);
+  const double radial = k.yy * n.y * n.y + 2 * k.yz * n.y * n.z + k.zz * n.z * n.z;
+  const double c_rz = std::isfinite(radial) ? radial : c0.k_static.zz;
   const double predicted = std::sqrt(std::pow(2 * kPi * start.f_xz, 2) + c_rz / start.m_b) / (2 * kPi);
   double f_loaded = 0;
   int seen = 0;
@@ -425,19 +430,19 @@ DrumMeasurement MakeDrumMeasurement(const std::string& id, const DrumRunData& d,
   dm.id = id;
   dm.source = {x, c.sw, d.fz0, d.speed, nominal_load, c.mf};
   dm.contact = setup.contact;
-  dm.c_total = setup.c_total;
   dm.tandem = setup.tandem;
   dm.cleat.cleat_height = d.cleat_height;
   dm.cleat.cleat_length = d.cleat_length;
   dm.cleat.fs = d.fs;
   if (d.drum_radius > 0) dm.cleat.drum_radius = d.drum_radius;
+  dm.cleat.tyre_radius = x[model::Idx(model::P::R0)];
   dm.cleat.duration = static_cast<double>(d.fz.size() - 1) / d.fs;
   // Where the road starts to rise under the drum's tandem, and so where
   // the cleat was at t = 0 for the force to leave its noise at `arrival`.
   model::Tandem<double> t = setup.tandem;
-  t.ls *= dm.cleat.drum_factor;
+  t.ls *= dm.cleat.TandemFactor();
   const model::Road road = model::Road::Cleat(d.cleat_height, d.cleat_length);
-  const double w_threshold = 10 * RobustNoise(d.fz) / std::max(1.0, setup.contact.c_rz);
+  const double w_threshold = 10 * RobustNoise(d.fz) / std::max(1.0, setup.contact.k_static.zz);
   double x_touch = -1.0;
   while (x_touch < 0.5 && model::TandemEnvelope(t, road, x_touch).w <= w_threshold) x_touch += 2e-4;
   dm.cleat.start = x_touch - d.speed * d.arrival;
@@ -623,7 +628,7 @@ DrumFit Finish(DrumWork& w, bool ran) {
   return std::move(w.out);
 }
 
-// A run with its contact, tandem and c_total built again from x (as
+// A run with its contact and tandem built again from x (as
 // MakeDrumMeasurement built them from the state), its record and timing kept.
 DrumMeasurement WithContactFrom(const DrumMeasurement& r, const model::ParamVector& x) {
   DrumMeasurement out = r;
@@ -631,7 +636,6 @@ DrumMeasurement WithContactFrom(const DrumMeasurement& r, const model::ParamVect
   const model::DrumSetup s = DrumSetupFrom(r, x);
   out.contact = s.contact;
   out.tandem = s.tandem;
-  out.c_total = s.c_total;
   return out;
 }
 

@@ -31,7 +31,6 @@ struct DrumMeasurement {
   std::string id;
   model::RingContact contact;
   model::Tandem<double> tandem;
-  double c_total = 0;    // > 0: contact.c_rz follows the fitted f_xz (series with the belt, seed eq. 4.1)
   sim::DrumCleat cleat;  // cleat.start: the start of the run's timing nuisance, fitted within +-20 samples
   std::vector<double> fx, fy, fz;  // measured axle forces about the static state, sampled at cleat.fs from t = 0
   // What the contact was built from (model::MakeDrumSetup), so a fit of the

@@ -1,11 +1,14 @@
 // The drum cleat test's contact from the static model (MODEL.md sections 1,
-// 5, 6 and 8): the residual vertical spring in series with the belt's
-// (1/c_z,total = 1/c_bz + 1/c_rz, seed eq. 4.1, c_z,total the tangent of the
-// radial law at the run's load), the tandem with the contact length at the
-// load and camber, and the slip forces of the base property file's Magic
-// Formula (or linear slip stiffnesses without one). Shared by the fit and synth.
+// 2, 4, 5, 6 and 8): the static model's tangent stiffness at the run's load
+// and camber (the residual springs are what the belt leaves of it,
+// model::ResidualStiffness), the contact point's levers R0y, R0z from the
+// contour, the spin from the effective rolling radius, the tandem with the
+// contact length at the load and camber, and the slip forces of the base
+// property file's Magic Formula (or linear slip stiffnesses without one).
+// Shared by the fit and synth.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -46,42 +49,49 @@ struct LinearSlip {
 struct DrumSetup {
   RingContact contact;
   Tandem<double> tandem;
-  double c_total = 0;  // tangent vertical stiffness of the static law at the load, N/m
 };
 
-// The residual vertical spring in series with the belt's: 1/c_total = 1/c_bz + 1/c_rz.
-// In T it carries the derivatives of the belt's c_bz (m_b and f_xz).
-template <class T>
-T ResidualVerticalStiffness(double c_total, const RingParams<T>& ring) {
-  return T(1) / (T(1 / c_total) - T(1) / Springs(ring).c_z);
+// The static model's tangent stiffness at a load and camber, W axes
+// (RingContact::k_static): loaded in case Z to fz0 with the contact stuck
+// (MODEL.md section 3), dF/d(road towards the axle) of
+//   cambered_carcass: F_r' e_r e_r^T + c_y e_a e_a^T,
+//   baseline:         F_r' e_r e_r^T + c_y (1, 0)(1, 0)^T,
+// F_r' the radial law's tangent at the radial deflection of that load,
+// e_r = (sin g, -cos g), e_a = (cos g, sin g).
+inline PlaneStiffness<double> StaticTangent(const TireParams<double>& p, const Switches& sw, double fz0,
+                                            double camber) {
+  const double cg = std::cos(camber), sg = std::sin(camber);
+  const double delta = TravelForLoad(p, sw, LoadCase::Z, camber, fz0);
+  const double fr = p.c_z0 + 2 * p.c_z1 * std::max(0.0, delta * cg);
+  PlaneStiffness<double> k{fr * sg * sg, -fr * sg * cg, fr * cg * cg};
+  if (sw.cambered_carcass) {
+    k.yy += p.c_y * cg * cg;
+    k.yz += p.c_y * cg * sg;
+    k.zz += p.c_y * sg * sg;
+  } else {
+    k.yy += p.c_y;
+  }
+  return k;
 }
 
 inline DrumSetup MakeDrumSetup(const ParamVector& x, const Switches& sw, double fz0, double camber, double speed,
                                const std::optional<MagicFormula>& mf = std::nullopt, const LinearSlip& slip = {},
                                double fz_nominal = 0) {
-  const TireParams<double> p = Unpack(x.data());
-  const double delta = TravelForLoad(p, sw, LoadCase::Z, 0.0, fz0);
-  const double c_total = p.c_z0 + 2 * p.c_z1 * delta;
+  TireParams<double> p = Unpack(x.data());
+  ApplyVariation(sw, fz0, camber, p);
+  const FreeContour<double> contour = Contour(p, sw, camber);
   DrumSetup s;
-  s.c_total = c_total;
   s.contact.speed = speed;
-  s.contact.radius = p.R0;
+  s.contact.radius = EffectiveRollingRadius(p, sw, camber, fz0, fz_nominal > 0 ? fz_nominal : fz0);
+  s.contact.r0y = contour.r0y;
+  s.contact.r0z = contour.r0z;
   s.contact.fz0 = fz0;
   s.contact.camber = camber;
-  s.contact.c_rz = ResidualVerticalStiffness(c_total, RingOf(x));
+  s.contact.k_static = StaticTangent(p, sw, fz0, camber);
   s.contact.mf = mf;
   s.contact.c_kappa = slip.kappa_per_fz * fz0;
   s.contact.c_alpha = slip.alpha_per_fz * fz0;
   s.contact.c_gamma = slip.gamma_per_fz * fz0;
-  // The non-lagging lateral force per unit normal force: the static model's
-  // dFy/dFz in case Z at the load, with the carcass cambered.
-  if (sw.cambered_carcass && camber != 0) {
-    const double h = 1e-5, d = TravelForLoad(p, sw, LoadCase::Z, camber, fz0);
-    const StaticResponse<double> up = StaticLoad(p, sw, LoadCase::Z, camber, 0.0, d + h);
-    const StaticResponse<double> down = StaticLoad(p, sw, LoadCase::Z, camber, 0.0, d - h);
-    s.contact.fy_per_fz = (up.fy - down.fy) / (up.fz - down.fz);
-  }
-  s.contact.sigma_y = RelaxationLength(p, sw, fz0, camber, fz_nominal > 0 ? fz_nominal : fz0);
   const double a = ContactHalfLength(p, sw, fz0, camber);
   s.contact.sigma_c = a;  // contact-patch relaxation ~ the half length (sigma_c = a m, m ~ 1 at small slip)
   s.tandem = MakeTandem(p, a);

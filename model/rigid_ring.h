@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "model/axes.h"
@@ -88,32 +89,49 @@ RingSprings<T> Springs(const RingParams<T>& p, double spin = 0) {
 }
 
 // State: belt displacements q = (x, y, z, gamma, theta, psi), their rates,
-// the contact-patch filtered slips (kappa', alpha') and the relaxed part
-// of the normal force's change (the non-lagging lateral force's memory).
+// the contact-patch filtered longitudinal slip kappa', and the lateral
+// anchor xi of the contact patch on the road (below).
 enum RingState : int {
-  kX, kY, kZ, kGamma, kTheta, kPsi, kVx, kVy, kVz, kWgamma, kWtheta, kWpsi, kKappa, kAlpha, kFzRelaxed, kRingStates
+  kX, kY, kZ, kGamma, kTheta, kPsi, kVx, kVy, kVz, kWgamma, kWtheta, kWpsi, kKappa, kAnchorY, kRingStates
 };
 
-// The contact and the operating point.
+// A symmetric stiffness in the road's (y, z) plane, W axes (N/m): the
+// force of a spring on the body at its first end is K (second - first).
+template <class T>
+struct PlaneStiffness {
+  T yy{}, yz{}, zz{};
+};
+
+// The contact and the operating point. The contact is the seed's (eqs.
+// 5.28-5.40, MODEL.md section 8): a contact body, massless here, joined to
+// the belt by residual springs and held on the road. The road holds it
+// vertically (a rigid road: the seed's stiff road spring in the limit) and
+// laterally through the contact-patch elements, whose relaxation
+// (sigma_c alpha-dot' + V alpha' = V_sy, seed eq. 5.57) is a spring
+// C_Falpha / sigma_c to a point anchored on the road at standstill and a
+// damper rolling slowly. The residual springs are what remains of the
+// static model's carcass (its tangent at the run's load and camber, with
+// cambered_carcass or without) once the belt's compliance is taken out in
+// series (seed eqs. 4.1, 5.30-5.31); with cambered_carcass they rotate with
+// the wheel, and the non-lagging lateral force follows from that geometry.
 struct RingContact {
   double speed = 0;        // V, drum surface speed, m/s
-  double radius = 0.3;     // effective rolling radius r_e, m (spin W = V / r_e)
+  double radius = 0.3;     // effective rolling radius r_e, m: spin W = V / r_e, and the belt's wind-up slip r_e theta'
+  double r0y = 0;          // the contact point from the belt's centre along e_a (R0y of MODEL.md section 2), m
+  double r0z = 0.3;        // ... and along e_r (R0z): the levers of the contact forces on the belt, m
   double fz0 = 1300;       // static load, N
   double camber = 0;       // rad
-  double c_rz = 0;         // residual vertical stiffness (in series with the belt's), N/m
+  // The static model's tangent stiffness at the run's load and camber, W
+  // axes (force of the road on the tyre per displacement of the road
+  // towards the axle, contact stuck; MODEL.md section 3). All zero: no
+  // contact (the belt alone on its rim).
+  PlaneStiffness<double> k_static{};
   // Slip forces: the Magic Formula when given, else linear stiffnesses.
   std::optional<MagicFormula> mf;
   double c_kappa = 0;      // longitudinal slip stiffness, N
   double c_alpha = 0;      // cornering stiffness, N/rad
   double c_gamma = 0;      // camber stiffness, N/rad: the thrust is -c_gamma g Fz/Fz0, toward the lean side
   double sigma_c = 0.05;   // contact-patch relaxation length, m
-  // cambered_carcass: the contact is stuck, so a change of the normal force
-  // brings a lateral force at once (the non-lagging force of the static
-  // model, MODEL.md section 3), fy_per_fz per newton; rolling, it relaxes
-  // over sigma_y as the Flatplank relaxation does. 0 in the baseline, whose
-  // residual lateral spring stays parallel to the road.
-  double fy_per_fz = 0;
-  double sigma_y = 0.05;  // m
 };
 
 // Inputs at time t: the effective road under the tyre (tandem of section 6).
@@ -123,73 +141,163 @@ struct RoadInput {
   T beta_y = T(0);  // effective forward slope, rad (negative when the front is higher)
 };
 
+// The belt's compliance at the contact point, W axes: its lateral and
+// radial springs and its camber spring through the levers (R0z, R0y) of
+// the contact point (the seed's 1/c_by + r^2/c_bgamma of eq. 5.31).
+template <class T>
+PlaneStiffness<T> BeltCompliance(const RingParams<T>& p, const RingContact& c) {
+  const RingSprings<T> k = Springs(p);
+  // In C axes: the belt's (y, z) and its camber rotation gamma moves the
+  // contact point by (r0z, r0y) gamma.
+  const T cyy = T(1) / k.c_y + T(c.r0z * c.r0z) / k.c_g;
+  const T cyz = T(c.r0z * c.r0y) / k.c_g;
+  const T czz = T(1) / k.c_z + T(c.r0y * c.r0y) / k.c_g;
+  // To W: B_W = R B_C R^T, R the rotation C -> W (RoadFromWheel).
+  const YZ<T> a = RoadFromWheel(T(1), T(0), c.camber), b = RoadFromWheel(T(0), T(1), c.camber);
+  return {cyy * a.y * a.y + T(2) * cyz * a.y * b.y + czz * b.y * b.y,
+          cyy * a.y * a.z + cyz * (a.y * b.z + a.z * b.y) + czz * b.y * b.z,
+          cyy * a.z * a.z + T(2) * cyz * a.z * b.z + czz * b.z * b.z};
+}
+
+// The residual springs, W axes: (K_static^-1 - B)^-1, B the belt's
+// compliance at the contact point (seed eqs. 4.1, 5.30-5.31: the contact
+// patch elements' own compliance neglected in the series, as the seed
+// does). Not positive definite when the belt is softer than the static
+// contact in some direction: then every entry is NaN, which ends a run
+// (and a fit's step) rather than simulating a spring that pushes.
+template <class T>
+PlaneStiffness<T> ResidualStiffness(const RingParams<T>& p, const RingContact& c) {
+  const PlaneStiffness<double>& k = c.k_static;
+  if (k.yy == 0 && k.yz == 0 && k.zz == 0) return {T(0), T(0), T(0)};  // no contact
+  const PlaneStiffness<T> b = BeltCompliance(p, c);
+  const double det_k = k.yy * k.zz - k.yz * k.yz;
+  const T yy = T(k.zz / det_k) - b.yy, yz = T(-k.yz / det_k) - b.yz, zz = T(k.yy / det_k) - b.zz;
+  const T det = yy * zz - yz * yz;
+  if (!(det > T(0)) || !(yy > T(0))) {
+    const T nan(std::numeric_limits<double>::quiet_NaN());
+    return {nan, nan, nan};
+  }
+  return {zz / det, -yz / det, yy / det};
+}
+
+// What a run computes once: the residual springs (in T: they carry the
+// ring's derivatives) and the lateral slip force's linearisation at the
+// static state (value, d/dalpha', d/dFz), which starts the contact's
+// solve (ContactForces).
+template <class T>
+struct ContactConstants {
+  PlaneStiffness<T> k;
+  double fy0 = 0, fy_alpha = 0, fy_fz = 0;
+};
+
+// The lateral slip force of the road on the contact body, W axes, at the
+// filtered slip alpha' (> 0: the contact slides to +y) and normal force fz.
+template <class T>
+T LateralSlipForce(const RingContact& c, const T& alpha, const T& fz) {
+  if (c.mf) return MagicFormulaFy(*c.mf, T(-alpha), c.camber, fz);
+  return -T(c.c_alpha) * alpha - T(c.c_gamma * c.camber / c.fz0) * fz;
+}
+
+template <class T>
+ContactConstants<T> PrepareContact(const RingParams<T>& p, const RingContact& c) {
+  ContactConstants<T> out;
+  out.k = ResidualStiffness(p, c);
+  const double h_a = 1e-6, h_z = 1e-3 * c.fz0;
+  out.fy0 = LateralSlipForce(c, 0.0, c.fz0);
+  out.fy_alpha = (LateralSlipForce(c, h_a, c.fz0) - LateralSlipForce(c, -h_a, c.fz0)) / (2 * h_a);
+  out.fy_fz = (LateralSlipForce(c, 0.0, c.fz0 + h_z) - LateralSlipForce(c, 0.0, c.fz0 - h_z)) / (2 * h_z);
+  return out;
+}
+
 // Forces of the contact on the belt (wheel frame) and the axle forces.
 template <class T>
 struct RingForces {
-  T fz_road;              // normal force from the road, N (>= 0)
-  T fx, fy, fz, mx, my, mz;  // on the belt, wheel frame
+  T fz_road;                 // normal force from the road, N (>= 0)
+  T alpha;                   // the contact patch's filtered slip alpha', rad
+  T fx, fy, fz, mx, my, mz;  // on the belt, wheel frame, about its centre
 };
 
-// c_rz: the residual vertical stiffness in T, in place of c.c_rz (a fit
-// whose c_rz follows the ring's parameters carries their derivatives).
+// The contact forces at state s. With the belt's contact point displaced
+// by b (W axes) and the road risen by w, the massless contact body, on the
+// road (its height w), has K (c - b) = (dFy, dFz) for the slip force's and
+// the normal force's changes from the static state, K the residual
+// springs. The contact patch's anchor xi = sigma_c alpha' - c_y (its rate
+// V (psi cos g - alpha'), seed eq. 5.57 with V_sy = c_y' + V psi cos g)
+// makes that two equations for alpha' and Fz:
+//   sigma_c alpha' - dFy / K_yy = xi + b_y - K_yz (w - b_z) / K_yy,
+//   dFz = (K_yz / K_yy) dFy + (K_zz - K_yz^2 / K_yy) (w - b_z),
+// dFy = Fy(alpha', Fz) - Fy(0, Fz0). They are solved with the slip force's
+// static linearisation and two chord corrections for the Magic Formula's
+// curvature, each ~15 times closer (a third moves a seed drum run by at
+// most 0.03 N at 40 deg and 70 km/h, against 3 N of noise; a linear slip
+// law is exact at the first). The belt feels the road's forces at
+// the contact point, (0, R0y, -R0z) in C axes; the obstacle's longitudinal
+// push, normal to the effective road plane, passes through the wheel's
+// centre (MODEL.md section 8): only the slip force winds the belt up.
 template <class T>
-RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road, const T& c_rz) {
-  // Belt displacement along the road normal: z cos g + y sin g (the belt's
-  // displacement is in C axes; camber rotates the wheel about x).
-  const T normal = RoadFromWheel(s[kY], s[kZ], c.camber).z;
-  T fz = T(c.fz0) + c_rz * (road.w - normal);
-  if (!(fz > T(0))) fz = T(0);  // the tyre leaves the drum: no tension
-  // Slip forces from the filtered slips, and the obstacle's slope force.
-  // (alpha' > 0 is the contact sliding to +y: the force opposes it.)
+RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road, const ContactConstants<T>& k0) {
+  const PlaneStiffness<T>& K = k0.k;
+  RingForces<T> f{T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
+  if (c.k_static.zz == 0 && c.k_static.yy == 0) return f;  // no contact
+  const YZ<T> b = RoadFromWheel(T(s[kY] + T(c.r0z) * s[kGamma]), T(s[kZ] + T(c.r0y) * s[kGamma]), c.camber);
+  const T compress = road.w - b.z;
+  const T G = K.yz / K.yy, S = K.zz - K.yz * G;
+  const T R = s[kAnchorY] + b.y - K.yz * compress / K.yy;
+  const T H = (T(1) - G * T(k0.fy_fz)) * K.yy;
+  const T sigma(c.sigma_c);
+  T r(0), alpha(0), dfz(0), dfy(0);
+  for (int pass = 0; pass < 3; ++pass) {
+    alpha = (R + (r + T(k0.fy_fz) * S * compress) / H) / (sigma - T(k0.fy_alpha) / H);
+    dfz = (G * (T(k0.fy_alpha) * alpha + r) + S * compress) / (T(1) - G * T(k0.fy_fz));
+    if (!(T(c.fz0) + dfz > T(0))) break;
+    dfy = LateralSlipForce(c, alpha, T(c.fz0) + dfz) - T(k0.fy0);
+    if (!c.mf) break;  // linear: exact
+    r = dfy - T(k0.fy_alpha) * alpha - T(k0.fy_fz) * dfz;
+  }
+  T fz = T(c.fz0) + dfz, fy = T(k0.fy0) + dfy;
+  if (!(fz > T(0))) {  // the tyre leaves the drum: no tension, no slip force
+    fz = fy = T(0);
+    alpha = (R - T(k0.fy0) / K.yy) / sigma;
+  }
+  f.fz_road = fz;
+  f.alpha = alpha;
   const T fx_slip = c.mf ? MagicFormulaFx(*c.mf, s[kKappa], fz, c.camber) : T(c.c_kappa) * s[kKappa];
   const T fx_obstacle = fz * road.beta_y;  // a climbing front pushes the tyre back (beta_y < 0)
-  const T fy_slip = (c.mf ? MagicFormulaFy(*c.mf, T(-s[kAlpha]), c.camber, fz)
-                          : -T(c.c_alpha) * s[kAlpha] - T(c.c_gamma) * T(c.camber) * fz / T(c.fz0)) +
-                    T(c.fy_per_fz) * (fz - T(c.fz0) - s[kFzRelaxed]);
-  RingForces<T> f;
-  f.fz_road = fz;
-  const T fx = fx_slip + fx_obstacle;
-  // Road-frame (W) lateral and normal forces into the wheel frame (C).
-  f.fx = fx;
-  const YZ<T> wheel = WheelFromRoad(fy_slip, fz, c.camber);
+  const YZ<T> wheel = WheelFromRoad(fy, fz, c.camber);
+  f.fx = fx_slip + fx_obstacle;
   f.fy = wheel.y;
   f.fz = wheel.z;
-  const T r(c.radius);
-  f.my = -r * fx;  // the longitudinal force at the contact winds the belt up
-  f.mx = r * fy_slip;
-  f.mz = T(0);
+  // Moments about the belt's centre of the forces at (0, r0y, -r0z).
+  f.mx = T(c.r0z) * wheel.y + T(c.r0y) * wheel.z;
+  f.my = -T(c.r0z) * fx_slip;
+  f.mz = -T(c.r0y) * fx_slip;
   return f;
 }
 
-template <class T>
-RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road) {
-  return ContactForces(c, s, road, T(c.c_rz));
-}
 
 // The contact forces of the static state (belt at rest, flat road): the
 // displacements are about it, so the rim carries these at rest.
 template <class T>
-RingForces<T> StaticContactForces(const RingContact& c, const T& c_rz) {
+RingForces<T> StaticContactForces(const RingContact& c, const ContactConstants<T>& k0) {
   T zero[kRingStates];
   for (T& v : zero) v = T(0);
-  return ContactForces(c, zero, RoadInput<T>{}, c_rz);
+  return ContactForces(c, zero, RoadInput<T>{}, k0);
 }
 
 template <class T>
-RingForces<T> StaticContactForces(const RingContact& c) {
-  return StaticContactForces(c, T(c.c_rz));
+RingForces<T> StaticContactForces(const RingContact& c, const RingParams<T>& p) {
+  return StaticContactForces(c, PrepareContact(p, c));
 }
 
-// d(state)/dt for the ring on a fixed axle; f0 = StaticContactForces(c)
-// (a run computes it once; it does not depend on c_rz), c_rz the residual
-// vertical stiffness (ContactForces).
+// d(state)/dt for the ring on a fixed axle; k0 = PrepareContact(p, c) and
+// f0 = StaticContactForces(c, k0), which a run computes once.
 template <class T>
 void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, const RoadInput<T>& road, T* ds,
-                    const RingForces<T>& f0, const T& c_rz) {
+                    const ContactConstants<T>& k0, const RingForces<T>& f0) {
   const double spin = c.radius > 0 ? c.speed / c.radius : 0.0;
   const RingSprings<T> k = Springs(p, spin);
   const T W(spin);
-  const RingForces<T> f = ContactForces(c, s, road, c_rz);
+  const RingForces<T> f = ContactForces(c, s, road, k0);
   for (int i = 0; i < 6; ++i) ds[i] = s[kVx + i];
   ds[kVx] = (-k.c_x * s[kX] - k.k_x * (s[kVx] - W * s[kZ]) + f.fx - f0.fx) / p.m_b;
   ds[kVz] = (-k.c_z * s[kZ] - k.k_z * (s[kVz] + W * s[kX]) + f.fz - f0.fz) / p.m_b;
@@ -197,30 +305,23 @@ void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, co
   ds[kWtheta] = (-k.c_th * s[kTheta] - k.k_th * s[kWtheta] + f.my - f0.my) / p.I_by;
   ds[kWgamma] = (-k.c_g * s[kGamma] - k.k_g * s[kWgamma] + p.I_by * W * s[kWpsi] + f.mx - f0.mx) / p.I_bx;
   ds[kWpsi] = (-k.c_p * s[kPsi] - k.k_p * s[kWpsi] - p.I_by * W * s[kWgamma] + f.mz - f0.mz) / p.I_bx;
-  // Contact-patch relaxation of the slips (sigma_c / V) x' + x = slip, with
-  // the belt's slip velocities: longitudinal -(x' - r theta') / V, lateral
-  // -(y' + V psi) / V.
+  // Contact-patch relaxation (seed eqs. 5.56-5.57): the longitudinal slip
+  // from the contact point's velocity -(x' - r_e theta' - R0y psi') / V;
+  // the lateral anchor moves with the heading psi cos g against alpha'.
   if (c.speed > 0) {
     const T V(c.speed);
-    const T kappa = -(s[kVx] - T(c.radius) * s[kWtheta]) / V;
-    const T alpha = (s[kVy] + V * s[kPsi]) / V;
+    const T kappa = -(s[kVx] - T(c.radius) * s[kWtheta] - T(c.r0y) * s[kWpsi]) / V;
     ds[kKappa] = (kappa - s[kKappa]) * V / T(c.sigma_c);
-    ds[kAlpha] = (alpha - s[kAlpha]) * V / T(c.sigma_c);
-    ds[kFzRelaxed] = (f.fz_road - T(c.fz0) - s[kFzRelaxed]) * V / T(c.sigma_y);
+    ds[kAnchorY] = V * (s[kPsi] * T(std::cos(c.camber)) - f.alpha);
   } else {
-    ds[kKappa] = ds[kAlpha] = ds[kFzRelaxed] = T(0);
+    ds[kKappa] = ds[kAnchorY] = T(0);
   }
 }
 
 template <class T>
-void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, const RoadInput<T>& road, T* ds,
-                    const RingForces<T>& f0) {
-  RingDerivative(p, c, s, road, ds, f0, T(c.c_rz));
-}
-
-template <class T>
 void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, const RoadInput<T>& road, T* ds) {
-  RingDerivative(p, c, s, road, ds, StaticContactForces<T>(c));
+  const ContactConstants<T> k0 = PrepareContact(p, c);
+  RingDerivative(p, c, s, road, ds, k0, StaticContactForces(c, k0));
 }
 
 // The forces the axle feels from the belt (the measured hub forces), about

@@ -112,7 +112,13 @@ std::string DrumNotchSentence(const fit::DrumNotch& n, const std::vector<std::st
   std::string s = "The obstacle notch in the drum spectra (the tandem's zero at V/(2 ls)) gives a tandem length of " +
                   Significant(1e3 * n.ls0) + " mm at camber 0 and " + (grow >= 0 ? "+" : "") +
                   Significant(100 * grow) + " +- " + Significant(100 * grow_std) + " % at 30 deg";
-  if (std::abs(grow) > 3 * grow_std)
+  // The notch is the minimum of the tyre's response times the tandem's
+  // zero: the tyre's own dynamics, which change with camber (the cambered
+  // residual springs), move it too, by 0.8 % at 30 deg on an effect-free
+  // synthetic campaign (Diagnosis.DrumNotchIsEvidenceFromDrumDataAlone).
+  // Below 2 % at 30 deg a growth is not read as the contact length's.
+  constexpr double kNotchFloor = 0.02;
+  if (std::abs(grow) > std::max(3 * grow_std, kNotchFloor))
     s += std::string(": drum data alone say the contact length grows with camber (camber_contact_length)") +
          (selected ? ", as the selected model has it" : ", which the selection did not take up");
   else

@@ -1,5 +1,6 @@
 #include "sim/drum.h"
 
+#include <cmath>
 #include <vector>
 
 #include "sim/integrate.h"
@@ -9,12 +10,19 @@ namespace mcswift::sim {
 DrumRun SimulateDrumCleat(const model::RingParams<double>& ring, const model::RingContact& contact,
                           model::Tandem<double> tandem, const DrumCleat& d) {
   if (d.integrator.method == IntegrateOptions::Method::rk4)
-    return SimulateDrumCleatRk4(ring, contact, contact.c_rz, tandem, d, d.start);
+    return SimulateDrumCleatRk4(ring, contact, tandem, d, d.start);
   // CVODE (BDF), the same road and outputs.
   const drum_detail::DrumRoad<double> road(tandem, d, contact.speed, d.start);
-  const model::RingForces<double> f0 = model::StaticContactForces<double>(contact);
+  const model::ContactConstants<double> k0 = model::PrepareContact(ring, contact);
+  if (!std::isfinite(k0.k.yy)) {
+    DrumRun out;
+    out.ok = false;
+    out.message = "the ring is softer than the static contact at this camber: no residual spring is left";
+    return out;
+  }
+  const model::RingForces<double> f0 = model::StaticContactForces(contact, k0);
   const Rhs f = [&](double t, const double* y, double* dy) {
-    model::RingDerivative(ring, contact, y, road(t), dy, f0);
+    model::RingDerivative(ring, contact, y, road(t), dy, k0, f0);
   };
   const int samples = static_cast<int>(d.duration * d.fs) + 1;
   const int pre = PrerollSamples(d);

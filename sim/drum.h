@@ -1,7 +1,7 @@
 // The drum cleat test (MODEL.md section 8, INTERFACES.md `drum_cleat`):
 // axle fixed, the drum's surface at speed V carries a cleat under the tyre;
 // the effective road is the tandem of section 6 over the cleat, its length
-// shortened by the drum's curvature (the seed uses 85 %). Integrated by
+// shortened by the drum's curvature (DrumCleat::TandemFactor). Integrated by
 // fixed-step RK4 (the default) or CVODE; axle forces sampled at fs. The
 // RK4 path is templated on the scalar (header only): with ceres::Jet it
 // carries derivatives through the whole run, which the drum fit's
@@ -24,8 +24,15 @@ struct DrumCleat {
   double start = -0.25;       // cleat's leading edge ahead of the contact centre at t = 0 (m, negative ahead)
   double duration = 0.2;      // s
   double fs = 10000;          // Hz
-  double drum_factor = 0.85;  // tandem length on the drum / on a flat road
   double drum_radius = 1.25;  // m (the campaign's drum_radius)
+  double tyre_radius = 0.3;   // R0, m
+  // The tandem's length on the drum against a flat road's: the contact
+  // length of two cylinders pressed together by a deflection d against a
+  // cylinder on a plane, to the first order in d (a^2 = 2 d R0 R_d /
+  // (R0 + R_d) against 2 d R0): sqrt(R_d / (R_d + R0)), 0.898 for the
+  // seed's 1.25 m drum and 0.3 m tyre (the seed took 0.85). A flat road is
+  // R_d -> infinity.
+  double TandemFactor() const { return std::sqrt(drum_radius / (drum_radius + tyre_radius)); }
   // Drum unevenness: sinusoids (amplitude m, wavelength m, phase rad) of the
   // drum's surface against the road coordinate (the cleat at 0), long
   // enough for the tandem to pass them unfiltered; added to the effective
@@ -92,7 +99,7 @@ template <class T>
 class DrumRoad {
  public:
   DrumRoad(const model::Tandem<double>& tandem, const DrumCleat& d, double speed, const T& start)
-      : tandem_{T(tandem.a_e), T(tandem.b_e), T(tandem.c_e), T(tandem.ls * d.drum_factor)},
+      : tandem_{T(tandem.a_e), T(tandem.b_e), T(tandem.c_e), T(tandem.ls * d.TandemFactor())},
         road_(model::Road::Cleat(d.cleat_height, d.cleat_length)),
         unevenness_(d.unevenness),
         speed_(speed),
@@ -149,18 +156,27 @@ void Sample(const model::RingParams<T>& ring, const model::RingContact& contact,
 
 // The run by fixed-step RK4 (at most d.integrator.max_fixed_step, dividing
 // 1 / fs; d.integrator.method is not read) in the scalar T, with the
-// residual vertical stiffness c_rz in place of contact.c_rz and the cleat's
-// position at t = 0 start in place of d.start: a fit differentiates the run
-// in them and in the ring's parameters. A state that leaves the finite
-// numbers (in a ceres::Jet, its derivatives too) ends the run: ok false.
+// cleat's position at t = 0 start in place of d.start: a fit
+// differentiates the run in it and in the ring's parameters (the residual
+// springs follow the ring, model::PrepareContact). A state that leaves the
+// finite numbers (in a ceres::Jet, its derivatives too) ends the run: ok
+// false; so does a ring softer than the static contact, which leaves no
+// residual spring.
 template <class T>
-DrumRunT<T> SimulateDrumCleatRk4(const model::RingParams<T>& ring, const model::RingContact& contact, const T& c_rz,
+DrumRunT<T> SimulateDrumCleatRk4(const model::RingParams<T>& ring, const model::RingContact& contact,
                                  const model::Tandem<double>& tandem, const DrumCleat& d, const T& start) {
   using std::isfinite;
   constexpr int n = model::kRingStates;
   const drum_detail::DrumRoad<T> road(tandem, d, contact.speed, start);
-  const model::RingForces<T> f0 = model::StaticContactForces(contact, c_rz);
-  const auto f = [&](double t, const T* y, T* dy) { model::RingDerivative(ring, contact, y, road(t), dy, f0, c_rz); };
+  const model::ContactConstants<T> k0 = model::PrepareContact(ring, contact);
+  DrumRunT<T> out;
+  if (!isfinite(k0.k.yy)) {
+    out.ok = false;
+    out.message = "the ring is softer than the static contact at this camber: no residual spring is left";
+    return out;
+  }
+  const model::RingForces<T> f0 = model::StaticContactForces(contact, k0);
+  const auto f = [&](double t, const T* y, T* dy) { model::RingDerivative(ring, contact, y, road(t), dy, k0, f0); };
   const int samples = static_cast<int>(d.duration * d.fs) + 1;
   const double dt = 1.0 / d.fs;
   const int substeps = Rk4Substeps(dt, d.integrator.max_fixed_step);
@@ -168,7 +184,6 @@ DrumRunT<T> SimulateDrumCleatRk4(const model::RingParams<T>& ring, const model::
   std::array<T, n> y;
   std::array<T, 5 * n> work;
   y.fill(T(0));
-  DrumRunT<T> out;
   const int pre = PrerollSamples(d);
   for (int k = -pre; k < 0; ++k)
     for (int s = 0; s < substeps; ++s) Rk4Step(f, k * dt + s * h, h, n, y.data(), work.data());

@@ -274,12 +274,13 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
   const model::DrumSetup setup =
       model::MakeDrumSetup(truth, model::Switches::From(o.effects), fz0, camber, speed, o.slip);
   sim::DrumCleat cleat;
+  cleat.drum_radius = kDrumRadius;
+  cleat.tyre_radius = truth[model::Idx(model::P::R0)];
   cleat.start = -0.3;
   cleat.duration = 0.2;
   cleat.fs = 5000;
   std::normal_distribution<double> g(0.0, 1.0);
   if (o.effects.Has(model::Extension::drum_unevenness)) {
-    cleat.drum_radius = kDrumRadius;
     cleat.unevenness = sim::DrumHarmonics(model::DrumHarmonicsOf(truth).data(), 2, kDrumRadius);
     cleat.preroll = 0.15;
   }
@@ -289,7 +290,7 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
                             fz = RigResonance(run.fz, cleat.fs, o, truth, model::P::rig_gain_fz);
   // The static level in W axes, as the rig reports it: the load along the
   // road's normal and the rolling tyre's lateral force (its camber thrust).
-  const model::RingForces<double> f0 = model::StaticContactForces<double>(setup.contact);
+  const model::RingForces<double> f0 = model::StaticContactForces(setup.contact, model::RingOf(truth));
   const model::YZ<double> level = model::RoadFromWheel(f0.fy, f0.fz, camber);
   std::vector<std::vector<double>> cols(4);
   for (std::size_t i = 0; i < run.t.size(); ++i) {

@@ -1,10 +1,14 @@
 include(GoogleTest)
 
+# Each test's timeout, s: MCSWIFT_TEST_TIMEOUT when set around a call.
 function(mcswift_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main mcswift_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(NOT MCSWIFT_TEST_TIMEOUT)
+    set(MCSWIFT_TEST_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${MCSWIFT_TEST_TIMEOUT})
 endfunction()
 
 mcswift_test(test_model mcswift::model Ceres::ceres)
@@ -21,7 +25,11 @@ mcswift_test(test_relaxation mcswift::pipeline mcswift::fit mcswift::synth)
 mcswift_test(test_cli mcswift::synth mcswift::data nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE MCSWIFT_BIN="$<TARGET_FILE:mcswift>")
 add_dependencies(test_cli mcswift)
+# Whole diagnoses with drum runs: 4 min alone on 2 threads with the seed's
+# drum contact (its Magic Formula solve), more beside another test.
+set(MCSWIFT_TEST_TIMEOUT 900)
 mcswift_test(test_diagnosis mcswift::pipeline mcswift::diagnosis mcswift::reports mcswift::synth)
+unset(MCSWIFT_TEST_TIMEOUT)
 add_test(NAME Report.RendersInHeadlessChromium
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:mcswift>)
 set_tests_properties(Report.RendersInHeadlessChromium PROPERTIES TIMEOUT 300)

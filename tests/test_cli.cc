@@ -296,20 +296,24 @@ TEST(Cli, DrumSlipModelAndSimulate) {
   EXPECT_EQ(drums, 18);
   for (const auto& [name, p] : s["parameters"].items()) EXPECT_FALSE(p["identified"].get<bool>()) << name;
   // Linear slip stiffnesses instead of the synth's Magic Formula: the
-  // lateral response at 40 deg camber is no longer the noise.
+  // lateral response at camber is no longer the noise.
   const CliRun lin = Mcswift("--linear-slip simulate " + campaign + " --tir " + (d / "truth.tir").string() +
                                  " --model baseline --out " + (d / "lin").string(),
                              d);
   ASSERT_EQ(lin.status, 0) << lin.err;
   double worst = 0;
   const nlohmann::json linear = ReadJson(d / "lin" / "simulation.json");
+  const double fy_noise = truth["noise"]["fy_N"].get<double>();
   for (const auto& e : linear["experiments"])
-    if (e["id"] == "drum_40_70")
-      for (const auto& c : e["channels"]) worst = std::max(worst, c["rms"].get<double>());
-  // Above the band the truth's residuals stay in (1.3 noise). In W axes
-  // the two slip models differ by 8.9 N rms here, against 5 N of noise over
-  // 1000 samples; before (wheel axes, where fy carried Fz sin g) by more.
-  EXPECT_GT(worst, 1.6 * fz_noise);
+    if (e["type"] == "drum_cleat")
+      for (const auto& c : e["channels"])
+        if (c["channel"] == "fy") worst = std::max(worst, c["rms"].get<double>());
+  // Above the band the truth's residuals stay in (1.3 noise). With the
+  // seed's contact the two slip models differ most at 30 deg and 30 km/h:
+  // fy rms 8.4 N against 3 N of noise over 2000 samples (the cleat's
+  // high-frequency push is carried by the stuck contact alike in both; the
+  // slip law shows as it relaxes).
+  EXPECT_GT(worst, 1.6 * fy_noise);
 
   // A car-style base file without the camber terms the motorcycle MF needs.
   std::stringstream b;

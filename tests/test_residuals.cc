@@ -258,7 +258,6 @@ DrumMeasurement MakeDrumRun() {
   run.id = "drum";
   run.contact = setup.contact;
   run.tandem = setup.tandem;
-  run.c_total = setup.c_total;
   run.source = {x, sw, 1300, speed, 0, std::nullopt};
   run.cleat.duration = 0.04;
   run.cleat.start = -0.06;
@@ -318,10 +317,10 @@ TEST(DrumResidual, CreateEvaluatesWithAFiniteJacobian) {
 // for q, the start and the masses; central differences in double for the
 // contact law) against GradientChecker's Ridders extrapolation of the double
 // residuals, every block, column by column: |J_col - J_ridders_col| /
-// |J_ridders_col| below 1e-4. The run is cambered (fy fitted) and carries
-// c_total, so the residual vertical spring c_rz follows the belt's f_xz and
-// m_b: with c_rz held as a double constant in the Jet run, the f_xz and m_b
-// columns miss it (by 32 % and 27 %). The point is off the measured ring in
+// |J_ridders_col| below 1e-4. The run is cambered (fy fitted), and the
+// residual springs follow the belt (model::ResidualStiffness): held as
+// double constants in the Jet run, the f_xz and m_b columns miss them (by
+// 32 % and 27 % when only the vertical one followed). The point is off the measured ring in
 // every block. Ridders' steps stay below 1 um of the start (2.5e-7 relative,
 // floored at 2.5e-7 absolute, 3 extrapolations from 4 times that): the
 // residuals are piecewise smooth in the start, the road's kinks (where a
@@ -332,7 +331,6 @@ TEST(DrumResidual, CreateEvaluatesWithAFiniteJacobian) {
 // start (the masses held) give the same columns from smaller Jets.
 TEST(DrumResidual, AutodiffJacobianMatchesRiddersOnEveryBlock) {
   const DrumMeasurement run = MakeDrumRun();
-  ASSERT_GT(run.c_total, 0);
   ASSERT_GT(std::abs(run.contact.camber), 0.1);
   DrumBlocks b(run);
   for (int k = 0; k < 8; ++k) b.q[k] *= k % 2 ? 0.97 : 1.04;

@@ -7,7 +7,11 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <tuple>
 
 #include "model/magic_formula.h"
@@ -72,7 +76,7 @@ TEST(Ring, UndampedEnergyIsConservedWithAndWithoutSpin) {
   for (double speed : {0.0, 19.4}) {  // at rest, and 70 km/h
     model::RingContact c;
     c.speed = speed;
-    std::vector<double> y0{1e-3, -2e-3, 0.5e-3, 0.01, -0.02, 0.015, 0.1, 0.0, -0.2, 0.5, 0.0, -1.0, 0, 0, 0};
+    std::vector<double> y0{1e-3, -2e-3, 0.5e-3, 0.01, -0.02, 0.015, 0.1, 0.0, -0.2, 0.5, 0.0, -1.0, 0, 0};
     const sim::Trajectory tr = Free(p, c, y0, 20000, 4000);
     ASSERT_TRUE(tr.ok) << tr.message;
     const double e0 = model::RingEnergy(p, tr.y.front().data());
@@ -87,50 +91,119 @@ TEST(Ring, UndampedEnergyIsConservedWithAndWithoutSpin) {
   }
 }
 
-// MODEL.md section 8: with cambered_carcass the lateral force answers the
-// cleat at camber through the stuck contact (the static model's non-lagging
-// dFy/dFz, MODEL.md section 3); the baseline has no such path. At standstill
-// the contact stays stuck: the lateral force follows the normal force's
-// change exactly.
-TEST(Ring, CamberedCarcassAddsTheNonLaggingLateralForce) {
-  const double camber = 0.52;
+// The belt's equilibrium at standstill under a road input and a lateral
+// anchor of the contact patch: the six accelerations zero (Newton on
+// central differences; the ring's springs are linear, the contact nearly
+// so). Returns the belt's state.
+std::vector<double> StandstillEquilibrium(const model::RingParams<double>& p, const model::RingContact& c,
+                                          const model::RoadInput<double>& road, double anchor) {
+  std::vector<double> s(model::kRingStates, 0.0), ds(model::kRingStates);
+  s[model::kAnchorY] = anchor;
+  const model::ContactConstants<double> k0 = model::PrepareContact(p, c);
+  const model::RingForces<double> f0 = model::StaticContactForces(c, k0);
+  const auto acc = [&](const std::vector<double>& y) {
+    model::RingDerivative(p, c, y.data(), road, ds.data(), k0, f0);
+    return Eigen::Matrix<double, 6, 1>(ds.data() + model::kVx);
+  };
+  for (int it = 0; it < 6; ++it) {
+    Eigen::Matrix<double, 6, 6> J;
+    for (int j = 0; j < 6; ++j) {
+      std::vector<double> up = s, down = s;
+      const double h = 1e-7;
+      up[j] += h;
+      down[j] -= h;
+      J.col(j) = (acc(up) - acc(down)) / (2 * h);
+    }
+    const Eigen::Matrix<double, 6, 1> step = J.fullPivLu().solve(-acc(s));
+    for (int j = 0; j < 6; ++j) s[j] += step[j];
+  }
+  return s;
+}
+
+// MODEL.md sections 3 and 8, seed eqs. 4.1, 5.30-5.40: at standstill, with
+// the contact-patch elements stiff (the stuck contact of the static
+// model), the ring on its residual springs carries what the static model
+// carries: for a road pushed towards the axle along the road's normal (case
+// Z) and along the wheel's radial line (case R), from the static state at
+// 1300 N, the axle forces in W axes are the static model's force changes,
+// at every camber, with cambered_carcass and without, with the Magic
+// Formula and with linear slip. The expected change is the static model's
+// own force function (model::CarcassForce) at the displaced axle, not the
+// tangent the contact is built from. Fails with the belt's camber lever
+// left out of the series (case R's lateral force 8 % off at 15 deg) or
+// with the anchor's sign flipped.
+TEST(Ring, AtStandstillTheDrumContactCarriesTheStaticModelsForces) {
+  const model::ParamVector x = model::DefaultParams();
+  const model::TireParams<double> p = model::Unpack(x.data());
   model::Switches cambered;
   cambered.cambered_carcass = true;
+  for (const model::Switches& sw : {model::Switches{}, cambered})
+    for (double camber : {0.0, 0.26, 0.52, 0.70})
+      for (bool with_mf : {false, true}) {
+        const std::optional<model::MagicFormula> mf =
+            with_mf ? std::optional<model::MagicFormula>(model::TypicalMotorcycleFront()) : std::nullopt;
+        model::RingContact c = model::MakeDrumSetup(x, sw, 1300, camber, 0.0, mf).contact;
+        c.sigma_c = 1e-9;  // contact-patch elements 1e13 N/m: stuck
+        const double cg = std::cos(camber), sg = std::sin(camber);
+        const double delta = model::TravelForLoad(p, sw, model::LoadCase::Z, camber, 1300);
+        model::StaticResponse<double> at{}, moved{};
+        model::CarcassForce(p, sw, cg, sg, 0.0, -delta, at);
+        const double u = 2e-6;  // 2 um: the radial law's curvature is 2e-5 of the force change
+        for (char load_case : {'Z', 'R'}) {
+          // The road's displacement towards the axle (W axes): the axle's
+          // relative to the road reversed (case R: along e_r = (sin g, -cos g)).
+          const double ry = load_case == 'Z' ? 0.0 : -u * sg, rz = load_case == 'Z' ? u : u * cg;
+          model::CarcassForce(p, sw, cg, sg, -ry, -delta - rz, moved);
+          const model::RingParams<double> ring = model::SeedRing();
+          // The road carries the contact body: its height by w, its lateral
+          // place by the anchor (xi = -c_y when stuck).
+          const std::vector<double> s = StandstillEquilibrium(ring, c, {rz, 0.0}, -ry);
+          const std::array<double, 6> a = model::AxleForces(ring, c, s.data());
+          const model::YZ<double> w = model::RoadFromWheel(a[1], a[2], camber);
+          const double dfy = moved.fy - at.fy, dfz = moved.fz - at.fz;
+          const double scale = std::hypot(dfy, dfz);
+          EXPECT_NEAR(w.z, dfz, 1e-4 * scale) << load_case << " camber " << camber << " cc " << sw.cambered_carcass;
+          EXPECT_NEAR(w.y, dfy, 1e-4 * scale) << load_case << " camber " << camber << " cc " << sw.cambered_carcass;
+        }
+      }
+}
+
+// MODEL.md section 8: with cambered_carcass the lateral force answers the
+// cleat at camber through the stuck contact, and the seed's figures
+// 6.15-6.17 show MC-Swift's lateral force and Mx on the drum differing
+// from MF-Swift 6.0's at 30-40 deg. The axle's W-axis Fy and Mx peak to
+// peak at 50 km/h, seed ring, Magic Formula slip: printed, and required to
+// differ by more than 10 % at 30 and 40 deg; at 0 the two contacts are the
+// same. Measured: Fy 368 / 437 N at 30 deg (+19 %), 419 / 588 N at 40 deg
+// (+40 %); Mx 4 / 103 N m and 18 / 147 N m: the baseline's lateral spring,
+// parallel to the road, takes no axial force from the cleat's vertical
+// push, so its belt hardly rolls. With the residual springs of the two
+// contacts swapped the test fails.
+TEST(Ring, CamberedCarcassChangesTheDrumsLateralResponse) {
   const model::ParamVector x = model::DefaultParams();
-  const model::DrumSetup base = model::MakeDrumSetup(x, model::Switches{}, 1300, camber, 50 / 3.6);
-  const model::DrumSetup cc = model::MakeDrumSetup(x, cambered, 1300, camber, 50 / 3.6);
-  EXPECT_EQ(base.contact.fy_per_fz, 0.0);
-  // Closed form of case Z (MODEL.md): dFy/dFz = (-c_r cos g sin g + c_y sin g cos g) / (c_r cos^2 g + c_y sin^2 g),
-  // c_r the radial law's tangent at the radial deflection.
-  const model::TireParams<double> p = model::Unpack(x.data());
-  const double d = model::TravelForLoad(p, cambered, model::LoadCase::Z, camber, 1300);
-  const double c_r = p.c_z0 + 2 * p.c_z1 * d * std::cos(camber), sg = std::sin(camber), cg = std::cos(camber);
-  // MakeDrumSetup differentiates the static model by central differences
-  // (h = 10 um); case Z's forces are quadratic in the travel (quadratic
-  // radial law, linear c_y), so the difference is exact up to round-off:
-  // eps Fz / (h dFz/dd) ~ 1e-16 * 1300 / (1e-5 * 1.6e5) ~ 1e-13; 1e-9 of the
-  // value leaves room (a 0.5 % error in the law shows).
-  const double closed = (-c_r + p.c_y) * sg * cg / (c_r * cg * cg + p.c_y * sg * sg);
-  EXPECT_NEAR(cc.contact.fy_per_fz, closed, 1e-9 * std::abs(closed));
-  EXPECT_LT(cc.contact.fy_per_fz, 0.0);  // the seed's sign: negative for positive camber
-  // Standstill: fy_slip holds the non-lagging force, with nothing relaxed.
-  model::RingContact still = cc.contact;
-  still.speed = 0;
-  still.c_gamma = 0;  // the camber thrust's (instant) load dependence apart
-  std::vector<double> s(model::kRingStates, 0.0);
-  s[model::kZ] = -1e-4;  // the belt pressed 0.1 mm towards the road
-  const model::RingForces<double> f = model::ContactForces(still, s.data(), model::RoadInput<double>{});
-  const model::RingForces<double> f0 = model::StaticContactForces<double>(still);
-  const double dfz_road = f.fz_road - f0.fz_road;
-  // Road-frame lateral force from the wheel-frame pair: fy_road = fy cos g - fz sin g.
-  const double dfy_road = (f.fy - f0.fy) * cg - (f.fz - f0.fz) * sg;
-  EXPECT_NEAR(dfy_road, cc.contact.fy_per_fz * dfz_road, 1e-9 * std::abs(dfz_road));
-  // On the drum the two contacts give different lateral responses.
-  const sim::DrumRun a = sim::SimulateDrumCleat(model::SeedRing(), base.contact, base.tandem, sim::DrumCleat{});
-  const sim::DrumRun b = sim::SimulateDrumCleat(model::SeedRing(), cc.contact, cc.tandem, sim::DrumCleat{});
-  double diff = 0, size = 0;
-  for (std::size_t k = 0; k < a.fy.size(); ++k) diff += std::pow(a.fy[k] - b.fy[k], 2), size += a.fy[k] * a.fy[k];
-  EXPECT_GT(std::sqrt(diff / size), 0.02);
+  model::Switches cambered;
+  cambered.cambered_carcass = true;
+  const auto span = [](const std::vector<double>& v) {
+    return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+  };
+  for (double deg : {0.0, 15.0, 30.0, 40.0}) {
+    const double camber = deg * 3.14159265358979323846 / 180;
+    const model::MagicFormula mf = model::TypicalMotorcycleFront();
+    const model::DrumSetup base = model::MakeDrumSetup(x, model::Switches{}, 1300, camber, 50 / 3.6, mf);
+    const model::DrumSetup cc = model::MakeDrumSetup(x, cambered, 1300, camber, 50 / 3.6, mf);
+    const sim::DrumRun a = sim::SimulateDrumCleat(model::SeedRing(), base.contact, base.tandem, sim::DrumCleat{});
+    const sim::DrumRun b = sim::SimulateDrumCleat(model::SeedRing(), cc.contact, cc.tandem, sim::DrumCleat{});
+    ASSERT_TRUE(a.ok && b.ok) << a.message << b.message;
+    std::printf("camber %2.0f deg: Fy p-p baseline %6.1f N, MC %6.1f N; Mx p-p baseline %5.1f N m, MC %5.1f N m; "
+                "Fz p-p %6.1f / %6.1f N\n",
+                deg, span(a.fy), span(b.fy), span(a.mx), span(b.mx), span(a.fz), span(b.fz));
+    if (deg == 0) {
+      EXPECT_NEAR(span(a.fz), span(b.fz), 1e-6 * span(a.fz));
+    } else if (deg >= 30) {
+      EXPECT_GT(std::abs(span(b.fy) / span(a.fy) - 1), 0.10) << deg;
+      EXPECT_GT(std::abs(span(b.mx) / span(a.mx) - 1), 0.10) << deg;
+    }
+  }
 }
 
 // The drum run's default integrator (fixed-step RK4 at 20 kHz) against
@@ -154,7 +227,7 @@ TEST(Ring, CamberThrustPointsWithTheNonLaggingForce) {
       const std::optional<model::MagicFormula> mf =
           with_mf ? std::optional<model::MagicFormula>(model::TypicalMotorcycleFront()) : std::nullopt;
       const model::DrumSetup s = model::MakeDrumSetup(x, cambered, 1300, camber, 50 / 3.6, mf);
-      const model::RingForces<double> f0 = model::StaticContactForces<double>(s.contact);
+      const model::RingForces<double> f0 = model::StaticContactForces(s.contact, model::SeedRing());
       const model::YZ<double> road = model::RoadFromWheel(f0.fy, f0.fz, camber);
       EXPECT_GT(road.y * fy_nl, 0.0) << camber << " " << with_mf;
       EXPECT_NEAR(road.z, 1300.0, 1e-9) << camber << " " << with_mf;
@@ -267,7 +340,7 @@ TEST(Ring, LoadedVerticalModeIsNotFreqZ) {
   ASSERT_FALSE(modes.empty());
   const fit::Mode* best = fit::StrongestMode(modes);
   const model::RingSprings<double> k = model::Springs(p);
-  const double loaded = std::sqrt((k.c_z + c.c_rz) / p.m_b) / (2 * 3.14159265358979323846);
+  const double loaded = std::sqrt((k.c_z + model::ResidualStiffness(p, c).zz) / p.m_b) / (2 * 3.14159265358979323846);
   // The belt is stiff against the contact (c_z = 4.7 MN/m, c_rz ~ 190 kN/m):
   // the shift is 3 %, and the estimate sits at the loaded value, not at FREQ_Z.
   EXPECT_NEAR(best->f / loaded, 1.0, 0.003) << best->f << " Hz vs " << loaded;

@@ -76,6 +76,10 @@ std::vector<double> ThroughPlantedMode(const std::vector<double>& f, double fs, 
   return out;
 }
 
+// The tyre's mechanisms of MC-Swift on: the contact a drum run of the full
+// model has (its residual springs cambered).
+const model::Switches kMcSwift = model::Switches::From(model::ExtensionSet::All());
+
 // Six noisy runs of a ring on the default tyre's drum contact: cambers 0,
 // 10, 30 deg at 30 and 70 km/h, 0.1 s at 10 kHz; rig: read through a rig's
 // mode; uneven: on a drum of radius 1.25 m out of round by these harmonics
@@ -91,7 +95,7 @@ std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, uns
       DrumMeasurement r;
       r.id = std::to_string(static_cast<int>(camber)) + "_" + std::to_string(static_cast<int>(kmh));
       const model::DrumSetup setup =
-          model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, camber * kDeg, kmh / 3.6);
+          model::MakeDrumSetup(model::DefaultParams(), kMcSwift, 1300, camber * kDeg, kmh / 3.6);
       r.contact = setup.contact;
       r.tandem = setup.tandem;
       r.cleat.duration = 0.1;
@@ -131,13 +135,19 @@ std::vector<DrumMeasurement> SixRuns(const model::RingParams<double>& truth, uns
 
 // A ring that is not the seed's, the fits' start.
 // The ring's frequencies within 2 % and damping ratios within 10 % of the
-// truth, and each within 3 of its stds.
+// truth where the runs resolve them so (3 std inside: ExpectRecovered),
+// and each within 3 of its stds. Only slip forces wind the belt up (the
+// obstacle's push passes through the wheel's centre), so six runs resolve
+// zeta_theta to about 15 % (1 std).
 void ExpectRingRecovered(const model::RingParams<double>& truth, const RingFit& f) {
   for (int k = 0; k < 8; ++k) {
     const double t = truth.*kRingFitted[k].field, v = f.value.*kRingFitted[k].field;
     const double sd = f.std[static_cast<std::size_t>(k)];
-    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f\n", model::Spec(kRingFitted[k].param).name.data(), t, v, sd);
-    EXPECT_NEAR(v / t, 1.0, k < 4 ? 0.02 : 0.10) << model::Spec(kRingFitted[k].param).name;
+    const double tol = k < 4 ? 0.02 : 0.10;
+    const bool resolved = 3 * sd < tol * std::abs(t);
+    std::printf("%-12s truth %8.4f fit %8.4f +- %.4f%s\n", model::Spec(kRingFitted[k].param).name.data(), t, v, sd,
+                resolved ? "" : " (3 std beyond the tolerance)");
+    if (resolved) EXPECT_NEAR(v / t, 1.0, tol) << model::Spec(kRingFitted[k].param).name;
     EXPECT_LT(std::abs(v - t), 3 * sd) << model::Spec(kRingFitted[k].param).name;
   }
 }
@@ -367,7 +377,7 @@ TEST(RingFit, SynthRigResonanceAndDrumUnevennessShowInTheRecords) {
   EXPECT_EQ(c.drum_radius, radius);
   const double c_total = model::MakeDrumSetup(synth::PlantedTruth(rough), model::Switches{}, c.fz0, 0, c.speed,
                                               rough.slip)
-                             .c_total;
+                             .contact.k_static.zz;
   const std::size_t n = c.fz.size(), head = HeadSamples(n), tail = static_cast<std::size_t>(0.01 * c.fs);
   const auto w = [&](std::size_t i) { return amplitude * std::cos((-0.3 + c.speed * static_cast<double>(i) / c.fs) / radius); };
   double w_head = 0, w_tail = 0, f_tail = 0;
@@ -458,8 +468,11 @@ TEST(RingFit, SynthDrumCampaignGivesFreqAndDamp) {
   fo.static_fit.model = o.effects;
   fo.static_fit.threads = 2;
   const pipeline::CampaignFit r = pipeline::FitCampaign(m, fo);
+  // zeta_theta is resolved to about 10 % (1 std) by 18 runs: only the slip
+  // force winds the belt up (model::ContactForces).
   ExpectRecovered(r, o.truth, {model::P::f_xz, model::P::f_y, model::P::f_gp, model::P::f_theta, model::P::zeta_xz,
-                               model::P::zeta_y, model::P::zeta_gp, model::P::zeta_theta});
+                               model::P::zeta_y, model::P::zeta_gp, model::P::zeta_theta},
+                  /*where_resolved=*/true);
   int drum = 0;
   for (const ExperimentScore& e : r.experiments)
     if (e.type == model::ExperimentType::drum_cleat) {
