@@ -263,6 +263,52 @@ TEST(Cli, TirCheckAndMergeAndBaseFile) {
   EXPECT_EQ(merged.substr(0, merged.rfind("! mcswift")), tir.substr(0, tir.rfind("! mcswift")));
 }
 
+// Drum runs from another simulator (tests/independent/drum_sim.cc, written
+// from MODEL.md and the seed without this code: a contact body with a
+// longitudinal residual spring, the road's own compliance, the obstacle's
+// push at the contact point, MF 6.1 slip linearised), the seed's 18 runs
+// with 3 N of noise, its base file's FREQ_*/DAMP_* 15 % off the truth and
+// its belt masses at the truth (held keys: INTERFACES.md fits no mass).
+// What holds on it (issue 17's done-when for another simulator's data):
+// f_xz and f_y within 5 %, zeta_xz and zeta_y within 25 %. Measured
+// 2026-12-22, seed 7: f_xz -1.7 %, f_y -2.8 %, zeta_xz +1.7 %, zeta_y
+// +1.8 %; f_gp +14.5 % and zeta_gp x3.8 are off, f_theta and zeta_theta
+// are not identified, and the stds do not cover (f_y z -46): not asked
+// here (docs/ring.md). Linear slip, as its file carries MF 6.1's car-form
+// camber terms (PKY6), not the motorcycle ones (PCY2) this fit reads.
+TEST(Cli, RingFitOnAnIndependentSimulatorsDrumData) {
+  const fs::path d = ScratchDir("independent_drum");
+  const std::string gen = std::string(MCSWIFT_INDEPENDENT_DRUM) + " --out " + (d / "c").string() + " --seed 7 >" +
+                          (d / "gen.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(gen.c_str()), 0);
+  const nlohmann::json truth = ReadJson(d / "c" / "truth.json")["parameters"];
+  // The belt's masses are held keys of the base file: at the truth.
+  std::stringstream b;
+  b << std::ifstream(d / "c" / "base.tir").rdbuf();
+  std::string base = b.str();
+  for (const auto& [key, name] : {std::pair{"BELT_MASS", "m_b"}, {"BELT_IXX", "I_bx"}, {"BELT_IYY", "I_by"}}) {
+    const auto at = base.find(std::string("\n") + key);
+    ASSERT_NE(at, std::string::npos) << key;
+    const auto end = base.find('\n', at + 1);
+    base.replace(at + 1, end - at - 1, std::string(key) + " = " + std::to_string(truth[name]["value"].get<double>()));
+  }
+  std::ofstream(d / "c" / "base.tir") << base;
+  const CliRun fit = Mcswift("--threads 2 --linear-slip fit " + (d / "c" / "campaign.yaml").string() +
+                                 " --model mcswift --out " + (d / "o").string(),
+                             d);
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  const nlohmann::json p = ReadJson(d / "o" / "fit.json")["parameters"];
+  for (const char* name : {"f_xz", "f_y", "f_gp", "f_theta", "zeta_xz", "zeta_y", "zeta_gp", "zeta_theta"}) {
+    const double t = truth[name]["value"].get<double>(), v = p[name]["value"].get<double>();
+    std::printf("%-10s truth %8.4f fit %8.4f +- %.4f (%+.1f %%)\n", name, t, v, p[name]["std"].get<double>(),
+                100 * (v / t - 1));
+  }
+  for (const auto& [name, tol] : {std::pair{"f_xz", 0.05}, {"f_y", 0.05}, {"zeta_xz", 0.25}, {"zeta_y", 0.25}}) {
+    ASSERT_TRUE(p[name]["identified"].get<bool>()) << name;
+    EXPECT_NEAR(p[name]["value"].get<double>() / truth[name]["value"].get<double>(), 1.0, tol) << name;
+  }
+}
+
 // The issue's done-when: a .tdx campaign fits exactly like the same data as CSV.
 // Drum runs and their slip model: a base property file without the Magic
 // Formula keys the slip forces need stops the fit (exit 1, the keys named,
