@@ -47,7 +47,6 @@ inline Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& h) {
          scale.asDiagonal();
 }
 
-// J^T J of a Jacobian evaluated by ceres::Problem::Evaluate.
 // A Jacobian from Problem::Evaluate as a dense matrix.
 inline Eigen::MatrixXd DenseOf(const ceres::CRSMatrix& jac) {
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
@@ -64,6 +63,7 @@ inline Eigen::MatrixXd TwoStepSensitivity(const Eigen::MatrixXd& jq, const Eigen
   return -(jq.transpose() * jq).ldlt().solve(jq.transpose() * jh);
 }
 
+// J^T J of a Jacobian evaluated by ceres::Problem::Evaluate.
 inline Eigen::MatrixXd NormalMatrix(const ceres::CRSMatrix& jac) {
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(jac.num_cols, jac.num_cols);
   for (int row = 0; row < jac.num_rows; ++row)

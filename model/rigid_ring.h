@@ -132,6 +132,7 @@ struct RingContact {
   double c_alpha = 0;      // cornering stiffness, N/rad
   double c_gamma = 0;      // camber stiffness, N/rad: the thrust is -c_gamma g Fz/Fz0, toward the lean side
   double sigma_c = 0.05;   // contact-patch relaxation length, m
+  bool HasContact() const { return k_static.yy != 0 || k_static.yz != 0 || k_static.zz != 0; }
 };
 
 // Inputs at time t: the effective road under the tyre (tandem of section 6).
@@ -168,7 +169,7 @@ PlaneStiffness<T> BeltCompliance(const RingParams<T>& p, const RingContact& c) {
 template <class T>
 PlaneStiffness<T> ResidualStiffness(const RingParams<T>& p, const RingContact& c) {
   const PlaneStiffness<double>& k = c.k_static;
-  if (k.yy == 0 && k.yz == 0 && k.zz == 0) return {T(0), T(0), T(0)};  // no contact
+  if (!c.HasContact()) return {T(0), T(0), T(0)};
   const PlaneStiffness<T> b = BeltCompliance(p, c);
   const double det_k = k.yy * k.zz - k.yz * k.yz;
   const T yy = T(k.zz / det_k) - b.yy, yz = T(-k.yz / det_k) - b.yz, zz = T(k.yy / det_k) - b.zz;
@@ -181,13 +182,15 @@ PlaneStiffness<T> ResidualStiffness(const RingParams<T>& p, const RingContact& c
 }
 
 // What a run computes once: the residual springs (in T: they carry the
-// ring's derivatives) and the lateral slip force's linearisation at the
+// ring's derivatives), the lateral slip force's linearisation at the
 // static state (value, d/dalpha', d/dFz), which starts the contact's
-// solve (ContactForces).
+// solve, and that solve's coefficients (ContactForces): G = K_yz / K_yy,
+// S = K_zz - K_yz G, H = (1 - G dFy/dFz) K_yy.
 template <class T>
 struct ContactConstants {
   PlaneStiffness<T> k;
   double fy0 = 0, fy_alpha = 0, fy_fz = 0;
+  T G{}, S{}, H{};
 };
 
 // The lateral slip force of the road on the contact body, W axes, at the
@@ -206,6 +209,11 @@ ContactConstants<T> PrepareContact(const RingParams<T>& p, const RingContact& c)
   out.fy0 = LateralSlipForce(c, 0.0, c.fz0);
   out.fy_alpha = (LateralSlipForce(c, h_a, c.fz0) - LateralSlipForce(c, -h_a, c.fz0)) / (2 * h_a);
   out.fy_fz = (LateralSlipForce(c, 0.0, c.fz0 + h_z) - LateralSlipForce(c, 0.0, c.fz0 - h_z)) / (2 * h_z);
+  if (c.HasContact()) {
+    out.G = out.k.yz / out.k.yy;
+    out.S = out.k.zz - out.k.yz * out.G;
+    out.H = (T(1) - out.G * T(out.fy_fz)) * out.k.yy;
+  }
   return out;
 }
 
@@ -238,12 +246,11 @@ template <class T>
 RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road, const ContactConstants<T>& k0) {
   const PlaneStiffness<T>& K = k0.k;
   RingForces<T> f{T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
-  if (c.k_static.zz == 0 && c.k_static.yy == 0) return f;  // no contact
+  if (!c.HasContact()) return f;
   const YZ<T> b = RoadFromWheel(T(s[kY] + T(c.r0z) * s[kGamma]), T(s[kZ] + T(c.r0y) * s[kGamma]), c.camber);
   const T compress = road.w - b.z;
-  const T G = K.yz / K.yy, S = K.zz - K.yz * G;
+  const T &G = k0.G, &S = k0.S, &H = k0.H;
   const T R = s[kAnchorY] + b.y - K.yz * compress / K.yy;
-  const T H = (T(1) - G * T(k0.fy_fz)) * K.yy;
   const T sigma(c.sigma_c);
   T r(0), alpha(0), dfz(0), dfy(0);
   for (int pass = 0; pass < 3; ++pass) {

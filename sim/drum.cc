@@ -1,6 +1,5 @@
 #include "sim/drum.h"
 
-#include <cmath>
 #include <vector>
 
 #include "sim/integrate.h"
@@ -14,12 +13,7 @@ DrumRun SimulateDrumCleat(const model::RingParams<double>& ring, const model::Ri
   // CVODE (BDF), the same road and outputs.
   const drum_detail::DrumRoad<double> road(tandem, d, contact.speed, d.start);
   const model::ContactConstants<double> k0 = model::PrepareContact(ring, contact);
-  if (!std::isfinite(k0.k.yy)) {
-    DrumRun out;
-    out.ok = false;
-    out.message = "the ring is softer than the static contact at this camber: no residual spring is left";
-    return out;
-  }
+  if (DrumRun out; drum_detail::NoResidualSpring(k0, out)) return out;
   const model::RingForces<double> f0 = model::StaticContactForces(contact, k0);
   const Rhs f = [&](double t, const double* y, double* dy) {
     model::RingDerivative(ring, contact, y, road(t), dy, k0, f0);

@@ -135,6 +135,17 @@ class DrumRoad {
   double preroll_;
 };
 
+// A ring softer than the static contact leaves no residual spring
+// (model::ResidualStiffness): then out ends there, with the reason.
+template <class T>
+bool NoResidualSpring(const model::ContactConstants<T>& k0, DrumRunT<T>& out) {
+  using std::isfinite;
+  if (isfinite(k0.k.yy)) return false;
+  out.ok = false;
+  out.message = "the ring is softer than the static contact at this camber: no residual spring is left";
+  return true;
+}
+
 // Appends the outputs at time t, state y, to out.
 template <class T>
 void Sample(const model::RingParams<T>& ring, const model::RingContact& contact, const DrumRoad<T>& road, double t,
@@ -170,11 +181,7 @@ DrumRunT<T> SimulateDrumCleatRk4(const model::RingParams<T>& ring, const model::
   const drum_detail::DrumRoad<T> road(tandem, d, contact.speed, start);
   const model::ContactConstants<T> k0 = model::PrepareContact(ring, contact);
   DrumRunT<T> out;
-  if (!isfinite(k0.k.yy)) {
-    out.ok = false;
-    out.message = "the ring is softer than the static contact at this camber: no residual spring is left";
-    return out;
-  }
+  if (drum_detail::NoResidualSpring(k0, out)) return out;
   const model::RingForces<T> f0 = model::StaticContactForces(contact, k0);
   const auto f = [&](double t, const T* y, T* dy) { model::RingDerivative(ring, contact, y, road(t), dy, k0, f0); };
   const int samples = static_cast<int>(d.duration * d.fs) + 1;

@@ -147,7 +147,9 @@ void ExpectRingRecovered(const model::RingParams<double>& truth, const RingFit& 
     const bool resolved = 3 * sd < tol * std::abs(t);
     std::printf("%-12s truth %8.4f fit %8.4f +- %.4f%s\n", model::Spec(kRingFitted[k].param).name.data(), t, v, sd,
                 resolved ? "" : " (3 std beyond the tolerance)");
-    if (resolved) EXPECT_NEAR(v / t, 1.0, tol) << model::Spec(kRingFitted[k].param).name;
+    if (resolved) {
+      EXPECT_NEAR(v / t, 1.0, tol) << model::Spec(kRingFitted[k].param).name;
+    }
     EXPECT_LT(std::abs(v - t), 3 * sd) << model::Spec(kRingFitted[k].param).name;
   }
 }
