@@ -263,41 +263,51 @@ int CmdDemo(std::string out, const Common& c, int threads) {
   return 0;
 }
 
-int CmdSynth(const std::string& effects, const std::string& artefacts, const std::string& vary,
-             const std::string& experiments, unsigned seed,
-             double noise, const std::vector<std::string>& sets, const std::string& holdout,
-             const std::string& format, const std::string& out, double rig_hz, double unevenness_mm,
-             double loop_hysteresis) {
+// `mcswift synth`'s options.
+struct SynthArgs {
+  std::string effects, artefacts, vary, experiments, format = "csv", holdout;
+  unsigned seed = 1;
+  double noise = 1.0;
+  std::vector<std::string> sets;
+  double rig_hz = 0, unevenness_mm = 0, loop_hysteresis = -1, longitudinal_stiffness = 0;
+  bool drum_moments = false;
+};
+
+int CmdSynth(const SynthArgs& a, const std::string& out) {
   synth::Options o;
-  if (loop_hysteresis >= 0) o.noise.hysteresis = loop_hysteresis;
-  if (format == "tdx") o.format = synth::Format::tdx;
-  else if (format != "csv") throw UserError("--format " + format + ": must be csv or tdx");
-  o.effects = effects.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(effects);
+  if (!(a.longitudinal_stiffness >= 0))
+    throw UserError("--longitudinal-stiffness must be >= 0 (N/m; 0: none)");
+  o.longitudinal_stiffness = a.longitudinal_stiffness;
+  o.drum_moments = a.drum_moments;
+  if (a.loop_hysteresis >= 0) o.noise.hysteresis = a.loop_hysteresis;
+  if (a.format == "tdx") o.format = synth::Format::tdx;
+  else if (a.format != "csv") throw UserError("--format " + a.format + ": must be csv or tdx");
+  o.effects = a.effects.empty() ? model::ExtensionSet::Baseline() : model::ExtensionSet::Parse(a.effects);
   try {
-    synth::PlantArtefacts(artefacts, o);
-    if (!vary.empty()) synth::PlantVariation(vary, o);
+    synth::PlantArtefacts(a.artefacts, o);
+    if (!a.vary.empty()) synth::PlantVariation(a.vary, o);
   } catch (const std::invalid_argument& e) {
     throw UserError(e.what());
   }
-  if (rig_hz > 0) {  // the rig artefact rig_resonance at this frequency, the registry's nominal gains
+  if (a.rig_hz > 0) {  // the rig artefact rig_resonance at this frequency, the registry's nominal gains
     o.effects = o.effects.With(model::Extension::rig_resonance);
-    o.truth[model::Idx(model::P::rig_hz)] = rig_hz;
+    o.truth[model::Idx(model::P::rig_hz)] = a.rig_hz;
   }
-  if (unevenness_mm > 0) {  // the rig artefact drum_unevenness, once per revolution only
+  if (a.unevenness_mm > 0) {  // the rig artefact drum_unevenness, once per revolution only
     o.effects = o.effects.With(model::Extension::drum_unevenness);
-    o.truth[model::Idx(model::P::drum_h1_cos)] = unevenness_mm * 1e-3;
+    o.truth[model::Idx(model::P::drum_h1_cos)] = a.unevenness_mm * 1e-3;
   }
-  o.seed = seed;
-  o.noise_level = noise;
-  if (!(noise >= 0)) throw UserError("--noise must be >= 0");
-  std::stringstream ss(experiments);
+  o.seed = a.seed;
+  o.noise_level = a.noise;
+  if (!(a.noise >= 0)) throw UserError("--noise must be >= 0");
+  std::stringstream ss(a.experiments);
   std::string item;
   while (std::getline(ss, item, ','))
     if (!item.empty()) o.experiments.push_back(item);
-  std::stringstream hs(holdout);
+  std::stringstream hs(a.holdout);
   while (std::getline(hs, item, ','))
     if (!item.empty()) o.holdout.push_back(item);
-  for (const std::string& s : sets) {
+  for (const std::string& s : a.sets) {
     const auto eq = s.find('=');
     const auto p = eq == std::string::npos ? std::nullopt : model::ParamByName(s.substr(0, eq));
     if (!p) throw UserError("--set " + s + ": expected NAME=VALUE with a fit.json parameter name");
@@ -416,12 +426,8 @@ int CmdFootprint(const FootprintArgs& a) {
 struct Args {
   Common common;
   std::string out, model_text = "mcswift", campaign, free_text, fixed_text, loss = "none";
-  std::string effects, artefacts, vary, experiments, format = "csv", holdout;
-  unsigned seed = 1;
-  double noise = 1.0;
-  std::vector<std::string> sets;
+  SynthArgs syn;
   std::string sim_tir;
-  double rig_hz = 0, unevenness_mm = 0, loop_hysteresis = -1;
   FootprintArgs fp;
   std::string tir_file, tir_base, tir_fit, tir_out;
   std::vector<double> eval_loads;
@@ -465,25 +471,31 @@ void AddCampaignCommands(CLI::App& app, Args& a) {
 }
 
 void AddSynthCommand(CLI::App& app, Args& a) {
+  SynthArgs& y = a.syn;
   CLI::App* syn = a.synth = app.add_subcommand("synth", "write a synthetic campaign from known parameters");
-  syn->add_option("--effect", a.effects, "planted extensions NAME[,NAME] (default none)");
-  syn->add_option("--artefact", a.artefacts, "planted rig artefacts NAME[=VALUE in SI][,NAME...] (default none)");
-  syn->add_option("--vary", a.vary,
+  syn->add_option("--effect", y.effects, "planted extensions NAME[,NAME] (default none)");
+  syn->add_option("--artefact", y.artefacts, "planted rig artefacts NAME[=VALUE in SI][,NAME...] (default none)");
+  syn->add_option("--vary", y.vary,
                   "a law beyond the catalogue PARAM~CONDITION[^2]=K: PARAM (c_z0, c_y, b_s, c_s) times 1 + K (x - x0), "
                   "x the load fz (N, x0 the nominal load) or |camber| (rad, x0 = 0)");
-  syn->add_option("--experiments", a.experiments, "experiment types TYPE,... (default all supported)");
-  syn->add_option("--seed", a.seed, "random seed");
-  syn->add_option("--noise", a.noise, "noise level, 1 = default rig noise");
-  syn->add_option("--set", a.sets, "true value NAME=VALUE in SI (repeatable)");
-  syn->add_option("--holdout", a.holdout, "experiment ids to mark holdout: true");
-  syn->add_option("--format", a.format, "channel files: csv (default) or tdx (TYDEX 1.3)");
-  syn->add_option("--rig-resonance", a.rig_hz, "drum runs: a rig mode at this frequency in the forces (Hz): --artefact rig_resonance at that rig_hz")
+  syn->add_option("--experiments", y.experiments, "experiment types TYPE,... (default all supported)");
+  syn->add_option("--seed", y.seed, "random seed");
+  syn->add_option("--noise", y.noise, "noise level, 1 = default rig noise");
+  syn->add_option("--set", y.sets, "true value NAME=VALUE in SI (repeatable)");
+  syn->add_option("--holdout", y.holdout, "experiment ids to mark holdout: true");
+  syn->add_option("--format", y.format, "channel files: csv (default) or tdx (TYDEX 1.3)");
+  syn->add_option("--rig-resonance", y.rig_hz, "drum runs: a rig mode at this frequency in the forces (Hz): --artefact rig_resonance at that rig_hz")
       ->check(CLI::NonNegativeNumber);
-  syn->add_option("--drum-unevenness", a.unevenness_mm, "drum runs: the drum out of round once per revolution by this amplitude (mm): --artefact drum_unevenness at that drum_h1_cos")
+  syn->add_option("--drum-unevenness", y.unevenness_mm, "drum runs: the drum out of round once per revolution by this amplitude (mm): --artefact drum_unevenness at that drum_h1_cos")
       ->check(CLI::NonNegativeNumber);
-  syn->add_option("--loop-hysteresis", a.loop_hysteresis,
+  syn->add_option("--loop-hysteresis", y.loop_hysteresis,
                   "static loops: the rig's own sin-shaped loop, a fraction of the force (default 0.02)")
       ->check(CLI::Range(0.0, 0.5));
+  syn->add_option("--longitudinal-stiffness", y.longitudinal_stiffness,
+                  "drum runs: the tyre's static longitudinal stiffness (N/m), a longitudinal residual spring in the "
+                  "runs and LONGITUDINAL_STIFFNESS in base.tir (default 0: none)")
+      ->check(CLI::NonNegativeNumber);
+  syn->add_flag("--drum-moments", y.drum_moments, "drum runs: also write the moments mx, my, mz");
   syn->add_option("--out", a.out, "output directory")->required();
 }
 
@@ -533,8 +545,7 @@ int Run(const CLI::App& app, const Args& a) {
     if (*a.eval) return CmdTirEval(a.tir_file, a.eval_loads);
     if (*a.merge) return CmdTirMerge(a.tir_base, a.tir_fit, a.tir_out);
     if (*a.synth)
-      return CmdSynth(a.effects, a.artefacts, a.vary, a.experiments, a.seed, a.noise, a.sets, a.holdout, a.format, a.out, a.rig_hz,
-                      a.unevenness_mm, a.loop_hysteresis);
+      return CmdSynth(a.syn, a.out);
     if (*a.simulate) return CmdSimulate(a.campaign, a.sim_tir, a.model_text, a.out, a.common);
     if (*a.footprint) return CmdFootprint(a.fp);
   } catch (const data::InputError& e) {

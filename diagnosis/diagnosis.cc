@@ -1153,11 +1153,15 @@ Diagnosis Diagnose(const fit::Measurements& campaign, const Options& o) {
 
   const SelectionContext c{m, o, opt, scorer, noise};
   std::vector<model::Extension> pool = CandidatePool(m, &d.not_identifiable);
-  // The drum artefacts are judged after the selection, on the drum runs.
+  // The drum artefacts, and the tyre mechanisms the drum runs reveal, are
+  // judged after the selection, on the drum runs (SelectOnDrums): not
+  // "not identifiable" (issue 17: camber_contact_length was so called while
+  // the same runs' notch measured its growth).
   if (drum && o.drum)
     d.not_identifiable.erase(std::remove_if(d.not_identifiable.begin(), d.not_identifiable.end(),
-                                            [](const NotIdentifiable& n) {
-                                              return DrumArtefact(model::Spec(*model::ExtensionByName(n.extension)));
+                                            [&](const NotIdentifiable& n) {
+                                              const model::Extension e = *model::ExtensionByName(n.extension);
+                                              return DrumArtefact(model::Spec(e)) || DrumRevealsMechanism(campaign, e);
                                             }),
                              d.not_identifiable.end());
   d.final = SelectForward(c, std::move(pool), d.baseline, &d);

@@ -68,7 +68,7 @@ model::RingParams<T> WithRingMasses(model::RingParams<T> p, const T* mass) {
 // point (its source's switches, load, speed and slip model).
 inline model::DrumSetup DrumSetupFrom(const DrumMeasurement& run, const model::ParamVector& x) {
   return model::MakeDrumSetup(x, run.source.sw, run.source.fz0, run.contact.camber, run.source.speed, run.source.mf,
-                              {}, run.source.fz_nominal);
+                              {}, run.source.fz_nominal, run.source.longitudinal_stiffness);
 }
 
 // A run's contact and tandem; law (q_ag1, q_ag2), when given: the
@@ -122,7 +122,8 @@ template <class T>
 void MatchRecordLevels(const DrumMeasurement& run, sim::DrumRunT<T>& s) {
   if (!s.ok || s.fz.size() < run.fz.size()) return;
   using Pair = std::pair<std::vector<T>*, const std::vector<double>*>;
-  for (const auto& [simv, meas] : {Pair{&s.fx, &run.fx}, Pair{&s.fy, &run.fy}, Pair{&s.fz, &run.fz}}) {
+  for (const auto& [simv, meas] : {Pair{&s.fx, &run.fx}, Pair{&s.fy, &run.fy}, Pair{&s.fz, &run.fz},
+                                   Pair{&s.mx, &run.mx}, Pair{&s.my, &run.my}, Pair{&s.mz, &run.mz}}) {
     const std::size_t n = std::min(simv->size(), meas->size());
     if (n == 0) continue;
     T shift(0);
@@ -135,7 +136,21 @@ void MatchRecordLevels(const DrumMeasurement& run, sim::DrumRunT<T>& s) {
 // Channel weights of a run.
 struct DrumWeights {
   double fx = 1, fy = 1, fz = 1;  // 1 / noise
+  double mx = 1, my = 1, mz = 1;
 };
+
+// The moments a run's residuals take, when recorded over the whole run:
+// my (the wind-up's) always, mx and mz with fy (a cambered run: at camber
+// 0 a symmetric tyre's camber and yaw modes stay still, as its fy does).
+struct DrumMoments {
+  bool mx = false, my = false, mz = false;
+  int Count() const { return int{mx} + int{my} + int{mz}; }
+};
+
+inline DrumMoments MomentsUsed(const DrumMeasurement& run, bool use_fy) {
+  const auto whole = [&](const std::vector<double>& v) { return !v.empty() && v.size() == run.fz.size(); };
+  return {use_fy && whole(run.mx), whole(run.my), use_fy && whole(run.mz)};
+}
 
 // The rig artefact rig_resonance's block, in this order (model::RigModeResponse).
 inline constexpr model::P kRigModeParams[5] = {model::P::rig_hz, model::P::rig_zeta, model::P::rig_gain_fx,
@@ -161,7 +176,8 @@ void AsRecorded(const DrumMeasurement& run, const double* rig, bool uneven, sim:
 }
 
 // Residuals of one run: (simulated - measured) / noise for fx, fz and, with
-// use_fy (a cambered run), fy, sample by sample. A simulation that fails, or
+// use_fy (a cambered run), fy, then the recorded moments (MomentsUsed),
+// sample by sample. A simulation that fails, or
 // ends before the record, costs 1e3 per residual (in units of the noise),
 // with a zero Jacobian: the evaluation stays finite and a ring that cannot
 // be simulated loses on its cost. A non-finite residual (a NaN in the
@@ -189,6 +205,7 @@ class DrumResidual : public ceres::CostFunction {
         base_(base),
         w_(w),
         use_fy_(use_fy),
+        moments_(MomentsUsed(run, use_fy)),
         law_free_(law_free),
         rig_(rig_mode ? 4 : -1),
         uneven_(unevenness ? 4 + rig_mode : -1) {
@@ -231,7 +248,7 @@ class DrumResidual : public ceres::CostFunction {
   }
 
   static int NumResiduals(const DrumMeasurement& run, bool use_fy) {
-    return static_cast<int>(run.fz.size()) * (use_fy ? 3 : 2);
+    return static_cast<int>(run.fz.size()) * ((use_fy ? 3 : 2) + MomentsUsed(run, use_fy).Count());
   }
 
   static ceres::CostFunction* Create(const DrumMeasurement& run, const model::RingParams<double>& base,
@@ -257,6 +274,9 @@ class DrumResidual : public ceres::CostFunction {
       r[k++] = have ? (s.fx[i] - run_.fx[i]) * w_.fx : T(1e3);
       r[k++] = have ? (s.fz[i] - run_.fz[i]) * w_.fz : T(1e3);
       if (use_fy_) r[k++] = have ? (s.fy[i] - run_.fy[i]) * w_.fy : T(1e3);
+      if (moments_.mx) r[k++] = have ? (s.mx[i] - run_.mx[i]) * w_.mx : T(1e3);
+      if (moments_.my) r[k++] = have ? (s.my[i] - run_.my[i]) * w_.my : T(1e3);
+      if (moments_.mz) r[k++] = have ? (s.mz[i] - run_.mz[i]) * w_.mz : T(1e3);
     }
   }
 
@@ -360,6 +380,7 @@ class DrumResidual : public ceres::CostFunction {
   const model::RingParams<double> base_;
   const DrumWeights w_;
   const bool use_fy_;
+  const DrumMoments moments_;
   const bool law_free_;  // the contact length's camber law is fitted: build the contact from it
   const int rig_;        // the rig mode's block (-1: none)
   const int uneven_;     // the drum unevenness's block (-1: none)

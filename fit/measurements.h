@@ -106,6 +106,7 @@ struct DrumRunData {
   double fs = 0;                                           // Hz, from the t channel
   double arrival = 0;  // s: first sample where |fz| exceeds 10 times its noise (the cleat's arrival)
   std::vector<double> fx, fy, fz;
+  std::vector<double> mx, my, mz;  // N m about the static state, W axes at the wheel centre; empty: not recorded
 };
 
 struct ExperimentData {
@@ -136,6 +137,10 @@ struct Measurements {
   // lacks, as "[SECTION] KEY" (RequireSlipModel turns them into the error).
   std::optional<model::MagicFormula> magic_formula;
   std::vector<std::string> magic_formula_missing;
+  // The drum's longitudinal residual spring: the base property file's
+  // [STRUCTURAL] LONGITUDINAL_STIFFNESS, N/m (0: absent, no residual spring;
+  // model::RingContact::k_static_x).
+  double longitudinal_stiffness = 0;
   std::string base_property_file;
   int num_positions = 1;               // distinct circumferential positions
   std::vector<double> position_values;  // the recorded value of each index

@@ -39,23 +39,37 @@ struct DrumWork {
   }
 };
 
-// Per channel, the strongest stable mode of the free decay (from when the
-// tandem's rear cam has left the cleat) between 20 and 300 Hz, refined,
-// with its std: the loaded tyre's modes on the drum, which are not FREQ_*
-// (MODEL.md section 8). start: the cleat's fitted position at t = 0.
-void ModalEstimates(const DrumMeasurement& run, double start, double rig_hz, std::vector<Estimate>& estimates) {
+// The free decay of a run's channel: from when the tandem's rear cam has
+// left the cleat (start: the cleat's fitted position at t = 0); empty when
+// too short for harminv.
+std::vector<double> FreeDecay(const DrumMeasurement& run, double start, const std::vector<double>& y) {
   const double ls = run.tandem.ls * run.cleat.TandemFactor();
   const double t_free = (run.cleat.cleat_length + 0.5 * ls + run.tandem.a_e - start) / run.contact.speed;
   const auto first = static_cast<std::size_t>(std::max(0.0, std::ceil(t_free * run.cleat.fs)));
+  if (first + 64 > y.size()) return {};
+  return {y.begin() + static_cast<std::ptrdiff_t>(first), y.end()};
+}
+
+struct LoadedMode {
+  const char* channel;
+  Mode mode;
+};
+
+// Per force channel, the strongest stable mode of the free decay between
+// 20 and 300 Hz, refined, with its std: the loaded tyre's modes on the
+// drum, which are not FREQ_* (MODEL.md section 8); the rig's mode (rig_hz
+// > 0: fitted) left out.
+std::vector<LoadedMode> LoadedModes(const DrumMeasurement& run, double start, double rig_hz) {
+  std::vector<LoadedMode> out;
   for (const auto& [name, y] : {std::pair<const char*, const std::vector<double>*>{"fx", &run.fx},
                                 {"fy", &run.fy},
                                 {"fz", &run.fz}}) {
     if (name[1] == 'y' && !Cambered(run)) continue;
-    if (first + 64 > y->size()) continue;
-    const std::vector<double> decay(y->begin() + static_cast<std::ptrdiff_t>(first), y->end());
+    const std::vector<double> decay = FreeDecay(run, start, *y);
+    if (decay.empty()) continue;
     std::vector<Mode> modes = StableModes(decay, run.cleat.fs, 20, 300);
-    // The rig's mode (rig_hz > 0: fitted) is not the tyre's, before and
-    // after the refinement (which can slide onto it from a mode nearby).
+    // The rig's mode is not the tyre's, before and after the refinement
+    // (which can slide onto it from a mode nearby).
     const auto rigs = [&](const Mode& m) { return rig_hz > 0 && std::abs(m.f / rig_hz - 1) < 0.05; };
     modes.erase(std::remove_if(modes.begin(), modes.end(), rigs), modes.end());
     const Mode* best = StrongestMode(modes);
@@ -66,9 +80,39 @@ void ModalEstimates(const DrumMeasurement& run, double start, double rig_hz, std
     // Only modes the record resolves: the refinement's stds well inside the
     // values (noise alone gives harminv "modes" with zeta ~ 0 +- zeta).
     if (!(m.f > 20 && m.f < 300) || !(m.f_std < 0.02 * m.f) || !(m.zeta_std < 0.5 * m.zeta) || rigs(m)) continue;
-    estimates.push_back({std::string(name) + "_loaded_mode_f", m.f, m.f_std, "Hz"});
-    estimates.push_back({std::string(name) + "_loaded_mode_zeta", m.zeta, m.zeta_std, "-"});
+    out.push_back({name, m});
   }
+  return out;
+}
+
+// The record's loaded modes (LoadedModes), each checked against the fitted
+// model's run s of the same record: a mode the model's channel has too
+// (within 3 of its stds or 3 %) is the tyre's, `<ch>_loaded_mode_f` /
+// `_zeta`; one it lacks (a hub or rig mode, or a tyre mode the fit got
+// wrong) is `<ch>_unexplained_mode_f` / `_zeta`, and the note says so.
+void ModalEstimates(const DrumMeasurement& run, const sim::DrumRun& s, double start, double rig_hz,
+                    std::vector<Estimate>& estimates, std::string& note) {
+  std::string unexplained;
+  for (const LoadedMode& lm : LoadedModes(run, start, rig_hz)) {
+    const Mode& m = lm.mode;
+    const std::vector<double>& simulated = lm.channel[1] == 'x' ? s.fx : lm.channel[1] == 'y' ? s.fy : s.fz;
+    const std::vector<double> decay = s.ok ? FreeDecay(run, start, simulated) : std::vector<double>{};
+    bool modelled = false;
+    if (!decay.empty())
+      for (const Mode& k : StableModes(decay, run.cleat.fs, 20, 300))
+        modelled = modelled || std::abs(k.f - m.f) < std::max(3 * m.f_std, 0.03 * m.f);
+    const std::string stem = std::string(lm.channel) + (modelled ? "_loaded_mode" : "_unexplained_mode");
+    estimates.push_back({stem + "_f", m.f, m.f_std, "Hz"});
+    estimates.push_back({stem + "_zeta", m.zeta, m.zeta_std, "-"});
+    if (!modelled) {
+      char text[40];
+      std::snprintf(text, sizeof text, "%s %s %.1f Hz", unexplained.empty() ? "" : ",", lm.channel, m.f);
+      unexplained += text;
+    }
+  }
+  if (!unexplained.empty())
+    note += "; modes the model's tyre does not have:" + unexplained +
+            " (a hub or rig mode? `mcswift diagnose` tests rig_resonance)";
 }
 
 // The obstacle notch of every run and the camber law of the tandem length
@@ -204,6 +248,9 @@ int AddDrumResiduals(const std::vector<DrumMeasurement>& runs, const model::Ring
     w.fx = 1 / std::max(RobustNoise(r.fx), 1e-6);
     w.fz = 1 / std::max(RobustNoise(r.fz), 1e-6);
     w.fy = 1 / std::max(RobustNoise(r.fy), 1e-6);
+    if (!r.mx.empty()) w.mx = 1 / std::max(RobustNoise(r.mx), 1e-9);
+    if (!r.my.empty()) w.my = 1 / std::max(RobustNoise(r.my), 1e-9);
+    if (!r.mz.empty()) w.mz = 1 / std::max(RobustNoise(r.mz), 1e-9);
     const bool use_fy = Cambered(r);
     n_res += DrumResidual::NumResiduals(r, use_fy);
     std::vector<double*> blocks{b.q, &b.starts[j], b.mass, b.law};
@@ -274,10 +321,11 @@ void BoundRingBlocks(RingBlocks& b, ceres::Problem& problem) {
 // A second, finer sweep: each frequency's best point depends on where
 // the others are (seen: f_gp 99 Hz, zeta_gp 0.56 against 120 / 0.04 after
 // one sweep that left f_y 15 % low).
-void SweepFrequencies(ceres::Problem& problem, double* q) {
+void SweepFrequencies(ceres::Problem& problem, double* q, const std::array<bool, 8>& held) {
   for (const std::vector<double>& grid : {std::vector<double>{0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.4},
                                           std::vector<double>{0.9, 0.95, 1.0, 1.05, 1.1}})
     for (int k = 0; k < 4; ++k) {
+      if (held[static_cast<std::size_t>(k)]) continue;
       const double centre = q[k];
       double best = std::numeric_limits<double>::infinity(), best_f = centre;
       for (double factor : grid) {
@@ -295,7 +343,9 @@ void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, co
               RingFit& out) {
   const std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, b.q, 8) : std::vector<double>{};
   const double s2 = std::max(1.0, 2 * summary.final_cost / std::max(1, n_res - 8));
-  for (int i = 0; i < 8; ++i) out.std[static_cast<std::size_t>(i)] = c.empty() ? NAN : std::sqrt(c[i * 9] * s2);
+  for (int i = 0; i < 8; ++i)
+    out.std[static_cast<std::size_t>(i)] =
+        c.empty() || out.held[static_cast<std::size_t>(i)] ? NAN : std::sqrt(c[i * 9] * s2);
   out.mass_std.fill(NAN);
   if (b.any_mass && summary.IsSolutionUsable()) {
     const std::vector<double> cm = BlockCovariance(problem, b.mass, 3);
@@ -394,6 +444,7 @@ struct DrumContext {
   model::Switches sw;
   std::optional<model::MagicFormula> mf;
   double f_max;  // the start's highest ring frequency
+  double longitudinal_stiffness;  // N/m, 0: none (Measurements)
 };
 
 // A campaign's drum runs: fitted and held out, with their experiments' indices.
@@ -425,10 +476,11 @@ std::string NotIdentifiable(const DrumRunData& d, double f_max) {
 // The run of experiment `id`: its contact from x, the cleat's position at t = 0 from the record's arrival.
 DrumMeasurement MakeDrumMeasurement(const std::string& id, const DrumRunData& d, const model::ParamVector& x,
                                     const DrumContext& c, double nominal_load) {
-  const model::DrumSetup setup = model::MakeDrumSetup(x, c.sw, d.fz0, d.camber, d.speed, c.mf, {}, nominal_load);
   DrumMeasurement dm;
   dm.id = id;
-  dm.source = {x, c.sw, d.fz0, d.speed, nominal_load, c.mf};
+  dm.source = {x, c.sw, d.fz0, d.speed, nominal_load, c.mf, c.longitudinal_stiffness};
+  const model::DrumSetup setup =
+      model::MakeDrumSetup(x, c.sw, d.fz0, d.camber, d.speed, c.mf, {}, nominal_load, c.longitudinal_stiffness);
   dm.contact = setup.contact;
   dm.tandem = setup.tandem;
   dm.cleat.cleat_height = d.cleat_height;
@@ -449,6 +501,9 @@ DrumMeasurement MakeDrumMeasurement(const std::string& id, const DrumRunData& d,
   dm.fx = d.fx;
   dm.fy = d.fy;
   dm.fz = d.fz;
+  dm.mx = d.mx;
+  dm.my = d.my;
+  dm.mz = d.mz;
   return dm;
 }
 
@@ -544,14 +599,14 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
     const std::size_t j = model::Idx(kRingFitted[k].param);
     r.value[j] = f.value.*kRingFitted[k].field;
     r.std[j] = f.std[static_cast<std::size_t>(k)];
-    r.free[j] = true;
+    r.free[j] = !f.held[static_cast<std::size_t>(k)];
     r.at_bound[j] = f.at_bound[static_cast<std::size_t>(k)];
     // A mode whose damping ratio sits on its bound is not resolved by the
     // runs: its frequency is where the fit stopped, not an estimate (seen:
     // f_gp 324 Hz +- 2.7 with zeta_gp on 0.0001, truth 110 / 0.04, on a
     // campaign with a rig mode). Frequencies are entries 0-3, their damping 4-7.
     const bool unresolved = k < 4 && f.at_bound[static_cast<std::size_t>(k + 4)];
-    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]) && !unresolved;
+    r.identified[j] = std::isfinite(f.std[static_cast<std::size_t>(k)]) && !unresolved && r.free[j];
     w.Determine(kRingFitted[k].param);
   }
 }
@@ -598,16 +653,19 @@ void ScoreDrumRun(const DrumMeasurement& run, const RingFit& fit, double start, 
   ExperimentScore e;
   using Channel = std::tuple<const char*, const std::vector<double>*, const std::vector<double>*>;
   for (const auto& [name, meas, simv] :
-       {Channel{"fx", &run.fx, &s.fx}, {"fy", &run.fy, &s.fy}, {"fz", &run.fz, &s.fz}}) {
+       {Channel{"fx", &run.fx, &s.fx}, {"fy", &run.fy, &s.fy}, {"fz", &run.fz, &s.fz}, {"mx", &run.mx, &s.mx},
+        {"my", &run.my, &s.my}, {"mz", &run.mz, &s.mz}}) {
+    if (meas->empty()) continue;  // a moment not recorded
     std::vector<double> res;
     for (std::size_t i = 0; i < meas->size() && i < simv->size(); ++i) res.push_back((*simv)[i] - (*meas)[i]);
     e.channels.push_back(MakeChannel(name, res, *meas, s.t, "t"));
   }
-  ModalEstimates(run, start, rig.on ? rig.value[0] : 0.0, f.estimates);
+  std::string modes;
+  ModalEstimates(run, s, start, rig.on ? rig.value[0] : 0.0, f.estimates, modes);
   e.rms = 0;
   e.rms_unit = "N";
   for (const ChannelScore& c : e.channels)
-    if (std::isfinite(c.nrmse)) e.rms = std::max(e.rms, c.rms);
+    if (std::isfinite(c.nrmse) && c.channel[0] == 'f') e.rms = std::max(e.rms, c.rms);  // the forces' (N)
   e.nrmse = CombinedNrmse(e.channels);
   e.n = static_cast<int>(run.fz.size());
   e.fitted = fitted;
@@ -617,7 +675,7 @@ void ScoreDrumRun(const DrumMeasurement& run, const RingFit& fit, double start, 
   f.note = (hold_tyre ? "simulated: the ring held, only the timing fitted; "
             : e.fitted ? ""
                        : "held out: the fitted ring, only the timing fitted; ") +
-           slip + note;
+           slip + note + modes;
   f.score = std::move(e);
 }
 
@@ -768,6 +826,16 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   ceres::Problem problem;
   const int n_res = AddDrumResiduals(runs, start, b, problem);
   BoundRingBlocks(b, problem);
+  // At camber 0 alone the runs hold nothing of the out-of-plane modes: a
+  // symmetric tyre's fy, mx and mz stay still by symmetry, and their
+  // residuals are not taken. f_y, f_gp, zeta_y and zeta_gp then stay at
+  // their start, not fitted (a fit had moved f_y to 37 Hz with a std of
+  // 2e12 and called it identified).
+  if (!timing_only && std::none_of(runs.begin(), runs.end(), Cambered)) {
+    std::vector<int> held;
+    for (int k : {1, 2, 5, 6}) out.held[static_cast<std::size_t>(k)] = true, held.push_back(k);
+    problem.SetManifold(b.q, new ceres::SubsetManifold(8, held));
+  }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 50;
@@ -790,7 +858,7 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
     return out;
   }
   // Then the frequencies by a coordinate search, then everything free together.
-  SweepFrequencies(problem, b.q);
+  SweepFrequencies(problem, b.q, out.held);
   problem.SetParameterBlockVariable(b.q);
   if (b.any_mass) problem.SetParameterBlockVariable(b.mass);
   if (b.law_free) problem.SetParameterBlockVariable(b.law);
@@ -807,7 +875,7 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
       // are searched again from the start with the mode in, by the same
       // two grids.
       for (int k = 0; k < 8; ++k) b.q[k] = start.*kRingFitted[k].field;
-      SweepFrequencies(problem, b.q);
+      SweepFrequencies(problem, b.q, out.held);
     }
     problem.SetParameterBlockVariable(b.rig);
     ceres::Solve(so, &problem, &summary);
@@ -830,7 +898,7 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
   const std::optional<model::MagicFormula> mf = o.linear_slip ? std::nullopt : m.magic_formula;
   const double f_max = std::max({state.value[model::Idx(model::P::f_xz)], state.value[model::Idx(model::P::f_theta)],
                                  state.value[model::Idx(model::P::f_gp)], state.value[model::Idx(model::P::f_y)]});
-  const DrumContext c{sw, mf, f_max};
+  const DrumContext c{sw, mf, f_max, m.longitudinal_stiffness};
   // The runs with their contact from the state (built again when the notch
   // sets the camber law of the contact length).
   DrumRunSets s = CollectDrumRuns(m, c, w);
@@ -862,7 +930,8 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
       f.starts.push_back(h.starts[j]);
     }
   }
-  const std::string slip = mf ? "Magic Formula slip forces of " + m.base_property_file
+  const std::string slip = mf ? std::string(mf->camber_shift ? "MF 6.1 " : "Magic Formula ") + "slip forces of " +
+                                    m.base_property_file
                               : std::string("linear slip stiffnesses (20, 12, 0.9 per unit load)");
   // Scores with the fitted ring and timing.
   for (std::size_t j = 0; j < s.runs.size(); ++j)

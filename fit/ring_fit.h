@@ -33,6 +33,7 @@ struct DrumMeasurement {
   model::Tandem<double> tandem;
   sim::DrumCleat cleat;  // cleat.start: the start of the run's timing nuisance, fitted within +-20 samples
   std::vector<double> fx, fy, fz;  // measured axle forces about the static state, sampled at cleat.fs from t = 0
+  std::vector<double> mx, my, mz;  // ... and moments, when recorded (else empty)
   // What the contact was built from (model::MakeDrumSetup), so a fit of the
   // contact length's camber law (q_ag1, q_ag2) can build it again.
   struct Source {
@@ -40,6 +41,7 @@ struct DrumMeasurement {
     model::Switches sw;
     double fz0 = 0, speed = 0, fz_nominal = 0;
     std::optional<model::MagicFormula> mf;
+    double longitudinal_stiffness = 0;  // N/m, 0: none (model::RingContact::k_static_x)
   } source;
 };
 
@@ -70,6 +72,7 @@ struct RingFit {
   std::array<double, 8> std{};  // f_xz, f_y, f_gp, f_theta, zeta_xz, zeta_y, zeta_gp, zeta_theta
   std::array<double, 3> mass_std{};  // m_b, I_bx, I_by (NaN when held)
   std::array<bool, 8> at_bound{};     // the ring's, on a bound of its search window
+  std::array<bool, 8> held{};         // not fitted: no run holds information on it (FitRing)
   std::array<bool, 3> mass_at_bound{};
   std::array<double, 2> contact_law{}, contact_law_std{};  // q_ag1, q_ag2 when fitted (std NaN otherwise)
   bool converged = false;

@@ -4,7 +4,9 @@
 // model::ResidualStiffness), the contact point's levers R0y, R0z from the
 // contour, the spin from the effective rolling radius, the tandem with the
 // contact length at the load and camber, and the slip forces of the base
-// property file's Magic Formula (or linear slip stiffnesses without one).
+// property file's Magic Formula (or linear slip stiffnesses without one);
+// longitudinally, the base file's LONGITUDINAL_STIFFNESS when it has one
+// (no static test of the campaign measures it).
 // Shared by the fit and synth.
 #pragma once
 
@@ -76,7 +78,7 @@ inline PlaneStiffness<double> StaticTangent(const TireParams<double>& p, const S
 
 inline DrumSetup MakeDrumSetup(const ParamVector& x, const Switches& sw, double fz0, double camber, double speed,
                                const std::optional<MagicFormula>& mf = std::nullopt, const LinearSlip& slip = {},
-                               double fz_nominal = 0) {
+                               double fz_nominal = 0, double longitudinal_stiffness = 0) {
   TireParams<double> p = Unpack(x.data());
   ApplyVariation(sw, fz0, camber, p);
   const FreeContour<double> contour = Contour(p, sw, camber);
@@ -88,6 +90,7 @@ inline DrumSetup MakeDrumSetup(const ParamVector& x, const Switches& sw, double 
   s.contact.fz0 = fz0;
   s.contact.camber = camber;
   s.contact.k_static = StaticTangent(p, sw, fz0, camber);
+  s.contact.k_static_x = longitudinal_stiffness;
   s.contact.mf = mf;
   s.contact.c_kappa = slip.kappa_per_fz * fz0;
   s.contact.c_alpha = slip.alpha_per_fz * fz0;

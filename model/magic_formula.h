@@ -45,6 +45,11 @@ struct MagicFormula {
          pky3 = 0, pky4 = 2, pky6 = 0, pky7 = 0;
   // [SCALING_COEFFICIENTS]
   double lfzo = 1, lcx = 1, lmux = 1, lex = 1, lkx = 1, lcy = 1, lmuy = 1, ley = 1, lky = 1, lkyc = 1;
+  // MF 6.1's car form (a file without PCY2, MagicFormulaFy): the camber
+  // shifts the slip angle; with sin_camber (FITTYP >= 61) through
+  // gamma* = sin(gamma), as MF 6.1 readers do.
+  bool camber_shift = false, sin_camber = false;
+  double pky5 = 0, pvy3 = 0, pvy4 = 0;
 };
 
 // Where each coefficient lives in a property file. A required key has no
@@ -70,7 +75,7 @@ inline constexpr MagicFormulaKey kMagicFormulaKeys[] = {
     {"LONGITUDINAL_COEFFICIENTS", "PKX2", &MagicFormula::pkx2, false},
     {"LONGITUDINAL_COEFFICIENTS", "PKX3", &MagicFormula::pkx3, false},
     {"LATERAL_COEFFICIENTS", "PCY1", &MagicFormula::pcy1, true},
-    {"LATERAL_COEFFICIENTS", "PCY2", &MagicFormula::pcy2, true},
+    {"LATERAL_COEFFICIENTS", "PCY2", &MagicFormula::pcy2, false},  // absent: MF 6.1's camber (camber_shift)
     {"LATERAL_COEFFICIENTS", "PDY1", &MagicFormula::pdy1, true},
     {"LATERAL_COEFFICIENTS", "PDY2", &MagicFormula::pdy2, false},
     {"LATERAL_COEFFICIENTS", "PDY3", &MagicFormula::pdy3, false},
@@ -81,8 +86,11 @@ inline constexpr MagicFormulaKey kMagicFormulaKeys[] = {
     {"LATERAL_COEFFICIENTS", "PKY2", &MagicFormula::pky2, true},
     {"LATERAL_COEFFICIENTS", "PKY3", &MagicFormula::pky3, false},
     {"LATERAL_COEFFICIENTS", "PKY4", &MagicFormula::pky4, false},
+    {"LATERAL_COEFFICIENTS", "PKY5", &MagicFormula::pky5, false},
     {"LATERAL_COEFFICIENTS", "PKY6", &MagicFormula::pky6, true},
     {"LATERAL_COEFFICIENTS", "PKY7", &MagicFormula::pky7, false},
+    {"LATERAL_COEFFICIENTS", "PVY3", &MagicFormula::pvy3, false},
+    {"LATERAL_COEFFICIENTS", "PVY4", &MagicFormula::pvy4, false},
     {"SCALING_COEFFICIENTS", "LFZO", &MagicFormula::lfzo, false},
     {"SCALING_COEFFICIENTS", "LCX", &MagicFormula::lcx, false},
     {"SCALING_COEFFICIENTS", "LMUX", &MagicFormula::lmux, false},
@@ -146,6 +154,35 @@ T MagicFormulaFx(const MagicFormula& m, const T& kappa, const T& fz, double camb
   return D * sin(mf_detail::Argument(B, C, E, kappa));
 }
 
+// MF 6.1's pure lateral force (Pacejka, Tire and Vehicle Dynamics, 3rd
+// ed., eqs. 4.E19-4.E30) for a car-form file, in the ring's signs:
+//   Fy0 = D sin[C atan{B x - E (B x - atan(B x))}] + S_V,  x = alpha + S_H,
+//   D = (PDY1 + PDY2 dfz)(1 - PDY3 g*^2) LMUY Fz,  C = PCY1 LCY,  E = (PEY1 + PEY2 dfz)(1 + PEY5 g*^2) LEY,
+//   K = |PKY1| Fz0' sin(PKY4 atan(Fz/((PKY2 + PKY5 g*^2) Fz0')))(1 - PKY3 |g*|) LKY,  B = K/(C D),
+//   thrust K_g0 g* = |PKY6 + PKY7 dfz| Fz LKYC g* toward the lean side,
+//   S_V = Fz (PVY3 + PVY4 dfz) g* LKYC LMUY (with PKY6's sign as the thrust's),
+//   S_H = (-K_g0 g* - S_V)/K,
+// g* = sin(g) (FITTYP >= 61) or g. The load and slip shifts PHY1/2,
+// PVY1/2 and the curvature's asymmetry PEY3/4 are left out, as for the
+// motorcycle form (the ring works about the static state).
+template <class T>
+T MagicFormula61Fy(const MagicFormula& m, const T& alpha, double camber, const T& fz, const T& dfz, const T& Kg) {
+  using std::abs;
+  using std::atan;
+  using std::sin;
+  const double fz0 = m.fnomin * m.lfzo;
+  const double g = m.sin_camber ? std::sin(camber) : camber, g2 = g * g;
+  const T D = abs((T(m.pdy1) + T(m.pdy2) * dfz) * T((1 - m.pdy3 * g2) * m.lmuy)) * fz;
+  const T C(m.pcy1 * m.lcy);
+  const T K = CorneringStiffness(T(m.pky1), T(m.pky2 + m.pky5 * g2), m.pky4, fz, fz0) *
+              T((1 - m.pky3 * std::abs(g)) * std::abs(m.lky));
+  const T E = (T(m.pey1) + T(m.pey2) * dfz) * T((1 + m.pey5 * g2) * m.ley);
+  const double thrust_sign = m.pky6 < 0 ? -1.0 : 1.0;  // the file's: S_V's sign against the thrust's
+  const T sv = -T(thrust_sign) * fz * (T(m.pvy3) + T(m.pvy4) * dfz) * T(g * m.lkyc * m.lmuy);
+  const T sh = (-Kg * T(g) - sv) / K;
+  return D * sin(mf_detail::Argument(K / (C * D), C, E, alpha + sh)) + sv;
+}
+
 // Pure lateral force at slip angle alpha and camber, N (the ring's signs:
 // +Ky alpha, and a camber thrust of the non-lagging force's sign).
 template <class T>
@@ -162,6 +199,7 @@ T MagicFormulaFy(const MagicFormula& m, const T& alpha, double camber, const T& 
   const T K = CorneringStiffness(T(m.pky1), T(m.pky2), m.pky4, fz, fz0) / T(1 + m.pky3 * g2) * T(std::abs(m.lky));
   const T E = (T(m.pey1) + T(m.pey2) * dfz) * T(m.ley);
   const T Kg = abs((T(m.pky6) + T(m.pky7) * dfz) * fz * T(m.lkyc));
+  if (m.camber_shift) return MagicFormula61Fy(m, alpha, camber, fz, dfz, Kg);
   const T Cg(m.pcy2);
   const T Bg = Kg / (Cg * D);
   return D * sin(mf_detail::Argument(K / (C * D), C, E, alpha) + mf_detail::Argument(Bg, Cg, T(m.pey5), T(-camber)));

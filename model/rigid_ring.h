@@ -89,10 +89,10 @@ RingSprings<T> Springs(const RingParams<T>& p, double spin = 0) {
 }
 
 // State: belt displacements q = (x, y, z, gamma, theta, psi), their rates,
-// the contact-patch filtered longitudinal slip kappa', and the lateral
-// anchor xi of the contact patch on the road (below).
+// and the longitudinal and lateral anchors of the contact patch on the road
+// (ContactForces).
 enum RingState : int {
-  kX, kY, kZ, kGamma, kTheta, kPsi, kVx, kVy, kVz, kWgamma, kWtheta, kWpsi, kKappa, kAnchorY, kRingStates
+  kX, kY, kZ, kGamma, kTheta, kPsi, kVx, kVy, kVz, kWgamma, kWtheta, kWpsi, kAnchorX, kAnchorY, kRingStates
 };
 
 // A symmetric stiffness in the road's (y, z) plane, W axes (N/m): the
@@ -126,6 +126,11 @@ struct RingContact {
   // towards the axle, contact stuck; MODEL.md section 3). All zero: no
   // contact (the belt alone on its rim).
   PlaneStiffness<double> k_static{};
+  // The tyre's static longitudinal stiffness, contact stuck (the property
+  // file's LONGITUDINAL_STIFFNESS), N/m: the longitudinal residual spring
+  // is what the belt leaves of it (seed eq. 5.30). 0: not given, no
+  // longitudinal residual spring (the contact body moves with the belt).
+  double k_static_x = 0;
   // Slip forces: the Magic Formula when given, else linear stiffnesses.
   std::optional<MagicFormula> mf;
   double c_kappa = 0;      // longitudinal slip stiffness, N
@@ -181,15 +186,33 @@ PlaneStiffness<T> ResidualStiffness(const RingParams<T>& p, const RingContact& c
   return {zz / det, -yz / det, yy / det};
 }
 
+// The longitudinal residual spring's compliance, m/N (seed eq. 5.30):
+// 1 / LONGITUDINAL_STIFFNESS less the belt's at the contact point in the
+// slip's coordinate x - r_e theta - R0y psi (its spring, its wind-up
+// through the levers R0z of the moment and r_e of the tread's flow, its yaw
+// through R0y), so that at standstill the stuck tyre has the static
+// stiffness. 0 without a static longitudinal stiffness; NaN when the belt
+// is softer than it (ResidualStiffness).
+template <class T>
+T LongitudinalResidualCompliance(const RingParams<T>& p, const RingContact& c) {
+  if (c.k_static_x <= 0) return T(0);
+  const RingSprings<T> k = Springs(p);
+  const T belt = T(1) / k.c_x + T(c.radius * c.r0z) / k.c_th + T(c.r0y * c.r0y) / k.c_p;
+  const T residual = T(1 / c.k_static_x) - belt;
+  if (!(residual > T(0))) return T(std::numeric_limits<double>::quiet_NaN());
+  return residual;
+}
+
 // What a run computes once: the residual springs (in T: they carry the
-// ring's derivatives), the lateral slip force's linearisation at the
-// static state (value, d/dalpha', d/dFz), which starts the contact's
-// solve, and that solve's coefficients (ContactForces): G = K_yz / K_yy,
-// S = K_zz - K_yz G, H = (1 - G dFy/dFz) K_yy.
+// ring's derivatives), the slip forces' linearisations at the static state
+// (lateral: value, d/dalpha', d/dFz; longitudinal: d/dkappa'), which start
+// the contact's solve, and that solve's coefficients (ContactForces):
+// G = K_yz / K_yy, S = K_zz - K_yz G, H = (1 - G dFy/dFz) K_yy.
 template <class T>
 struct ContactConstants {
   PlaneStiffness<T> k;
-  double fy0 = 0, fy_alpha = 0, fy_fz = 0;
+  T kx_compliance{};  // LongitudinalResidualCompliance
+  double fy0 = 0, fy_alpha = 0, fy_fz = 0, fx_kappa = 0;
   T G{}, S{}, H{};
 };
 
@@ -201,14 +224,24 @@ T LateralSlipForce(const RingContact& c, const T& alpha, const T& fz) {
   return -T(c.c_alpha) * alpha - T(c.c_gamma * c.camber / c.fz0) * fz;
 }
 
+// The longitudinal slip force of the road on the contact body at the
+// filtered slip kappa' and normal force fz.
+template <class T>
+T LongitudinalSlipForce(const RingContact& c, const T& kappa, const T& fz) {
+  if (c.mf) return MagicFormulaFx(*c.mf, kappa, fz, c.camber);
+  return T(c.c_kappa) * kappa;
+}
+
 template <class T>
 ContactConstants<T> PrepareContact(const RingParams<T>& p, const RingContact& c) {
   ContactConstants<T> out;
   out.k = ResidualStiffness(p, c);
+  out.kx_compliance = LongitudinalResidualCompliance(p, c);
   const double h_a = 1e-6, h_z = 1e-3 * c.fz0;
   out.fy0 = LateralSlipForce(c, 0.0, c.fz0);
   out.fy_alpha = (LateralSlipForce(c, h_a, c.fz0) - LateralSlipForce(c, -h_a, c.fz0)) / (2 * h_a);
   out.fy_fz = (LateralSlipForce(c, 0.0, c.fz0 + h_z) - LateralSlipForce(c, 0.0, c.fz0 - h_z)) / (2 * h_z);
+  out.fx_kappa = (LongitudinalSlipForce(c, h_a, c.fz0) - LongitudinalSlipForce(c, -h_a, c.fz0)) / (2 * h_a);
   if (c.HasContact()) {
     out.G = out.k.yz / out.k.yy;
     out.S = out.k.zz - out.k.yz * out.G;
@@ -222,6 +255,7 @@ template <class T>
 struct RingForces {
   T fz_road;                 // normal force from the road, N (>= 0)
   T alpha;                   // the contact patch's filtered slip alpha', rad
+  T kappa;                   // ... and kappa'
   T fx, fy, fz, mx, my, mz;  // on the belt, wheel frame, about its centre
 };
 
@@ -238,14 +272,20 @@ struct RingForces {
 // static linearisation and two chord corrections for the Magic Formula's
 // curvature, each ~15 times closer (a third moves a seed drum run by at
 // most 0.03 N at 40 deg and 70 km/h, against 3 N of noise; a linear slip
-// law is exact at the first). The belt feels the road's forces at
+// law is exact at the first). Longitudinally likewise: with u = x - r_e
+// theta - R0y psi the belt's contact point in the slip's coordinate (the
+// tread flows at r_e), the anchor xi_x = sigma_c kappa' + u + Fx / K_rx
+// (its rate -V kappa', seed eq. 5.56 with the residual spring's stretch
+// Fx / K_rx in the contact body's slip velocity) gives
+//   sigma_c kappa' + Fx(kappa', Fz) / K_rx = xi_x - u,
+// solved in the same way. The belt feels the road's forces at
 // the contact point, (0, R0y, -R0z) in C axes; the obstacle's longitudinal
 // push, normal to the effective road plane, passes through the wheel's
 // centre (MODEL.md section 8): only the slip force winds the belt up.
 template <class T>
 RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road, const ContactConstants<T>& k0) {
   const PlaneStiffness<T>& K = k0.k;
-  RingForces<T> f{T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
+  RingForces<T> f{T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
   if (!c.HasContact()) return f;
   const YZ<T> b = RoadFromWheel(T(s[kY] + T(c.r0z) * s[kGamma]), T(s[kZ] + T(c.r0y) * s[kGamma]), c.camber);
   const T compress = road.w - b.z;
@@ -268,7 +308,15 @@ RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>
   }
   f.fz_road = fz;
   f.alpha = alpha;
-  const T fx_slip = c.mf ? MagicFormulaFx(*c.mf, s[kKappa], fz, c.camber) : T(c.c_kappa) * s[kKappa];
+  const T u = s[kX] - T(c.radius) * s[kTheta] - T(c.r0y) * s[kPsi];
+  const T& cx = k0.kx_compliance;
+  const T lead = s[kAnchorX] - u, denominator = sigma + T(k0.fx_kappa) * cx;
+  T kappa = lead / denominator, fx_slip = LongitudinalSlipForce(c, kappa, fz);
+  for (int pass = 0; pass < 2 && c.mf && cx != T(0); ++pass) {
+    kappa = (lead - (fx_slip - T(k0.fx_kappa) * kappa) * cx) / denominator;
+    fx_slip = LongitudinalSlipForce(c, kappa, fz);
+  }
+  f.kappa = kappa;
   const T fx_obstacle = fz * road.beta_y;  // a climbing front pushes the tyre back (beta_y < 0)
   const YZ<T> wheel = WheelFromRoad(fy, fz, c.camber);
   f.fx = fx_slip + fx_obstacle;
@@ -312,16 +360,15 @@ void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, co
   ds[kWtheta] = (-k.c_th * s[kTheta] - k.k_th * s[kWtheta] + f.my - f0.my) / p.I_by;
   ds[kWgamma] = (-k.c_g * s[kGamma] - k.k_g * s[kWgamma] + p.I_by * W * s[kWpsi] + f.mx - f0.mx) / p.I_bx;
   ds[kWpsi] = (-k.c_p * s[kPsi] - k.k_p * s[kWpsi] - p.I_by * W * s[kWgamma] + f.mz - f0.mz) / p.I_bx;
-  // Contact-patch relaxation (seed eqs. 5.56-5.57): the longitudinal slip
-  // from the contact point's velocity -(x' - r_e theta' - R0y psi') / V;
-  // the lateral anchor moves with the heading psi cos g against alpha'.
+  // Contact-patch relaxation (seed eqs. 5.56-5.57, ContactForces): the
+  // longitudinal anchor moves against kappa', the lateral one with the
+  // heading psi cos g against alpha'. At standstill both stay.
   if (c.speed > 0) {
     const T V(c.speed);
-    const T kappa = -(s[kVx] - T(c.radius) * s[kWtheta] - T(c.r0y) * s[kWpsi]) / V;
-    ds[kKappa] = (kappa - s[kKappa]) * V / T(c.sigma_c);
+    ds[kAnchorX] = -V * f.kappa;
     ds[kAnchorY] = V * (s[kPsi] * T(std::cos(c.camber)) - f.alpha);
   } else {
-    ds[kKappa] = ds[kAnchorY] = T(0);
+    ds[kAnchorX] = ds[kAnchorY] = T(0);
   }
 }
 

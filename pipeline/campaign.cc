@@ -122,13 +122,15 @@ DrumRunData DrumRunOf(const data::Experiment& ex) {
                  "drum runs must be sampled uniformly (experiment '" + ex.id + "')");
   d.fs = 1 / dt;
   const std::size_t head = fit::HeadSamples(n);
-  for (const char* name : {"fx", "fy", "fz"}) {
+  using Record = std::pair<const char*, std::vector<double>*>;
+  for (const auto& [name, out] : {Record{"fx", &d.fx}, Record{"fy", &d.fy}, Record{"fz", &d.fz}, Record{"mx", &d.mx},
+                                  Record{"my", &d.my}, Record{"mz", &d.mz}}) {
+    if (name[0] == 'm' && !ch.Has(name)) continue;  // the moments are optional
     const auto& v = ch.Get(name);
     double mean = 0;
     for (std::size_t i = 0; i < head; ++i) mean += v[i];
     mean /= static_cast<double>(head);
-    std::vector<double>& out = name[1] == 'x' ? d.fx : name[1] == 'y' ? d.fy : d.fz;
-    for (double x : v) out.push_back(x - mean);
+    for (double x : v) out->push_back(x - mean);
   }
   // The cleat's arrival: the first sample where fz leaves its noise band
   // (the noise from second differences, blind to the slow signal).
@@ -155,7 +157,11 @@ void UseMagicFormulaOf(const data::TirFile& tir, const std::string& file, Measur
     else if (k.required)
       m.magic_formula_missing.push_back(std::string("[") + k.section + "] " + k.key);
   }
+  // A car-form file (no PCY2): MF 6.1's camber through the slip angle's shift.
+  mf.camber_shift = !tir.Si("LATERAL_COEFFICIENTS", "PCY2");
+  mf.sin_camber = tir.Si("MODEL", "FITTYP").value_or(0.0) >= 61;
   if (m.magic_formula_missing.empty()) m.magic_formula = mf;
+  m.longitudinal_stiffness = tir.Si("STRUCTURAL", "LONGITUDINAL_STIFFNESS").value_or(0.0);
 }
 
 void RequireSlipModel(const Measurements& m, bool linear_slip) {

@@ -140,7 +140,7 @@ class DrumRoad {
 template <class T>
 bool NoResidualSpring(const model::ContactConstants<T>& k0, DrumRunT<T>& out) {
   using std::isfinite;
-  if (isfinite(k0.k.yy)) return false;
+  if (isfinite(k0.k.yy) && isfinite(k0.kx_compliance)) return false;
   out.ok = false;
   out.message = "the ring is softer than the static contact at this camber: no residual spring is left";
   return true;

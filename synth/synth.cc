@@ -272,7 +272,8 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
                 std::mt19937& rng) {
   const double fz0 = o.nominal_load;
   const model::DrumSetup setup =
-      model::MakeDrumSetup(truth, model::Switches::From(o.effects), fz0, camber, speed, o.slip);
+      model::MakeDrumSetup(truth, model::Switches::From(o.effects), fz0, camber, speed, o.slip, {}, 0,
+                           o.longitudinal_stiffness);
   sim::DrumCleat cleat;
   cleat.drum_radius = kDrumRadius;
   cleat.tyre_radius = truth[model::Idx(model::P::R0)];
@@ -292,14 +293,23 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
   // road's normal and the rolling tyre's lateral force (its camber thrust).
   const model::RingForces<double> f0 = model::StaticContactForces(setup.contact, model::RingOf(truth));
   const model::YZ<double> level = model::RoadFromWheel(f0.fy, f0.fz, camber);
-  std::vector<std::vector<double>> cols(4);
+  std::vector<std::vector<double>> cols(o.drum_moments ? 7 : 4);
   for (std::size_t i = 0; i < run.t.size(); ++i) {
     cols[0].push_back(run.t[i]);
     cols[1].push_back(fx[i] + f0.fx + noise.fx * g(rng));
     cols[2].push_back(fy[i] + level.y + noise.fy * g(rng));
     cols[3].push_back(fz[i] + level.z + noise.fz * g(rng));
   }
-  return {{"t", "fx", "fy", "fz"}, {"s", "N", "N", "N"}, cols};
+  if (!o.drum_moments) return {{"t", "fx", "fy", "fz"}, {"s", "N", "N", "N"}, cols};
+  // The moments at the wheel centre, W axes (the rig's mode is in the
+  // force channels only), with the static moment of the contact's forces.
+  const model::YZ<double> moment = model::RoadFromWheel(f0.my, f0.mz, camber);
+  for (std::size_t i = 0; i < run.t.size(); ++i) {
+    cols[4].push_back(run.mx[i] + f0.mx + noise.mx * g(rng));
+    cols[5].push_back(run.my[i] + moment.y + noise.mx * g(rng));
+    cols[6].push_back(run.mz[i] + moment.z + noise.mx * g(rng));
+  }
+  return {{"t", "fx", "fy", "fz", "mx", "my", "mz"}, {"s", "N", "N", "N", "Nm", "Nm", "Nm"}, cols};
 }
 
 // The base property file of a drum campaign: the slip forces' truth.
@@ -319,6 +329,8 @@ std::string BasePropertyFile(const Options& o) {
     key.resize(25, ' ');
     f << key << "= " << data::ShortestNumber(o.slip.*k.field) << "\n";
   }
+  if (o.longitudinal_stiffness > 0)
+    f << "[STRUCTURAL]\nLONGITUDINAL_STIFFNESS   = " << data::ShortestNumber(o.longitudinal_stiffness) << "\n";
   return f.str();
 }
 

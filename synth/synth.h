@@ -60,6 +60,13 @@ struct Options {
   // rig artefacts rig_resonance and drum_unevenness (effects and truth,
   // PlantArtefacts).
   model::MagicFormula slip = model::TypicalMotorcycleFront();
+  // ... and the tyre's static longitudinal stiffness (N/m, written to
+  // base.tir as LONGITUDINAL_STIFFNESS): the drum contact's longitudinal
+  // residual spring. 0: none, not written.
+  double longitudinal_stiffness = 0;
+  // Drum runs: also the moments mx, my, mz (W axes at the wheel centre,
+  // noise Noise::mx).
+  bool drum_moments = false;
   // The drum runs' cambers and speeds (every pair a run): the seed's 18.
   std::vector<double> drum_cambers_deg{0, 5, 10, 15, 30, 40}, drum_speeds_kmh{30, 50, 70};
 };

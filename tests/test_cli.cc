@@ -270,12 +270,17 @@ TEST(Cli, TirCheckAndMergeAndBaseFile) {
 // with 3 N of noise, its base file's FREQ_*/DAMP_* 15 % off the truth and
 // its belt masses at the truth (held keys: INTERFACES.md fits no mass).
 // What holds on it (issue 17's done-when for another simulator's data):
-// f_xz and f_y within 5 %, zeta_xz and zeta_y within 25 %. Measured
-// 2026-12-22, seed 7: f_xz -1.7 %, f_y -2.8 %, zeta_xz +1.7 %, zeta_y
-// +1.8 %; f_gp +14.5 % and zeta_gp x3.8 are off, f_theta and zeta_theta
-// are not identified, and the stds do not cover (f_y z -46): not asked
-// here (docs/ring.md). Linear slip, as its file carries MF 6.1's car-form
-// camber terms (PKY6), not the motorcycle ones (PCY2) this fit reads.
+// f_xz and f_y within 5 %, zeta_xz and zeta_y within 25 %, and f_gp within
+// 5 %. The fit reads its file's LONGITUDINAL_STIFFNESS (the longitudinal
+// residual spring) and its MF 6.1 car-form slip (camber through PKY6, no
+// PCY2; FITTYP 61: g* = sin g, where that simulator takes g). Measured
+// 2026-12-22, seed 7: f_xz -0.9 %, f_y -0.5 %, f_gp -0.8 %, zeta_xz
+// +0.3 %, zeta_y +15.5 %, zeta_gp -59 %; f_theta and zeta_theta end on
+// their bounds (not identified: that simulator's obstacle push winds the
+// belt up, this model's does not), fx stays 6-12 times its noise and the
+// stds do not cover (f_y z -17): not asked here (docs/ring.md). Without
+// the longitudinal spring, with linear slip, f_gp was +14.5 %; without the
+// file's MF, zeta_gp was x1.7 and zeta_xz +8.5 %.
 TEST(Cli, RingFitOnAnIndependentSimulatorsDrumData) {
   const fs::path d = ScratchDir("independent_drum");
   const std::string gen = std::string(MCSWIFT_INDEPENDENT_DRUM) + " --out " + (d / "c").string() + " --seed 7 >" +
@@ -293,7 +298,7 @@ TEST(Cli, RingFitOnAnIndependentSimulatorsDrumData) {
     base.replace(at + 1, end - at - 1, std::string(key) + " = " + std::to_string(truth[name]["value"].get<double>()));
   }
   std::ofstream(d / "c" / "base.tir") << base;
-  const CliRun fit = Mcswift("--threads 2 --linear-slip fit " + (d / "c" / "campaign.yaml").string() +
+  const CliRun fit = Mcswift("--threads 2 fit " + (d / "c" / "campaign.yaml").string() +
                                  " --model mcswift --out " + (d / "o").string(),
                              d);
   ASSERT_EQ(fit.status, 0) << fit.err;
@@ -303,9 +308,99 @@ TEST(Cli, RingFitOnAnIndependentSimulatorsDrumData) {
     std::printf("%-10s truth %8.4f fit %8.4f +- %.4f (%+.1f %%)\n", name, t, v, p[name]["std"].get<double>(),
                 100 * (v / t - 1));
   }
-  for (const auto& [name, tol] : {std::pair{"f_xz", 0.05}, {"f_y", 0.05}, {"zeta_xz", 0.25}, {"zeta_y", 0.25}}) {
+  for (const auto& [name, tol] :
+       {std::pair{"f_xz", 0.05}, {"f_y", 0.05}, {"f_gp", 0.05}, {"zeta_xz", 0.25}, {"zeta_y", 0.25}}) {
     ASSERT_TRUE(p[name]["identified"].get<bool>()) << name;
     EXPECT_NEAR(p[name]["value"].get<double>() / truth[name]["value"].get<double>(), 1.0, tol) << name;
+  }
+}
+
+// The drum runs' moments (INTERFACES.md: mx, my, mz optional), written by
+// `synth --drum-moments` and fitted when present: the hub's My sees the
+// wind-up mode that fx carries weakly (only the slip force winds the belt
+// up). On seed 10's campaign the forces alone leave zeta_theta -21.1 %
+// off (std 11 % of its value, z -2.4; docs/discovery.md); with the moments
+// it is +0.1 % (std 0.7 %), and zeta_gp -4.6 % -> +0.1 %. Required: with
+// the moments zeta_theta and zeta_gp within 5 % and 3 std, and zeta_theta's
+// std at least 5 times smaller than without; the fit's experiments score the
+// moment channels. Fails with the moments left out of the residuals.
+TEST(Cli, DrumMomentsIdentifyTheWindUp) {
+  const fs::path d = ScratchDir("drum_moments");
+  nlohmann::json fits[2];
+  for (int with = 0; with < 2; ++with) {
+    const fs::path c = d / (with ? "m" : "f");
+    ASSERT_EQ(Mcswift("synth --effect elliptic_contour,cambered_carcass --experiments static_load,drum_cleat "
+                      "--seed 10 " +
+                          std::string(with ? "--drum-moments " : "") + "--out " + (c / "c").string(),
+                      d)
+                  .status,
+              0);
+    const CliRun fit = Mcswift("--threads 2 fit " + (c / "c" / "campaign.yaml").string() +
+                                   " --model elliptic_contour,cambered_carcass --out " + (c / "o").string(),
+                               d);
+    ASSERT_EQ(fit.status, 0) << fit.err;
+    fits[with] = ReadJson(c / "o" / "fit.json");
+  }
+  const nlohmann::json truth = ReadJson(d / "m" / "c" / "truth.json")["parameters"];
+  const nlohmann::json& p = fits[1]["parameters"];
+  for (const char* name : {"zeta_theta", "zeta_gp"}) {
+    const double t = truth[name]["value"].get<double>(), v = p[name]["value"].get<double>(),
+                 sd = p[name]["std"].get<double>();
+    std::printf("%-10s truth %.5f forces %.5f +- %.5f, with moments %.5f +- %.5f\n", name, t,
+                fits[0]["parameters"][name]["value"].get<double>(), fits[0]["parameters"][name]["std"].get<double>(),
+                v, sd);
+    EXPECT_NEAR(v / t, 1.0, 0.05) << name;
+    EXPECT_LT(std::abs(v - t), 3 * sd) << name;
+  }
+  EXPECT_LT(5 * p["zeta_theta"]["std"].get<double>(), fits[0]["parameters"]["zeta_theta"]["std"].get<double>());
+  int scored = 0;
+  for (const auto& e : fits[1]["experiments"])
+    if (e["type"] == "drum_cleat")
+      for (const auto& ch : e["channels"]) scored += ch["channel"] == "my";
+  EXPECT_EQ(scored, 18);
+}
+
+// A rig mode is not the tyre's loaded mode: each run's loaded modes are
+// checked against the model's run of the same record. With synth's 37 Hz
+// rig mode in the force channels and the truth's tyre simulated (no
+// rig_resonance in the model), every run's note names a 36-38 Hz mode
+// "the model's tyre does not have" (issue 17: a hub mode had been reported
+// as the tyre's fx_loaded_mode in 17 of 18 runs); without the rig mode,
+// no run's note does (Cli.DrumSlipModelAndSimulate's campaign, the same
+// command). Fails with the check removed (the mode named as loaded).
+TEST(Cli, ARigModeIsNotReportedAsTheTyres) {
+  const fs::path d = ScratchDir("rig_mode_modes");
+  for (const bool rig : {true, false}) {
+    const fs::path c = d / (rig ? "rig" : "clean");
+    ASSERT_EQ(Mcswift("synth --experiments static_load,drum_cleat --seed 5 " +
+                          std::string(rig ? "--rig-resonance 37 " : "") + "--out " + (c / "c").string(),
+                      d)
+                  .status,
+              0);
+    ASSERT_EQ(Mcswift("tir merge " + (c / "c" / "base.tir").string() + " " + (c / "c" / "truth.json").string() +
+                          " --out " + (c / "truth.tir").string(),
+                      d)
+                  .status,
+              0);
+    const CliRun sim = Mcswift("simulate " + (c / "c" / "campaign.yaml").string() + " --tir " +
+                                   (c / "truth.tir").string() + " --model baseline --out " + (c / "sim").string(),
+                               d);
+    ASSERT_EQ(sim.status, 0) << sim.err;
+    const nlohmann::json s = ReadJson(c / "sim" / "simulation.json");
+    int runs = 0, named = 0;
+    for (const auto& e : s["experiments"]) {
+      if (e["type"] != "drum_cleat") continue;
+      ++runs;
+      const std::string note = e["note"].get<std::string>();
+      const auto at = note.find("modes the model's tyre does not have:");
+      if (at == std::string::npos) continue;
+      const auto hz = note.find(" Hz", at);
+      const double f = std::stod(note.substr(note.rfind(' ', hz - 1) + 1));
+      named += f > 36 && f < 38;
+      EXPECT_TRUE(rig) << e["id"] << ": " << note;
+    }
+    EXPECT_EQ(runs, 18);
+    if (rig) EXPECT_EQ(named, runs);
   }
 }
 
@@ -361,22 +456,39 @@ TEST(Cli, DrumSlipModelAndSimulate) {
   // slip law shows as it relaxes).
   EXPECT_GT(worst, 1.6 * fy_noise);
 
-  // A car-style base file without the camber terms the motorcycle MF needs.
+  // A car-form base file (no PCY2): MF 6.1's camber, which the run says.
   std::stringstream b;
   b << std::ifstream(d / "c" / "base.tir").rdbuf();
   std::string base = b.str();
-  for (const char* key : {"PCY2 ", "PKY6 "}) {
+  const auto erase = [&](const char* key) {
     const auto at = base.find(key);
-    ASSERT_NE(at, std::string::npos);
+    ASSERT_NE(at, std::string::npos) << key;
     base.erase(at, base.find('\n', at) - at + 1);
+  };
+  erase("PCY2 ");
+  WriteFile(d / "c" / "base.tir", base);
+  const CliRun car = Mcswift("simulate " + campaign + " --tir " + (d / "c" / "base.tir").string() + " --out " +
+                                 (d / "car").string(),
+                             d);
+  ASSERT_EQ(car.status, 0) << car.err;
+  int drum_runs = 0, say_mf61 = 0;
+  const nlohmann::json simulated = ReadJson(d / "car" / "simulation.json");
+  for (const auto& e : simulated["experiments"]) {
+    if (e["type"] != "drum_cleat") continue;
+    ++drum_runs;
+    say_mf61 += e["note"].get<std::string>().find("MF 6.1 slip forces") != std::string::npos;
   }
+  EXPECT_GT(drum_runs, 0);
+  EXPECT_EQ(say_mf61, drum_runs);
+  // Without the camber stiffness too, no camber thrust exists.
+  erase("PKY6 ");
   WriteFile(d / "c" / "base.tir", base);
   for (const std::string& cmd : {"fit " + campaign + " --out " + (d / "o").string(),
                                 "simulate " + campaign + " --tir " + (d / "c" / "base.tir").string() + " --out " +
                                     (d / "o").string()}) {
     const CliRun bad = Mcswift(cmd, d);
     EXPECT_EQ(bad.status, 1) << cmd;
-    EXPECT_NE(bad.err.find("base.tir: key '[LATERAL_COEFFICIENTS] PCY2, [LATERAL_COEFFICIENTS] PKY6'"),
+    EXPECT_NE(bad.err.find("base.tir: key '[LATERAL_COEFFICIENTS] PKY6'"),
               std::string::npos)
         << bad.err;
     EXPECT_NE(bad.err.find("--linear-slip"), std::string::npos) << bad.err;

@@ -309,6 +309,11 @@ TEST(Diagnosis, DrumNotchIsEvidenceFromDrumDataAlone) {
     // The drum runs take part in the selection: the contact length's camber
     // law is named from them when planted, and not when not.
     EXPECT_EQ(std::find(d.causes.begin(), d.causes.end(), "camber_contact_length") != d.causes.end(), planted);
+    // Judged on the drum runs either way, so never "not identifiable"
+    // (issue 17: the effect-free campaign's diagnosis had said so while its
+    // notch measured the law; it fails so with the drum-revealed
+    // mechanisms left in the list).
+    for (const NotIdentifiable& x : d.not_identifiable) EXPECT_NE(x.extension, "camber_contact_length") << x.reason;
     // The drum artefacts' control: a true drum on a rig without a mode
     // names none (rig_resonance was judged on the drum runs and rejected).
     EXPECT_TRUE(d.artefacts.empty()) << d.artefacts.front().name;

@@ -96,9 +96,11 @@ TEST(Ring, UndampedEnergyIsConservedWithAndWithoutSpin) {
 // central differences; the ring's springs are linear, the contact nearly
 // so). Returns the belt's state.
 std::vector<double> StandstillEquilibrium(const model::RingParams<double>& p, const model::RingContact& c,
-                                          const model::RoadInput<double>& road, double anchor) {
+                                          const model::RoadInput<double>& road, double anchor,
+                                          double anchor_x = 0) {
   std::vector<double> s(model::kRingStates, 0.0), ds(model::kRingStates);
   s[model::kAnchorY] = anchor;
+  s[model::kAnchorX] = anchor_x;
   const model::ContactConstants<double> k0 = model::PrepareContact(p, c);
   const model::RingForces<double> f0 = model::StaticContactForces(c, k0);
   const auto acc = [&](const std::vector<double>& y) {
@@ -166,6 +168,55 @@ TEST(Ring, AtStandstillTheDrumContactCarriesTheStaticModelsForces) {
           EXPECT_NEAR(w.y, dfy, 1e-4 * scale) << load_case << " camber " << camber << " cc " << sw.cambered_carcass;
         }
       }
+}
+
+// Seed eq. 5.30: longitudinally, at standstill with the contact-patch
+// elements stiff, the ring on its longitudinal residual spring has the
+// tyre's static longitudinal stiffness (LONGITUDINAL_STIFFNESS) at every
+// camber: the road moved forward under the stuck contact by u pulls the
+// axle forward by k u. Without the residual spring the same tyre is
+// several times stiffer, as the belt alone: checked too, so a residual
+// spring left out (or its compliance's wind-up lever dropped: 6 % off at
+// 40 deg with the seed's ring and 210 kN/m) fails. With the Magic Formula
+// and with linear slip.
+TEST(Ring, AtStandstillTheDrumContactHasTheLongitudinalStiffness) {
+  const model::ParamVector x = model::DefaultParams();
+  const double k_static_x = 210e3;  // N/m
+  model::Switches cambered;
+  cambered.cambered_carcass = true;
+  for (double camber : {0.0, 0.26, 0.70})
+    for (bool with_mf : {false, true}) {
+      const std::optional<model::MagicFormula> mf =
+          with_mf ? std::optional<model::MagicFormula>(model::TypicalMotorcycleFront()) : std::nullopt;
+      model::RingContact c = model::MakeDrumSetup(x, cambered, 1300, camber, 0.0, mf, {}, 0, k_static_x).contact;
+      c.sigma_c = 1e-9;  // stuck
+      const double u = 1e-6;
+      const model::RingParams<double> ring = model::SeedRing();
+      const std::vector<double> s = StandstillEquilibrium(ring, c, {}, 0.0, u);
+      const double fx = model::AxleForces(ring, c, s.data())[0];
+      EXPECT_NEAR(fx / u, k_static_x, 1e-4 * k_static_x) << "camber " << camber << " mf " << with_mf;
+      if (with_mf) continue;
+      c.k_static_x = 0;  // no residual spring: the belt's own, far stiffer
+      c.sigma_c = 1e-4;  // patch elements 2.6e8 N/m (1e-9 makes the solve's differences meaningless)
+      const std::vector<double> rigid = StandstillEquilibrium(ring, c, {}, 0.0, u);
+      EXPECT_GT(model::AxleForces(ring, c, rigid.data())[0] / u, 5 * k_static_x) << "camber " << camber;
+    }
+}
+
+// A ring softer longitudinally than the static stiffness leaves no
+// residual spring: the run fails with that reason, not a spring that
+// pushes.
+TEST(Ring, ABeltSofterThanTheLongitudinalStiffnessEndsTheRun) {
+  model::DrumSetup s = model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, 0.0, 50 / 3.6, {}, {},
+                                            0, 210e3);
+  model::RingParams<double> soft = model::SeedRing();
+  soft.f_xz = 20;  // c_x 55 kN/m
+  sim::DrumCleat d;
+  d.duration = 0.01;
+  const sim::DrumRun run = sim::SimulateDrumCleatRk4(soft, s.contact, s.tandem, d, d.start);
+  EXPECT_FALSE(run.ok);
+  EXPECT_NE(run.message.find("no residual spring"), std::string::npos) << run.message;
+  EXPECT_TRUE(sim::SimulateDrumCleatRk4(model::SeedRing(), s.contact, s.tandem, d, d.start).ok);
 }
 
 // MODEL.md section 8: with cambered_carcass the lateral force answers the
@@ -345,6 +396,36 @@ TEST(Ring, LoadedVerticalModeIsNotFreqZ) {
   // the shift is 3 %, and the estimate sits at the loaded value, not at FREQ_Z.
   EXPECT_NEAR(best->f / loaded, 1.0, 0.003) << best->f << " Hz vs " << loaded;
   EXPECT_GT(best->f, p.f_xz + 0.5 * (loaded - p.f_xz));
+}
+
+// MF 6.1's car form (a file without PCY2): the camber shifts the slip
+// angle. Checked against another implementation's figures: the
+// independent drum simulator (tests/independent/README.md, written from
+// the MF 6.1 equations without this code) lists its file's camber thrust
+// at 1300 N as -119 / -236 / -351 / -663 / -821 N at 5 / 10 / 15 / 30 /
+// 40 deg, with g* = g (its choice); with sin(g) (FITTYP 61, as MF 6.1
+// readers take it) the thrust at 40 deg is smaller. The cornering
+// stiffness at zero camber is |PKY1| Fz0 sin(PKY4 atan(1/PKY2)) (15.2
+// kN/rad there). Fails with the shift's sign flipped or D's camber factor
+// taken as the motorcycle form's 1/(1 + PDY3 g^2) (-824 N at 40 deg).
+TEST(MagicFormula, TheCarFormsCamberShiftsTheSlipAngle) {
+  model::MagicFormula m;
+  m.fnomin = 1300;
+  m.pcx1 = 1.6, m.pdx1 = 1.2, m.pkx1 = 24, m.pkx3 = 0.3;
+  m.pcy1 = 1.0, m.pdy1 = 1.2, m.pdy2 = -0.1, m.pdy3 = 0.25, m.pey1 = -0.6;
+  m.pky1 = -13, m.pky2 = 1.6, m.pky4 = 2, m.pky6 = -1.05, m.pky7 = 0.1;
+  m.camber_shift = true;
+  const double deg = 3.14159265358979323846 / 180;
+  const std::pair<double, double> published[] = {{5, -119}, {10, -236}, {15, -351}, {30, -663}, {40, -821}};
+  for (const auto& [g, fy] : published)
+    EXPECT_NEAR(model::MagicFormulaFy(m, 0.0, g * deg, 1300.0), fy, 1.0) << g << " deg";
+  const double h = 1e-6;
+  EXPECT_NEAR((model::MagicFormulaFy(m, h, 0.0, 1300.0) - model::MagicFormulaFy(m, -h, 0.0, 1300.0)) / (2 * h),
+              13 * 1300 * std::sin(2 * std::atan(1 / 1.6)), 1.0);
+  m.sin_camber = true;
+  const double sin40 = model::MagicFormulaFy(m, 0.0, 40 * deg, 1300.0);
+  EXPECT_GT(sin40, -821 + 20);
+  EXPECT_LT(sin40, -700);
 }
 
 // The Magic Formula (seed appendix A): its slopes at zero slip are the

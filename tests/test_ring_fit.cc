@@ -195,6 +195,35 @@ TEST(RingFit, RecoversPlantedFrequenciesAndDampingFromDrumRuns) {
   EXPECT_GT(held.rms * held.rms, 1.0 + band) << "the control: a ring not fitted must not fit to the noise";
 }
 
+// Drum runs at camber 0 alone hold nothing of the out-of-plane modes (a
+// symmetric tyre's fy, mx, mz stay still by symmetry; issue 17: such a fit
+// had reported f_y and f_gp "identified" without a std, f_y wandered to
+// 37 Hz). Of SixRuns' runs the camber-0 pair: f_y, f_gp, zeta_y, zeta_gp
+// stay at the start, held, with no std; the in-plane ring is fitted as
+// before (2 % / 10 %). Fails without the hold (f_y moves off its start).
+TEST(RingFit, RunsAtCamberZeroLeaveTheOutOfPlaneModesHeld) {
+  const model::RingParams<double> truth = PlantedRing();
+  std::vector<DrumMeasurement> runs = SixRuns(truth, 17);
+  runs.erase(std::remove_if(runs.begin(), runs.end(), [](const DrumMeasurement& r) { return r.contact.camber != 0; }),
+             runs.end());
+  ASSERT_EQ(runs.size(), 2u);
+  const model::RingParams<double> start = model::SeedRing();
+  const RingFit f = FitRing(runs, start, 2);
+  EXPECT_TRUE(f.converged) << f.message;
+  for (int k : {1, 2, 5, 6}) {
+    EXPECT_TRUE(f.held[static_cast<std::size_t>(k)]) << k;
+    EXPECT_TRUE(std::isnan(f.std[static_cast<std::size_t>(k)])) << k;
+  }
+  EXPECT_EQ(f.value.f_y, start.f_y);
+  EXPECT_EQ(f.value.f_gp, start.f_gp);
+  EXPECT_EQ(f.value.zeta_y, start.zeta_y);
+  EXPECT_EQ(f.value.zeta_gp, start.zeta_gp);
+  EXPECT_FALSE(f.held[0] || f.held[3] || f.held[4] || f.held[7]);
+  EXPECT_NEAR(f.value.f_xz / truth.f_xz, 1.0, 0.02);
+  EXPECT_NEAR(f.value.zeta_xz / truth.zeta_xz, 1.0, 0.10);
+  EXPECT_TRUE(std::isfinite(f.std[0]) && f.std[0] > 0);
+}
+
 // A hub mode at 37 Hz read into every channel (rig_resonance): the ring
 // fitted with the rig's mode, its start searched for in the residuals,
 // recovers the ring as without it (2 % / 10 % and 3 std), and the mode's
