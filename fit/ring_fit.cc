@@ -479,8 +479,8 @@ DrumMeasurement MakeDrumMeasurement(const std::string& id, const DrumRunData& d,
   DrumMeasurement dm;
   dm.id = id;
   dm.source = {x, c.sw, d.fz0, d.speed, nominal_load, c.mf, c.longitudinal_stiffness};
-  const model::DrumSetup setup =
-      model::MakeDrumSetup(x, c.sw, d.fz0, d.camber, d.speed, c.mf, {}, nominal_load, c.longitudinal_stiffness);
+  dm.contact.camber = d.camber;  // DrumSetupFrom's operating point: the source's and the camber
+  const model::DrumSetup setup = DrumSetupFrom(dm, x);
   dm.contact = setup.contact;
   dm.tandem = setup.tandem;
   dm.cleat.cleat_height = d.cleat_height;

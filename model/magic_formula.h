@@ -166,11 +166,13 @@ T MagicFormulaFx(const MagicFormula& m, const T& kappa, const T& fz, double camb
 // PVY1/2 and the curvature's asymmetry PEY3/4 are left out, as for the
 // motorcycle form (the ring works about the static state).
 template <class T>
-T MagicFormula61Fy(const MagicFormula& m, const T& alpha, double camber, const T& fz, const T& dfz, const T& Kg) {
+T MagicFormula61Fy(const MagicFormula& m, const T& alpha, double camber, const T& fz) {
   using std::abs;
   using std::atan;
   using std::sin;
   const double fz0 = m.fnomin * m.lfzo;
+  const T dfz = (fz - T(fz0)) / T(fz0);
+  const T Kg = abs((T(m.pky6) + T(m.pky7) * dfz) * fz * T(m.lkyc));
   const double g = m.sin_camber ? std::sin(camber) : camber, g2 = g * g;
   const T D = abs((T(m.pdy1) + T(m.pdy2) * dfz) * T((1 - m.pdy3 * g2) * m.lmuy)) * fz;
   const T C(m.pcy1 * m.lcy);
@@ -191,6 +193,7 @@ T MagicFormulaFy(const MagicFormula& m, const T& alpha, double camber, const T& 
   using std::atan;
   using std::sin;
   if (!(fz > T(0))) return T(0);
+  if (m.camber_shift) return MagicFormula61Fy(m, alpha, camber, fz);
   const double fz0 = m.fnomin * m.lfzo;
   const double g2 = camber * camber;
   const T dfz = (fz - T(fz0)) / T(fz0);
@@ -199,7 +202,6 @@ T MagicFormulaFy(const MagicFormula& m, const T& alpha, double camber, const T& 
   const T K = CorneringStiffness(T(m.pky1), T(m.pky2), m.pky4, fz, fz0) / T(1 + m.pky3 * g2) * T(std::abs(m.lky));
   const T E = (T(m.pey1) + T(m.pey2) * dfz) * T(m.ley);
   const T Kg = abs((T(m.pky6) + T(m.pky7) * dfz) * fz * T(m.lkyc));
-  if (m.camber_shift) return MagicFormula61Fy(m, alpha, camber, fz, dfz, Kg);
   const T Cg(m.pcy2);
   const T Bg = Kg / (Cg * D);
   return D * sin(mf_detail::Argument(K / (C * D), C, E, alpha) + mf_detail::Argument(Bg, Cg, T(m.pey5), T(-camber)));

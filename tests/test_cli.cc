@@ -400,7 +400,9 @@ TEST(Cli, ARigModeIsNotReportedAsTheTyres) {
       EXPECT_TRUE(rig) << e["id"] << ": " << note;
     }
     EXPECT_EQ(runs, 18);
-    if (rig) EXPECT_EQ(named, runs);
+    if (rig) {
+      EXPECT_EQ(named, runs);
+    }
   }
 }
 
