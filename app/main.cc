@@ -269,15 +269,14 @@ struct SynthArgs {
   unsigned seed = 1;
   double noise = 1.0;
   std::vector<std::string> sets;
-  double rig_hz = 0, unevenness_mm = 0, loop_hysteresis = -1, longitudinal_stiffness = 0;
+  double rig_hz = 0, unevenness_mm = 0, loop_hysteresis = -1;
+  model::StructuralStiffness structural;
   bool drum_moments = false;
 };
 
 int CmdSynth(const SynthArgs& a, const std::string& out) {
   synth::Options o;
-  if (!(a.longitudinal_stiffness >= 0))
-    throw UserError("--longitudinal-stiffness must be >= 0 (N/m; 0: none)");
-  o.longitudinal_stiffness = a.longitudinal_stiffness;
+  o.structural = a.structural;
   o.drum_moments = a.drum_moments;
   if (a.loop_hysteresis >= 0) o.noise.hysteresis = a.loop_hysteresis;
   if (a.format == "tdx") o.format = synth::Format::tdx;
@@ -491,9 +490,13 @@ void AddSynthCommand(CLI::App& app, Args& a) {
   syn->add_option("--loop-hysteresis", y.loop_hysteresis,
                   "static loops: the rig's own sin-shaped loop, a fraction of the force (default 0.02)")
       ->check(CLI::Range(0.0, 0.5));
-  syn->add_option("--longitudinal-stiffness", y.longitudinal_stiffness,
+  syn->add_option("--longitudinal-stiffness", y.structural.longitudinal,
                   "drum runs: the tyre's static longitudinal stiffness (N/m), a longitudinal residual spring in the "
                   "runs and LONGITUDINAL_STIFFNESS in base.tir (default 0: none)")
+      ->check(CLI::NonNegativeNumber);
+  syn->add_option("--yaw-stiffness", y.structural.yaw,
+                  "drum runs: the tyre's static yaw stiffness (N m/rad), a yaw residual spring in the runs and "
+                  "YAW_STIFFNESS in base.tir (default 0: none)")
       ->check(CLI::NonNegativeNumber);
   syn->add_flag("--drum-moments", y.drum_moments, "drum runs: also write the moments mx, my, mz");
   syn->add_option("--out", a.out, "output directory")->required();

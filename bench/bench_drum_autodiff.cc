@@ -59,7 +59,7 @@ std::unique_ptr<DrumCase> MakeCase(bool magic_formula) {
   fit::DrumMeasurement& run = c->run;
   run.contact = setup.contact;
   run.tandem = setup.tandem;
-  run.source = {x, model::Switches{}, 1300, speed, 0, mf};
+  run.source = {x, model::Switches{}, 1300, speed, 0, mf, {}};
   const model::RingParams<double> seed = model::SeedRing();
   const sim::DrumRun s = fit::SimulateDrumRun(run, seed, run.cleat.start);
   run.fx = s.fx;

@@ -68,7 +68,7 @@ model::RingParams<T> WithRingMasses(model::RingParams<T> p, const T* mass) {
 // point (its source's switches, load, speed and slip model).
 inline model::DrumSetup DrumSetupFrom(const DrumMeasurement& run, const model::ParamVector& x) {
   return model::MakeDrumSetup(x, run.source.sw, run.source.fz0, run.contact.camber, run.source.speed, run.source.mf,
-                              {}, run.source.fz_nominal, run.source.longitudinal_stiffness);
+                              {}, run.source.fz_nominal, run.source.structural);
 }
 
 // A run's contact and tandem; law (q_ag1, q_ag2), when given: the

@@ -14,6 +14,7 @@
 #include "model/experiment_type.h"
 #include "model/magic_formula.h"
 #include "model/relaxation.h"
+#include "model/rigid_ring.h"
 #include "model/static_contact.h"
 #include "model/tandem.h"
 
@@ -137,10 +138,10 @@ struct Measurements {
   // lacks, as "[SECTION] KEY" (RequireSlipModel turns them into the error).
   std::optional<model::MagicFormula> magic_formula;
   std::vector<std::string> magic_formula_missing;
-  // The drum's longitudinal residual spring: the base property file's
-  // [STRUCTURAL] LONGITUDINAL_STIFFNESS, N/m (0: absent, no residual spring;
-  // model::RingContact::k_static_x).
-  double longitudinal_stiffness = 0;
+  // The drum's longitudinal and yaw residual springs: the base property
+  // file's [STRUCTURAL] LONGITUDINAL_STIFFNESS and YAW_STIFFNESS (0:
+  // absent, no residual spring; model::RingContact::k_static_x, k_static_psi).
+  model::StructuralStiffness structural;
   std::string base_property_file;
   int num_positions = 1;               // distinct circumferential positions
   std::vector<double> position_values;  // the recorded value of each index

@@ -104,7 +104,11 @@ void ModalEstimates(const DrumMeasurement& run, const sim::DrumRun& s, double st
     const std::string stem = std::string(lm.channel) + (modelled ? "_loaded_mode" : "_unexplained_mode");
     estimates.push_back({stem + "_f", m.f, m.f_std, "Hz"});
     estimates.push_back({stem + "_zeta", m.zeta, m.zeta_std, "-"});
-    if (!modelled) {
+    // A mode the record itself determines to worse than 1 % is not named
+    // as missing from the model (seen: the wind-up at 191.7 +- 2.3 Hz in
+    // the fy of a clean 10 deg run, the model's own run of the same tyre
+    // not resolving it).
+    if (!modelled && m.f_std < 0.01 * m.f) {
       char text[40];
       std::snprintf(text, sizeof text, "%s %s %.1f Hz", unexplained.empty() ? "" : ",", lm.channel, m.f);
       unexplained += text;
@@ -444,7 +448,7 @@ struct DrumContext {
   model::Switches sw;
   std::optional<model::MagicFormula> mf;
   double f_max;  // the start's highest ring frequency
-  double longitudinal_stiffness;  // N/m, 0: none (Measurements)
+  model::StructuralStiffness structural;  // (Measurements)
 };
 
 // A campaign's drum runs: fitted and held out, with their experiments' indices.
@@ -478,7 +482,7 @@ DrumMeasurement MakeDrumMeasurement(const std::string& id, const DrumRunData& d,
                                     const DrumContext& c, double nominal_load) {
   DrumMeasurement dm;
   dm.id = id;
-  dm.source = {x, c.sw, d.fz0, d.speed, nominal_load, c.mf, c.longitudinal_stiffness};
+  dm.source = {x, c.sw, d.fz0, d.speed, nominal_load, c.mf, c.structural};
   dm.contact.camber = d.camber;  // DrumSetupFrom's operating point: the source's and the camber
   const model::DrumSetup setup = DrumSetupFrom(dm, x);
   dm.contact = setup.contact;
@@ -898,7 +902,7 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
   const std::optional<model::MagicFormula> mf = o.linear_slip ? std::nullopt : m.magic_formula;
   const double f_max = std::max({state.value[model::Idx(model::P::f_xz)], state.value[model::Idx(model::P::f_theta)],
                                  state.value[model::Idx(model::P::f_gp)], state.value[model::Idx(model::P::f_y)]});
-  const DrumContext c{sw, mf, f_max, m.longitudinal_stiffness};
+  const DrumContext c{sw, mf, f_max, m.structural};
   // The runs with their contact from the state (built again when the notch
   // sets the camber law of the contact length).
   DrumRunSets s = CollectDrumRuns(m, c, w);

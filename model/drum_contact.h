@@ -5,8 +5,9 @@
 // contour, the spin from the effective rolling radius, the tandem with the
 // contact length at the load and camber, and the slip forces of the base
 // property file's Magic Formula (or linear slip stiffnesses without one);
-// longitudinally, the base file's LONGITUDINAL_STIFFNESS when it has one
-// (no static test of the campaign measures it).
+// longitudinally and in yaw, the base file's LONGITUDINAL_STIFFNESS and
+// YAW_STIFFNESS when it has them (no static test of the campaign measures
+// them).
 // Shared by the fit and synth.
 #pragma once
 
@@ -78,7 +79,7 @@ inline PlaneStiffness<double> StaticTangent(const TireParams<double>& p, const S
 
 inline DrumSetup MakeDrumSetup(const ParamVector& x, const Switches& sw, double fz0, double camber, double speed,
                                const std::optional<MagicFormula>& mf = std::nullopt, const LinearSlip& slip = {},
-                               double fz_nominal = 0, double longitudinal_stiffness = 0) {
+                               double fz_nominal = 0, const StructuralStiffness& structural = {}) {
   TireParams<double> p = Unpack(x.data());
   ApplyVariation(sw, fz0, camber, p);
   const FreeContour<double> contour = Contour(p, sw, camber);
@@ -90,13 +91,18 @@ inline DrumSetup MakeDrumSetup(const ParamVector& x, const Switches& sw, double 
   s.contact.fz0 = fz0;
   s.contact.camber = camber;
   s.contact.k_static = StaticTangent(p, sw, fz0, camber);
-  s.contact.k_static_x = longitudinal_stiffness;
+  s.contact.k_static_x = structural.longitudinal;
+  s.contact.k_static_psi = structural.yaw;
   s.contact.mf = mf;
   s.contact.c_kappa = slip.kappa_per_fz * fz0;
   s.contact.c_alpha = slip.alpha_per_fz * fz0;
   s.contact.c_gamma = slip.gamma_per_fz * fz0;
   const double a = ContactHalfLength(p, sw, fz0, camber);
   s.contact.sigma_c = a;  // contact-patch relaxation ~ the half length (sigma_c = a m, m ~ 1 at small slip)
+  // The side force's pneumatic trail at small slip: a / 3, the brush
+  // model's with a parabolic pressure (Pacejka, Tire and Vehicle Dynamics,
+  // ch. 3).
+  s.contact.trail = a / 3;
   s.tandem = MakeTandem(p, a);
   return s;
 }

@@ -10,10 +10,11 @@
 //   m z''   = -c_z z - k_z (z' + W x) + F_z          (rotating damper, spin W)
 //   I_y th'' = -c_th th - k_th th' + M_y
 //   m y''   = -c_y y - k_y y' + F_y
-//   I_x ga'' = -c_g ga - k_g ga' + I_y W ps' + M_x    (gyroscopic coupling)
-//   I_z ps'' = -c_p ps - k_p ps' - I_y W ga' + M_z
+//   I_x ga'' = -c_g ga - k_g (ga' - W ps) + I_y W ps' + M_x    (gyroscopic coupling)
+//   I_z ps'' = -c_p ps - k_p (ps' + W ga) - I_y W ga' + M_z
 // with c = M (2 pi f)^2 and k = 2 zeta sqrt(c M) per DOF (f_x = f_z,
-// f_gamma = f_psi). The gyroscopic and rotating-damper terms do no work on
+// f_gamma = f_psi); the rotating dampers in x, z and in gamma, psi are the
+// seed's eqs. 5.12, 5.14, 5.15 and 5.17 on a fixed axle. The gyroscopic and rotating-damper terms do no work on
 // an undamped ring: its energy is conserved.
 #pragma once
 
@@ -131,6 +132,14 @@ struct RingContact {
   // is what the belt leaves of it (seed eq. 5.30). 0: not given, no
   // longitudinal residual spring (the contact body moves with the belt).
   double k_static_x = 0;
+  // The tyre's static yaw stiffness, contact stuck (YAW_STIFFNESS), N m/rad:
+  // the residual yaw spring is what the belt leaves of it (seed eq. 5.32),
+  // turned by the aligning moment (ContactForces). 0: not given, the
+  // contact body's yaw follows the belt's.
+  double k_static_psi = 0;
+  // The pneumatic trail of the side-slip force, m: the aligning moment
+  // -trail (Fy(alpha', Fz) - Fy(0, Fz)) of the road on the contact body.
+  double trail = 0;
   // Slip forces: the Magic Formula when given, else linear stiffnesses.
   std::optional<MagicFormula> mf;
   double c_kappa = 0;      // longitudinal slip stiffness, N
@@ -138,6 +147,15 @@ struct RingContact {
   double c_gamma = 0;      // camber stiffness, N/rad: the thrust is -c_gamma g Fz/Fz0, toward the lean side
   double sigma_c = 0.05;   // contact-patch relaxation length, m
   bool HasContact() const { return k_static.yy != 0 || k_static.yz != 0 || k_static.zz != 0; }
+};
+
+// The tyre's static stiffnesses with the contact stuck that no static
+// test of a campaign measures, from the base property file's [STRUCTURAL]
+// section: the drum contact's longitudinal and yaw residual springs are
+// what the belt leaves of them (RingContact). 0: not given.
+struct StructuralStiffness {
+  double longitudinal = 0;  // LONGITUDINAL_STIFFNESS, N/m
+  double yaw = 0;           // YAW_STIFFNESS, N m/rad
 };
 
 // Inputs at time t: the effective road under the tyre (tandem of section 6).
@@ -203,6 +221,17 @@ T LongitudinalResidualCompliance(const RingParams<T>& p, const RingContact& c) {
   return residual;
 }
 
+// The residual yaw spring's compliance, rad/(N m) (seed eq. 5.32): 1 /
+// YAW_STIFFNESS less the belt's yaw compliance. 0 without a static yaw
+// stiffness; NaN when the belt is softer than it.
+template <class T>
+T YawResidualCompliance(const RingParams<T>& p, const RingContact& c) {
+  if (c.k_static_psi <= 0) return T(0);
+  const T residual = T(1 / c.k_static_psi) - T(1) / Springs(p).c_p;
+  if (!(residual > T(0))) return T(std::numeric_limits<double>::quiet_NaN());
+  return residual;
+}
+
 // What a run computes once: the residual springs (in T: they carry the
 // ring's derivatives), the slip forces' linearisations at the static state
 // (lateral: value, d/dalpha', d/dFz; longitudinal: d/dkappa'), which start
@@ -212,6 +241,7 @@ template <class T>
 struct ContactConstants {
   PlaneStiffness<T> k;
   T kx_compliance{};  // LongitudinalResidualCompliance
+  T kpsi_compliance{};  // YawResidualCompliance
   double fy0 = 0, fy_alpha = 0, fy_fz = 0, fx_kappa = 0;
   T G{}, S{}, H{};
 };
@@ -237,6 +267,7 @@ ContactConstants<T> PrepareContact(const RingParams<T>& p, const RingContact& c)
   ContactConstants<T> out;
   out.k = ResidualStiffness(p, c);
   out.kx_compliance = LongitudinalResidualCompliance(p, c);
+  out.kpsi_compliance = YawResidualCompliance(p, c);
   const double h_a = 1e-6, h_z = 1e-3 * c.fz0;
   out.fy0 = LateralSlipForce(c, 0.0, c.fz0);
   out.fy_alpha = (LateralSlipForce(c, h_a, c.fz0) - LateralSlipForce(c, -h_a, c.fz0)) / (2 * h_a);
@@ -256,6 +287,7 @@ struct RingForces {
   T fz_road;                 // normal force from the road, N (>= 0)
   T alpha;                   // the contact patch's filtered slip alpha', rad
   T kappa;                   // ... and kappa'
+  T psi_contact;             // the contact body's yaw from the belt's, rad (the residual yaw spring's)
   T fx, fy, fz, mx, my, mz;  // on the belt, wheel frame, about its centre
 };
 
@@ -274,18 +306,27 @@ struct RingForces {
 // most 0.03 N at 40 deg and 70 km/h, against 3 N of noise; a linear slip
 // law is exact at the first). Longitudinally likewise: with u = x - r_e
 // theta - R0y psi the belt's contact point in the slip's coordinate (the
-// tread flows at r_e), the anchor xi_x = sigma_c kappa' + u + Fx / K_rx
+// tread flows at r_e), the anchor xi_x = sigma_c kappa' + u + F_c / K_rx
 // (its rate -V kappa', seed eq. 5.56 with the residual spring's stretch
-// Fx / K_rx in the contact body's slip velocity) gives
-//   sigma_c kappa' + Fx(kappa', Fz) / K_rx = xi_x - u,
-// solved in the same way. The belt feels the road's forces at
+// F_c / K_rx in the contact body's slip velocity), F_c = Fx + Fz beta_y
+// the residual spring's force: the slip force and the obstacle's push,
+// which acts on the contact body (seed eq. 5.37), gives
+//   sigma_c kappa' + Fx(kappa', Fz) / K_rx = xi_x - u - Fz beta_y / K_rx,
+// solved in the same way: the push moves the contact body on the road,
+// and the slip force it makes holds part of it. The belt feels the road's forces at
 // the contact point, (0, R0y, -R0z) in C axes; the obstacle's longitudinal
 // push, normal to the effective road plane, passes through the wheel's
 // centre (MODEL.md section 8): only the slip force winds the belt up.
+// The side-slip force acts a pneumatic trail behind the contact's centre:
+// its aligning moment M_z = -trail (Fy(alpha', Fz) - Fy(0, Fz)) about the
+// road's normal turns the massless contact body against the residual yaw
+// spring (psi_contact = M_z / c_rpsi, seed eqs. 5.36 and 5.38 with no
+// inertia), which turns the patch's heading (RingDerivative), and reaches
+// the belt through that spring.
 template <class T>
 RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>& road, const ContactConstants<T>& k0) {
   const PlaneStiffness<T>& K = k0.k;
-  RingForces<T> f{T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
+  RingForces<T> f{T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0), T(0)};
   if (!c.HasContact()) return f;
   const YZ<T> b = RoadFromWheel(T(s[kY] + T(c.r0z) * s[kGamma]), T(s[kZ] + T(c.r0y) * s[kGamma]), c.camber);
   const T compress = road.w - b.z;
@@ -310,14 +351,14 @@ RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>
   f.alpha = alpha;
   const T u = s[kX] - T(c.radius) * s[kTheta] - T(c.r0y) * s[kPsi];
   const T& cx = k0.kx_compliance;
-  const T lead = s[kAnchorX] - u, denominator = sigma + T(k0.fx_kappa) * cx;
+  const T fx_obstacle = fz * road.beta_y;  // a climbing front pushes the tyre back (beta_y < 0)
+  const T lead = s[kAnchorX] - u - fx_obstacle * cx, denominator = sigma + T(k0.fx_kappa) * cx;
   T kappa = lead / denominator, fx_slip = LongitudinalSlipForce(c, kappa, fz);
   for (int pass = 0; pass < 2 && c.mf && cx != T(0); ++pass) {
     kappa = (lead - (fx_slip - T(k0.fx_kappa) * kappa) * cx) / denominator;
     fx_slip = LongitudinalSlipForce(c, kappa, fz);
   }
   f.kappa = kappa;
-  const T fx_obstacle = fz * road.beta_y;  // a climbing front pushes the tyre back (beta_y < 0)
   const YZ<T> wheel = WheelFromRoad(fy, fz, c.camber);
   f.fx = fx_slip + fx_obstacle;
   f.fy = wheel.y;
@@ -326,6 +367,13 @@ RingForces<T> ContactForces(const RingContact& c, const T* s, const RoadInput<T>
   f.mx = T(c.r0z) * wheel.y + T(c.r0y) * wheel.z;
   f.my = -T(c.r0z) * fx_slip;
   f.mz = -T(c.r0y) * fx_slip;
+  if (c.trail != 0 && fz > T(0)) {
+    const T aligning = -T(c.trail) * (fy - LateralSlipForce(c, T(0), fz));
+    f.psi_contact = aligning * k0.kpsi_compliance;
+    // The road's normal in C axes is (0, sin g, cos g).
+    f.my += aligning * T(std::sin(c.camber));
+    f.mz += aligning * T(std::cos(c.camber));
+  }
   return f;
 }
 
@@ -358,15 +406,16 @@ void RingDerivative(const RingParams<T>& p, const RingContact& c, const T* s, co
   ds[kVz] = (-k.c_z * s[kZ] - k.k_z * (s[kVz] + W * s[kX]) + f.fz - f0.fz) / p.m_b;
   ds[kVy] = (-k.c_y * s[kY] - k.k_y * s[kVy] + f.fy - f0.fy) / p.m_b;
   ds[kWtheta] = (-k.c_th * s[kTheta] - k.k_th * s[kWtheta] + f.my - f0.my) / p.I_by;
-  ds[kWgamma] = (-k.c_g * s[kGamma] - k.k_g * s[kWgamma] + p.I_by * W * s[kWpsi] + f.mx - f0.mx) / p.I_bx;
-  ds[kWpsi] = (-k.c_p * s[kPsi] - k.k_p * s[kWpsi] - p.I_by * W * s[kWgamma] + f.mz - f0.mz) / p.I_bx;
+  ds[kWgamma] =
+      (-k.c_g * s[kGamma] - k.k_g * (s[kWgamma] - W * s[kPsi]) + p.I_by * W * s[kWpsi] + f.mx - f0.mx) / p.I_bx;
+  ds[kWpsi] = (-k.c_p * s[kPsi] - k.k_p * (s[kWpsi] + W * s[kGamma]) - p.I_by * W * s[kWgamma] + f.mz - f0.mz) / p.I_bx;
   // Contact-patch relaxation (seed eqs. 5.56-5.57, ContactForces): the
   // longitudinal anchor moves against kappa', the lateral one with the
-  // heading psi cos g against alpha'. At standstill both stay.
+  // heading psi cos g + psi_contact against alpha'. At standstill both stay.
   if (c.speed > 0) {
     const T V(c.speed);
     ds[kAnchorX] = -V * f.kappa;
-    ds[kAnchorY] = V * (s[kPsi] * T(std::cos(c.camber)) - f.alpha);
+    ds[kAnchorY] = -V * (s[kPsi] * T(std::cos(c.camber)) + f.psi_contact + f.alpha);
   } else {
     ds[kAnchorX] = ds[kAnchorY] = T(0);
   }
@@ -389,9 +438,9 @@ std::array<T, 6> AxleForces(const RingParams<T>& p, const RingContact& c, const 
   return {k.c_x * s[kX] + k.k_x * (s[kVx] - W * s[kZ]),
           k.c_y * s[kY] + k.k_y * s[kVy],
           k.c_z * s[kZ] + k.k_z * (s[kVz] + W * s[kX]),
-          k.c_g * s[kGamma] + k.k_g * s[kWgamma],
+          k.c_g * s[kGamma] + k.k_g * (s[kWgamma] - W * s[kPsi]),
           k.c_th * s[kTheta] + k.k_th * s[kWtheta],
-          k.c_p * s[kPsi] + k.k_p * s[kWpsi]};
+          k.c_p * s[kPsi] + k.k_p * (s[kWpsi] + W * s[kGamma])};
 }
 
 // Kinetic plus spring energy of the belt relative to the axle (no contact;

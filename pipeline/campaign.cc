@@ -161,7 +161,8 @@ void UseMagicFormulaOf(const data::TirFile& tir, const std::string& file, Measur
   mf.camber_shift = !tir.Si("LATERAL_COEFFICIENTS", "PCY2");
   mf.sin_camber = tir.Si("MODEL", "FITTYP").value_or(0.0) >= 61;
   if (m.magic_formula_missing.empty()) m.magic_formula = mf;
-  m.longitudinal_stiffness = tir.Si("STRUCTURAL", "LONGITUDINAL_STIFFNESS").value_or(0.0);
+  m.structural.longitudinal = tir.Si("STRUCTURAL", "LONGITUDINAL_STIFFNESS").value_or(0.0);
+  m.structural.yaw = tir.Si("STRUCTURAL", "YAW_STIFFNESS").value_or(0.0);
 }
 
 void RequireSlipModel(const Measurements& m, bool linear_slip) {

@@ -6,11 +6,12 @@
 
 namespace mcswift::sim {
 
-DrumRun SimulateDrumCleat(const model::RingParams<double>& ring, const model::RingContact& contact,
+DrumRun SimulateDrumCleat(const model::RingParams<double>& ring, const model::RingContact& flat,
                           model::Tandem<double> tandem, const DrumCleat& d) {
   if (d.integrator.method == IntegrateOptions::Method::rk4)
-    return SimulateDrumCleatRk4(ring, contact, tandem, d, d.start);
+    return SimulateDrumCleatRk4(ring, flat, tandem, d, d.start);
   // CVODE (BDF), the same road and outputs.
+  const model::RingContact contact = ContactOnDrum(flat, d);
   const drum_detail::DrumRoad<double> road(tandem, d, contact.speed, d.start);
   const model::ContactConstants<double> k0 = model::PrepareContact(ring, contact);
   if (DrumRun out; drum_detail::NoResidualSpring(k0, out)) return out;

@@ -165,6 +165,17 @@ void Sample(const model::RingParams<T>& ring, const model::RingContact& contact,
 
 }  // namespace drum_detail
 
+// The contact on the drum: shorter than on a flat road by the curvature,
+// as the tandem is (DrumCleat::TandemFactor, two cylinders at the same
+// deflection), and with it the contact-patch relaxation length and the
+// trail, which scale with the contact's length.
+inline model::RingContact ContactOnDrum(model::RingContact c, const DrumCleat& d) {
+  const double k = d.TandemFactor();
+  c.sigma_c *= k;
+  c.trail *= k;
+  return c;
+}
+
 // The run by fixed-step RK4 (at most d.integrator.max_fixed_step, dividing
 // 1 / fs; d.integrator.method is not read) in the scalar T, with the
 // cleat's position at t = 0 start in place of d.start: a fit
@@ -174,9 +185,10 @@ void Sample(const model::RingParams<T>& ring, const model::RingContact& contact,
 // false; so does a ring softer than the static contact, which leaves no
 // residual spring.
 template <class T>
-DrumRunT<T> SimulateDrumCleatRk4(const model::RingParams<T>& ring, const model::RingContact& contact,
+DrumRunT<T> SimulateDrumCleatRk4(const model::RingParams<T>& ring, const model::RingContact& flat,
                                  const model::Tandem<double>& tandem, const DrumCleat& d, const T& start) {
   using std::isfinite;
+  const model::RingContact contact = ContactOnDrum(flat, d);
   constexpr int n = model::kRingStates;
   const drum_detail::DrumRoad<T> road(tandem, d, contact.speed, start);
   const model::ContactConstants<T> k0 = model::PrepareContact(ring, contact);

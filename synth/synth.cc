@@ -272,8 +272,7 @@ Table DrumTable(const Options& o, const model::ParamVector& truth, const Noise& 
                 std::mt19937& rng) {
   const double fz0 = o.nominal_load;
   const model::DrumSetup setup =
-      model::MakeDrumSetup(truth, model::Switches::From(o.effects), fz0, camber, speed, o.slip, {}, 0,
-                           o.longitudinal_stiffness);
+      model::MakeDrumSetup(truth, model::Switches::From(o.effects), fz0, camber, speed, o.slip, {}, 0, o.structural);
   sim::DrumCleat cleat;
   cleat.drum_radius = kDrumRadius;
   cleat.tyre_radius = truth[model::Idx(model::P::R0)];
@@ -329,8 +328,10 @@ std::string BasePropertyFile(const Options& o) {
     key.resize(25, ' ');
     f << key << "= " << data::ShortestNumber(o.slip.*k.field) << "\n";
   }
-  if (o.longitudinal_stiffness > 0)
-    f << "[STRUCTURAL]\nLONGITUDINAL_STIFFNESS   = " << data::ShortestNumber(o.longitudinal_stiffness) << "\n";
+  if (o.structural.longitudinal > 0 || o.structural.yaw > 0) f << "[STRUCTURAL]\n";
+  if (o.structural.longitudinal > 0)
+    f << "LONGITUDINAL_STIFFNESS   = " << data::ShortestNumber(o.structural.longitudinal) << "\n";
+  if (o.structural.yaw > 0) f << "YAW_STIFFNESS            = " << data::ShortestNumber(o.structural.yaw) << "\n";
   return f.str();
 }
 

@@ -15,6 +15,7 @@
 #include "model/extensions.h"
 #include "model/magic_formula.h"
 #include "model/params.h"
+#include "model/rigid_ring.h"
 
 namespace mcswift::synth {
 
@@ -60,10 +61,10 @@ struct Options {
   // rig artefacts rig_resonance and drum_unevenness (effects and truth,
   // PlantArtefacts).
   model::MagicFormula slip = model::TypicalMotorcycleFront();
-  // ... and the tyre's static longitudinal stiffness (N/m, written to
-  // base.tir as LONGITUDINAL_STIFFNESS): the drum contact's longitudinal
-  // residual spring. 0: none, not written.
-  double longitudinal_stiffness = 0;
+  // ... and the tyre's static longitudinal and yaw stiffnesses (written to
+  // base.tir as LONGITUDINAL_STIFFNESS, YAW_STIFFNESS): the drum contact's
+  // longitudinal and yaw residual springs. 0: none, not written.
+  model::StructuralStiffness structural;
   // Drum runs: also the moments mx, my, mz (W axes at the wheel centre,
   // noise Noise::mx).
   bool drum_moments = false;

@@ -264,27 +264,27 @@ TEST(Cli, TirCheckAndMergeAndBaseFile) {
 }
 
 // Drum runs from another simulator (tests/independent/drum_sim.cc, written
-// from MODEL.md and the seed without this code: a contact body with a
-// longitudinal residual spring, the road's own compliance, the obstacle's
-// push at the contact point, MF 6.1 slip linearised), the seed's 18 runs
-// with 3 N of noise, its base file's FREQ_*/DAMP_* 15 % off the truth and
-// its belt masses at the truth (held keys: INTERFACES.md fits no mass).
-// What holds on it (issue 17's done-when for another simulator's data):
-// f_xz and f_y within 5 %, zeta_xz and zeta_y within 25 %, and f_gp within
-// 5 %. The fit reads its file's LONGITUDINAL_STIFFNESS (the longitudinal
-// residual spring) and its MF 6.1 car-form slip (camber through PKY6, no
-// PCY2; FITTYP 61: g* = sin g, where that simulator takes g). Measured
-// 2026-12-22, seed 7: f_xz -0.9 %, f_y -0.5 %, f_gp -0.8 %, zeta_xz
-// +0.3 %, zeta_y +15.5 %, zeta_gp -59 %; f_theta and zeta_theta end on
-// their bounds (not identified: that simulator's obstacle push winds the
-// belt up, this model's does not), fx stays 6-12 times its noise and the
-// stds do not cover (f_y z -17): not asked here (docs/ring.md). Without
-// the longitudinal spring, with linear slip, f_gp was +14.5 %; without the
-// file's MF, zeta_gp was x1.7 and zeta_xz +8.5 %.
+// from MODEL.md and the seed without this code: a contact body with
+// longitudinal and yaw residual springs, the road's own compliance, MF 6.1
+// slip linearised), the seed's 18 runs with 3 N of noise, its base file's
+// FREQ_*/DAMP_* 15 % off the truth and its belt masses at the truth (held
+// keys: INTERFACES.md fits no mass). Its obstacle's push is set through the
+// wheel's centre (obstacle_at_centre=1), as the issue says the hidden
+// simulator has it. Issue 17's done-when for another simulator's data:
+// every frequency within 5 % and every damping ratio within 25 %, asked
+// here of all eight. The fit reads its file's LONGITUDINAL_STIFFNESS and
+// YAW_STIFFNESS and its MF 6.1 car-form slip. Measured 2026-12-22, seed 7
+// (docs/ring.md): f_xz -1.0 %, f_y -0.7 %, f_gp -1.4 %, f_theta -0.1 %,
+// zeta_xz -12.0 %, zeta_y +3.6 %, zeta_gp +3.8 %, zeta_theta +18.1 %.
+// Fails with the obstacle's push taken past the contact body (measured on
+// these data: zeta_gp x3.7, f_gp +16 %, the wind-up on its bound); before
+// the patch's heading sign, the yaw spring and the camber/yaw rotating
+// dampers were put right too, zeta_gp was -59 % (docs/ring.md). The stds
+// do not cover every error (f_y z -40): not asked.
 TEST(Cli, RingFitOnAnIndependentSimulatorsDrumData) {
   const fs::path d = ScratchDir("independent_drum");
-  const std::string gen = std::string(MCSWIFT_INDEPENDENT_DRUM) + " --out " + (d / "c").string() + " --seed 7 >" +
-                          (d / "gen.log").string() + " 2>&1";
+  const std::string gen = std::string(MCSWIFT_INDEPENDENT_DRUM) + " --out " + (d / "c").string() +
+                          " --seed 7 --set obstacle_at_centre=1 >" + (d / "gen.log").string() + " 2>&1";
   ASSERT_EQ(std::system(gen.c_str()), 0);
   const nlohmann::json truth = ReadJson(d / "c" / "truth.json")["parameters"];
   // The belt's masses are held keys of the base file: at the truth.
@@ -308,8 +308,8 @@ TEST(Cli, RingFitOnAnIndependentSimulatorsDrumData) {
     std::printf("%-10s truth %8.4f fit %8.4f +- %.4f (%+.1f %%)\n", name, t, v, p[name]["std"].get<double>(),
                 100 * (v / t - 1));
   }
-  for (const auto& [name, tol] :
-       {std::pair{"f_xz", 0.05}, {"f_y", 0.05}, {"f_gp", 0.05}, {"zeta_xz", 0.25}, {"zeta_y", 0.25}}) {
+  for (const auto& [name, tol] : {std::pair{"f_xz", 0.05}, {"f_y", 0.05}, {"f_gp", 0.05}, {"f_theta", 0.05},
+                                  {"zeta_xz", 0.25}, {"zeta_y", 0.25}, {"zeta_gp", 0.25}, {"zeta_theta", 0.25}}) {
     ASSERT_TRUE(p[name]["identified"].get<bool>()) << name;
     EXPECT_NEAR(p[name]["value"].get<double>() / truth[name]["value"].get<double>(), 1.0, tol) << name;
   }
@@ -318,9 +318,9 @@ TEST(Cli, RingFitOnAnIndependentSimulatorsDrumData) {
 // The drum runs' moments (INTERFACES.md: mx, my, mz optional), written by
 // `synth --drum-moments` and fitted when present: the hub's My sees the
 // wind-up mode that fx carries weakly (only the slip force winds the belt
-// up). On seed 10's campaign the forces alone leave zeta_theta -21.1 %
-// off (std 11 % of its value, z -2.4; docs/discovery.md); with the moments
-// it is +0.1 % (std 0.7 %), and zeta_gp -4.6 % -> +0.1 %. Required: with
+// up). On seed 10's campaign the forces alone leave zeta_theta -24.2 %
+// off (std 10 % of its value, z -2.5; docs/discovery.md); with the moments
+// it is -0.3 % (std 1.0 %), and zeta_gp -4.5 % -> +0.1 % (2026-12-22, second). Required: with
 // the moments zeta_theta and zeta_gp within 5 % and 3 std, and zeta_theta's
 // std at least 5 times smaller than without; the fit's experiments score the
 // moment channels. Fails with the moments left out of the residuals.

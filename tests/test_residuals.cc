@@ -258,7 +258,7 @@ DrumMeasurement MakeDrumRun() {
   run.id = "drum";
   run.contact = setup.contact;
   run.tandem = setup.tandem;
-  run.source = {x, sw, 1300, speed, 0, std::nullopt};
+  run.source = {x, sw, 1300, speed, 0, std::nullopt, {}};
   run.cleat.duration = 0.04;
   run.cleat.start = -0.06;
   model::RingParams<double> truth = model::SeedRing();

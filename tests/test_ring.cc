@@ -188,7 +188,7 @@ TEST(Ring, AtStandstillTheDrumContactHasTheLongitudinalStiffness) {
     for (bool with_mf : {false, true}) {
       const std::optional<model::MagicFormula> mf =
           with_mf ? std::optional<model::MagicFormula>(model::TypicalMotorcycleFront()) : std::nullopt;
-      model::RingContact c = model::MakeDrumSetup(x, cambered, 1300, camber, 0.0, mf, {}, 0, k_static_x).contact;
+      model::RingContact c = model::MakeDrumSetup(x, cambered, 1300, camber, 0.0, mf, {}, 0, {k_static_x, 0}).contact;
       c.sigma_c = 1e-9;  // stuck
       const double u = 1e-6;
       const model::RingParams<double> ring = model::SeedRing();
@@ -203,12 +203,93 @@ TEST(Ring, AtStandstillTheDrumContactHasTheLongitudinalStiffness) {
     }
 }
 
+// The contact patch's kinematics (seed eq. 5.57; MODEL.md section 8): a
+// belt yawed nose-left by psi rolls forward over the drum while its patch
+// points left, so the road pushes it left, Fy > 0 in W axes (steering a
+// wheel left turns it left). In the steady state of the patch (the lateral
+// anchor's rate zero, the belt held), with linear slip and the aligning
+// moment turning the contact body against the residual yaw spring (seed
+// eqs. 5.32, 5.36): Fy = C psi / (1 + t C (1/c_cpsi - 1/c_bpsi)), t the
+// trail, C the cornering stiffness. Fails with the heading's sign turned
+// (Fy < 0: the sign before 2026-12-22) or the yaw spring's compliance left
+// out of the heading (Fy = C psi, 14 % more here).
+TEST(Ring, ABeltYawedLeftIsPushedLeftThroughTheYawSpring) {
+  model::DrumSetup s = model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, 0.0, 50 / 3.6, {}, {},
+                                            0, {0, 1800});
+  const model::RingContact& c = s.contact;
+  const model::RingParams<double> ring = model::SeedRing();
+  const model::ContactConstants<double> k0 = model::PrepareContact(ring, c);
+  const model::RingForces<double> f0 = model::StaticContactForces(c, k0);
+  const double psi = 0.002;
+  std::vector<double> y(model::kRingStates, 0.0), ds(model::kRingStates);
+  y[model::kPsi] = psi;
+  // The anchor rate is linear in the anchor (linear slip): its root by one secant.
+  const auto rate = [&](double anchor) {
+    y[model::kAnchorY] = anchor;
+    model::RingDerivative(ring, c, y.data(), model::RoadInput<double>{}, ds.data(), k0, f0);
+    return ds[model::kAnchorY];
+  };
+  const double r0 = rate(0), r1 = rate(1e-4);
+  y[model::kAnchorY] = -r0 * 1e-4 / (r1 - r0);
+  const model::RingForces<double> f = model::ContactForces(c, y.data(), model::RoadInput<double>{}, k0);
+  const double compliance = 1 / 1800.0 - 1 / model::Springs(ring).c_p;
+  const double expected = c.c_alpha * psi / (1 + c.trail * c.c_alpha * compliance);
+  EXPECT_GT(c.trail, 0.01);
+  EXPECT_NEAR(f.fy - f0.fy, expected, 1e-6 * expected);
+  EXPECT_GT(c.trail * c.c_alpha * compliance, 0.05);  // the yaw spring's share is not negligible
+}
+
+// Seed eq. 5.37: the obstacle's push, the normal force's longitudinal part
+// on an effective road tilted by beta_y, acts on the contact body, which the
+// longitudinal residual spring joins to the belt: it moves the body on the
+// road, and the slip force that makes holds part of the push. With the
+// belt and the patch's anchor at rest and linear slip, the axle's fx is
+// Fz beta_y sigma_c / (sigma_c + C_kappa / K_rx). Without the residual
+// spring, or with the push bypassing the contact body (as before
+// 2026-12-22), it is Fz beta_y.
+TEST(Ring, TheObstaclesPushActsOnTheContactBody) {
+  model::DrumSetup s = model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, 0.0, 50 / 3.6, {}, {},
+                                            0, {210e3, 0});
+  const model::RingContact& c = s.contact;
+  const model::RingParams<double> ring = model::SeedRing();
+  const model::ContactConstants<double> k0 = model::PrepareContact(ring, c);
+  std::vector<double> y(model::kRingStates, 0.0);
+  model::RoadInput<double> road;
+  road.beta_y = -0.05;  // climbing
+  const model::RingForces<double> f = model::ContactForces(c, y.data(), road, k0);
+  const double push = f.fz_road * road.beta_y;
+  const double expected = push * c.sigma_c / (c.sigma_c + c.c_kappa * k0.kx_compliance);
+  EXPECT_GT(k0.kx_compliance, 0);
+  EXPECT_NEAR(f.fx, expected, 1e-9 * std::abs(push));
+  EXPECT_LT(std::abs(f.fx), 0.5 * std::abs(push));  // most of it held by the slip force
+}
+
+// Seed eqs. 5.15 and 5.17: the rotating dampers of the camber and yaw
+// springs, on a fixed axle spinning at W: M_bx = c g + k (g' - W psi), M_bz
+// = c psi + k (psi' + W g). A yawed belt at rest loads the axle in camber
+// by -k W psi and a cambered one in yaw by k W g.
+TEST(Ring, CamberAndYawHaveTheSeedsRotatingDampers) {
+  model::RingContact c;
+  c.speed = 50 / 3.6;
+  c.radius = 0.29;
+  const model::RingParams<double> ring = model::SeedRing();
+  const model::RingSprings<double> k = model::Springs(ring);
+  const double w = c.speed / c.radius;
+  std::vector<double> y(model::kRingStates, 0.0);
+  y[model::kPsi] = 1e-3;
+  EXPECT_NEAR(model::AxleForces(ring, c, y.data())[3], -k.k_g * w * 1e-3, 1e-12);
+  y[model::kPsi] = 0;
+  y[model::kGamma] = 1e-3;
+  EXPECT_NEAR(model::AxleForces(ring, c, y.data())[5], k.k_p * w * 1e-3, 1e-12);
+  EXPECT_NEAR(model::AxleForces(ring, c, y.data())[3], k.c_g * 1e-3, 1e-9);
+}
+
 // A ring softer longitudinally than the static stiffness leaves no
 // residual spring: the run fails with that reason, not a spring that
 // pushes.
 TEST(Ring, ABeltSofterThanTheLongitudinalStiffnessEndsTheRun) {
   model::DrumSetup s = model::MakeDrumSetup(model::DefaultParams(), model::Switches{}, 1300, 0.0, 50 / 3.6, {}, {},
-                                            0, 210e3);
+                                            0, {210e3, 0});
   model::RingParams<double> soft = model::SeedRing();
   soft.f_xz = 20;  // c_x 55 kN/m
   sim::DrumCleat d;

@@ -247,7 +247,7 @@ std::vector<DrumMeasurement> CamberedRuns(const model::ParamVector& x, const mod
       const model::DrumSetup setup = model::MakeDrumSetup(x, sw, 1300, camber * kDeg, kmh / 3.6, {}, {}, 1300);
       r.contact = setup.contact;
       r.tandem = setup.tandem;
-      r.source = {x, sw, 1300, kmh / 3.6, 1300, std::nullopt};
+      r.source = {x, sw, 1300, kmh / 3.6, 1300, std::nullopt, {}};
       r.cleat.duration = 0.1;
       r.cleat.start = -0.06;
       const sim::DrumRun s = sim::SimulateDrumCleat(truth, r.contact, r.tandem, r.cleat);

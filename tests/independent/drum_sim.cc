@@ -125,6 +125,7 @@ static Params DefaultParams() {
   set("dt", 5e-6, "s", "RK4 step");
   set("hub_f", 37, "Hz", "hub mode: mount frequency with the tyre removed");
   set("hub_zeta", 0.05, "-", ""); set("hub_mass", 5.0, "kg", "");
+  set("obstacle_at_centre", 0, "-", "1: the obstacle's longitudinal push passes through the wheel centre (no wind-up)");
   set("hub_coupled", 0, "-", "1: the axle moves on the mount (two-way); 0: fx read through the mount only");
   set("wrong_start", 0.15, "-", "relative error of the ring values written to base.tir");
   return P;
@@ -242,7 +243,7 @@ struct RoadTable {
 struct Model {
   Params P; MF mf; double cz0 = 0, cz1 = 0;
   double g = 0, V = 0, Omega = 0, re = 0, Ha = 0, load_rate = 0;
-  bool hub = false, lag = false, thrust = true, coupled = true;
+  bool hub = false, lag = false, thrust = true, coupled = true, push_at_centre = false;
   Vector3d ex{1, 0, 0}, ea, eu, ey{0, 1, 0}, ez{0, 0, 1}, r_att;
   double R0y = 0, R0z = 0, a = 0, sigma = 0, ls = 0, tp = 0;
   double m, Ix, Iy, cbx, cby, cbz, cbg, cbt, cbp, kbx, kby, kbz, kbg, kbt, kbp;
@@ -328,6 +329,7 @@ struct Model {
     double rhoF = RhoTot(Fz) * Cz / p("Fz0");
     re = R0z - (p("Fz0") / Cz) * (p("DREFF") * std::atan(p("BREFF") * rhoF) + p("FREFF") * rhoF);
     Omega = V / re;
+    push_at_centre = p("obstacle_at_centre") > 0.5;
     if (hub) {
       coupled = p("hub_coupled") > 0.5;
       mh = p("hub_mass"); kh = mh * std::pow(2 * kPi * p("hub_f"), 2);
@@ -437,7 +439,9 @@ struct Model {
     double Msa = -cbt * th - kbt * thd;                     // (5.16)
     double Msu = -cbp * ps - kbp * (psd + Omega * ga);     // (5.17)
     Vector3d Froad = c.Fn * nv + c.Fsx * tv + c.Fsy * ey;  // = force on belt through the springs
-    Vector3d Mroad = arm.cross(Froad) + (c.Fn > 0 ? Mz : 0.0) * ez;
+    Vector3d Fmoment = Froad;
+    if (push_at_centre) Fmoment.x() -= c.Fn * nv.x();  // the normal force's x part through the centre
+    Vector3d Mroad = arm.cross(Fmoment) + (c.Fn > 0 ? Mz : 0.0) * ez;
     double xhdd = 0;
     if (hub) xhdd = (-kh * y[15] - ch * y[16] - Fsx) / mh;  // belt pulls the hub by -Fsx
     for (int i = 0; i < 6; ++i) dy[i] = y[i + 6];
