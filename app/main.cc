@@ -276,6 +276,10 @@ struct SynthArgs {
 
 int CmdSynth(const SynthArgs& a, const std::string& out) {
   synth::Options o;
+  // CLI11's NonNegativeNumber lets NaN through.
+  if (!(a.structural.longitudinal >= 0))
+    throw UserError("--longitudinal-stiffness must be >= 0 (N/m; 0: none)");
+  if (!(a.structural.yaw >= 0)) throw UserError("--yaw-stiffness must be >= 0 (N m/rad; 0: none)");
   o.structural = a.structural;
   o.drum_moments = a.drum_moments;
   if (a.loop_hysteresis >= 0) o.noise.hysteresis = a.loop_hysteresis;

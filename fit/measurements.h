@@ -140,7 +140,7 @@ struct Measurements {
   std::vector<std::string> magic_formula_missing;
   // The drum's longitudinal and yaw residual springs: the base property
   // file's [STRUCTURAL] LONGITUDINAL_STIFFNESS and YAW_STIFFNESS (0:
-  // absent, no residual spring; model::RingContact::k_static_x, k_static_psi).
+  // absent, no residual spring; model::RingContact::k_static_structural).
   model::StructuralStiffness structural;
   std::string base_property_file;
   int num_positions = 1;               // distinct circumferential positions

@@ -41,7 +41,7 @@ struct DrumMeasurement {
     model::Switches sw;
     double fz0 = 0, speed = 0, fz_nominal = 0;
     std::optional<model::MagicFormula> mf;
-    model::StructuralStiffness structural;  // the base file's (model::RingContact::k_static_x, k_static_psi)
+    model::StructuralStiffness structural;  // the base file's (model::RingContact::k_static_structural)
   } source;
 };
 

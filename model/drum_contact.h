@@ -91,8 +91,7 @@ inline DrumSetup MakeDrumSetup(const ParamVector& x, const Switches& sw, double 
   s.contact.fz0 = fz0;
   s.contact.camber = camber;
   s.contact.k_static = StaticTangent(p, sw, fz0, camber);
-  s.contact.k_static_x = structural.longitudinal;
-  s.contact.k_static_psi = structural.yaw;
+  s.contact.k_static_structural = structural;
   s.contact.mf = mf;
   s.contact.c_kappa = slip.kappa_per_fz * fz0;
   s.contact.c_alpha = slip.alpha_per_fz * fz0;

@@ -103,6 +103,15 @@ struct PlaneStiffness {
   T yy{}, yz{}, zz{};
 };
 
+// The tyre's static stiffnesses with the contact stuck that no static
+// test of a campaign measures, from the base property file's [STRUCTURAL]
+// section: the drum contact's longitudinal and yaw residual springs are
+// what the belt leaves of them (RingContact). 0: not given.
+struct StructuralStiffness {
+  double longitudinal = 0;  // LONGITUDINAL_STIFFNESS, N/m
+  double yaw = 0;           // YAW_STIFFNESS, N m/rad
+};
+
 // The contact and the operating point. The contact is the seed's (eqs.
 // 5.28-5.40, MODEL.md section 8): a contact body, massless here, joined to
 // the belt by residual springs and held on the road. The road holds it
@@ -127,16 +136,13 @@ struct RingContact {
   // towards the axle, contact stuck; MODEL.md section 3). All zero: no
   // contact (the belt alone on its rim).
   PlaneStiffness<double> k_static{};
-  // The tyre's static longitudinal stiffness, contact stuck (the property
-  // file's LONGITUDINAL_STIFFNESS), N/m: the longitudinal residual spring
-  // is what the belt leaves of it (seed eq. 5.30). 0: not given, no
-  // longitudinal residual spring (the contact body moves with the belt).
-  double k_static_x = 0;
-  // The tyre's static yaw stiffness, contact stuck (YAW_STIFFNESS), N m/rad:
-  // the residual yaw spring is what the belt leaves of it (seed eq. 5.32),
-  // turned by the aligning moment (ContactForces). 0: not given, the
-  // contact body's yaw follows the belt's.
-  double k_static_psi = 0;
+  // The tyre's static longitudinal and yaw stiffnesses, contact stuck: the
+  // longitudinal residual spring is what the belt leaves of the first
+  // (seed eq. 5.30; 0: none, the contact body moves with the belt), the
+  // residual yaw spring of the second (seed eq. 5.32, turned by the
+  // aligning moment, ContactForces; 0: none, the contact body's yaw
+  // follows the belt's).
+  StructuralStiffness k_static_structural;
   // The pneumatic trail of the side-slip force, m: the aligning moment
   // -trail (Fy(alpha', Fz) - Fy(0, Fz)) of the road on the contact body.
   double trail = 0;
@@ -147,15 +153,6 @@ struct RingContact {
   double c_gamma = 0;      // camber stiffness, N/rad: the thrust is -c_gamma g Fz/Fz0, toward the lean side
   double sigma_c = 0.05;   // contact-patch relaxation length, m
   bool HasContact() const { return k_static.yy != 0 || k_static.yz != 0 || k_static.zz != 0; }
-};
-
-// The tyre's static stiffnesses with the contact stuck that no static
-// test of a campaign measures, from the base property file's [STRUCTURAL]
-// section: the drum contact's longitudinal and yaw residual springs are
-// what the belt leaves of them (RingContact). 0: not given.
-struct StructuralStiffness {
-  double longitudinal = 0;  // LONGITUDINAL_STIFFNESS, N/m
-  double yaw = 0;           // YAW_STIFFNESS, N m/rad
 };
 
 // Inputs at time t: the effective road under the tyre (tandem of section 6).
@@ -213,10 +210,11 @@ PlaneStiffness<T> ResidualStiffness(const RingParams<T>& p, const RingContact& c
 // is softer than it (ResidualStiffness).
 template <class T>
 T LongitudinalResidualCompliance(const RingParams<T>& p, const RingContact& c) {
-  if (c.k_static_x <= 0) return T(0);
+  const double k_static_x = c.k_static_structural.longitudinal;
+  if (k_static_x <= 0) return T(0);
   const RingSprings<T> k = Springs(p);
   const T belt = T(1) / k.c_x + T(c.radius * c.r0z) / k.c_th + T(c.r0y * c.r0y) / k.c_p;
-  const T residual = T(1 / c.k_static_x) - belt;
+  const T residual = T(1 / k_static_x) - belt;
   if (!(residual > T(0))) return T(std::numeric_limits<double>::quiet_NaN());
   return residual;
 }
@@ -226,8 +224,9 @@ T LongitudinalResidualCompliance(const RingParams<T>& p, const RingContact& c) {
 // stiffness; NaN when the belt is softer than it.
 template <class T>
 T YawResidualCompliance(const RingParams<T>& p, const RingContact& c) {
-  if (c.k_static_psi <= 0) return T(0);
-  const T residual = T(1 / c.k_static_psi) - T(1) / Springs(p).c_p;
+  const double k_static_psi = c.k_static_structural.yaw;
+  if (k_static_psi <= 0) return T(0);
+  const T residual = T(1 / k_static_psi) - T(1) / Springs(p).c_p;
   if (!(residual > T(0))) return T(std::numeric_limits<double>::quiet_NaN());
   return residual;
 }

@@ -196,7 +196,7 @@ TEST(Ring, AtStandstillTheDrumContactHasTheLongitudinalStiffness) {
       const double fx = model::AxleForces(ring, c, s.data())[0];
       EXPECT_NEAR(fx / u, k_static_x, 1e-4 * k_static_x) << "camber " << camber << " mf " << with_mf;
       if (with_mf) continue;
-      c.k_static_x = 0;  // no residual spring: the belt's own, far stiffer
+      c.k_static_structural.longitudinal = 0;  // no residual spring: the belt's own, far stiffer
       c.sigma_c = 1e-4;  // patch elements 2.6e8 N/m (1e-9 makes the solve's differences meaningless)
       const std::vector<double> rigid = StandstillEquilibrium(ring, c, {}, 0.0, u);
       EXPECT_GT(model::AxleForces(ring, c, rigid.data())[0] / u, 5 * k_static_x) << "camber " << camber;
