@@ -96,42 +96,55 @@ inline std::vector<double> SandwichOnFirstBlock(ceres::Problem& problem, double*
   return out;
 }
 
-// The block-sandwich covariance of the first of the parameter blocks
+// The cluster-sandwich covariance of the first of the parameter blocks
 // `blocks` (the others are nuisances it is marginalised over) of a solved
 // problem whose residuals are unit-weighted: B^-1 M B^-1 on the blocks'
 // tangent spaces, B = J^T J, M = G/(G-1) sum_g (J_g^T r_g)(J_g^T r_g)^T over
-// the G groups g of `chunk` consecutive residuals (in the order they were
-// added), mapped to the first block's ambient coordinates through its
-// manifold's PlusJacobian. Residuals correlated within a group (a smooth
-// misfit along a run or a loop branch) and of unequal variance count as
-// they are, where J^T J s^2 assumes them independent and equal. Row-major
-// n x n (n the first block's size); empty when it cannot be formed.
-inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, const std::vector<double*>& blocks,
-                                                   int chunk) {
+// the G groups g of consecutive residuals (in the order they were added)
+// whose sizes `groups` lists (the last group takes what is left), mapped to
+// the first block's ambient coordinates through its manifold's
+// PlusJacobian. Residuals correlated within a group (a smooth misfit along
+// a run or a loop branch) and of unequal variance count as they are, where
+// J^T J s^2 assumes them independent and equal. Row-major n x n (n the
+// first block's size); empty when it cannot be formed (fewer than two
+// groups).
+inline std::vector<double> GroupSandwichCovariance(ceres::Problem& problem, const std::vector<double*>& blocks,
+                                                   const std::vector<int>& groups) {
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;
   double cost = 0;
   std::vector<double> r;
   ceres::CRSMatrix jac;
-  if (blocks.empty() || !problem.Evaluate(eo, &cost, &r, nullptr, &jac)) return {};
+  if (blocks.empty() || groups.empty() || !problem.Evaluate(eo, &cost, &r, nullptr, &jac)) return {};
   const int k = jac.num_cols;
   if (k == 0) return {};
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(k, k);
   Eigen::VectorXd score = Eigen::VectorXd::Zero(k);
-  int in_group = 0, groups = 0;
+  std::size_t group = 0;
+  int in_group = 0, formed = 0;
   for (int row = 0; row < jac.num_rows; ++row) {
     for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a)
       score(jac.cols[a]) += jac.values[a] * r[static_cast<std::size_t>(row)];
-    if (++in_group == chunk || row + 1 == jac.num_rows) {
+    const bool last_group = group + 1 >= groups.size();
+    if ((!last_group && ++in_group == groups[group]) || row + 1 == jac.num_rows) {
       m += score * score.transpose();
       score.setZero();
       in_group = 0;
-      ++groups;
+      ++group;
+      ++formed;
     }
   }
-  if (groups < 2) return {};
-  m *= static_cast<double>(groups) / (groups - 1);
+  if (formed < 2) return {};
+  m *= static_cast<double>(formed) / (formed - 1);
   return SandwichOnFirstBlock(problem, blocks[0], jac, m);
+}
+
+// GroupSandwichCovariance over groups of `chunk` consecutive residuals.
+inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, const std::vector<double*>& blocks,
+                                                   int chunk) {
+  if (chunk < 1) return {};
+  const int n = problem.NumResiduals();
+  return GroupSandwichCovariance(problem, blocks, std::vector<int>(static_cast<std::size_t>(n / chunk + 1), chunk));
 }
 
 // The covariance of the first of the parameter blocks `blocks` of a solved

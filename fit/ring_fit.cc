@@ -208,6 +208,7 @@ struct RingBlocks {
   double mass[3];  // held unless asked
   double q[8];
   std::vector<double> starts;
+  std::vector<int> run_residuals;  // each run's number of residuals, in the order added
   std::array<bool, 3> free_mass{};
   bool any_mass = false;
   bool law_free = false;
@@ -257,6 +258,7 @@ int AddDrumResiduals(const std::vector<DrumMeasurement>& runs, const model::Ring
     if (!r.mz.empty()) w.mz = 1 / std::max(RobustNoise(r.mz), 1e-9);
     const bool use_fy = Cambered(r);
     n_res += DrumResidual::NumResiduals(r, use_fy);
+    b.run_residuals.push_back(DrumResidual::NumResiduals(r, use_fy));
     std::vector<double*> blocks{b.q, &b.starts[j], b.mass, b.law};
     if (b.rig_on) blocks.push_back(b.rig);
     if (b.uneven_on) blocks.push_back(b.uneven);
@@ -342,14 +344,35 @@ void SweepFrequencies(ceres::Problem& problem, double* q, const std::array<bool,
     }
 }
 
+// The cluster-sandwich covariance of `first` (one of b's blocks) with the
+// runs as clusters (GroupSandwichCovariance), every other free block
+// marginalised: a misfit that stays of one sign along a run, the mark of
+// a contact that is not the data's, counts as one run's evidence, not as
+// thousands of independent samples'.
+std::vector<double> RunSandwich(ceres::Problem& problem, RingBlocks& b, double* first) {
+  std::vector<double*> blocks{first};
+  const auto add = [&](double* block) {
+    if (block != first && !problem.IsParameterBlockConstant(block)) blocks.push_back(block);
+  };
+  add(b.q);
+  for (double& s : b.starts) add(&s);
+  if (b.any_mass) add(b.mass);
+  if (b.law_free) add(b.law);
+  if (b.rig_on) add(b.rig);
+  if (b.uneven_on) add(b.uneven);
+  return GroupSandwichCovariance(problem, blocks, b.run_residuals);
+}
+
 // Fills out's stds of the ring, the free masses and the free contact law (and the law itself).
-void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, const RingBlocks& b, int n_res,
+void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, RingBlocks& b, int n_res,
               RingFit& out) {
-  const std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, b.q, 8) : std::vector<double>{};
+  std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, b.q, 8) : std::vector<double>{};
   const double s2 = std::max(1.0, 2 * summary.final_cost / std::max(1, n_res - 8));
+  for (double& v : c) v *= s2;
+  if (!c.empty()) c = LargerOfTheTwo(c, RunSandwich(problem, b, b.q), 8);
   for (int i = 0; i < 8; ++i)
     out.std[static_cast<std::size_t>(i)] =
-        c.empty() || out.held[static_cast<std::size_t>(i)] ? NAN : std::sqrt(c[i * 9] * s2);
+        c.empty() || out.held[static_cast<std::size_t>(i)] ? NAN : std::sqrt(c[i * 9]);
   out.mass_std.fill(NAN);
   if (b.any_mass && summary.IsSolutionUsable()) {
     const std::vector<double> cm = BlockCovariance(problem, b.mass, 3);
