@@ -363,21 +363,29 @@ std::vector<double> RunSandwich(ceres::Problem& problem, RingBlocks& b, double* 
   return GroupSandwichCovariance(problem, blocks, b.run_residuals);
 }
 
-// Fills out's stds of the ring, the free masses and the free contact law (and the law itself).
+// Fills out's stds of the ring, the free masses, the free contact law (and the law
+// itself) and the drum artefacts' blocks, each from its covariance (model-based or
+// the runs' sandwich, the larger).
 void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, RingBlocks& b, int n_res,
               RingFit& out) {
-  std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, b.q, 8) : std::vector<double>{};
   const double s2 = std::max(1.0, 2 * summary.final_cost / std::max(1, n_res - 8));
-  for (double& v : c) v *= s2;
-  if (!c.empty()) c = LargerOfTheTwo(c, RunSandwich(problem, b, b.q), 8);
+  // A block's covariance: the model-based one scaled by s2, or the runs'
+  // sandwich where that is larger (RunSandwich); empty when not usable.
+  const auto covariance = [&](double* block, int n) {
+    std::vector<double> c = summary.IsSolutionUsable() ? BlockCovariance(problem, block, n) : std::vector<double>{};
+    for (double& v : c) v *= s2;
+    if (!c.empty()) c = LargerOfTheTwo(c, RunSandwich(problem, b, block), static_cast<std::size_t>(n));
+    return c;
+  };
+  const std::vector<double> c = covariance(b.q, 8);
   for (int i = 0; i < 8; ++i)
     out.std[static_cast<std::size_t>(i)] =
         c.empty() || out.held[static_cast<std::size_t>(i)] ? NAN : std::sqrt(c[i * 9]);
   out.mass_std.fill(NAN);
-  if (b.any_mass && summary.IsSolutionUsable()) {
-    const std::vector<double> cm = BlockCovariance(problem, b.mass, 3);
+  if (b.any_mass) {
+    const std::vector<double> cm = covariance(b.mass, 3);
     for (std::size_t i = 0; i < 3; ++i)
-      if (b.free_mass[i] && !cm.empty()) out.mass_std[i] = std::sqrt(cm[i * 4] * s2);
+      if (b.free_mass[i] && !cm.empty()) out.mass_std[i] = std::sqrt(cm[i * 4]);
   }
   const auto on_bound = [&](const double* block, int i) {
     return OnBound(block[i], problem.GetParameterLowerBound(block, i), problem.GetParameterUpperBound(block, i));
@@ -387,19 +395,18 @@ void RingStds(ceres::Problem& problem, const ceres::Solver::Summary& summary, Ri
     out.mass_at_bound[static_cast<std::size_t>(i)] = b.any_mass && b.free_mass[static_cast<std::size_t>(i)] && on_bound(b.mass, i);
   out.contact_law = {b.law[0], b.law[1]};
   out.contact_law_std.fill(NAN);
-  if (b.law_free && summary.IsSolutionUsable()) {
-    const std::vector<double> cl = BlockCovariance(problem, b.law, 2);
-    for (std::size_t i = 0; i < 2 && !cl.empty(); ++i) out.contact_law_std[i] = std::sqrt(cl[i * 3] * s2);
+  if (b.law_free) {
+    const std::vector<double> cl = covariance(b.law, 2);
+    for (std::size_t i = 0; i < 2 && !cl.empty(); ++i) out.contact_law_std[i] = std::sqrt(cl[i * 3]);
   }
   // A rig artefact's block fitted: its stds and bounds.
-  const auto artefact = [&](bool on, const double* block, auto& stds, auto& at_bound) {
+  const auto artefact = [&](bool on, double* block, auto& stds, auto& at_bound) {
     const int n = static_cast<int>(stds.size());
     stds.fill(NAN);
     if (!on || problem.IsParameterBlockConstant(block)) return;
     for (int i = 0; i < n; ++i) at_bound[static_cast<std::size_t>(i)] = on_bound(block, i);
-    if (!summary.IsSolutionUsable()) return;
-    const std::vector<double> cr = BlockCovariance(problem, block, n);
-    for (int i = 0; i < n && !cr.empty(); ++i) stds[static_cast<std::size_t>(i)] = std::sqrt(cr[i * (n + 1)] * s2);
+    const std::vector<double> cr = covariance(block, n);
+    for (int i = 0; i < n && !cr.empty(); ++i) stds[static_cast<std::size_t>(i)] = std::sqrt(cr[i * (n + 1)]);
   };
   artefact(b.rig_on, b.rig, out.rig_std, out.rig_at_bound);
   artefact(b.uneven_on, b.uneven, out.uneven_std, out.uneven_at_bound);
@@ -555,9 +562,8 @@ DrumRunSets CollectDrumRuns(const Measurements& m, const DrumContext& c, DrumWor
 // Whether the notch's camber law became the contact length's start in w (the notch evidence goes in anyway).
 // With camber_contact_length on and nothing else to identify its law (no
 // footprints), the notch's camber law of the tandem length is the contact
-// length's (ls = p_ls 2a): taken as the start, the contact built again,
-// and fitted with the ring (the notch alone left the ring absorbing the
-// law's error: f_gp 95 Hz, zeta_gp 0.53 against a planted 120 / 0.04).
+// length's (ls = p_ls 2a): the contact built again with it, and held in
+// the ring's fit unless asked free (FitAndStoreRing).
 bool AdoptNotchLaw(const DrumRunSets& s, const DrumOptions& o, const model::Switches& sw, DrumWork& w) {
   NotchEvidence(s.runs, s.index, w);
   ParameterState& r = w.state;
@@ -575,8 +581,11 @@ bool AdoptNotchLaw(const DrumRunSets& s, const DrumOptions& o, const model::Swit
   w.Determine(model::P::q_ag2);
   notch.sets_contact_length = true;
   if (o.progress)
-    o.progress("camber_contact_length: q_ag1, q_ag2 from the drum runs (no footprints identify them): the notch's "
-               "law, then fitted with the ring");
+    o.progress(std::string("camber_contact_length: q_ag1, q_ag2 from the drum runs (no footprints identify them): "
+                           "the notch's law, ") +
+               (Listed(o.also_free, model::P::q_ag1) || Listed(o.also_free, model::P::q_ag2)
+                    ? "then fitted with the ring (--free)"
+                    : "held in the ring's fit (--free q_ag1,q_ag2 fits it with the ring)"));
   return true;
 }
 
@@ -602,7 +611,7 @@ void StoreRing(const RingFit& f, const std::array<bool, 3>& free_mass, bool fit_
   ParameterState& r = w.state;
   StoreArtefact(kRigModeParams, f.rig, f.rig_std, f.rig_at_bound, w);
   StoreArtefact(kDrumUnevennessParams, f.uneven, f.uneven_std, f.uneven_at_bound, w);
-  if (fit_law) {  // the law the whole drum response prefers, the notch's its start
+  if (fit_law) {  // asked free: the law the whole drum response prefers, the notch's its start
     for (std::size_t i = 0; i < 2; ++i) {
       const model::P q = i == 0 ? model::P::q_ag1 : model::P::q_ag2;
       const std::size_t j = model::Idx(q);
@@ -659,7 +668,15 @@ RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const DrumOpti
   std::array<bool, 3> free_mass{};
   for (std::size_t i = 0; i < 3; ++i)
     free_mass[i] = Listed(o.also_free, kRingMasses[i].param);
-  const bool fit_law = w.out.report.sets_contact_length;
+  // The notch's law held, its uncertainty carried into the ring's stds
+  // (AddHeldUncertainty), unless asked free: refitted with the ring, the
+  // law bends to whatever else of the drum's response the contact does not
+  // have (on the independent simulator's data: q_ag2 0.652 +- 0.011 against
+  // the notch's 0.590 +- 0.006 and the truth's 0.596, the ring the same
+  // within its stds either way).
+  const bool fit_law = w.out.report.sets_contact_length &&
+                       (Listed(o.also_free, model::P::q_ag1) || Listed(o.also_free, model::P::q_ag2));
+  w.out.report.law_fitted_with_ring = fit_law;
   RingFit f = FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law, RigModeOf(w.state),
                       UnevennessOf(w.state));
   // The ring's stds with the uncertainty of the contact it was fitted
@@ -946,7 +963,7 @@ DrumFit FitDrumRuns(const Measurements& m, const DrumOptions& o, const Parameter
   if (!s.runs.empty()) {
     f = FitAndStoreRing(s.runs, o, w);
     // Every run's contact with the fitted law, for the scores.
-    if (w.out.report.sets_contact_length) s = CollectDrumRuns(m, c, w);
+    if (w.out.report.law_fitted_with_ring) s = CollectDrumRuns(m, c, w);
   }
   // The held-out runs: the fitted ring, each run's timing alone fitted.
   if (!s.held.empty()) {

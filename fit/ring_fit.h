@@ -141,7 +141,7 @@ struct DrumOptions {
   // each run's timing is fitted, every run scored like a held-out one.
   bool hold_tyre = false;
   std::vector<model::P> fixed;      // q_ag1, q_ag2 listed: the notch's law is not taken as their start
-  std::vector<model::P> also_free;  // m_b, I_bx, I_by listed: fitted with the ring
+  std::vector<model::P> also_free;  // m_b, I_bx, I_by, q_ag1, q_ag2 (the notch's law) listed: fitted with the ring
   int threads = 1;
   Progress progress;
 
@@ -157,7 +157,8 @@ struct DrumNotch {
   double ls0 = 0;     // m, mean over the camber-0 runs (drum length, after the 85 % factor)
   double q_ag1 = 0, q_ag2 = 0, q_ag1_std = 0, q_ag2_std = 0;
   bool fitted = false;  // needs three distinct camber magnitudes including 0
-  bool sets_contact_length = false;  // q_ag1/q_ag2 started from it and fitted with the ring (no footprints)
+  bool sets_contact_length = false;  // q_ag1/q_ag2 from it (no footprints): held in the ring's fit unless --free
+  bool law_fitted_with_ring = false;  // --free q_ag1/q_ag2: the law refitted with the ring, the notch's its start
 };
 
 // The ring's frequencies and damping ratios (and the masses asked free, and

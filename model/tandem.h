@@ -11,7 +11,9 @@
 // replaces it by a log-sum-exp of width tau for gradient-based polishing.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "model/static_contact.h"
@@ -118,6 +120,160 @@ Envelope<T> TandemEnvelope(const Tandem<T>& t, const Road& road, const S& X, dou
   const T zf = CamHeight(t, road, T(X) + T(0.5) * t.ls, tau);
   const T zr = CamHeight(t, road, T(X) - T(0.5) * t.ls, tau);
   return {T(0.5) * (zf + zr) - t.b_e, -atan((zf - zr) / t.ls)};
+}
+
+// The value of a scalar without its derivatives: a double as it is, an
+// automatic-differentiation number (ceres::Jet, nested or not) by its
+// part `a`.
+inline double PassiveValue(double x) { return x; }
+template <class J>
+double PassiveValue(const J& j) {
+  return PassiveValue(j.a);
+}
+
+// The point of [lo, hi] where the concave f (double -> double) is
+// largest: an end where f falls inward, else by golden-section search to a width of 1e-6 of the interval
+// (the value's error is second order in it where f is smooth, and at most
+// the slope times 2.5e-8 m across a cam's cusp over a 25 mm cleat), the
+// ends included.
+template <class F>
+double GoldenMax(const F& f, double lo, double hi) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  // An end where f falls inward is the max of a concave f (a cam resting
+  // on a cleat's corner, most of the time it touches): four evaluations.
+  const double step = 1e-6 * (hi - lo), f_lo = f(lo), f_hi = f(hi);
+  if (f_lo >= f(lo + step) && f_lo >= f_hi) return lo;
+  if (f_hi >= f(hi - step) && f_hi >= f_lo) return hi;
+  double a = lo, b = hi;
+  double x1 = b - kInvPhi * (b - a), x2 = a + kInvPhi * (b - a);
+  double f1 = f(x1), f2 = f(x2);
+  for (int k = 0; k < 29; ++k) {
+    if (f1 < f2) {
+      a = x1, x1 = x2, f1 = f2;
+      x2 = a + kInvPhi * (b - a), f2 = f(x2);
+    } else {
+      b = x2, x2 = x1, f2 = f1;
+      x1 = b - kInvPhi * (b - a), f1 = f(x1);
+    }
+  }
+  double best = f1 > f2 ? x1 : x2, f_best = std::max(f1, f2);
+  if (f_lo > f_best) best = lo, f_best = f_lo;
+  if (f_hi > f_best) best = hi;
+  return best;
+}
+
+// A cleat on a drum (MODEL.md section 8): an annular sector of radial
+// height h_c and arc length L on a drum of radius R_d, which turns under
+// the tyre. In the tyre's frame (x forward from the contact point at the
+// drum's top, z up) the drum's surface at the arc s from the contact point
+// is (R_d sin(s/R_d), R_d cos(s/R_d) - R_d) and the cleat's top, at the arcs
+// u - X for u in [0, L] (X the contact point's arc position, the axle's
+// in the road's coordinate of a flat road's Road::Cleat), lies h_c further
+// out. The cam centred at x = c rests on these points: its height
+// Z(c) = max over them of z + z_e(x - c), the flat road's CamHeight with the
+// drum's circle under it. Each max is of a unimodal function along one arc
+// (both parts concave), found by GoldenMax in doubles; Z is then evaluated
+// in T at that point, which carries Z's derivatives exactly (the envelope
+// theorem: at the max, the point's own variation does not count).
+struct DrumCleatGeometry {
+  double drum_radius;   // R_d, m
+  double cleat_height;  // h_c, m
+  double cleat_length;  // L, m (along the drum's surface)
+};
+
+// The cam at x = c on the bare drum: max over the surface's arc s of
+// R_d cos(s/R_d) - R_d + z_e(R_d sin(s/R_d) - c), at s between 0 and the
+// arc under the cam's centre (the surface falls from the top, z_e from c).
+template <class T>
+T CamHeightOnDrum(const Tandem<T>& t, const DrumCleatGeometry& g, const T& c) {
+  using std::cos;
+  using std::sin;
+  const double rd = g.drum_radius, cd = PassiveValue(c);
+  const Tandem<double> td{PassiveValue(t.a_e), PassiveValue(t.b_e), PassiveValue(t.c_e), PassiveValue(t.ls)};
+  const double end = rd * std::asin(std::clamp(cd / rd, -1.0, 1.0));
+  const auto at = [&](double s) { return rd * std::cos(s / rd) - rd + CamProfile(td, rd * std::sin(s / rd) - cd); };
+  const double s = GoldenMax(at, std::min(0.0, end), std::max(0.0, end));
+  return T(rd * std::cos(s / rd) - rd) + CamProfile(t, T(rd * std::sin(s / rd)) - c);
+}
+
+// One cam of a tandem on the drum, for a run: its height on the bare drum
+// (CamHeightOnDrum) and the contact positions X between which the cleat
+// can reach it at all. Outside (x_lo, x_hi) no point of the cleat's top
+// (at most h_c above the bare drum's circle) comes within the horizontal
+// distance d* of the cam's centre at which h_c + z_e(d*) equals the bare
+// height (z_e inverted in closed form), so the cam rests on the bare drum:
+// most of a run, with no search and no trigonometry.
+template <class T>
+struct CamOnDrum {
+  T bare;
+  double x_lo = 0, x_hi = 0;
+};
+
+template <class T>
+CamOnDrum<T> MakeCamOnDrum(const Tandem<T>& t, const DrumCleatGeometry& g, const T& c) {
+  CamOnDrum<T> cam{CamHeightOnDrum(t, g, c)};
+  const double rd = g.drum_radius, rt = rd + g.cleat_height, cd = PassiveValue(c);
+  const double ae = PassiveValue(t.a_e), be = PassiveValue(t.b_e), ce = PassiveValue(t.c_e);
+  const double q = std::clamp((PassiveValue(cam.bare) - g.cleat_height) / be, 0.0, 1.0);
+  const double reach = ae * std::pow(1 - std::pow(q, ce), 1 / ce);
+  const auto arc = [&](double x) { return rd * std::asin(std::clamp(x / rt, -1.0, 1.0)); };
+  constexpr double kMargin = 1e-9;  // m
+  cam.x_lo = -arc(cd + reach) - kMargin;
+  cam.x_hi = g.cleat_length - arc(cd - reach) + kMargin;
+  return cam;
+}
+
+// The cam at x = c with the cleat's top at the arcs u - X, u in [0, L]:
+// the larger of the bare drum's and the cleat's.
+template <class T, class S>
+T CamHeightOverDrumCleat(const Tandem<T>& t, const DrumCleatGeometry& g, const CamOnDrum<T>& cam, const T& c,
+                         const S& X) {
+  using std::cos;
+  using std::sin;
+  const double xd = PassiveValue(X);
+  if (!(xd > cam.x_lo && xd < cam.x_hi)) return cam.bare;
+  const double rd = g.drum_radius, rt = rd + g.cleat_height;
+  const double cd = PassiveValue(c), ae = PassiveValue(t.a_e);
+  const Tandem<double> td{ae, PassiveValue(t.b_e), PassiveValue(t.c_e), PassiveValue(t.ls)};
+  // The cleat's arcs u under the cam (|x(u) - c| < a_e, x increasing with u).
+  const auto arc_at = [&](double x) { return xd + rd * std::asin(std::clamp(x / rt, -1.0, 1.0)); };
+  const double lo = std::max(0.0, arc_at(cd - ae)), hi = std::min(g.cleat_length, arc_at(cd + ae));
+  if (!(lo < hi)) return cam.bare;
+  const auto at = [&](double u) {
+    const double x = rt * std::sin((u - xd) / rd) - cd;
+    if (!(std::abs(x) < ae)) return -std::numeric_limits<double>::infinity();
+    return rt * std::cos((u - xd) / rd) - rd + CamProfile(td, x);
+  };
+  const double u = GoldenMax(at, lo, hi);
+  if (!(at(u) > PassiveValue(cam.bare))) return cam.bare;
+  const T theta = (T(u) - T(X)) / rd;
+  return T(rt) * cos(theta) - T(rd) + CamProfile(t, T(rt) * sin(theta) - c);
+}
+
+// The two cams of a tandem on the drum (MakeCamOnDrum), constant along a run.
+template <class T>
+struct DrumCams {
+  CamOnDrum<T> front, rear;
+};
+template <class T>
+DrumCams<T> MakeDrumCams(const Tandem<T>& t, const DrumCleatGeometry& g) {
+  return {MakeCamOnDrum(t, g, T(T(0.5) * t.ls)), MakeCamOnDrum(t, g, T(T(-0.5) * t.ls))};
+}
+
+// The tandem's envelope over a cleat on a drum: the two cams ls apart
+// about the contact point over the drum's circle with the cleat
+// (CamHeightOverDrumCleat), less their height on the bare drum, so that
+// w = 0 and beta_y = 0 away from the cleat as on a flat road. X: the
+// contact point's position in the flat road's coordinate (the cleat on
+// [0, L]); on a flat road (R_d -> infinity) it is TandemEnvelope over
+// Road::Cleat(h_c, L).
+template <class T, class S>
+Envelope<T> TandemEnvelopeOnDrum(const Tandem<T>& t, const DrumCleatGeometry& g, const DrumCams<T>& cams,
+                                 const S& X) {
+  using std::atan;
+  const T zf = CamHeightOverDrumCleat(t, g, cams.front, T(T(0.5) * t.ls), X) - cams.front.bare;
+  const T zr = CamHeightOverDrumCleat(t, g, cams.rear, T(T(-0.5) * t.ls), X) - cams.rear.bare;
+  return {T(0.5) * (zf + zr), -atan((zf - zr) / t.ls)};
 }
 
 template <class T>

@@ -277,7 +277,8 @@ std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
                        {"q_ag1_std", NumOrNull(r.drum_notch.q_ag1_std)},
                        {"q_ag2", NumOrNull(r.drum_notch.q_ag2)},
                        {"q_ag2_std", NumOrNull(r.drum_notch.q_ag2_std)},
-                       {"sets_contact_length", r.drum_notch.sets_contact_length}};
+                       {"sets_contact_length", r.drum_notch.sets_contact_length},
+                       {"law_fitted_with_ring", r.drum_notch.law_fitted_with_ring}};
   return j.dump(2) + "\n";
 }
 
@@ -474,7 +475,11 @@ std::string Summary(const pipeline::CampaignFit& r, const RunInfo& info) {
     o << "drum notch: tandem length " << Fixed(1e3 * r.drum_notch.ls0, 1) << " mm at camber 0, growing as 1 + "
       << Fixed(r.drum_notch.q_ag1, 3) << " |g| + " << Fixed(r.drum_notch.q_ag2, 3) << " g^2 (+- "
       << Fixed(r.drum_notch.q_ag1_std, 3) << ", " << Fixed(r.drum_notch.q_ag2_std, 3) << ") from " << r.drum_notch.runs
-      << " runs" << (r.drum_notch.sets_contact_length ? " (the start of q_ag1, q_ag2, fitted with the ring: no footprints identify them)" : "")
+      << " runs"
+      << (!r.drum_notch.sets_contact_length ? ""
+          : r.drum_notch.law_fitted_with_ring
+              ? " (the start of q_ag1, q_ag2, fitted with the ring: no footprints identify them)"
+              : " (q_ag1, q_ag2, held in the ring's fit: no footprints identify them)")
       << "\n";
   const fit::Repeatability& rep = r.footprint_repeatability;
   if (rep.conditions > 0)

@@ -1,6 +1,7 @@
 // The drum cleat test (MODEL.md section 8, INTERFACES.md `drum_cleat`):
 // axle fixed, the drum's surface at speed V carries a cleat under the tyre;
-// the effective road is the tandem of section 6 over the cleat, its length
+// the effective road is the tandem of section 6 resting on the drum's
+// circle and the cleat on it (model::TandemEnvelopeOnDrum), its length
 // shortened by the drum's curvature (DrumCleat::TandemFactor). Integrated by
 // fixed-step RK4 (the default) or CVODE; axle forces sampled at fs. The
 // RK4 path is templated on the scalar (header only): with ceres::Jet it
@@ -93,14 +94,16 @@ inline int PrerollSamples(const DrumCleat& d) {
 namespace drum_detail {
 
 // The road under the tyre at time t: the tandem's envelope over the cleat
-// with the axle at x = start + V t (the cleat approaches at V), plus the
+// on the drum's circle (model::TandemEnvelopeOnDrum) with the contact point
+// at the cleat's arc coordinate x = start + V t (the cleat approaches at V), plus the
 // drum's unevenness. start in T: the fit's timing nuisance.
 template <class T>
 class DrumRoad {
  public:
   DrumRoad(const model::Tandem<double>& tandem, const DrumCleat& d, double speed, const T& start)
       : tandem_{T(tandem.a_e), T(tandem.b_e), T(tandem.c_e), T(tandem.ls * d.TandemFactor())},
-        road_(model::Road::Cleat(d.cleat_height, d.cleat_length)),
+        drum_{d.drum_radius, d.cleat_height, d.cleat_length},
+        cams_(model::MakeDrumCams(tandem_, drum_)),
         unevenness_(d.unevenness),
         speed_(speed),
         start_(start),
@@ -111,7 +114,7 @@ class DrumRoad {
     using std::sin;
     constexpr double kPi = 3.14159265358979323846;
     const T x = start_ + T(speed_ * t);
-    const model::Envelope<T> e = model::TandemEnvelope(tandem_, road_, x);
+    const model::Envelope<T> e = model::TandemEnvelopeOnDrum(tandem_, drum_, cams_, x);
     model::RoadInput<T> in{e.w, e.beta_y};
     // The waves' fade over the pre-roll (t < 0): a raised cosine, whose
     // rate is zero at both ends.
@@ -128,7 +131,8 @@ class DrumRoad {
 
  private:
   model::Tandem<T> tandem_;
-  model::Road road_;
+  model::DrumCleatGeometry drum_;
+  model::DrumCams<T> cams_;
   const std::vector<DrumCleat::Wave>& unevenness_;
   double speed_;
   T start_;

@@ -10,8 +10,10 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <string>
 #include <vector>
@@ -452,6 +454,74 @@ TEST(Covariance, CorrelatedResidualsByHand) {
   const std::vector<double> independent = CorrelatedResidualCovariance(problem, {q}, Eigen::MatrixXd::Identity(n, n));
   EXPECT_NEAR(independent[0], 1.0 / n, 1e-12);
   EXPECT_TRUE(CorrelatedResidualCovariance(problem, {q}, Eigen::MatrixXd::Identity(n - 1, n - 1)).empty());
+}
+
+// A line a + b x fitted to G = 12 groups of 40 or 60 samples whose misfit
+// is shared within a group (an offset d_g ~ N(0, 0.5^2), the data's
+// contact not the model's, over a run) besides white noise of 0.1: over
+// 300 seeded campaigns the std of a is about 0.5 / sqrt(12) = 0.144. The
+// group sandwich (GroupSandwichCovariance, the ring fit's stds over its
+// runs) gives it within 20 % (the spread's own standard error is 4 %);
+// J^T J s^2 gives 0.019, as the ring's stds did. Broken (every sample its
+// own group) the sandwich gives J^T J s^2's 0.019 too, and the test fails.
+struct LineResidual {
+  double x, y;
+  template <class T>
+  bool operator()(const T* q, T* r) const {
+    r[0] = q[0] + q[1] * T(x) - T(y);
+    return true;
+  }
+};
+
+TEST(Covariance, GroupSandwichCoversAMisfitSharedWithinGroups) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> unit(0, 1);
+  std::uniform_real_distribution<double> along(-1, 1);
+  const int g = 12;
+  std::vector<int> sizes;
+  for (int k = 0; k < g; ++k) sizes.push_back(k % 2 ? 60 : 40);
+  std::vector<double> a, sandwich, model_based;
+  for (int rep = 0; rep < 300; ++rep) {
+    double q[2] = {0, 0};
+    ceres::Problem problem;
+    int n = 0;
+    for (int size : sizes) {
+      const double offset = 0.5 * unit(rng);
+      for (int i = 0; i < size; ++i, ++n) {
+        const double x = along(rng);
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 2>(
+                                     new LineResidual{x, 1 + 2 * x + offset + 0.1 * unit(rng)}),
+                                 nullptr, q);
+      }
+    }
+    ceres::Solver::Options so;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    a.push_back(q[0]);
+    const std::vector<double> c = GroupSandwichCovariance(problem, {q}, sizes);
+    ASSERT_EQ(c.size(), 4u);
+    sandwich.push_back(std::sqrt(c[0]));
+    const std::vector<double> m = BlockCovariance(problem, q, 2);
+    model_based.push_back(std::sqrt(m[0] * 2 * summary.final_cost / (n - 2)));
+  }
+  const auto mean = [](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  };
+  const double a_mean = mean(a);
+  double spread = 0;
+  for (double v : a) spread += (v - a_mean) * (v - a_mean);
+  spread = std::sqrt(spread / static_cast<double>(a.size() - 1));
+  std::printf("std of a: spread %.4f, group sandwich %.4f, J^T J s^2 %.4f\n", spread, mean(sandwich),
+              mean(model_based));
+  EXPECT_NEAR(spread, 0.5 / std::sqrt(12.0), 0.15 * 0.5 / std::sqrt(12.0));
+  EXPECT_NEAR(mean(sandwich) / spread, 1.0, 0.2);
+  EXPECT_LT(mean(model_based), 0.25 * spread);
+  // Fewer than two groups: nothing to form.
+  double q[2] = {0, 0};
+  ceres::Problem one;
+  one.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 2>(new LineResidual{0, 1}), nullptr, q);
+  one.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 2>(new LineResidual{1, 2}), nullptr, q);
+  EXPECT_TRUE(GroupSandwichCovariance(one, {q}, {2}).empty());
 }
 
 // The rms of a quadratic form of Gaussian estimates, over 4000 seeded

@@ -425,8 +425,8 @@ TEST(RingFit, SynthRigResonanceAndDrumUnevennessShowInTheRecords) {
 }
 
 // camber_contact_length planted and no footprints: the contact length's
-// camber law comes from the drum runs (the notch's law as the start, then
-// fitted with the ring), and the ring is recovered through it. Planted
+// camber law comes from the drum runs (the notch's law, held in the ring's
+// fit), and the ring is recovered through it. Planted
 // values the synth does not use by default; six runs at 50 km/h.
 TEST(RingFit, ContactLengthLawFromDrumRunsAloneWithTheRing) {
   synth::Options o;

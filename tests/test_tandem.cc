@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -165,6 +166,65 @@ TEST(Tandem, ThreeDimensionalTandem) {
   EXPECT_GT(w5, 0.0);
   EXPECT_LT(w5, 0.01);
   EXPECT_DOUBLE_EQ(TandemEnvelope3D(t, 0.02, 3, 5, same, -1.0).w, 0.0);
+}
+
+// On a drum (TandemEnvelopeOnDrum) the cams rest on the drum's circle and
+// on the cleat's top, an arc h_c further out. Against a brute-force max
+// over a fine grid of both arcs (a second evaluation of the same
+// geometry, no search): the golden-section max is never below the grid's
+// and at most its grid error above. On a drum as flat as a road it is the
+// flat road's envelope; its derivative in X is the central difference's;
+// and the cleat, below the contact point's tangent as it approaches,
+// reaches the front cam later than on a flat road.
+TEST(Tandem, OnADrumTheCamsRestOnItsCircleAndTheCleat) {
+  const Tandem<double> t = Seed();
+  const DrumCleatGeometry drum{1.25, 0.006, 0.025};
+  const DrumCams<double> bare = MakeDrumCams(t, drum);
+  const double rd = drum.drum_radius, rt = rd + drum.cleat_height;
+  const auto grid_cam = [&](double c, double X) {
+    double bare_max = -1, cleat_max = -1;
+    for (double s = c - 0.1; s <= c + 0.1; s += 2e-6)
+      bare_max = std::max(bare_max, rd * std::cos(s / rd) - rd + CamProfile(t, rd * std::sin(s / rd) - c));
+    for (int i = 0; i <= 25000; ++i) {
+      const double u = drum.cleat_length * i / 25000.0, x = rt * std::sin((u - X) / rd) - c;
+      if (std::abs(x) < t.a_e) cleat_max = std::max(cleat_max, rt * std::cos((u - X) / rd) - rd + CamProfile(t, x));
+    }
+    return std::array<double, 2>{bare_max, std::max(bare_max, cleat_max)};
+  };
+  for (double X = -0.12; X <= 0.14; X += 0.0065) {
+    const Envelope<double> e = TandemEnvelopeOnDrum(t, drum, bare, X);
+    const std::array<double, 2> f = grid_cam(0.5 * t.ls, X), r = grid_cam(-0.5 * t.ls, X);
+    const double zf = f[1] - f[0], zr = r[1] - r[0];
+    EXPECT_NEAR(e.w, 0.5 * (zf + zr), 2e-7) << X;
+    EXPECT_NEAR(e.beta_y, -std::atan((zf - zr) / t.ls), 5e-6) << X;
+  }
+  EXPECT_GE(bare.front.bare, grid_cam(0.5 * t.ls, 0)[0] - 1e-12);
+  EXPECT_LE(bare.front.bare, grid_cam(0.5 * t.ls, 0)[0] + 1e-7);
+  // A drum as flat as a road.
+  const DrumCleatGeometry flat{1e7, 0.006, 0.025};
+  const Road cleat = Road::Cleat(0.006, 0.025);
+  for (double X = -0.2; X <= 0.2; X += 0.0037) {
+    const Envelope<double> d = TandemEnvelopeOnDrum(t, flat, MakeDrumCams(t, flat), X);
+    const Envelope<double> e = TandemEnvelope(t, cleat, X);
+    EXPECT_NEAR(d.w, e.w, 1e-8) << X;
+    EXPECT_NEAR(d.beta_y, e.beta_y, 1e-6) << X;
+  }
+  // The derivative in X (the drum fit's timing nuisance) through the envelope theorem.
+  using J = ceres::Jet<double, 1>;
+  const Tandem<J> tj{J(t.a_e), J(t.b_e), J(t.c_e), J(t.ls)};
+  const DrumCams<J> bare_j = MakeDrumCams(tj, drum);
+  for (double X : {-0.06, -0.03, -0.01, 0.0, 0.02, 0.05}) {
+    const Envelope<J> e = TandemEnvelopeOnDrum(tj, drum, bare_j, J(X, 0));
+    const double h = 1e-7;
+    const double dw = (TandemEnvelopeOnDrum(t, drum, bare, X + h).w - TandemEnvelopeOnDrum(t, drum, bare, X - h).w) / (2 * h);
+    EXPECT_NEAR(e.w.v[0], dw, 1e-6 * std::max(1.0, std::abs(dw))) << X;
+    EXPECT_NEAR(e.w.a, TandemEnvelopeOnDrum(t, drum, bare, X).w, 1e-15) << X;
+  }
+  // The cleat touches later on the drum: where the flat road's w first
+  // exceeds 0.1 mm, the drum's is still below it.
+  double X = -0.3;
+  while (TandemEnvelope(t, cleat, X).w <= 1e-4) X += 1e-4;
+  EXPECT_LT(TandemEnvelopeOnDrum(t, drum, bare, X).w, 0.5e-4) << X;
 }
 
 }  // namespace
