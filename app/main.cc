@@ -1,5 +1,9 @@
 // The mcswift command line (INTERFACES.md). Links the libraries as an outside
 // user would; all physics and fitting live in them.
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <glog/logging.h>
 #include <nlohmann/json.hpp>
@@ -19,6 +23,7 @@
 
 #include "data/campaign.h"
 #include "data/error.h"
+#include "data/text.h"
 #include "data/tir.h"
 #include "data/units.h"
 #include "fit/measurements.h"
@@ -52,29 +57,68 @@ struct UserError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Writes every file or none: all go to temporaries first, then are renamed.
+// Why dir cannot take a run's outputs, or "" when it can: it, or the
+// nearest of its parents that exists, must be a directory this process may
+// write in. Nothing is created. Called before a fit starts, so that a
+// read-only or mistaken --out costs no fit.
+std::string OutputDirProblem(const fs::path& dir) {
+  std::error_code ec;
+  fs::path p = dir;
+  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
+  if (p.empty()) p = ".";
+  if (!fs::is_directory(p, ec))
+    return "output directory '" + dir.string() + "': '" + p.string() + "' exists and is not a directory";
+  if (::access(p.c_str(), W_OK | X_OK) != 0)
+    return "output directory '" + dir.string() + "': cannot write in '" + p.string() + "'";
+  return "";
+}
+
+void RequireOutputDir(const fs::path& dir) {
+  if (const std::string why = OutputDirProblem(dir); !why.empty()) throw UserError(why);
+}
+
+// Writes every file or none: each to a temporary of a name unique to the
+// process first (concurrent runs into one directory do not collide); any
+// failure (a full disk, a destination that is a directory) removes them
+// all, before any destination is touched; then each is renamed over its
+// destination with SIGINT, SIGTERM and SIGHUP held back, so that an
+// interrupt cannot leave a new fit.json beside an old tire.tir (it is
+// delivered once all are in place).
 void WriteAll(const fs::path& dir, const std::map<std::string, std::string>& files) {
+  RequireOutputDir(dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw UserError("cannot create output directory '" + dir.string() + "': " + ec.message());
+  static int serial = 0;
+  const std::string tag = ".mcswift-tmp-" + std::to_string(::getpid()) + "-" + std::to_string(++serial);
   std::vector<std::pair<fs::path, fs::path>> staged;
-  const auto cleanup = [&] {
+  const auto fail = [&](const std::string& why) {
     for (auto& [tmp, dst] : staged) fs::remove(tmp, ec);
+    throw UserError(why);
   };
   for (const auto& [rel, content] : files) {
     const fs::path dst = dir / rel;
     fs::create_directories(dst.parent_path(), ec);
-    const fs::path tmp = dst.string() + ".mcswift-tmp";
+    if (fs::is_directory(dst, ec)) fail("cannot write '" + dst.string() + "': it is a directory");
+    const fs::path tmp = dst.string() + tag;
+    staged.emplace_back(tmp, dst);
     std::ofstream out(tmp, std::ios::binary);
     out << content;
     out.close();
-    if (!out) {
-      cleanup();
-      throw UserError("cannot write '" + dst.string() + "'");
-    }
-    staged.emplace_back(tmp, dst);
+    if (!out) fail("cannot write '" + dst.string() + "' (disk full, or no permission)");
   }
-  for (auto& [tmp, dst] : staged) fs::rename(tmp, dst);
+  sigset_t held, before;
+  sigemptyset(&held);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held, sig);
+  pthread_sigmask(SIG_BLOCK, &held, &before);
+  std::string failed;
+  for (auto& [tmp, dst] : staged) {
+    fs::rename(tmp, dst, ec);
+    if (ec && failed.empty()) failed = "cannot write '" + dst.string() + "': " + ec.message();
+    if (ec) fs::remove(tmp, ec);
+  }
+  pthread_sigmask(SIG_SETMASK, &before, nullptr);
+  if (!failed.empty()) throw UserError(failed);
 }
 
 struct Common {
@@ -82,6 +126,8 @@ struct Common {
   bool drop_bad_rows = false;
   bool linear_slip = false;
   int threads = 1;
+  double max_input_mb = 512;       // data::InputLimits::max_file_bytes
+  double max_image_mpixels = 100;  // data::InputLimits::max_image_pixels
 };
 
 data::ReadOptions ReadOpts(const Common& c) {
@@ -167,8 +213,9 @@ int CmdFit(const std::string& campaign_path, const std::string& model_text, std:
   o.linear_slip = c.linear_slip;
   const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
   so.start = StartOf(campaign);
-  const FitRun run = RunFit(campaign, o);
   if (out.empty()) out = DefaultOut(campaign.tire.name);
+  RequireOutputDir(out);
+  const FitRun run = RunFit(campaign, o);
   WriteAll(out, {{"fit.json", reports::FitJson(run.result, run.info)},
                  {"tire.tir", reports::TirFile(run.result, run.info, campaign.tire.base_property_file)}});
   std::cout << reports::Summary(run.result, run.info) << "results written to " << out << "/\n";
@@ -238,6 +285,7 @@ void DiagnoseAndReport(const data::Campaign& campaign, const std::string& campai
 int CmdDiagnose(const std::string& campaign_path, std::string out, const Common& c, int threads) {
   const data::Campaign campaign = data::LoadCampaign(campaign_path, ReadOpts(c));
   if (out.empty()) out = DefaultOut(campaign.tire.name);
+  RequireOutputDir(out);
   DiagnoseAndReport(campaign, campaign.file, out, threads, c.linear_slip);
   return 0;
 }
@@ -412,6 +460,7 @@ int CmdFootprint(const FootprintArgs& a) {
     } catch (const footprints::FootprintError& e) {
       r.error = e.what();
       failed = true;
+      std::cerr << "mcswift: error: " << data::Where(image, 0, "", "", e.what()) << "\n";
     }
     std::cout << reports::FootprintLine(r) << "\n";
     reports.push_back(std::move(r));
@@ -447,6 +496,11 @@ void AddCommonOptions(CLI::App& app, Common& common) {
   app.add_flag("-v,--verbose", common.verbose, "solver progress on stderr");
   app.add_flag("--drop-bad-rows", common.drop_bad_rows, "drop NaN/out-of-range rows with a warning");
   app.add_option("--threads", common.threads, "threads for the solver")->check(CLI::PositiveNumber);
+  app.add_option("--max-input-mb", common.max_input_mb, "largest input file read, MB (default 512)")
+      ->check(CLI::Range(1e-6, 1e7));
+  app.add_option("--max-image-mpixels", common.max_image_mpixels,
+                 "largest footprint image decoded, megapixels (default 100: a 600-dpi A3 scan is 70)")
+      ->check(CLI::Range(1e-6, 1e5));
   app.add_flag("--linear-slip", common.linear_slip,
                "drum runs: linear slip stiffnesses instead of the property file's Magic Formula");
 }
@@ -541,6 +595,15 @@ void AddTirCommands(CLI::App& app, Args& a) {
 
 // The parsed command, run; its errors as exit status 1 (the user's) or 2.
 int Run(const CLI::App& app, const Args& a) {
+  // CLI11's Range lets NaN through.
+  for (const auto& [name, v] : {std::pair{"--max-input-mb", a.common.max_input_mb},
+                                {"--max-image-mpixels", a.common.max_image_mpixels}})
+    if (!std::isfinite(v)) {
+      std::cerr << "mcswift: error: " << name << ": value '" << v << "': not a finite number\n";
+      return 1;
+    }
+  data::Limits().max_file_bytes = static_cast<std::uintmax_t>(a.common.max_input_mb * (1 << 20));
+  data::Limits().max_image_pixels = static_cast<std::uintmax_t>(a.common.max_image_mpixels * 1e6);
   try {
     // The diagnosis refits its candidates in parallel: every core unless --threads says otherwise.
     const int diag_threads = app.count("--threads") ? a.common.threads

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string>
+#include <string_view>
 
 #include "data/error.h"
 #include "data/text.h"
@@ -353,15 +355,53 @@ Campaign FromYaml(const YAML::Node& root, const std::string& path, const ReadOpt
   return c;
 }
 
+// A campaign nests a few levels deep; flow collections ([...], {...})
+// nested deeper than kMaxFlowDepth are refused before the YAML parser
+// recurses into them (200 000 levels had ended in "bad file"). Quoted
+// scalars and comments are skipped.
+constexpr int kMaxFlowDepth = 64;
+
+void CheckFlowDepth(const std::string& text, const std::string& path) {
+  int depth = 0, line = 1;
+  char quote = 0, last = '\n';  // last: the line's last non-blank character outside quotes
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      comment = false;
+      last = '\n';
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == ' ' || c == '\t') continue;
+    const bool starts_scalar = std::string_view("\n:-[{,?").find(last) != std::string_view::npos;
+    last = c;
+    if ((c == '"' || c == '\'') && starts_scalar) quote = c;
+    else if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t')) comment = true;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxFlowDepth)
+        Fail(path, line, "", "", "nested deeper than " + std::to_string(kMaxFlowDepth) + " levels: not a campaign");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 Campaign LoadCampaign(const std::string& path, const ReadOptions& options) {
-  if (!fs::is_regular_file(path)) Fail(path, 0, "", "", "campaign file not found");
+  if (!fs::exists(path)) Fail(path, 0, "", "", "campaign file not found");
   return ParseCampaign(ReadFileText(path, "campaign file"), path, options);
 }
 
 Campaign ParseCampaign(const std::string& text, const std::string& path,
                        const ReadOptions& options) {
+  CheckFlowDepth(text, path);
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -96,7 +96,8 @@ void ChannelTableBuilder::AddRow(const std::vector<std::string>& cells, int line
   if (cells.size() != columns_.size())
     Fail(path, line, "", "",
          "row has " + std::to_string(cells.size()) + " values, the file declares " +
-             std::to_string(columns_.size()) + " channels");
+             std::to_string(columns_.size()) + " channels" +
+             (cells.size() > columns_.size() ? " (decimal commas? mcswift reads '.' decimals)" : ""));
   std::string bad;
   for (std::size_t c = 0; c < cells.size(); ++c) {
     const std::optional<double> v = ParseNumber(cells[c]);
@@ -143,6 +144,12 @@ ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
     if (!Trim(line).empty()) break;
   }
   if (Trim(line).empty()) Fail(path, 0, "", "", "empty channel file (no header row)");
+  // A spreadsheet's other CSV dialects, named rather than read as one column.
+  for (const auto& [sep, name] : {std::pair<char, const char*>{';', "';'"}, {'\t', "tabs"}})
+    if (line.find(sep) != std::string::npos && line.find(',') == std::string::npos)
+      Fail(path, line_no, "", "",
+           std::string("this file uses ") + name +
+               " to separate its columns: mcswift reads ',' CSV with '.' decimals (name[unit],name[unit],...)");
   for (const std::string& col : SplitComma(line)) {
     const auto open = col.find('[');
     const auto close = col.rfind(']');

@@ -3,6 +3,7 @@
 // command line can print it as is and exit with status 1.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -13,7 +14,13 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// "FILE:LINE: key 'KEY': value 'VALUE': REASON" with the empty parts left out.
+// text as a message may show it: control bytes and bytes outside valid
+// UTF-8 as \xNN, cut after max_bytes with "... (N bytes)" (a 10-MB value or
+// a binary file's bytes never reach the terminal whole).
+std::string Printable(const std::string& text, std::size_t max_bytes = 80);
+
+// "FILE:LINE: key 'KEY': value 'VALUE': REASON" with the empty parts left
+// out, KEY and VALUE Printable.
 std::string Where(const std::string& file, int line, const std::string& key,
                   const std::string& value, const std::string& reason);
 

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -26,12 +27,44 @@ std::string Trim(std::string_view s, std::string_view blanks) {
   return std::string(s.substr(b, e - b + 1));
 }
 
+InputLimits& Limits() {
+  static InputLimits limits;
+  return limits;
+}
+
+std::optional<std::string> NotAnInputFile(const std::string& path, std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) return "no such file";
+  if (fs::is_directory(st)) return "is a directory, not a file";
+  if (!fs::is_regular_file(st)) return "is not a regular file (a FIFO, a device or a socket): not read";
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) return "cannot read its size (" + ec.message() + ")";
+  if (size > max_bytes) {
+    const auto amount = [](std::uintmax_t b) {
+      if (b < (1u << 20)) return std::to_string(b) + " bytes";
+      std::ostringstream o;
+      o.setf(std::ios::fixed);
+      o.precision(1);
+      o << static_cast<double>(b) / (1u << 20) << " MB";
+      return o.str();
+    };
+    return "is " + amount(size) + ", more than the limit of " + amount(max_bytes) + " (--max-input-mb raises it)";
+  }
+  return std::nullopt;
+}
+
 std::string ReadFileText(const std::string& path, const std::string& what) {
+  if (const std::optional<std::string> why = NotAnInputFile(path, Limits().max_file_bytes))
+    Fail(path, 0, "", "", what + ": " + *why);
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, 0, "", "", "cannot open " + what);
   std::ostringstream ss;
   ss << in.rdbuf();
-  return ss.str();
+  std::string text = ss.str();
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte-order mark
+  return text;
 }
 
 std::string Significant(double v, int digits) {

@@ -3,12 +3,18 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <sstream>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "data/text.h"
 
 namespace mcswift::footprints {
 
@@ -503,12 +509,140 @@ Footprint AnalysePressure(const cv::Mat& pressure, double pitch_m, const Analysi
   return out;
 }
 
+namespace {
+
+using Bytes = std::vector<unsigned char>;
+
+std::uint32_t Be16(const Bytes& b, std::size_t i) { return std::uint32_t{b[i]} << 8 | b[i + 1]; }
+std::uint32_t Be32(const Bytes& b, std::size_t i) { return Be16(b, i) << 16 | Be16(b, i + 2); }
+std::uint32_t Le16(const Bytes& b, std::size_t i) { return std::uint32_t{b[i + 1]} << 8 | b[i]; }
+std::uint32_t Le32(const Bytes& b, std::size_t i) { return Le16(b, i + 2) << 16 | Le16(b, i); }
+
+// An image file's width and height from its header, and whether the file
+// holds all the data its structure announces (what a decoder given a
+// truncated file would fill in or leave grey without saying so). Checked:
+// PNG (the chunks up to IEND), JPEG (the marker segments and entropy-coded
+// data up to EOI; an EXIF thumbnail inside APP1 is skipped with it, bytes
+// after EOI are allowed), BMP (the pixel array within the file), TIFF (the
+// first IFD's ImageWidth and ImageLength). Others: only decoded.
+struct ImageHeader {
+  std::uint64_t width = 0, height = 0;  // 0: not read from the header
+  std::string broken;                   // why the file is truncated or corrupt, empty when it is whole
+};
+
+ImageHeader PngHeader(const Bytes& b) {
+  ImageHeader h;
+  if (b.size() < 33 || Be32(b, 12) != 0x49484452u) return {0, 0, "no IHDR chunk (corrupt PNG)"};
+  h.width = Be32(b, 16);
+  h.height = Be32(b, 20);
+  std::size_t i = 8;
+  while (i + 12 <= b.size()) {
+    const std::uint64_t end = i + 12 + std::uint64_t{Be32(b, i)};
+    if (end > b.size()) break;
+    if (Be32(b, i + 4) == 0x49454E44u) return h;  // IEND
+    i = static_cast<std::size_t>(end);
+  }
+  h.broken = "truncated PNG (its chunks end before IEND)";
+  return h;
+}
+
+ImageHeader JpegHeader(const Bytes& b) {
+  ImageHeader h;
+  std::size_t i = 2;
+  while (i + 1 < b.size()) {
+    if (b[i] != 0xFF) return {h.width, h.height, "corrupt JPEG (no marker where one belongs)"};
+    const unsigned m = b[i + 1];
+    if (m == 0xFF) {  // fill byte
+      ++i;
+      continue;
+    }
+    if (m == 0xD9) return h;  // EOI
+    if (m == 0x01 || (m >= 0xD0 && m <= 0xD8)) {
+      i += 2;
+      continue;
+    }
+    if (i + 4 > b.size()) break;
+    const std::size_t end = i + 2 + Be16(b, i + 2);
+    if (end > b.size()) break;
+    if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC && i + 9 <= b.size()) {
+      h.height = Be16(b, i + 5);
+      h.width = Be16(b, i + 7);
+    }
+    i = end;
+    if (m == 0xDA) {  // a scan's entropy-coded data: to the next marker (FF then not 00 or RSTn)
+      while (i + 1 < b.size() && !(b[i] == 0xFF && b[i + 1] != 0x00 && !(b[i + 1] >= 0xD0 && b[i + 1] <= 0xD7))) ++i;
+    }
+  }
+  h.broken = "truncated JPEG (its data end before the end-of-image marker)";
+  return h;
+}
+
+ImageHeader BmpHeader(const Bytes& b) {
+  if (b.size() < 26) return {0, 0, "truncated BMP (no header)"};
+  ImageHeader h;
+  h.width = Le32(b, 18);
+  const std::int32_t height = static_cast<std::int32_t>(Le32(b, 22));
+  h.height = static_cast<std::uint64_t>(height < 0 ? -static_cast<std::int64_t>(height) : height);
+  if (Le32(b, 2) > b.size() || Le32(b, 10) > b.size()) h.broken = "truncated BMP (shorter than its header says)";
+  return h;
+}
+
+ImageHeader TiffHeader(const Bytes& b) {
+  const bool le = b[0] == 'I';
+  const auto u16 = [&](std::size_t i) { return le ? Le16(b, i) : Be16(b, i); };
+  const auto u32 = [&](std::size_t i) { return le ? Le32(b, i) : Be32(b, i); };
+  ImageHeader h;
+  const std::size_t ifd = u32(4);
+  if (ifd + 2 > b.size()) return {0, 0, "truncated TIFF (no first image directory)"};
+  const std::size_t n = u16(ifd);
+  if (ifd + 2 + 12 * n > b.size()) return {0, 0, "truncated TIFF (its first image directory is cut)"};
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t e = ifd + 2 + 12 * k;
+    const std::uint32_t tag = u16(e), type = u16(e + 2);
+    const std::uint64_t v = type == 3 ? u16(e + 8) : u32(e + 8);
+    if (tag == 256) h.width = v;
+    if (tag == 257) h.height = v;
+  }
+  return h;
+}
+
+ImageHeader HeaderOf(const Bytes& b) {
+  if (b.size() >= 8 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return PngHeader(b);
+  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return JpegHeader(b);
+  if (b.size() >= 2 && b[0] == 'B' && b[1] == 'M') return BmpHeader(b);
+  if (b.size() >= 8 && ((b[0] == 'I' && b[1] == 'I' && b[2] == 42 && b[3] == 0) ||
+                        (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && b[3] == 42)))
+    return TiffHeader(b);
+  return {};
+}
+
+std::string Megapixels(std::uint64_t px) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.1f", 1e-6 * static_cast<double>(px));
+  return s;
+}
+
+}  // namespace
+
 cv::Mat LoadImage(const std::string& path) {
-  // Checked first: OpenCV would print its own warning for a missing file.
-  if (!std::ifstream(path, std::ios::binary).good())
-    throw FootprintError("cannot read the image (missing, empty or not an image)");
-  cv::Mat m = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
-  if (m.empty()) throw FootprintError("cannot read the image (missing, empty or not an image)");
+  const data::InputLimits& limits = data::Limits();
+  if (const std::optional<std::string> why = data::NotAnInputFile(path, limits.max_file_bytes))
+    throw FootprintError("image: " + *why);
+  std::ifstream in(path, std::ios::binary);
+  Bytes bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw FootprintError("cannot read the image");
+  if (bytes.empty()) throw FootprintError("empty image file");
+  const ImageHeader h = HeaderOf(bytes);
+  const auto too_many = [&](std::uint64_t px) {
+    return "the image has " + Megapixels(px) + " Mpx, more than the limit of " + Megapixels(limits.max_image_pixels) +
+           " Mpx (--max-image-mpixels raises it)";
+  };
+  if (h.width > 0 && h.height > 0 && h.width * h.height > limits.max_image_pixels)
+    throw FootprintError(too_many(h.width * h.height));
+  if (!h.broken.empty()) throw FootprintError(h.broken);
+  cv::Mat m = cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  if (m.empty()) throw FootprintError("cannot decode the image (not an image, or a corrupt one)");
+  if (m.total() > limits.max_image_pixels) throw FootprintError(too_many(m.total()));
   return m;
 }
 
@@ -523,6 +657,8 @@ Footprint AnalyseFile(const std::string& path, const AnalysisOptions& o, double 
 }
 
 cv::Mat LoadPressureCsv(const std::string& path) {
+  if (const std::optional<std::string> why = data::NotAnInputFile(path, data::Limits().max_file_bytes))
+    throw FootprintError("pressure grid: " + *why);
   std::ifstream in(path);
   if (!in) throw FootprintError("cannot open the pressure grid");
   std::vector<std::vector<double>> rows;

@@ -71,7 +71,11 @@ Footprint AnalysePressure(const cv::Mat& pressure_pa, double pitch_m, const Anal
 
 // Loaders: an image of any type OpenCV reads (PNG, JPEG, TIFF; 8 or 16 bit),
 // and a pressure grid as CSV (one row of numbers per sensel row). Throw
-// FootprintError for an unreadable or empty file.
+// FootprintError for an unreadable or empty file, one that is not a regular
+// file or is larger than data::Limits(), an image of more pixels than its
+// limit (read from the header before decoding where the format has one),
+// and a truncated or corrupt PNG, JPEG, BMP or TIFF (OpenCV decodes what
+// there is of a truncated JPEG and says nothing).
 cv::Mat LoadImage(const std::string& path);
 cv::Mat LoadPressureCsv(const std::string& path);
 

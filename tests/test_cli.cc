@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -151,6 +152,59 @@ TEST(Cli, BadInputExitsOneAndWritesNothing) {
   EXPECT_EQ(model.status, 1);
   EXPECT_NE(model.err.find("unknown model extension 'nonsense'"), std::string::npos);
   EXPECT_FALSE(fs::exists(d / "o4"));
+}
+
+// Issue 18's output and image cases, each exit 1 with one line and no file
+// left behind: an --out that is a file (refused before the fit), a tire.tir
+// that is a directory (fit.json is not replaced and no temporary is left),
+// and a truncated JPEG footprint (it had been fitted silently, the print
+// 26 mm wide instead of 44). Broken (the pre-check or the structure check
+// left out) the first fits for seconds and the last exits 0.
+TEST(Cli, OutputsAreAllOrNothingAndTruncatedImagesAreRefused) {
+  const fs::path d = ScratchDir("outputs");
+  WriteFile(d / "c" / "campaign.yaml",
+            "tire:\n  name: t\n  nominal_load: 1300 N\nexperiments:\n"
+            "  - id: a\n    type: static_load\n    load_case: Z\n    camber: 5 deg\n    data: a.csv\n");
+  WriteFile(d / "c" / "a.csv", "fz[N],fy[N],axle_height[mm]\n100,-1,298\n200,-2,297\n300,-3,296\n");
+  WriteFile(d / "file", "not a directory");
+  const std::string campaign = (d / "c" / "campaign.yaml").string();
+  const CliRun file = Mcswift("fit " + campaign + " --out " + (d / "file").string(), d);
+  EXPECT_EQ(file.status, 1);
+  EXPECT_NE(file.err.find("output directory '" + (d / "file").string() + "': '" + (d / "file").string() +
+                          "' exists and is not a directory"),
+            std::string::npos)
+      << file.err;
+  EXPECT_EQ(file.err.find("iterations"), std::string::npos) << file.err;  // no fit ran
+  EXPECT_EQ(file.out, "");
+
+  fs::create_directories(d / "o" / "tire.tir");
+  WriteFile(d / "o" / "fit.json", "previous");
+  const CliRun dir = Mcswift("fit " + campaign + " --out " + (d / "o").string(), d);
+  EXPECT_EQ(dir.status, 1);
+  EXPECT_NE(dir.err.find("cannot write '" + (d / "o" / "tire.tir").string() + "': it is a directory"),
+            std::string::npos)
+      << dir.err;
+  std::stringstream previous;
+  previous << std::ifstream(d / "o" / "fit.json").rdbuf();
+  EXPECT_EQ(previous.str(), "previous");
+  for (const auto& e : fs::directory_iterator(d / "o"))
+    EXPECT_EQ(e.path().filename().string().find(".mcswift-tmp"), std::string::npos) << e.path();
+
+  ASSERT_EQ(Mcswift("synth --experiments static_load,footprint --out " + (d / "s").string(), d).status, 0);
+  fs::path jpg;
+  for (const auto& e : fs::directory_iterator(d / "s" / "footprints"))
+    if (e.path().extension() == ".jpg") jpg = e.path();
+  ASSERT_FALSE(jpg.empty());
+  std::ifstream in(jpg, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  WriteFile(jpg, bytes.substr(0, 20000));
+  const CliRun cut = Mcswift("fit " + (d / "s" / "campaign.yaml").string() + " --out " + (d / "so").string(), d);
+  EXPECT_EQ(cut.status, 1);
+  EXPECT_NE(cut.err.find(jpg.filename().string() + ": truncated JPEG (its data end before the end-of-image marker)"),
+            std::string::npos)
+      << cut.err;
+  EXPECT_FALSE(fs::exists(d / "so"));
 }
 
 // A campaign the diagnosis cannot work with: one message, exit 1, no files.
@@ -318,9 +372,9 @@ TEST(Cli, RingFitOnAnIndependentSimulatorsDrumData) {
 // The drum runs' moments (INTERFACES.md: mx, my, mz optional), written by
 // `synth --drum-moments` and fitted when present: the hub's My sees the
 // wind-up mode that fx carries weakly (only the slip force winds the belt
-// up). On seed 10's campaign the forces alone leave zeta_theta -24.2 %
-// off (std 10 % of its value, z -2.5; docs/discovery.md); with the moments
-// it is -0.3 % (std 1.0 %), and zeta_gp -4.5 % -> +0.1 % (2026-12-22, second). Required: with
+// up). On seed 10's campaign the forces alone leave zeta_theta -18.8 %
+// off (std 10 % of its value, z -2.2; docs/discovery.md); with the moments
+// it is -0.2 % (std 1.1 %), and zeta_gp -4.3 % -> +0.1 % (2026-12-22, fourth). Required: with
 // the moments zeta_theta and zeta_gp within 5 % and 3 std, and zeta_theta's
 // std at least 5 times smaller than without; the fit's experiments score the
 // moment channels. Fails with the moments left out of the residuals.
@@ -543,11 +597,13 @@ TEST(Cli, FootprintCommandAndCampaignErrors) {
   const CliRun bad = Mcswift("footprint " + (d / "good.png").string() + " " + (d / "blank.png").string() +
                                  " --dpi 254 --json " + (d / "fp2.json").string(), d);
   EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.out.find("blank.png: error: cannot read the image"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("blank.png: error: empty image file"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.err.find("mcswift: error: " + (d / "blank.png").string() + ": empty image file"), std::string::npos)
+      << bad.err;  // on stderr too (issue 18: it printed nothing there)
   const nlohmann::json j2 = ReadJson(d / "fp2.json");
   ASSERT_EQ(j2.size(), 2u);
   EXPECT_TRUE(j2[0].contains("length_mm"));
-  EXPECT_EQ(j2[1]["error"], "cannot read the image (missing, empty or not an image)");
+  EXPECT_EQ(j2[1]["error"], "empty image file");
   EXPECT_EQ(Mcswift("footprint " + (d / "good.png").string(), d).status, 1);  // no scale
 
   const std::string head = "tire:\n  name: t\n  nominal_load: 1300 N\nexperiments:\n"

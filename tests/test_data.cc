@@ -2,11 +2,16 @@
 // name the file, line, key or column and the value.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 
 #include "data/campaign.h"
 #include "data/channels.h"
 #include "data/error.h"
+#include "data/text.h"
 #include "data/units.h"
 #include "test_util.h"
 
@@ -160,6 +165,67 @@ TEST(Channels, EmptyAndMalformed) {
                  "key 'fz': column header must be name[unit]");
   ExpectContains(Error(Campaign(kStatic), "fz[N],fy[N]\n1,2\n"),
                  "key 'axle_height|deflection': required channel missing");
+}
+
+// Issue 18: inputs that are not regular files or exceed the size limit,
+// a UTF-8 byte-order mark, spreadsheet dialects (';', tabs, decimal
+// commas), and values that are long or binary: each an exit-1 message that
+// names the real problem. Broken (the BOM kept) the first case reads
+// "required channel missing" as before; (no separator check) the second
+// reads "unknown unit".
+TEST(Channels, MessagesThatNameTheRealProblem) {
+  // A BOM before the header is harmless and accepted.
+  EXPECT_EQ(Error(Campaign(kStatic), std::string("\xEF\xBB\xBF") + kGoodCsv), "");
+  for (const auto& [csv, message] : {
+           std::pair<const char*, const char*>{
+               "fz[kN];fy[N];axle_height[mm]\n1,0;-20;290,5\n",
+               "z.csv:1: this file uses ';' to separate its columns: mcswift reads ',' CSV with '.' decimals"},
+           {"fz[kN]\tfy[N]\taxle_height[mm]\n1\t-20\t290\n", "z.csv:1: this file uses tabs to separate its columns"},
+           {"fz[kN],fy[N],axle_height[mm]\n1,0,-20,290,5\n",
+            "z.csv:2: row has 5 values, the file declares 3 channels (decimal commas? mcswift reads '.' decimals)"}})
+    ExpectContains(Error(Campaign(kStatic), csv), message);
+  // A 10-kB value is cut, a binary one escaped.
+  const std::string long_value(10000, '7');
+  const std::string m = Error(Campaign(kStatic), "fz[kN],fy[N],axle_height[mm]\n1," + long_value + "x,290\n");
+  ExpectContains(m, "... (10001 bytes)");
+  EXPECT_LT(m.size(), 300u) << m;
+  const std::string b = Error(Campaign(kStatic), std::string("fz[kN],fy[N],axle_height[mm]\n1,\x01\x1b[31m\xff,290\n"));
+  ExpectContains(b, "value '\\x01\\x1B[31m\\xFF'");
+  // A data path that is a directory, and a FIFO (read, it would block).
+  const auto dir = ScratchDir("not_files");
+  WriteFile(dir / "campaign.yaml", Campaign("  - id: z15\n    type: static_load\n    load_case: Z\n    camber: 15 deg\n"
+                                            "    data: sub\n"));
+  std::filesystem::create_directories(dir / "sub");
+  const auto load = [&] {
+    try {
+      LoadCampaign((dir / "campaign.yaml").string(), {});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  ExpectContains(load(), "sub: channel file: is a directory, not a file");
+  std::filesystem::remove(dir / "sub");
+  ASSERT_EQ(::mkfifo((dir / "sub").c_str(), 0600), 0);
+  ExpectContains(load(), "sub: channel file: is not a regular file (a FIFO, a device or a socket): not read");
+  std::filesystem::remove(dir / "sub");
+  // Larger than the limit.
+  std::string big = kGoodCsv;
+  for (int i = 0; i < 40; ++i) big += "3.0,-60,280\n";
+  WriteFile(dir / "sub", big);
+  const std::uintmax_t before = Limits().max_file_bytes;
+  Limits().max_file_bytes = 400;  // above the campaign's size, below the channel file's
+  ExpectContains(load(), "sub: channel file: is " + std::to_string(big.size()) +
+                             " bytes, more than the limit of 400 bytes (--max-input-mb raises it)");
+  Limits().max_file_bytes = before;
+  EXPECT_EQ(load(), "");
+  // YAML nested 200 000 deep: named, before the parser recurses (it said "bad file").
+  const std::string deep = Campaign(kStatic) + "extra: " + std::string(200000, '[') + std::string(200000, ']') + "\n";
+  ExpectContains(Error(deep), "nested deeper than 64 levels: not a campaign");
+  // Quotes and comments are not nesting.
+  std::string quoted = Campaign(kStatic);
+  quoted.replace(quoted.find("name: t"), 7, "name: '" + std::string(70, '[') + "' # " + std::string(70, '{'));
+  EXPECT_EQ(Error(quoted), "");
 }
 
 TEST(Channels, BadRowsRejectedOrDropped) {

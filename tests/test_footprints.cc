@@ -4,15 +4,32 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "data/text.h"
 #include "footprints/footprint.h"
 #include "footprints/render.h"
 #include "test_util.h"
 
 namespace mcswift::footprints {
 namespace {
+
+// LoadImage's message, or "" when it loads.
+std::string LoadError(const std::string& path) {
+  try {
+    LoadImage(path);
+  } catch (const FootprintError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 struct Case {
   double length_mm, width_mm, heading_deg, void_ratio, noise;
@@ -210,14 +227,13 @@ TEST(Footprint, LoadsImageFormatsAndPressureFiles) {
 
   testing::WriteFile(dir / "empty.png", "");
   testing::WriteFile(dir / "text.png", "not an image");
-  for (const char* bad : {"empty.png", "text.png", "missing.png"}) {
-    try {
-      LoadImage((dir / bad).string());
-      ADD_FAILURE() << bad;
-    } catch (const FootprintError& e) {
-      EXPECT_EQ(std::string(e.what()), "cannot read the image (missing, empty or not an image)");
-    }
-  }
+  std::filesystem::create_directories(dir / "folder.png");
+  for (const auto& [bad, message] :
+       {std::pair<const char*, const char*>{"empty.png", "empty image file"},
+        {"text.png", "cannot decode the image (not an image, or a corrupt one)"},
+        {"missing.png", "image: no such file"},
+        {"folder.png", "image: is a directory, not a file"}})
+    EXPECT_EQ(LoadError((dir / bad).string()), message) << bad;
   testing::WriteFile(dir / "ragged.csv", "1,2,3\n4,5\n");
   try {
     LoadPressureCsv((dir / "ragged.csv").string());
@@ -225,6 +241,53 @@ TEST(Footprint, LoadsImageFormatsAndPressureFiles) {
   } catch (const FootprintError& e) {
     EXPECT_EQ(std::string(e.what()), "line 2: 2 values, the first row has 3");
   }
+}
+
+// Issue 18: a truncated file is an error naming it, not a silently partial
+// print (OpenCV decodes what there is of a JPEG cut at 20 000 bytes: the
+// issue's print came out 26 mm wide instead of 44), for PNG, JPEG, TIFF
+// and BMP alike; the pixel limit is read from the header before decoding.
+// Broken (cv::imread without the structure checks) the JPEG and TIFF
+// cases load and the test fails on them.
+TEST(Footprint, TruncatedAndOversizedImagesAreRefused) {
+  const auto dir = testing::ScratchDir("truncated");
+  PrintStyle s;
+  s.seed = 5;
+  const cv::Mat img = RenderPrint(s).image;
+  for (const auto& [ext, message] : {std::pair<const char*, const char*>{".jpg", "truncated JPEG"},
+                                     {".png", "truncated PNG"},
+                                     {".bmp", "truncated BMP"},
+                                     {".tif", ""}}) {
+    const std::string whole = (dir / (std::string("whole") + ext)).string();
+    ASSERT_TRUE(cv::imwrite(whole, img));
+    EXPECT_EQ(LoadError(whole), "") << ext;  // loads whole
+    std::ifstream in(whole, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string cut = (dir / (std::string("cut") + ext)).string();
+    testing::WriteFile(cut, bytes.substr(0, bytes.size() * 2 / 3));
+    const std::string e = LoadError(cut);
+    EXPECT_FALSE(e.empty()) << ext << ": a truncated file loaded";
+    if (*message) {
+      EXPECT_EQ(e.rfind(message, 0), 0u) << ext << ": " << e;
+    }
+  }
+  // The issue's case: a JPEG cut at 20 000 bytes.
+  const std::string jpg = (dir / "whole.jpg").string();
+  std::ifstream in(jpg, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 20000u);
+  testing::WriteFile(dir / "head.jpg", bytes.substr(0, 20000));
+  EXPECT_EQ(LoadError((dir / "head.jpg").string()), "truncated JPEG (its data end before the end-of-image marker)");
+  // The pixel limit, from the header: no decode of the whole.
+  const std::uintmax_t before = data::Limits().max_image_pixels;
+  data::Limits().max_image_pixels = 1000;
+  char mpx[32];
+  std::snprintf(mpx, sizeof mpx, "%.1f", 1e-6 * static_cast<double>(img.total()));
+  for (const char* ext : {".jpg", ".png", ".bmp", ".tif"})
+    EXPECT_EQ(LoadError((dir / (std::string("whole") + ext)).string()),
+              "the image has " + std::string(mpx) + " Mpx, more than the limit of 0.0 Mpx (--max-image-mpixels raises it)")
+        << ext;
+  data::Limits().max_image_pixels = before;
 }
 
 }  // namespace
