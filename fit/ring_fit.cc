@@ -559,6 +559,11 @@ DrumRunSets CollectDrumRuns(const Measurements& m, const DrumContext& c, DrumWor
   return s;
 }
 
+// Whether `--free` lists q_ag1 or q_ag2: the notch's law refitted with the ring.
+bool LawAskedFree(const DrumOptions& o) {
+  return Listed(o.also_free, model::P::q_ag1) || Listed(o.also_free, model::P::q_ag2);
+}
+
 // Whether the notch's camber law became the contact length's start in w (the notch evidence goes in anyway).
 // With camber_contact_length on and nothing else to identify its law (no
 // footprints), the notch's camber law of the tandem length is the contact
@@ -583,7 +588,7 @@ bool AdoptNotchLaw(const DrumRunSets& s, const DrumOptions& o, const model::Swit
   if (o.progress)
     o.progress(std::string("camber_contact_length: q_ag1, q_ag2 from the drum runs (no footprints identify them): "
                            "the notch's law, ") +
-               (Listed(o.also_free, model::P::q_ag1) || Listed(o.also_free, model::P::q_ag2)
+               (LawAskedFree(o)
                     ? "then fitted with the ring (--free)"
                     : "held in the ring's fit (--free q_ag1,q_ag2 fits it with the ring)"));
   return true;
@@ -674,8 +679,7 @@ RingFit FitAndStoreRing(const std::vector<DrumMeasurement>& runs, const DrumOpti
   // have (on the independent simulator's data: q_ag2 0.652 +- 0.011 against
   // the notch's 0.590 +- 0.006 and the truth's 0.596, the ring the same
   // within its stds either way).
-  const bool fit_law = w.out.report.sets_contact_length &&
-                       (Listed(o.also_free, model::P::q_ag1) || Listed(o.also_free, model::P::q_ag2));
+  const bool fit_law = w.out.report.sets_contact_length && LawAskedFree(o);
   w.out.report.law_fitted_with_ring = fit_law;
   RingFit f = FitRing(runs, model::RingOf(w.state.value), o.threads, false, free_mass, fit_law, RigModeOf(w.state),
                       UnevennessOf(w.state));

@@ -132,10 +132,10 @@ double PassiveValue(const J& j) {
 }
 
 // The point of [lo, hi] where the concave f (double -> double) is
-// largest: an end where f falls inward, else by golden-section search to a width of 1e-6 of the interval
-// (the value's error is second order in it where f is smooth, and at most
-// the slope times 2.5e-8 m across a cam's cusp over a 25 mm cleat), the
-// ends included.
+// largest: an end where f falls inward, else by golden-section search to
+// a width of 1e-6 of the interval (the value's error is second order in it
+// where f is smooth, and at most the slope times 2.5e-8 m across a cam's
+// cusp over a 25 mm cleat), the ends included.
 template <class F>
 double GoldenMax(const F& f, double lo, double hi) {
   constexpr double kInvPhi = 0.6180339887498949;
