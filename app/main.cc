@@ -124,6 +124,7 @@ void WriteAll(const fs::path& dir, const std::map<std::string, std::string>& fil
 struct Common {
   bool verbose = false;
   bool drop_bad_rows = false;
+  bool allow_outside_paths = false;
   bool linear_slip = false;
   int threads = 1;
   double max_input_mb = 512;       // data::InputLimits::max_file_bytes
@@ -133,6 +134,7 @@ struct Common {
 data::ReadOptions ReadOpts(const Common& c) {
   data::ReadOptions r;
   r.drop_bad_rows = c.drop_bad_rows;
+  r.allow_outside_paths = c.allow_outside_paths;
   r.warn = [](const std::string& m) { std::cerr << m << "\n"; };
   return r;
 }
@@ -495,6 +497,8 @@ void AddCommonOptions(CLI::App& app, Common& common) {
   app.fallthrough();
   app.add_flag("-v,--verbose", common.verbose, "solver progress on stderr");
   app.add_flag("--drop-bad-rows", common.drop_bad_rows, "drop NaN/out-of-range rows with a warning");
+  app.add_flag("--allow-outside-paths", common.allow_outside_paths,
+               "let a campaign's data, image and base property file paths lead outside its folder");
   app.add_option("--threads", common.threads, "threads for the solver")->check(CLI::PositiveNumber);
   app.add_option("--max-input-mb", common.max_input_mb, "largest input file read, MB (default 512)")
       ->check(CLI::Range(1e-6, 1e7));

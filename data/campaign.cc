@@ -197,8 +197,29 @@ std::string Resolve(const std::string& dir, const std::string& rel) {
   return (fs::path(dir) / p).lexically_normal().string();
 }
 
+// The campaign's path `value` (of `key`, at file:line), resolved against the
+// campaign's folder `dir`: it must exist and, unless the options allow
+// otherwise, lead inside `dir` once every symbolic link is followed.
+std::string ResolveInside(const std::string& file, int line, const std::string& key,
+                          const std::string& value, const std::string& dir,
+                          const ReadOptions& options) {
+  const std::string p = Resolve(dir, value);
+  std::error_code ec;
+  if (!fs::exists(p, ec)) Fail(file, line, key, value, "file not found");
+  if (options.allow_outside_paths) return p;
+  const fs::path root = fs::weakly_canonical(dir.empty() ? fs::path(".") : fs::path(dir), ec);
+  const fs::path target = ec ? fs::path() : fs::weakly_canonical(p, ec);
+  const fs::path rel = ec ? fs::path() : target.lexically_relative(root);
+  if (ec || rel.empty() || *rel.begin() == "..")
+    Fail(file, line, key, value,
+         "leads outside the campaign's folder " + (dir.empty() ? std::string(".") : dir) +
+             (fs::path(p) != target ? " (to " + target.string() + ")" : std::string()) +
+             "; mcswift reads only files inside it unless --allow-outside-paths is given");
+  return p;
+}
+
 void ParseTire(const std::string& file, const YAML::Node& node, const std::string& dir,
-               TireInfo& tire) {
+               const ReadOptions& options, TireInfo& tire) {
   if (!node.IsMap()) Fail(file, Line(node), "tire", "", "expected a map");
   bool have_load = false;
   for (const auto& kv : node) {
@@ -216,9 +237,8 @@ void ParseTire(const std::string& file, const YAML::Node& node, const std::strin
       tire.nominal_load = Quantity(file, v, "tire.nominal_load", Dimension::force, 1.0, 1e6);
       have_load = true;
     } else if (k == "base_property_file") {
-      tire.base_property_file = Resolve(dir, Scalar(file, v, "tire.base_property_file"));
-      if (!fs::exists(tire.base_property_file))
-        Fail(file, Line(v), "tire.base_property_file", v.Scalar(), "file not found");
+      tire.base_property_file = ResolveInside(file, Line(v), "tire.base_property_file",
+                                              Scalar(file, v, "tire.base_property_file"), dir, options);
     } else {
       Fail(file, Line(kv.first), "tire." + k, "", "unknown key");
     }
@@ -281,9 +301,7 @@ Experiment ParseExperiment(const std::string& file, const YAML::Node& node,
       }
       case Kind::path: {
         const std::string t = Scalar(file, value, key);
-        const std::string p = Resolve(dir, t);
-        if (!fs::exists(p)) Fail(file, Line(value), key, t, "file not found");
-        (key == "image" ? ex.image_file : ex.data_file) = p;
+        (key == "image" ? ex.image_file : ex.data_file) = ResolveInside(file, Line(value), key, t, dir, options);
         break;
       }
       case Kind::text:
@@ -342,7 +360,7 @@ Campaign FromYaml(const YAML::Node& root, const std::string& path, const ReadOpt
   }
   if (!root["tire"]) Fail(path, 1, "tire", "", "required key missing");
   if (!root["experiments"]) Fail(path, 1, "experiments", "", "required key missing");
-  ParseTire(path, root["tire"], c.dir, c.tire);
+  ParseTire(path, root["tire"], c.dir, options, c.tire);
   const YAML::Node exps = root["experiments"];
   if (!exps.IsSequence() || exps.size() == 0)
     Fail(path, Line(exps), "experiments", "", "expected a non-empty list");

@@ -28,6 +28,11 @@ struct ChannelTable {
 struct ReadOptions {
   bool drop_bad_rows = false;
   std::function<void(const std::string&)> warn;  // receives one line per dropped row
+  // A campaign's paths (data, image, tire.base_property_file) must resolve,
+  // symbolic links followed, inside the campaign file's folder; true lets
+  // them lead anywhere (--allow-outside-paths). A campaign may come from
+  // someone else: by default it cannot make mcswift read /etc/passwd.
+  bool allow_outside_paths = false;
 };
 
 // The dimension and plausible physical range of each known channel name.

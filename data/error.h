@@ -16,8 +16,9 @@ class InputError : public std::runtime_error {
 
 // text as a message may show it: control bytes and bytes outside valid
 // UTF-8 as \xNN, cut after max_bytes with "... (N bytes)" (a 10-MB value or
-// a binary file's bytes never reach the terminal whole).
-std::string Printable(const std::string& text, std::size_t max_bytes = 80);
+// a binary file's bytes never reach the terminal whole; 160 bytes keep
+// a deep absolute path whole).
+std::string Printable(const std::string& text, std::size_t max_bytes = 160);
 
 // "FILE:LINE: key 'KEY': value 'VALUE': REASON" with the empty parts left
 // out, KEY and VALUE Printable.

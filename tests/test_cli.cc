@@ -278,7 +278,15 @@ TEST(Cli, TirCheckAndMergeAndBaseFile) {
   std::string yaml = y.str();
   yaml.insert(yaml.find("experiments:"), "  base_property_file: ../base.tir\n");
   WriteFile(d / "c" / "campaign.yaml", yaml);
-  const CliRun fit = Mcswift("fit " + (d / "c" / "campaign.yaml").string() + " --out " + (d / "o").string(), d);
+  // Outside the campaign's folder: refused unless the option says otherwise.
+  const CliRun confined = Mcswift("fit " + (d / "c" / "campaign.yaml").string() + " --out " + (d / "o").string(), d);
+  EXPECT_EQ(confined.status, 1);
+  EXPECT_NE(confined.err.find("value '../base.tir': leads outside the campaign's folder"), std::string::npos)
+      << confined.err;
+  EXPECT_FALSE(fs::exists(d / "o"));
+  const CliRun fit = Mcswift("fit " + (d / "c" / "campaign.yaml").string() + " --out " + (d / "o").string() +
+                                 " --allow-outside-paths",
+                             d);
   ASSERT_EQ(fit.status, 0) << fit.err;
   std::stringstream t;
   t << std::ifstream(d / "o" / "tire.tir").rdbuf();

@@ -148,6 +148,57 @@ TEST(Campaign, DuplicatedIdAndUnknownType) {
                  "key 'type': value 'flatplank': unknown experiment type");
 }
 
+// A campaign's paths stay inside its folder (a campaign may come from
+// someone else): absolute, "../" and a symbolic link out are refused with
+// the key, the value and where it leads, and never read; the option lets
+// them through. Inside, a symbolic link and a subfolder are fine.
+TEST(Campaign, PathsAreConfinedToTheCampaignsFolder) {
+  namespace fs = std::filesystem;
+  const auto root = ScratchDir("confined");
+  WriteFile(root / "outside.csv", kGoodCsv);
+  WriteFile(root / "c" / "sub" / "z.csv", kGoodCsv);
+  fs::create_symlink(root / "outside.csv", root / "c" / "link_out.csv");
+  fs::create_symlink(root / "c" / "sub" / "z.csv", root / "c" / "link_in.csv");
+  const auto load = [&](const std::string& data, bool allow) {
+    WriteFile(root / "c" / "campaign.yaml",
+              Campaign("  - id: z15\n    type: static_load\n    load_case: Z\n    camber: 15 deg\n    data: " +
+                       data + "\n"));
+    ReadOptions opts;
+    opts.allow_outside_paths = allow;
+    try {
+      LoadCampaign((root / "c" / "campaign.yaml").string(), opts);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string outside = fs::canonical(root / "outside.csv").string();
+  for (const std::string& p : {std::string("../outside.csv"), outside, std::string("link_out.csv"),
+                               std::string("sub/../../outside.csv")}) {
+    const std::string m = load(p, false);
+    ExpectContains(m, "campaign.yaml:11: key 'data': value '" + p + "': leads outside the campaign's folder");
+    ExpectContains(m, "unless --allow-outside-paths is given");
+    EXPECT_EQ(m.find("fz[kN]"), std::string::npos) << m;  // nothing of the file's content
+    EXPECT_EQ(load(p, true), "") << p;
+  }
+  ExpectContains(load("link_out.csv", false), "(to " + outside + ")");
+  EXPECT_EQ(load("sub/z.csv", false), "");
+  EXPECT_EQ(load("link_in.csv", false), "");
+  EXPECT_EQ(load("./sub/../sub/z.csv", false), "");
+  // The base property file too.
+  WriteFile(root / "base.tir", "[VERTICAL]\nFNOMIN=1300\n");
+  WriteFile(root / "c" / "campaign.yaml",
+            "tire:\n  name: t\n  nominal_load: 1.3 kN\n  base_property_file: ../base.tir\nexperiments:\n" +
+                std::string(kStatic));
+  WriteFile(root / "c" / "z.csv", kGoodCsv);
+  try {
+    LoadCampaign((root / "c" / "campaign.yaml").string(), {});
+    ADD_FAILURE() << "a base property file outside the folder was read";
+  } catch (const InputError& e) {
+    ExpectContains(e.what(), "campaign.yaml:4: key 'tire.base_property_file': value '../base.tir': leads outside");
+  }
+}
+
 TEST(Channels, WrongDimensionInHeader) {
   ExpectContains(Error(Campaign(kStatic), "fz[mm],fy[N],axle_height[mm]\n1,2,290\n"),
                  "z.csv:1: key 'fz': value 'mm': unit is a length, channel 'fz' needs a force");
@@ -188,7 +239,7 @@ TEST(Channels, MessagesThatNameTheRealProblem) {
   const std::string long_value(10000, '7');
   const std::string m = Error(Campaign(kStatic), "fz[kN],fy[N],axle_height[mm]\n1," + long_value + "x,290\n");
   ExpectContains(m, "... (10001 bytes)");
-  EXPECT_LT(m.size(), 300u) << m;
+  EXPECT_LT(m.size(), 400u) << m;
   const std::string b = Error(Campaign(kStatic), std::string("fz[kN],fy[N],axle_height[mm]\n1,\x01\x1b[31m\xff,290\n"));
   ExpectContains(b, "value '\\x01\\x1B[31m\\xFF'");
   // A data path that is a directory, and a FIFO (read, it would block).
