@@ -1,5 +1,6 @@
 #include "data/channels.h"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -42,13 +43,21 @@ constexpr std::array<ChannelSpec, 21> kChannels{{
     {"slip_angle", Dimension::angle, -90.0 * kDeg, 90.0 * kDeg},
 }};
 
-std::vector<std::string> SplitComma(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(Trim(item));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
+// The cells of one CSV line, trimmed, into `out` (reused from row to row:
+// a row costs no allocation once the cells have grown to their size).
+void SplitComma(const std::string& line, std::vector<std::string>& out) {
+  std::size_t n = 0, begin = 0;
+  for (;;) {
+    const std::size_t end = std::min(line.find(',', begin), line.size());
+    if (n == out.size()) out.emplace_back();
+    std::string_view cell(line.data() + begin, end - begin);
+    const auto b = cell.find_first_not_of(" \t\r");
+    cell = b == std::string_view::npos ? std::string_view() : cell.substr(b, cell.find_last_not_of(" \t\r") - b + 1);
+    out[n++].assign(cell.data(), cell.size());
+    if (end == line.size()) break;
+    begin = end + 1;
+  }
+  out.resize(n);
 }
 
 }  // namespace
@@ -124,16 +133,24 @@ void ChannelTableBuilder::AddRow(const std::vector<std::string>& cells, int line
 
 ChannelTable ChannelTableBuilder::Finish() {
   if (table_.rows() == 0) Fail(table_.file, 0, "", "", "channel file has no data rows");
+  // The columns grew by doubling: up to half of each is unused.
+  for (auto& [name, column] : table_.values) column.shrink_to_fit();
+  table_.lines.shrink_to_fit();
   return std::move(table_);
 }
 
 ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options) {
-  return ParseChannelCsv(ReadFileText(path, "channel file"), path, options);
+  std::ifstream in = OpenInputFile(path, "channel file");
+  return ParseChannelCsv(in, path, options);
 }
 
 ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
                              const ReadOptions& options) {
-  std::istringstream in(text);
+  std::istringstream in(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text);
+  return ParseChannelCsv(in, path, options);
+}
+
+ChannelTable ParseChannelCsv(std::istream& in, const std::string& path, const ReadOptions& options) {
   ChannelTableBuilder builder(path, options);
 
   std::string line;
@@ -150,7 +167,9 @@ ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
       Fail(path, line_no, "", "",
            std::string("this file uses ") + name +
                " to separate its columns: mcswift reads ',' CSV with '.' decimals (name[unit],name[unit],...)");
-  for (const std::string& col : SplitComma(line)) {
+  std::vector<std::string> cells;
+  SplitComma(line, cells);
+  for (const std::string& col : cells) {
     const auto open = col.find('[');
     const auto close = col.rfind(']');
     if (open == std::string::npos || close == std::string::npos || close < open ||
@@ -161,8 +180,9 @@ ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
   }
   while (std::getline(in, line)) {
     ++line_no;
-    if (Trim(line).empty()) continue;
-    builder.AddRow(SplitComma(line), line_no);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    SplitComma(line, cells);
+    builder.AddRow(cells, line_no);
   }
   return builder.Finish();
 }

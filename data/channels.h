@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <istream>
 #include <map>
 #include <optional>
 #include <string>
@@ -45,6 +46,12 @@ const ChannelSpec* LookUpChannel(std::string_view name);
 
 ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options);
 
+// The same from text in memory (`path` names it in messages; a leading
+// byte-order mark is skipped), and from a stream, line by line.
+ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
+                             const ReadOptions& options);
+ChannelTable ParseChannelCsv(std::istream& in, const std::string& path, const ReadOptions& options);
+
 // Forces and moments given in the wheel's C axes (`fxc`, `fyc`, `fzc`,
 // `mxc`, `myc`, `mzc`; TYDEX FX, FY, ...) as the W-axis channels the model
 // is compared with (`fx`, ...): x components as they are, the (y, z) pairs
@@ -53,9 +60,6 @@ ChannelTable ReadChannelCsv(const std::string& path, const ReadOptions& options)
 // C-axis y or z without its pair at camber, or C-axis channels where there
 // is no camber are errors naming the file and the channel.
 void ToRoadAxes(ChannelTable& table, std::optional<double> camber);
-// The same from text in memory (`path` names it in messages).
-ChannelTable ParseChannelCsv(const std::string& text, const std::string& path,
-                             const ReadOptions& options);
 
 // The one place where a channel file's columns and rows are checked, shared
 // by the CSV and TYDEX readers: a column's unit must be known and of the

@@ -55,16 +55,25 @@ std::optional<std::string> NotAnInputFile(const std::string& path, std::uintmax_
   return std::nullopt;
 }
 
-std::string ReadFileText(const std::string& path, const std::string& what) {
+std::ifstream OpenInputFile(const std::string& path, const std::string& what) {
   if (const std::optional<std::string> why = NotAnInputFile(path, Limits().max_file_bytes))
     Fail(path, 0, "", "", what + ": " + *why);
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, 0, "", "", "cannot open " + what);
+  char bom[3] = {};
+  in.read(bom, 3);
+  if (!(in.gcount() == 3 && bom[0] == '\xEF' && bom[1] == '\xBB' && bom[2] == '\xBF')) {
+    in.clear();
+    in.seekg(0);
+  }
+  return in;
+}
+
+std::string ReadFileText(const std::string& path, const std::string& what) {
+  std::ifstream in = OpenInputFile(path, what);
   std::ostringstream ss;
   ss << in.rdbuf();
-  std::string text = ss.str();
-  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte-order mark
-  return text;
+  return ss.str();
 }
 
 std::string Significant(double v, int digits) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -39,5 +40,10 @@ std::optional<std::string> NotAnInputFile(const std::string& path, std::uintmax_
 // throws InputError "FILE: <reason>" when NotAnInputFile (at
 // Limits().max_file_bytes) or it cannot be opened.
 std::string ReadFileText(const std::string& path, const std::string& what);
+
+// The same file opened for reading line by line (the channel readers
+// stream: their memory grows with the rows kept, not with the text), past a
+// UTF-8 byte-order mark; the same checks and errors.
+std::ifstream OpenInputFile(const std::string& path, const std::string& what);
 
 }  // namespace mcswift::data

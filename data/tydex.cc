@@ -169,15 +169,25 @@ std::string_view CodeForChannel(std::string_view name) {
 }
 
 TydexData ParseTydex(const std::string& text, const std::string& path, const ReadOptions& options) {
+  std::istringstream in(text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text);
+  return ParseTydex(in, path, options);
+}
+
+// Two passes over the data block: the first checks the rows' lengths and
+// finds the channels that are NOTAVAIL in every row (left out), the second
+// converts the rows; nothing but the kept values is held.
+TydexData ParseTydex(std::istream& in, const std::string& path, const ReadOptions& options) {
   TydexData out;
   enum class Block { none, header, comments, constants, channels, data, end, other };
   Block block = Block::none;
   bool seen_channels = false, seen_data = false;
   std::vector<ChannelLine> channels;
   std::vector<int> channel_lines;
-  std::vector<std::pair<std::vector<std::string>, int>> rows;
+  std::vector<bool> present;  // a value other than NOTAVAIL in some row
+  std::size_t rows = 0;
+  std::streampos data_start;
+  int data_line = 0;
 
-  std::istringstream in(text);
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {
@@ -199,6 +209,9 @@ TydexData ParseTydex(const std::string& text, const std::string& path, const Rea
         if (seen_data) Fail(path, line_no, "**MEASURDATA", "", "second data block");
         block = Block::data;
         seen_data = true;
+        data_start = in.tellg();
+        data_line = line_no;
+        present.assign(channels.size(), false);
       } else if (name == "END") block = Block::end;
       else block = Block::other;
       continue;
@@ -225,9 +238,16 @@ TydexData ParseTydex(const std::string& text, const std::string& path, const Rea
         channel_lines.push_back(line_no);
         break;
       }
-      case Block::data:
-        rows.emplace_back(Tokens(line), line_no);
+      case Block::data: {
+        const std::vector<std::string> cells = Tokens(line);
+        if (cells.size() != channels.size())
+          Fail(path, line_no, "", "",
+               "row has " + std::to_string(cells.size()) + " values, **MEASURCHANNELS declares " +
+                   std::to_string(channels.size()));
+        for (std::size_t c = 0; c < cells.size(); ++c) present[c] = present[c] || cells[c] != kMissing;
+        ++rows;
         break;
+      }
       case Block::end:
         Fail(path, line_no, "**END", trimmed.substr(0, 40), "text after **END");
       case Block::other:
@@ -238,37 +258,38 @@ TydexData ParseTydex(const std::string& text, const std::string& path, const Rea
   if (!seen_data) Fail(path, 0, "**MEASURDATA", "", "block missing");
   if (channels.empty()) Fail(path, 0, "**MEASURCHANNELS", "", "no channels declared");
 
-  // Wrong row lengths are errors whatever the channel; then channels that
-  // are NOTAVAIL in every row are left out.
-  std::vector<bool> present(channels.size(), false);
-  for (const auto& [cells, no] : rows) {
-    if (cells.size() != channels.size())
-      Fail(path, no, "", "",
-           "row has " + std::to_string(cells.size()) + " values, **MEASURCHANNELS declares " +
-               std::to_string(channels.size()));
-    for (std::size_t c = 0; c < cells.size(); ++c) present[c] = present[c] || cells[c] != kMissing;
-  }
+  // Channels that are NOTAVAIL in every row are left out.
   ChannelTableBuilder builder(path, options);
   for (std::size_t c = 0; c < channels.size(); ++c) {
-    if (!present[c] && !rows.empty()) continue;
+    if (!present[c] && rows > 0) continue;
     const std::string_view mapped = ChannelForCode(channels[c].code);
     const std::string name = mapped.empty() ? Lower(channels[c].code) : std::string(mapped);
     builder.AddColumn(name, channels[c].unit, channel_lines[c], channels[c].factor,
                       channels[c].offset);
   }
+  in.clear();
+  if (rows > 0) in.seekg(data_start);
+  if (!in) Fail(path, data_line, "**MEASURDATA", "", "cannot read the data block again (not a seekable file)");
+  line_no = data_line;
   std::vector<std::string> kept;
-  for (const auto& [cells, no] : rows) {
+  for (std::size_t r = 0; r < rows && std::getline(in, line);) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (TrimBlanks(line).empty()) continue;
+    const std::vector<std::string> cells = Tokens(line);
     kept.clear();
     for (std::size_t c = 0; c < cells.size(); ++c)
       if (present[c]) kept.push_back(cells[c]);
-    builder.AddRow(kept, no, kMissing);
+    builder.AddRow(kept, line_no, kMissing);
+    ++r;
   }
   out.channels = builder.Finish();
   return out;
 }
 
 TydexData ReadTydex(const std::string& path, const ReadOptions& options) {
-  return ParseTydex(ReadFileText(path, "TYDEX file"), path, options);
+  std::ifstream in = OpenInputFile(path, "TYDEX file");
+  return ParseTydex(in, path, options);
 }
 
 std::string FormatTydex(const TydexMeta& meta, const std::vector<std::string>& names,

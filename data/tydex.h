@@ -38,6 +38,7 @@ struct TydexData {
 // values, a channel line without unit or factor, an unknown unit, a value that
 // is not a number, a missing **MEASURCHANNELS or **MEASURDATA block.
 TydexData ParseTydex(const std::string& text, const std::string& path, const ReadOptions& options);
+TydexData ParseTydex(std::istream& in, const std::string& path, const ReadOptions& options);
 TydexData ReadTydex(const std::string& path, const ReadOptions& options);
 
 // The channel name a TYDEX code maps to ("FZW" -> "fz"); empty if none.

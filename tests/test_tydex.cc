@@ -84,6 +84,50 @@ TEST(Tydex, ReadsBlankSeparatedCrlfAndNotavail) {
   EXPECT_DOUBLE_EQ(t.Get("fyc")[1], 2.0);
 }
 
+// A file is streamed (two passes over its data block, past a byte-order
+// mark), and must read exactly as its text in memory: rows, values, lines,
+// the all-NOTAVAIL channel left out; the same error where there are no rows.
+TEST(Tydex, AFileStreamedReadsAsItsText) {
+  const std::string crlf =
+      "**MEASURCHANNELS\r\nRUNTIME Running time s 1\r\nFZW Vertical force N 1 0\r\nMXW Moment Nm 1 0 0\r\n"
+      "**MEASURDATA\r\n0 500 NOTAVAIL\r\n\r\n1 600 NOTAVAIL\r\n   \r\n2 650 NOTAVAIL";  // no last line end
+  const std::string blocks_after = std::string(kRigFile) + "**COMMENTS\na block after the data\n";
+  const auto dir = testing::ScratchDir("stream");
+  int k = 0;
+  for (const std::string& text : {std::string(kRigFile), crlf, crlf + "\r\n**END\r\n", blocks_after,
+                                  std::string("**MEASURCHANNELS\nFZW Vertical force N 1 0 0\n**MEASURDATA")}) {
+    const std::string file = (dir / ("f" + std::to_string(++k) + ".tdx")).string();
+    testing::WriteFile(file, "\xEF\xBB\xBF" + text);
+    std::string from_text, from_file;
+    ChannelTable a, b;
+    try {
+      a = ParseTydex(text, file, {}).channels;
+    } catch (const InputError& e) {
+      from_text = e.what();
+    }
+    try {
+      b = ReadTydex(file, {}).channels;
+    } catch (const InputError& e) {
+      from_file = e.what();
+    }
+    EXPECT_EQ(from_file, from_text) << text;
+    EXPECT_EQ(b.names, a.names) << text;
+    EXPECT_EQ(b.values, a.values) << text;
+    EXPECT_EQ(b.lines, a.lines) << text;
+    if (k == 2) {
+      EXPECT_EQ(b.names, (std::vector<std::string>{"t", "fz"}));
+      EXPECT_EQ(b.lines, (std::vector<int>{6, 8, 10}));
+      EXPECT_DOUBLE_EQ(b.Get("fz").at(2), 650.0);
+    }
+    if (k == 4) {
+      EXPECT_EQ(b.rows(), 3u);
+    }
+    if (k == 5) {
+      EXPECT_NE(from_file.find("channel file has no data rows"), std::string::npos) << from_file;
+    }
+  }
+}
+
 TEST(Tydex, NotavailInAChannelWithDataIsABadRow) {
   const std::string text =
       "**MEASURCHANNELS\nRUNTIME Running time s 1 0 0\nFZW Vertical force N 1 0 0\n"
