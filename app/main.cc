@@ -1,6 +1,8 @@
 // The mcswift command line (INTERFACES.md). Links the libraries as an outside
 // user would; all physics and fitting live in them.
+#include <fcntl.h>
 #include <pthread.h>
+#include <sys/file.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -10,12 +12,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -77,47 +82,106 @@ void RequireOutputDir(const fs::path& dir) {
   if (const std::string why = OutputDirProblem(dir); !why.empty()) throw UserError(why);
 }
 
-// Writes every file or none: each to a temporary of a name unique to the
-// process first (concurrent runs into one directory do not collide); any
-// failure (a full disk, a destination that is a directory) removes them
-// all, before any destination is touched; then each is renamed over its
-// destination with SIGINT, SIGTERM and SIGHUP held back, so that an
-// interrupt cannot leave a new fit.json beside an old tire.tir (it is
-// delivered once all are in place).
-void WriteAll(const fs::path& dir, const std::map<std::string, std::string>& files) {
-  RequireOutputDir(dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw UserError("cannot create output directory '" + dir.string() + "': " + ec.message());
+// SIGINT, SIGTERM and SIGHUP held back for the object's life (delivered
+// when it ends): what runs meanwhile finishes whole.
+class HeldSignals {
+ public:
+  HeldSignals() {
+    sigemptyset(&held_);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held_, sig);
+    pthread_sigmask(SIG_BLOCK, &held_, &before_);
+  }
+  ~HeldSignals() { pthread_sigmask(SIG_SETMASK, &before_, nullptr); }
+  HeldSignals(const HeldSignals&) = delete;
+  HeldSignals& operator=(const HeldSignals&) = delete;
+
+ private:
+  sigset_t held_, before_;
+};
+
+// An exclusive flock(2) on a directory, for as long as the object lives:
+// one mcswift run at a time publishes into it. A second one says that it
+// waits, and waits (interruptible: it holds nothing yet).
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) throw UserError("cannot open output directory '" + dir.string() + "': " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+    std::cerr << "mcswift: waiting for another mcswift run that is writing into '" << dir.string() << "'\n";
+    while (::flock(fd_, LOCK_EX) != 0)
+      if (errno != EINTR) throw UserError("cannot lock output directory '" + dir.string() + "': " + std::strerror(errno));
+  }
+  ~DirectoryLock() { ::close(fd_); }  // closing releases the lock
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+// Writes every file or none, a run's outputs as one set.
+// - Everything is first written into a staging directory of a name unique
+//   to the process and the call (concurrent runs do not collide), with
+//   SIGINT, SIGTERM and SIGHUP held back until the end. Any failure (a full
+//   disk, a destination that is a directory) removes the staging directory
+//   before any destination is touched.
+// - A new output directory is then published by one rename of the staging
+//   directory (a sibling of it): it appears whole or not at all, even if
+//   the process is killed.
+// - Into an existing directory (which may hold the user's own files, so it
+//   cannot be swapped whole), the files are renamed over their destinations
+//   one by one, under an exclusive lock of the directory (a second run
+//   waits), with the signals held: an interrupt cannot leave a new fit.json
+//   beside an old tire.tir; only a SIGKILL between two renames could.
+void WriteAll(const fs::path& out, const std::map<std::string, std::string>& files) {
+  RequireOutputDir(out);
+  fs::path dir = fs::absolute(out).lexically_normal();
+  if (dir.filename().empty()) dir = dir.parent_path();  // "out/"
   static int serial = 0;
-  const std::string tag = ".mcswift-tmp-" + std::to_string(::getpid()) + "-" + std::to_string(++serial);
-  std::vector<std::pair<fs::path, fs::path>> staged;
+  const std::string tag = ".mcswift-stage-" + std::to_string(::getpid()) + "-" + std::to_string(++serial);
+  std::error_code ec;
+  const bool fresh = !fs::exists(dir, ec);
+  std::optional<DirectoryLock> lock;
+  if (!fresh) lock.emplace(dir);  // before the signals are held: waiting stays interruptible
+  // Parents of a new directory that this call creates, removed again on failure.
+  std::vector<fs::path> created;
+  if (fresh)
+    for (fs::path p = dir.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) created.push_back(p);
+  const fs::path stage = fresh ? dir.parent_path() / ("." + dir.filename().string() + tag) : dir / tag;
+  HeldSignals held;
   const auto fail = [&](const std::string& why) {
-    for (auto& [tmp, dst] : staged) fs::remove(tmp, ec);
+    fs::remove_all(stage, ec);
+    for (const fs::path& p : created) fs::remove(p, ec);  // innermost first; only if still empty
     throw UserError(why);
   };
+  fs::create_directories(stage, ec);
+  if (ec) fail("cannot create output directory '" + dir.string() + "': " + ec.message());
+  for (const auto& [rel, content] : files) {
+    const fs::path dst = dir / rel;
+    if (!fresh && fs::is_directory(dst, ec)) fail("cannot write '" + dst.string() + "': it is a directory");
+    const fs::path tmp = stage / rel;
+    fs::create_directories(tmp.parent_path(), ec);
+    std::ofstream o(tmp, std::ios::binary);
+    o << content;
+    o.close();
+    if (!o || ec) fail("cannot write '" + dst.string() + "' (disk full, or no permission)");
+  }
+  if (fresh) {
+    fs::rename(stage, dir, ec);
+    if (!ec) return;
+    // Another run created the directory meanwhile: publish file by file.
+    if (!fs::is_directory(dir)) fail("cannot create output directory '" + dir.string() + "': " + ec.message());
+    created.clear();
+    lock.emplace(dir);
+  }
+  std::string failed;
   for (const auto& [rel, content] : files) {
     const fs::path dst = dir / rel;
     fs::create_directories(dst.parent_path(), ec);
-    if (fs::is_directory(dst, ec)) fail("cannot write '" + dst.string() + "': it is a directory");
-    const fs::path tmp = dst.string() + tag;
-    staged.emplace_back(tmp, dst);
-    std::ofstream out(tmp, std::ios::binary);
-    out << content;
-    out.close();
-    if (!out) fail("cannot write '" + dst.string() + "' (disk full, or no permission)");
-  }
-  sigset_t held, before;
-  sigemptyset(&held);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held, sig);
-  pthread_sigmask(SIG_BLOCK, &held, &before);
-  std::string failed;
-  for (auto& [tmp, dst] : staged) {
-    fs::rename(tmp, dst, ec);
+    fs::rename(stage / rel, dst, ec);
     if (ec && failed.empty()) failed = "cannot write '" + dst.string() + "': " + ec.message();
-    if (ec) fs::remove(tmp, ec);
   }
-  pthread_sigmask(SIG_SETMASK, &before, nullptr);
+  fs::remove_all(stage, ec);
   if (!failed.empty()) throw UserError(failed);
 }
 

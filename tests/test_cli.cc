@@ -3,16 +3,24 @@
 // acceptance run synth -> fit (mcswift and baseline).
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "data/mf_reader.h"
+#include "data/text.h"
 #include "data/tir.h"
 #include "model/extensions.h"
 #include "footprints/render.h"
@@ -188,7 +196,50 @@ TEST(Cli, OutputsAreAllOrNothingAndTruncatedImagesAreRefused) {
   previous << std::ifstream(d / "o" / "fit.json").rdbuf();
   EXPECT_EQ(previous.str(), "previous");
   for (const auto& e : fs::directory_iterator(d / "o"))
-    EXPECT_EQ(e.path().filename().string().find(".mcswift-tmp"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".mcswift-"), std::string::npos) << e.path();
+  // A new directory (and its new parent) is published by one rename of a
+  // staging sibling: afterwards nothing but the outputs, no staging left.
+  ASSERT_EQ(Mcswift("fit " + campaign + " --out " + (d / "new" / "o2/").string(), d).status, 0);
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(d / "new")) names.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(d / "new" / "o2")) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"o2", "fit.json", "tire.tir"}));
+
+  // A second run into a directory another run is publishing into waits for
+  // it (here the test holds the lock), says so, and publishes after.
+  {
+    const int fd = ::open((d / "o").c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);  // not inherited by the run
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+    fs::remove(d / "o" / "tire.tir");
+    const std::string cmd = std::string(MCSWIFT_BIN) + " fit " + campaign + " --out " + (d / "o").string() + " >" +
+                            (d / "wait.out").string() + " 2>" + (d / "wait.err").string() + " & echo $! >" +
+                            (d / "wait.pid").string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::string err;
+    for (int i = 0; i < 200 && err.find("waiting") == std::string::npos; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::stringstream e;
+      e << std::ifstream(d / "wait.err").rdbuf();
+      err = e.str();
+    }
+    EXPECT_NE(err.find("mcswift: waiting for another mcswift run that is writing into '" + (d / "o").string() + "'"),
+              std::string::npos)
+        << err;
+    EXPECT_FALSE(fs::exists(d / "o" / "tire.tir"));  // nothing published while it waits
+    std::stringstream previous_again;
+    previous_again << std::ifstream(d / "o" / "fit.json").rdbuf();
+    EXPECT_EQ(previous_again.str(), "previous");
+    ::close(fd);  // the lock is released: it publishes
+    std::stringstream pid;
+    pid << std::ifstream(d / "wait.pid").rdbuf();
+    const std::string wait_cmd = "while kill -0 " + data::Trim(pid.str(), " \n") + " 2>/dev/null; do sleep 0.1; done";
+    ASSERT_EQ(std::system(wait_cmd.c_str()), 0);
+    EXPECT_TRUE(fs::exists(d / "o" / "tire.tir"));
+    std::stringstream now;
+    now << std::ifstream(d / "o" / "fit.json").rdbuf();
+    EXPECT_NE(now.str(), "previous");
+  }
 
   ASSERT_EQ(Mcswift("synth --experiments static_load,footprint --out " + (d / "s").string(), d).status, 0);
   fs::path jpg;
