@@ -35,7 +35,6 @@ struct KeySpec {
   double lo, hi;  // SI range for quantities (inclusive)
 };
 
-constexpr double kInf = 1e300;
 constexpr double kMaxCamber = kPi / 2.0;
 
 // Keys each experiment type accepts beyond `id`, `type` and `holdout`.
@@ -160,6 +159,9 @@ void CheckFootprintScale(const std::string& file, const YAML::Node& node, Experi
 
 std::string Scalar(const std::string& file, const YAML::Node& n, const std::string& key) {
   if (!n.IsScalar()) Fail(file, Line(n), key, "", "expected a single value");
+  // YAML is Unicode text, but yaml-cpp passes any bytes through; a name or
+  // id goes into fit.json, which must be UTF-8.
+  if (!ValidUtf8(n.Scalar())) Fail(file, Line(n), key, n.Scalar(), "not valid UTF-8 text");
   return n.Scalar();
 }
 

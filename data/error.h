@@ -20,6 +20,9 @@ class InputError : public std::runtime_error {
 // a deep absolute path whole).
 std::string Printable(const std::string& text, std::size_t max_bytes = 160);
 
+// Whether text is valid UTF-8 (RFC 3629: no overlong forms, no surrogates).
+bool ValidUtf8(const std::string& text);
+
 // "FILE:LINE: key 'KEY': value 'VALUE': REASON" with the empty parts left
 // out, KEY and VALUE Printable.
 std::string Where(const std::string& file, int line, const std::string& key,

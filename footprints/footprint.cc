@@ -524,7 +524,10 @@ std::uint32_t Le32(const Bytes& b, std::size_t i) { return Le16(b, i + 2) << 16 
 // PNG (the chunks up to IEND), JPEG (the marker segments and entropy-coded
 // data up to EOI; an EXIF thumbnail inside APP1 is skipped with it, bytes
 // after EOI are allowed), BMP (the pixel array within the file), TIFF (the
-// first IFD's ImageWidth and ImageLength). Others: only decoded.
+// first IFD's ImageWidth and ImageLength). Any other format is refused
+// before decoding: OpenCV would hand it to whichever decoder it has (GDCM's
+// for DICOM asserts and aborts the process on a short file; found by
+// fuzz_image), and a footprint scan is one of these four.
 struct ImageHeader {
   std::uint64_t width = 0, height = 0;  // 0: not read from the header
   std::string broken;                   // why the file is truncated or corrupt, empty when it is whole
@@ -613,7 +616,7 @@ ImageHeader HeaderOf(const Bytes& b) {
   if (b.size() >= 8 && ((b[0] == 'I' && b[1] == 'I' && b[2] == 42 && b[3] == 0) ||
                         (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && b[3] == 42)))
     return TiffHeader(b);
-  return {};
+  return {0, 0, "not a PNG, JPEG, BMP or TIFF image (the formats mcswift reads)"};
 }
 
 std::string Megapixels(std::uint64_t px) {
@@ -624,13 +627,8 @@ std::string Megapixels(std::uint64_t px) {
 
 }  // namespace
 
-cv::Mat LoadImage(const std::string& path) {
+cv::Mat DecodeImage(const std::vector<unsigned char>& bytes) {
   const data::InputLimits& limits = data::Limits();
-  if (const std::optional<std::string> why = data::NotAnInputFile(path, limits.max_file_bytes))
-    throw FootprintError("image: " + *why);
-  std::ifstream in(path, std::ios::binary);
-  Bytes bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) throw FootprintError("cannot read the image");
   if (bytes.empty()) throw FootprintError("empty image file");
   const ImageHeader h = HeaderOf(bytes);
   const auto too_many = [&](std::uint64_t px) {
@@ -644,6 +642,15 @@ cv::Mat LoadImage(const std::string& path) {
   if (m.empty()) throw FootprintError("cannot decode the image (not an image, or a corrupt one)");
   if (m.total() > limits.max_image_pixels) throw FootprintError(too_many(m.total()));
   return m;
+}
+
+cv::Mat LoadImage(const std::string& path) {
+  if (const std::optional<std::string> why = data::NotAnInputFile(path, data::Limits().max_file_bytes))
+    throw FootprintError("image: " + *why);
+  std::ifstream in(path, std::ios::binary);
+  Bytes bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in && !in.eof()) throw FootprintError("cannot read the image");
+  return DecodeImage(bytes);
 }
 
 Footprint AnalyseFile(const std::string& path, const AnalysisOptions& o, double pitch_m, double pressure_scale) {

@@ -69,7 +69,8 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& options);
 // options.edge_fraction times the mean contact pressure.
 Footprint AnalysePressure(const cv::Mat& pressure_pa, double pitch_m, const AnalysisOptions& options);
 
-// Loaders: an image of any type OpenCV reads (PNG, JPEG, TIFF; 8 or 16 bit),
+// Loaders: a PNG, JPEG, BMP or TIFF image (8 or 16 bit; other formats are
+// refused before any decoder sees them),
 // and a pressure grid as CSV (one row of numbers per sensel row). Throw
 // FootprintError for an unreadable or empty file, one that is not a regular
 // file or is larger than data::Limits(), an image of more pixels than its
@@ -77,6 +78,8 @@ Footprint AnalysePressure(const cv::Mat& pressure_pa, double pitch_m, const Anal
 // and a truncated or corrupt PNG, JPEG, BMP or TIFF (OpenCV decodes what
 // there is of a truncated JPEG and says nothing).
 cv::Mat LoadImage(const std::string& path);
+// The same checks and decoding on an image's bytes in memory.
+cv::Mat DecodeImage(const std::vector<unsigned char>& bytes);
 cv::Mat LoadPressureCsv(const std::string& path);
 
 // A footprint by its file, as campaigns and `mcswift footprint` give it:

@@ -124,7 +124,7 @@ std::string DiagnosisJson(const diagnosis::Diagnosis& d) {
   j["held"] = {{"at", d.held_at}, {"groups", d.held}};
   j["final"] = ModelJson(d.final);
   j["findings"] = Findings(d);
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace mcswift::reports

@@ -279,7 +279,7 @@ std::string FitJson(const pipeline::CampaignFit& r, const RunInfo& info) {
                        {"q_ag2_std", NumOrNull(r.drum_notch.q_ag2_std)},
                        {"sets_contact_length", r.drum_notch.sets_contact_length},
                        {"law_fitted_with_ring", r.drum_notch.law_fitted_with_ring}};
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 namespace {
@@ -523,7 +523,7 @@ std::string FootprintJson(const std::vector<FootprintReport>& reports) {
     }
     j.push_back(o);
   }
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string FootprintLine(const FootprintReport& r) {

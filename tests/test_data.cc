@@ -141,6 +141,22 @@ TEST(Campaign, ImpossibleValues) {
                  "key 'tire.nominal_load': value '-5 N': value out of the physical range");
 }
 
+// Found by fuzz_pipeline: YAML is Unicode, yaml-cpp passes any bytes, and
+// an id that is not UTF-8 made fit.json's writer throw after the fit (exit
+// 2). It is refused, escaped in the message; strict UTF-8, so an overlong
+// form or a surrogate is refused too, and real UTF-8 accepted.
+TEST(Campaign, TextThatIsNotUtf8IsRefused) {
+  for (const std::string& id : {std::string("z\xCE"), std::string("z\xC0\xAF"), std::string("z\xED\xA0\x80"),
+                                std::string("z\xF4\x90\x80\x80")})
+    ExpectContains(Error(Campaign("  - id: " + id + "\n    type: static_load\n    load_case: Z\n    camber: 15 deg\n"
+                                  "    data: z.csv\n")),
+                   "campaign.yaml:7: key 'id': value '" + Printable(id) + "': not valid UTF-8 text");
+  EXPECT_EQ(Printable("z\xCE"), "z\\xCE");
+  EXPECT_EQ(Error(Campaign("  - id: \xC3\xA9t\xC3\xA9-\xE2\x82\xAC-\xF0\x9F\x9A\xB2\n    type: static_load\n"
+                           "    load_case: Z\n    camber: 15 deg\n    data: z.csv\n")),
+            "");
+}
+
 TEST(Campaign, DuplicatedIdAndUnknownType) {
   ExpectContains(Error(Campaign(std::string(kStatic) + kStatic)),
                  "key 'id': value 'z15': duplicated experiment id");

@@ -230,7 +230,7 @@ TEST(Footprint, LoadsImageFormatsAndPressureFiles) {
   std::filesystem::create_directories(dir / "folder.png");
   for (const auto& [bad, message] :
        {std::pair<const char*, const char*>{"empty.png", "empty image file"},
-        {"text.png", "cannot decode the image (not an image, or a corrupt one)"},
+        {"text.png", "not a PNG, JPEG, BMP or TIFF image (the formats mcswift reads)"},
         {"missing.png", "image: no such file"},
         {"folder.png", "image: is a directory, not a file"}})
     EXPECT_EQ(LoadError((dir / bad).string()), message) << bad;
@@ -288,6 +288,28 @@ TEST(Footprint, TruncatedAndOversizedImagesAreRefused) {
               "the image has " + std::string(mpx) + " Mpx, more than the limit of 0.0 Mpx (--max-image-mpixels raises it)")
         << ext;
   data::Limits().max_image_pixels = before;
+  // Formats other than the four are refused before any decoder sees them.
+  // Found by fuzz_image: these 129 bytes went from cv::imdecode to GDCM,
+  // whose reader asserted and aborted the process.
+  const std::vector<unsigned char> dicom_like = [] {
+    std::vector<unsigned char> b = {0xFF, 0x4F, 0xFF, 0x51, 0xFF, 0xD8, 0xFF, 0xCA, 0x00};
+    b.insert(b.end(), 88, 0x1F);
+    for (char c : std::string("<Capabilities")) b.push_back(static_cast<unsigned char>(c));
+    for (unsigned char c : std::initializer_list<unsigned char>{0x1F, 0x1F, 0x1F, 0x05, 0x1A, 0xFF, 0xFF, 0xFF, 0xCC, 0x00, 0xEC, 0xFB})  // then "DICM"
+      b.push_back(c);
+    for (char c : std::string("DICM")) b.push_back(static_cast<unsigned char>(c));
+    for (unsigned char c : std::initializer_list<unsigned char>{0x02, 0xFF, 0x00}) b.push_back(c);
+    return b;
+  }();
+  const std::string not_ours = "not a PNG, JPEG, BMP or TIFF image (the formats mcswift reads)";
+  try {
+    (void)DecodeImage(dicom_like);
+    ADD_FAILURE() << "decoded";
+  } catch (const FootprintError& e) {
+    EXPECT_EQ(std::string(e.what()), not_ours);
+  }
+  ASSERT_TRUE(cv::imwrite((dir / "whole.pgm").string(), img));
+  EXPECT_EQ(LoadError((dir / "whole.pgm").string()), not_ours);
 }
 
 }  // namespace

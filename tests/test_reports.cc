@@ -133,6 +133,11 @@ TEST(FitJson, ShapeAndNulls) {
   EXPECT_EQ(j["experiments"][0]["id"], "z");
   for (const char* k : {"rms", "nrmse", "n"}) EXPECT_TRUE(j["experiments"][0].contains(k));
   EXPECT_TRUE(j.contains("converged"));
+  // A campaign path need not be UTF-8 (a Linux file name is bytes): written
+  // with U+FFFD in its place, never an exception (found by fuzz_pipeline,
+  // with an experiment id; the campaign reader now refuses those).
+  const nlohmann::json bad = nlohmann::json::parse(FitJson(r, {"c\xCE.yaml", "t", 1300, 0.12}));
+  EXPECT_EQ(bad["campaign"], "c\xEF\xBF\xBD.yaml");
 }
 
 TEST(Tir, WritesStandardKeysAndContourFractions) {
