@@ -35,9 +35,11 @@ using namespace mcswift;
 
 namespace {
 
+// The folder the files are written to: in the working directory (.ci/fuzz
+// runs in build-fuzz/), one per process, reused from input to input.
 const fs::path& Folder() {
   static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("mcswift-fuzz-pipeline-" + std::to_string(::getpid()));
+    fs::path d = fs::current_path() / ("fuzz_pipeline-files-" + std::to_string(::getpid()));
     fs::create_directories(d);
     return d;
   }();
