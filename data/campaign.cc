@@ -214,7 +214,7 @@ std::string ResolveInside(const std::string& file, int line, const std::string& 
   const fs::path rel = ec ? fs::path() : target.lexically_relative(root);
   if (ec || rel.empty() || *rel.begin() == "..")
     Fail(file, line, key, value,
-         "leads outside the campaign's folder " + (dir.empty() ? std::string(".") : dir) +
+         "leads outside the campaign's folder '" + (dir.empty() ? std::string(".") : dir) + "'" +
              (fs::path(p) != target ? " (to " + target.string() + ")" : std::string()) +
              "; mcswift reads only files inside it unless --allow-outside-paths is given");
   return p;
