@@ -276,6 +276,20 @@ TEST(Channels, MessagesThatNameTheRealProblem) {
   ASSERT_EQ(::mkfifo((dir / "sub").c_str(), 0600), 0);
   ExpectContains(load(), "sub: channel file: is not a regular file (a FIFO, a device or a socket): not read");
   std::filesystem::remove(dir / "sub");
+  // A device (the issue's /dev/zero grew to 4.2 GB): refused unread, once
+  // the campaign is allowed outside its folder at all.
+  WriteFile(dir / "campaign.yaml", Campaign("  - id: z15\n    type: static_load\n    load_case: Z\n    camber: 15 deg\n"
+                                            "    data: /dev/zero\n"));
+  ReadOptions outside;
+  outside.allow_outside_paths = true;
+  try {
+    LoadCampaign((dir / "campaign.yaml").string(), outside);
+    ADD_FAILURE() << "/dev/zero was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/dev/zero: channel file: is not a regular file (a FIFO, a device or a socket): not read");
+  }
+  WriteFile(dir / "campaign.yaml", Campaign("  - id: z15\n    type: static_load\n    load_case: Z\n    camber: 15 deg\n"
+                                            "    data: sub\n"));
   // Larger than the limit.
   std::string big = kGoodCsv;
   for (int i = 0; i < 40; ++i) big += "3.0,-60,280\n";
