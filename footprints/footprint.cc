@@ -11,10 +11,10 @@
 #include <sstream>
 
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "data/text.h"
+#include "footprints/codec.h"
 
 namespace mcswift::footprints {
 
@@ -638,7 +638,7 @@ cv::Mat DecodeImage(const std::vector<unsigned char>& bytes) {
   if (h.width > 0 && h.height > 0 && h.width * h.height > limits.max_image_pixels)
     throw FootprintError(too_many(h.width * h.height));
   if (!h.broken.empty()) throw FootprintError(h.broken);
-  cv::Mat m = cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  cv::Mat m = DecodeWithOpenCv(bytes);
   if (m.empty()) throw FootprintError("cannot decode the image (not an image, or a corrupt one)");
   if (m.total() > limits.max_image_pixels) throw FootprintError(too_many(m.total()));
   return m;
@@ -699,8 +699,7 @@ cv::Mat LoadPressureCsv(const std::string& path) {
 }
 
 std::string EncodePng(const cv::Mat& image) {
-  std::vector<unsigned char> png;
-  cv::imencode(".png", image, png);
+  const std::vector<unsigned char> png = EncodePngBytes(image);
   return std::string(png.begin(), png.end());
 }
 

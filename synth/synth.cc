@@ -17,12 +17,12 @@
 
 #include "data/channels.h"
 #include "data/tydex.h"
+#include "footprints/codec.h"
 #include "footprints/render.h"
 #include "model/contact_patch.h"
 #include "model/relaxation.h"
 #include "model/tandem.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include "model/static_contact.h"
 
 namespace mcswift::synth {
@@ -482,8 +482,7 @@ void AddFootprints(const CampaignContext& c) {
     const std::string id = "fp_" + data::ShortestNumber(pr.fz) + "_" + data::ShortestNumber(pr.camber_deg) +
                            "_" + std::string(1, pr.copy);
     // JPEG as a scanner saves it: a tenth of the PNG's size with this noise.
-    std::vector<uchar> jpg;
-    cv::imencode(".jpg", footprints::RenderPrint(s).image, jpg, {cv::IMWRITE_JPEG_QUALITY, 92});
+    const std::vector<uchar> jpg = footprints::EncodeJpegBytes(footprints::RenderPrint(s).image, 92);
     const std::string path = "footprints/" + id + ".jpg";
     c.files[path] = std::string(jpg.begin(), jpg.end());
     c.yaml << "  - id: " << id << "\n    type: footprint\n    image: " << path << "\n    load: "

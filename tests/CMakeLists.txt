@@ -18,15 +18,15 @@ mcswift_test(test_fit mcswift::pipeline mcswift::fit mcswift::synth)
 mcswift_test(test_reports mcswift::reports nlohmann_json::nlohmann_json)
 mcswift_test(test_tir mcswift::reports mcswift::data)
 mcswift_test(test_tydex mcswift::data mcswift::synth)
-mcswift_test(test_footprints mcswift::footprints mcswift::data)
-mcswift_test(test_contact mcswift::pipeline mcswift::fit mcswift::footprints)
+mcswift_test(test_footprints mcswift::footprints mcswift::data opencv_imgcodecs)
+mcswift_test(test_contact mcswift::pipeline mcswift::fit mcswift::footprints opencv_imgcodecs)
 mcswift_test(test_enveloping mcswift::pipeline mcswift::fit mcswift::synth)
 mcswift_test(test_relaxation mcswift::pipeline mcswift::fit mcswift::synth)
 # A second drum simulator, written from MODEL.md and the seed without this
 # code (tests/independent/README.md): the ring fit is checked on its data.
 add_executable(independent_drum_sim independent/drum_sim.cc)
 target_link_libraries(independent_drum_sim PRIVATE Eigen3::Eigen)
-mcswift_test(test_cli mcswift::synth mcswift::data nlohmann_json::nlohmann_json)
+mcswift_test(test_cli mcswift::synth mcswift::data nlohmann_json::nlohmann_json opencv_imgcodecs)
 target_compile_definitions(test_cli PRIVATE MCSWIFT_BIN="$<TARGET_FILE:mcswift>"
                                             MCSWIFT_INDEPENDENT_DRUM="$<TARGET_FILE:independent_drum_sim>")
 add_dependencies(test_cli mcswift independent_drum_sim)

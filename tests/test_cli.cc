@@ -632,6 +632,43 @@ TEST(Cli, TydexCampaignFitsExactlyLikeCsv) {
   EXPECT_EQ(Mcswift("synth --format xlsx --out " + (d / "x").string(), d).status, 1);
 }
 
+// Issue 19: a command that reads or writes no image does not load OpenCV's
+// image codecs (through GDAL about 120 libraries, most of the start-up
+// time); one that does loads them from mcswift's module. The loader's own
+// trace (LD_DEBUG=files) says which files each process opened. Fails if
+// anything links opencv_imgcodecs into the executable again: the first two
+// traces then name it.
+TEST(Cli, OnlyCommandsWithImagesLoadTheImageCodecs) {
+  const fs::path d = ScratchDir("codecs");
+  footprints::PrintStyle s;
+  s.seed = 4;
+  ASSERT_TRUE(cv::imwrite((d / "print.png").string(), footprints::RenderPrint(s).image));
+  const std::string bin = MCSWIFT_BIN;
+  const auto run = [&](const std::string& args) {
+    const std::string cmd = "LD_DEBUG=files " + bin + " " + args + " >" + (d / "stdout").string() + " 2>" +
+                            (d / "stderr").string();
+    const int raw = std::system(cmd.c_str());
+    CliRun r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    std::stringstream e;
+    e << std::ifstream(d / "stderr").rdbuf();
+    r.err = e.str();
+    return r;
+  };
+  for (const std::string& args : {std::string("--help"), "synth --experiments static_load --out " + (d / "s").string()}) {
+    const CliRun r = run(args);
+    EXPECT_EQ(r.status, 0) << args << "\n" << r.err.substr(0, 2000);
+    EXPECT_NE(r.err.find("file=libyaml-cpp"), std::string::npos) << "no loader trace for " << args;
+    EXPECT_EQ(r.err.find("libopencv_imgcodecs"), std::string::npos) << args;
+    EXPECT_EQ(r.err.find("libgdal"), std::string::npos) << args;
+    EXPECT_EQ(r.err.find("libmcswift_imgcodec"), std::string::npos) << args;
+  }
+  const CliRun fp = run("footprint " + (d / "print.png").string() + " --scale 0.2mm/px");
+  EXPECT_EQ(fp.status, 0) << fp.err.substr(fp.err.size() > 2000 ? fp.err.size() - 2000 : 0);
+  EXPECT_NE(fp.err.find("libmcswift_imgcodec.so"), std::string::npos);
+  EXPECT_NE(fp.err.find("libopencv_imgcodecs"), std::string::npos);
+}
+
 // `mcswift footprint` on good and bad images, and footprint experiments in a
 // campaign whose images or scale are wrong: exit 1 naming the file and reason.
 TEST(Cli, FootprintCommandAndCampaignErrors) {
