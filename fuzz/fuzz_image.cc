@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "data/text.h"
+#include "footprints/codec.h"
 #include "footprints/footprint.h"
 
 namespace fp = mcswift::footprints;
@@ -17,6 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // Small limits: a fuzzed header may claim any size, and a decode must
   // stay fast and small for the fuzzer.
   mcswift::data::Limits().max_image_pixels = 4'000'000;
+  // The codecs are a module loaded on first use: were it missing, every
+  // input would be a FootprintError and the run would look clean. This
+  // throws, uncaught, instead.
+  static const std::string& module = fp::CodecModulePath();
+  (void)module;
   const std::vector<unsigned char> bytes(data, data + size);
   cv::Mat image;
   try {

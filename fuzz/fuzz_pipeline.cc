@@ -26,6 +26,7 @@
 #include "data/campaign.h"
 #include "data/error.h"
 #include "data/text.h"
+#include "footprints/codec.h"
 #include "pipeline/campaign.h"
 #include "pipeline/fit_campaign.h"
 #include "reports/results.h"
@@ -74,6 +75,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   data::Limits().max_file_bytes = 1 << 20;
   data::Limits().max_image_pixels = 1'000'000;
+  // As in fuzz_image: without the codec module every image would be a
+  // rejection and the run would look clean; this throws, uncaught, instead.
+  static const std::string& module = footprints::CodecModulePath();
+  (void)module;
   const std::string_view in(reinterpret_cast<const char*>(data), size);
   const char* names[] = {"campaign.yaml", "a.csv", "b.tdx", "fp.png"};
   std::size_t at = 0;
