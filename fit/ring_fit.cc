@@ -888,6 +888,7 @@ RingFit FitRing(const std::vector<DrumMeasurement>& runs, model::RingParams<doub
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 50;
   so.num_threads = threads;
+  so.max_num_line_search_step_size_iterations = 0;  // as in the static fit (static_fit.cc says why)
   ceres::Solver::Summary summary;
   // First the timing alone, the ring held: a timing error of a few samples
   // at the start otherwise sends the yaw/camber mode into a wrong basin

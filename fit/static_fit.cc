@@ -121,6 +121,12 @@ Solved SolveOnce(const Measurements& m, const StaticOptions& o, const model::Swi
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = o.max_iterations;
   so.num_threads = std::max(1, o.threads);
+  // Every free parameter has bounds, so Ceres would run its projected line
+  // search after each trust-region step: a residual and gradient evaluation
+  // (the full autodiff Jacobian) more per iteration, for a step Ceres itself
+  // calls "not terribly effective" (its source's TODO). Without it the step
+  // is still projected onto the bounds (ParameterBlock::Plus).
+  so.max_num_line_search_step_size_iterations = 0;
   so.function_tolerance = 1e-10;
   so.parameter_tolerance = 1e-10;
   so.gradient_tolerance = 1e-12;
