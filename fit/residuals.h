@@ -9,7 +9,11 @@
 
 #include <ceres/ceres.h>
 
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <utility>
+#include <vector>
 
 #include "fit/measurements.h"
 #include "model/contact_patch.h"
@@ -44,11 +48,17 @@ class StaticLoadResidual {
   // position offsets.
   template <class T>
   bool operator()(const T* x, const T* e, T* r) const {
-    const model::StaticResponse<T> y =
-        Predict(model::UnpackStatic(x), sw_, s_, PositionFactor(e, s_.position, num_positions_));
-    r[0] = (y.fz - s_.fz) / w_.fz;
-    r[1] = (y.fy - s_.fy) / w_.fy;
-    r[2] = s_.has_mx ? (y.mx - s_.mx) / w_.mx : T(0);
+    return Residuals(s_, sw_, w_, num_positions_, model::UnpackStatic(x), e, r);
+  }
+
+  // The same on parameters already unpacked (StaticBatchResidual's path).
+  template <class T>
+  static bool Residuals(const StaticSample& s, const model::Switches& sw, const ChannelScales& w, int num_positions,
+                        const model::TireParams<T>& p, const T* e, T* r) {
+    const model::StaticResponse<T> y = Predict(p, sw, s, PositionFactor(e, s.position, num_positions));
+    r[0] = (y.fz - s.fz) / w.fz;
+    r[1] = (y.fy - s.fy) / w.fy;
+    r[2] = s.has_mx ? (y.mx - s.mx) / w.mx : T(0);
     return AllFinite(r, kResiduals);
   }
 
@@ -61,6 +71,64 @@ class StaticLoadResidual {
 
  private:
   const StaticSample s_;
+  const model::Switches sw_;
+  const ChannelScales w_;
+  const int num_positions_;
+};
+
+// Consecutive static samples in one residual block, with StaticLoadResidual's
+// residuals in the samples' order (3 each) and its Jacobian, bit for bit:
+// the parameters' Jets are formed and unpacked once per evaluation instead
+// of once per sample, and Ceres's per-block work (scratch, validity checks)
+// is done once per batch. Only for a fit without a robust loss, which would
+// act on a block's whole squared norm instead of each sample's.
+class StaticBatchResidual final : public ceres::CostFunction {
+ public:
+  static constexpr int kPerSample = StaticLoadResidual::kResiduals;
+  static constexpr int kX = static_cast<int>(model::kNumStaticParams);
+  using Jet = ceres::Jet<double, kX + kPositionBlock>;
+
+  StaticBatchResidual(std::vector<StaticSample> samples, const model::Switches& sw, const ChannelScales& w,
+                      int num_positions)
+      : s_(std::move(samples)), sw_(sw), w_(w), num_positions_(num_positions) {
+    set_num_residuals(kPerSample * static_cast<int>(s_.size()));
+    mutable_parameter_block_sizes()->push_back(kX);
+    mutable_parameter_block_sizes()->push_back(kPositionBlock);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* x = parameters[0];
+    const double* e = parameters[1];
+    if (jacobians == nullptr || (jacobians[0] == nullptr && jacobians[1] == nullptr)) {
+      const model::TireParams<double> p = model::UnpackStatic(x);
+      for (std::size_t i = 0; i < s_.size(); ++i)
+        if (!StaticLoadResidual::Residuals(s_[i], sw_, w_, num_positions_, p, e, residuals + kPerSample * i))
+          return false;
+      return true;
+    }
+    std::array<Jet, kX> xj;
+    std::array<Jet, kPositionBlock> ej;
+    for (int k = 0; k < kX; ++k) xj[static_cast<std::size_t>(k)] = Jet(x[k], k);
+    for (int k = 0; k < kPositionBlock; ++k) ej[static_cast<std::size_t>(k)] = Jet(e[k], kX + k);
+    const model::TireParams<Jet> p = model::UnpackStatic(xj.data());
+    Jet r[kPerSample];
+    for (std::size_t i = 0; i < s_.size(); ++i) {
+      if (!StaticLoadResidual::Residuals(s_[i], sw_, w_, num_positions_, p, ej.data(), r)) return false;
+      for (int c = 0; c < kPerSample; ++c) {
+        const std::size_t row = kPerSample * i + static_cast<std::size_t>(c);
+        residuals[row] = r[c].a;
+        if (jacobians[0] != nullptr)
+          for (int k = 0; k < kX; ++k) jacobians[0][row * kX + static_cast<std::size_t>(k)] = r[c].v[k];
+        if (jacobians[1] != nullptr)
+          for (int k = 0; k < kPositionBlock; ++k)
+            jacobians[1][row * kPositionBlock + static_cast<std::size_t>(k)] = r[c].v[kX + k];
+      }
+    }
+    return true;
+  }
+
+ private:
+  const std::vector<StaticSample> s_;
   const model::Switches sw_;
   const ChannelScales w_;
   const int num_positions_;

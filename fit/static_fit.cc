@@ -43,6 +43,11 @@ ceres::LossFunction* MakeLoss(Loss loss) {
   return nullptr;
 }
 
+// Static samples per residual block in a fit without a robust loss: large
+// enough that Ceres's per-block work is small beside the samples', small
+// enough that a run is shared among the threads.
+constexpr std::size_t kStaticBatch = 64;
+
 // Adds every fitted sample to the problem; returns the number of residuals
 // that carry a measurement (mx residuals count only when mx was measured).
 int AddResiduals(ceres::Problem& problem, double* x, double* e_pos, const Measurements& m,
@@ -50,11 +55,21 @@ int AddResiduals(ceres::Problem& problem, double* x, double* e_pos, const Measur
   int n = 0;
   for (const ExperimentData& e : m.experiments) {
     if (!Fitted(e)) continue;
-    for (const StaticSample& s : e.static_samples) {
-      problem.AddResidualBlock(StaticLoadResidual::Create(s, sw, w, m.num_positions),
-                               MakeLoss(loss), x, e_pos);
-      n += s.has_mx ? 3 : 2;
+    if (loss == Loss::none) {
+      // Batches of consecutive samples (StaticBatchResidual): the same
+      // residuals in the same order, so the sandwich's groups of
+      // consecutive residuals are unchanged.
+      for (std::size_t at = 0; at < e.static_samples.size(); at += kStaticBatch) {
+        const auto first = e.static_samples.begin() + static_cast<std::ptrdiff_t>(at);
+        const auto last = e.static_samples.begin() +
+                          static_cast<std::ptrdiff_t>(std::min(e.static_samples.size(), at + kStaticBatch));
+        problem.AddResidualBlock(new StaticBatchResidual({first, last}, sw, w, m.num_positions), nullptr, x, e_pos);
+      }
+    } else {
+      for (const StaticSample& s : e.static_samples)
+        problem.AddResidualBlock(StaticLoadResidual::Create(s, sw, w, m.num_positions), MakeLoss(loss), x, e_pos);
     }
+    for (const StaticSample& s : e.static_samples) n += s.has_mx ? 3 : 2;
     for (const RollingSample& s : e.rolling_samples) {
       problem.AddResidualBlock(RollingRadiusResidual::Create(s, sw, w, m.nominal_load),
                                MakeLoss(loss), x);

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <random>
+#include <tuple>
 
 #include "data/campaign.h"
 #include "fit/measurements.h"
@@ -123,6 +124,59 @@ TEST(Residuals, NonFiniteIsRejected) {
   std::array<double, kPositionBlock> e{};
   double r[3];
   EXPECT_FALSE(f(GatherStatic(x).data(), e.data(), r));
+}
+
+// Issue 19: StaticBatchResidual gives, bit for bit, the residuals and
+// Jacobian of one StaticLoadResidual per sample, in the same order (the
+// sandwich's groups count consecutive residuals), over a synthetic
+// campaign's static samples at several positions, with a batch that is not
+// a whole run. Fails if a batch row or column is misplaced (the sample or
+// position offset of another row), or if held blocks are mishandled.
+TEST(Residuals, StaticBatchEqualsOneBlockPerSample) {
+  synth::Options o;
+  o.effects = model::ExtensionSet::All();
+  o.seed = 17;
+  o.experiments = {"static_load"};
+  const Measurements m = Load(testing::WriteSynth(o, "batch"));
+  ASSERT_GT(m.num_positions, 1);
+  std::vector<StaticSample> samples;
+  for (const ExperimentData& e : m.experiments)
+    samples.insert(samples.end(), e.static_samples.begin(), e.static_samples.end());
+  ASSERT_GT(samples.size(), 200u);
+  const model::Switches sw = model::Switches::From(model::ExtensionSet::All());
+  const ChannelScales w{4.0, 3.0, 0.5, 5e-4};
+  for (bool positions_held : {false, true}) {
+    StaticBlock x = GatherStatic(Perturbed(5, 0.1));
+    std::array<double, kPositionBlock> e{0.012, -0.007, 0.003, 0, 0};
+    const auto evaluate = [&](bool batched) {
+      ceres::Problem::Options po;
+      po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+      ceres::Problem problem(po);
+      if (batched) {
+        for (std::size_t at = 0; at < samples.size(); at += 37)
+          problem.AddResidualBlock(
+              new StaticBatchResidual({samples.begin() + static_cast<std::ptrdiff_t>(at),
+                                       samples.begin() + static_cast<std::ptrdiff_t>(std::min(samples.size(), at + 37))},
+                                      sw, w, m.num_positions),
+              nullptr, x.data(), e.data());
+      } else {
+        for (const StaticSample& s : samples)
+          problem.AddResidualBlock(StaticLoadResidual::Create(s, sw, w, m.num_positions), nullptr, x.data(), e.data());
+      }
+      if (positions_held) problem.SetParameterBlockConstant(e.data());
+      double cost = 0;
+      std::vector<double> r;
+      ceres::CRSMatrix j;
+      EXPECT_TRUE(problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, &r, nullptr, &j));
+      return std::make_tuple(r, j.rows, j.cols, j.values);
+    };
+    const auto one = evaluate(false), batch = evaluate(true);
+    ASSERT_EQ(std::get<0>(one).size(), 3 * samples.size());
+    EXPECT_EQ(std::get<0>(batch), std::get<0>(one));
+    EXPECT_EQ(std::get<1>(batch), std::get<1>(one));
+    EXPECT_EQ(std::get<2>(batch), std::get<2>(one));
+    EXPECT_EQ(std::get<3>(batch), std::get<3>(one)) << (positions_held ? "positions held" : "positions free");
+  }
 }
 
 // The issue's acceptance case: both mechanisms planted at the default noise,
