@@ -4,7 +4,7 @@
 #
 # imgcodecs is linked only into a module opened on first use (codec.h says
 # why): nothing else may link opencv_imgcodecs, or every process pays its
-# ~120 libraries at start-up again (Startup.ExecutableDoesNotLinkTheImageCodecs).
+# ~120 libraries at start-up again (Cli.OnlyCommandsWithImagesLoadTheImageCodecs).
 add_library(mcswift_imgcodec MODULE codec_module.cc)
 target_include_directories(mcswift_imgcodec PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(mcswift_imgcodec PRIVATE opencv_core opencv_imgcodecs)

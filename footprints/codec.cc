@@ -47,22 +47,25 @@ std::vector<std::string> Candidates() {
 Module Load() {
   Module m;
   std::string tried;
+  const auto refused = [&tried](const std::string& path, const std::string& why) {
+    tried += (tried.empty() ? "'" : ", '") + path + "' (" + why + ")";
+  };
   for (const std::string& path : Candidates()) {
     if (::access(path.c_str(), F_OK) != 0) {
-      tried += (tried.empty() ? "" : ", ") + ("'" + path + "' (absent)");
+      refused(path, "absent");
       continue;
     }
     void* handle = ::dlopen(path.c_str(), RTLD_LAZY | RTLD_LOCAL);
     if (handle == nullptr) {
       const char* why = ::dlerror();
-      tried += (tried.empty() ? "" : ", ") + ("'" + path + "' (" + (why ? why : "dlopen failed") + ")");
+      refused(path, why ? why : "dlopen failed");
       continue;
     }
     const auto abi = reinterpret_cast<AbiFn>(::dlsym(handle, "mcswift_imgcodec_abi"));
     m.decode = reinterpret_cast<DecodeFn>(::dlsym(handle, "mcswift_imgcodec_decode"));
     m.encode = reinterpret_cast<EncodeFn>(::dlsym(handle, "mcswift_imgcodec_encode"));
     if (abi == nullptr || abi() != kAbi || m.decode == nullptr || m.encode == nullptr) {
-      tried += (tried.empty() ? "" : ", ") + ("'" + path + "' (from another build of mcswift)");
+      refused(path, "from another build of mcswift");
       ::dlclose(handle);
       m.decode = nullptr;
       m.encode = nullptr;

@@ -1,9 +1,9 @@
 // Image encoding and decoding by OpenCV's imgcodecs, loaded on first use.
 //
 // Debian's libopencv-imgcodecs links GDAL, GDCM, OpenEXR and through them
-// about 120 shared libraries; the dynamic loader took 50 of the 58 ms that
-// `mcswift --help` cost when the executable linked it (issue 19,
-// docs/performance.md). The codecs therefore live in a module of their own,
+// about 120 shared libraries; loading them was nearly all of a process's
+// start-up when the executable linked it (`mcswift --help` 144 ms, now
+// 15 ms: issue 19, docs/performance.md). The codecs therefore live in a module of their own,
 // libmcswift_imgcodec.so, opened with dlopen the first time an image is read
 // or written, so that a command which touches no image does not pay for it.
 // The module is looked for beside the running executable, then where the
@@ -18,7 +18,8 @@
 namespace mcswift::footprints {
 
 // cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR): an empty
-// matrix when OpenCV cannot decode the bytes. The structure checks and
+// matrix when OpenCV cannot decode the bytes; FootprintError when OpenCV
+// throws or the module cannot be loaded. The structure checks and
 // limits are DecodeImage's (footprint.h); this is the decoder alone.
 cv::Mat DecodeWithOpenCv(const std::vector<unsigned char>& bytes);
 
