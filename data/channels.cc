@@ -94,8 +94,7 @@ void ChannelTableBuilder::AddColumn(const std::string& name, const std::string& 
   if (!std::isfinite(factor) || factor == 0.0 || !std::isfinite(offset))
     Fail(path, line, name, std::to_string(factor), "conversion factor must be finite and non-zero");
   table_.names.push_back(name);
-  table_.values[name];
-  columns_.push_back({factor * u->to_si, offset * u->to_si, spec});
+  columns_.push_back({factor * u->to_si, offset * u->to_si, spec, &table_.values[name]});
   row_.resize(columns_.size());
 }
 
@@ -127,7 +126,7 @@ void ChannelTableBuilder::AddRow(const std::vector<std::string>& cells, int line
     if (options_.warn) options_.warn("warning: dropped row: " + bad);
     return;
   }
-  for (std::size_t c = 0; c < cells.size(); ++c) table_.values[table_.names[c]].push_back(row_[c]);
+  for (std::size_t c = 0; c < cells.size(); ++c) columns_[c].values->push_back(row_[c]);
   table_.lines.push_back(line);
 }
 

@@ -82,6 +82,7 @@ class ChannelTableBuilder {
   struct Column {
     double scale, offset;
     const ChannelSpec* spec;
+    std::vector<double>* values;  // the column in table_.values (a map's nodes stay put)
   };
   std::vector<Column> columns_;
   std::vector<double> row_;

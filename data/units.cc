@@ -1,13 +1,12 @@
 #include "data/units.h"
 
-#include <cctype>
-
-#include <charconv>
-
 #include <array>
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -91,6 +90,15 @@ std::optional<Unit> LookUpUnit(std::string_view symbol) {
 std::optional<double> ParseNumber(std::string_view text) {
   text = Trim(text);
   if (text.empty()) return std::nullopt;
+  // std::from_chars reads the plain decimal forms, correctly rounded as
+  // strtod is, without a copy or the locale; what it does not take whole
+  // (a leading '+', hexadecimal, out of range) or reads as subnormal
+  // (strtod's ERANGE) is strtod's to decide.
+  double fast = 0;
+  const auto [end_fast, ec] = std::from_chars(text.data(), text.data() + text.size(), fast);
+  if (ec == std::errc() && end_fast == text.data() + text.size() &&
+      !(fast != 0 && std::abs(fast) < std::numeric_limits<double>::min()))
+    return fast;
   std::string s(text);
   char* end = nullptr;
   errno = 0;

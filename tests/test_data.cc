@@ -4,9 +4,15 @@
 
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <optional>
+#include <random>
 
 #include "data/campaign.h"
 #include "data/channels.h"
@@ -62,6 +68,55 @@ TEST(Units, Quantities) {
   EXPECT_THROW(ParseQuantity("3 furlong", Dimension::length), std::invalid_argument);
   EXPECT_THROW(ParseQuantity("3 N", Dimension::length), std::invalid_argument);
   EXPECT_THROW(ParseQuantity("abc", Dimension::length), std::invalid_argument);
+}
+
+// Issue 19: ParseNumber reads with std::from_chars where it can and leaves
+// the rest to strtod; the value is strtod's, bit for bit, on 20 000 seeded
+// doubles written shortest, at 17 and at 6 digits, and on the forms only
+// strtod takes ('+', hexadecimal, "infinity"); what strtod refuses (range,
+// trailing text, a decimal comma) is refused. Fails if the fast path
+// rounded differently or took a partial cell (checked: from_chars's result
+// kept when it stops short of the end).
+TEST(Units, NumbersAreReadAsStrtodReadsThem) {
+  const auto by_strtod = [](const std::string& s) -> std::optional<double> {
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE) return std::nullopt;
+    return v;
+  };
+  std::mt19937_64 rng(19);
+  std::uniform_int_distribution<std::uint64_t> bits;
+  std::uniform_real_distribution<double> plain(-400.0, 400.0);
+  int checked = 0;
+  for (int i = 0; i < 20000; ++i) {
+    double v = i % 2 ? plain(rng) : 0.0;
+    if (i % 2 == 0) {
+      const std::uint64_t b = bits(rng);
+      std::memcpy(&v, &b, sizeof v);
+      if (!std::isfinite(v)) continue;
+    }
+    char buf[64];
+    for (const char* format : {"%.17g", "%.6g", "%.3f"}) {
+      std::snprintf(buf, sizeof buf, format, v);
+      const std::optional<double> expected = by_strtod(buf), got = ParseNumber(buf);
+      ASSERT_EQ(got.has_value(), expected.has_value()) << buf;
+      if (got) {
+        ASSERT_EQ(std::memcmp(&*got, &*expected, sizeof(double)), 0) << buf;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 50000);
+  for (const char* text : {"+1.5", "0x1p3", "-0x1.8p-2", "infinity", "-inf", "1e-5", ".5", "5.", "-0"}) {
+    const std::optional<double> got = ParseNumber(text);
+    ASSERT_TRUE(got.has_value()) << text;
+    EXPECT_EQ(*got, *by_strtod(text)) << text;
+  }
+  EXPECT_TRUE(std::isnan(*ParseNumber("nan")));
+  for (const char* text : {"1e400", "-1e400", "1,5", "1.5x", "1e", "e5", "--1", "", " ", "0x", "1.5 N"})
+    EXPECT_FALSE(ParseNumber(text).has_value()) << "'" << text << "'";
+  EXPECT_EQ(*ParseNumber(" 2.5 "), 2.5);  // cells are trimmed
 }
 
 TEST(Campaign, LoadsAndConverts) {
