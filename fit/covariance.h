@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace mcswift::fit {
@@ -32,15 +33,15 @@ inline std::vector<double> BlockCovariance(ceres::Problem& problem, const double
 // Jacobi scaling: parameters of very different scales (a start position in
 // m beside a length in m whose column is 1e4 times smaller) would otherwise
 // put a weak but real direction below a tolerance on the unscaled spectrum
-// and report it certain. Eigenvalues below 1e-12 of the largest (scaled)
+// and report it certain. Eigenvalues below rtol of the largest (scaled)
 // are taken as a null space.
-inline Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& h) {
+inline Eigen::MatrixXd ScaledPseudoInverse(const Eigen::MatrixXd& h, double rtol = 1e-12) {
   const Eigen::VectorXd scale = h.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
   const Eigen::MatrixXd hs = scale.asDiagonal() * h * scale.asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(hs);
   if (eig.info() != Eigen::Success) return {};
   const Eigen::VectorXd ev = eig.eigenvalues();
-  const double tol = 1e-12 * ev.cwiseAbs().maxCoeff();
+  const double tol = rtol * ev.cwiseAbs().maxCoeff();
   Eigen::VectorXd inv = Eigen::VectorXd::Zero(ev.size());
   for (Eigen::Index i = 0; i < ev.size(); ++i) inv(i) = ev(i) > tol ? 1 / ev(i) : 0;
   return scale.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() *
@@ -72,19 +73,13 @@ inline Eigen::MatrixXd NormalMatrix(const ceres::CRSMatrix& jac) {
   return h;
 }
 
-// B^-1 m B^-1 (B = J^T J of jac, over the tangent spaces of the blocks jac
-// was evaluated for) on the first block `first`, mapped to its ambient
-// coordinates through its manifold's PlusJacobian: row-major n x n, empty
-// when it cannot be formed.
-inline std::vector<double> SandwichOnFirstBlock(ceres::Problem& problem, double* first, const ceres::CRSMatrix& jac,
-                                                const Eigen::MatrixXd& m) {
+// A t x t matrix on the first block's tangent space mapped to its ambient
+// coordinates, P tangent P^T with P = d Plus(x, delta)/d delta at delta = 0
+// (n x t): row-major n x n, empty when the manifold cannot say P.
+inline std::vector<double> TangentToAmbient(ceres::Problem& problem, double* first, const Eigen::MatrixXd& tangent) {
   const int n = problem.ParameterBlockSize(first);
   const int t = problem.ParameterBlockTangentSize(first);
-  if (jac.num_cols == 0 || t == 0 || t > jac.num_cols) return {};
-  const Eigen::MatrixXd bi = ScaledPseudoInverse(NormalMatrix(jac));
-  if (bi.size() == 0) return {};
-  const Eigen::MatrixXd tangent = (bi * m * bi).topLeftCorner(t, t);
-  // Ambient = P tangent P^T, P = d Plus(x, delta)/d delta at delta = 0 (n x t).
+  if (tangent.rows() != t || tangent.cols() != t) return {};
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus =
       Eigen::MatrixXd::Identity(n, t);
   if (const ceres::Manifold* manifold = problem.GetManifold(first))
@@ -96,35 +91,54 @@ inline std::vector<double> SandwichOnFirstBlock(ceres::Problem& problem, double*
   return out;
 }
 
-// The cluster-sandwich covariance of the first of the parameter blocks
-// `blocks` (the others are nuisances it is marginalised over) of a solved
-// problem whose residuals are unit-weighted: B^-1 M B^-1 on the blocks'
-// tangent spaces, B = J^T J, M = G/(G-1) sum_g (J_g^T r_g)(J_g^T r_g)^T over
-// the G groups g of consecutive residuals (in the order they were added)
-// whose sizes `groups` lists (the last group takes what is left), mapped to
-// the first block's ambient coordinates through its manifold's
-// PlusJacobian. Residuals correlated within a group (a smooth misfit along
-// a run or a loop branch) and of unequal variance count as they are, where
-// J^T J s^2 assumes them independent and equal. Row-major n x n (n the
-// first block's size); empty when it cannot be formed (fewer than two
-// groups).
-inline std::vector<double> GroupSandwichCovariance(ceres::Problem& problem, const std::vector<double*>& blocks,
-                                                   const std::vector<int>& groups) {
+// B^-1 m B^-1 on the first block `first` (bi = B^-1, B = J^T J over the
+// tangent spaces of the blocks the Jacobian was evaluated for, first's
+// first), mapped to its ambient coordinates: row-major n x n, empty when
+// it cannot be formed.
+inline std::vector<double> SandwichOnFirstBlock(ceres::Problem& problem, double* first, const Eigen::MatrixXd& bi,
+                                                const Eigen::MatrixXd& m) {
+  const int t = problem.ParameterBlockTangentSize(first);
+  if (bi.size() == 0 || t == 0 || t > bi.cols() || m.rows() != bi.rows()) return {};
+  return TangentToAmbient(problem, first, (bi * m * bi).topLeftCorner(t, t));
+}
+
+// The same with B formed from jac and inverted by ScaledPseudoInverse.
+inline std::vector<double> SandwichOnFirstBlock(ceres::Problem& problem, double* first, const ceres::CRSMatrix& jac,
+                                                const Eigen::MatrixXd& m) {
+  if (jac.num_cols == 0) return {};
+  return SandwichOnFirstBlock(problem, first, ScaledPseudoInverse(NormalMatrix(jac)), m);
+}
+
+// The residuals and Jacobian of a problem over the parameter blocks
+// `blocks` (the others held), at the values the blocks hold.
+struct Evaluation {
+  std::vector<double> residuals;
+  ceres::CRSMatrix jacobian;
+};
+
+inline std::optional<Evaluation> EvaluateOver(ceres::Problem& problem, const std::vector<double*>& blocks) {
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;
   double cost = 0;
-  std::vector<double> r;
-  ceres::CRSMatrix jac;
-  if (blocks.empty() || groups.empty() || !problem.Evaluate(eo, &cost, &r, nullptr, &jac)) return {};
+  Evaluation e;
+  if (blocks.empty() || !problem.Evaluate(eo, &cost, &e.residuals, nullptr, &e.jacobian)) return std::nullopt;
+  return e;
+}
+
+// The cluster-sandwich meat M = G/(G-1) sum_g (J_g^T r_g)(J_g^T r_g)^T over
+// the G groups g of consecutive residuals whose sizes `groups` lists (the
+// last group takes what is left); empty with fewer than two groups.
+inline Eigen::MatrixXd GroupMeat(const Evaluation& e, const std::vector<int>& groups) {
+  const ceres::CRSMatrix& jac = e.jacobian;
   const int k = jac.num_cols;
-  if (k == 0) return {};
+  if (k == 0 || groups.empty()) return {};
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(k, k);
   Eigen::VectorXd score = Eigen::VectorXd::Zero(k);
   std::size_t group = 0;
   int in_group = 0, formed = 0;
   for (int row = 0; row < jac.num_rows; ++row) {
     for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a)
-      score(jac.cols[a]) += jac.values[a] * r[static_cast<std::size_t>(row)];
+      score(jac.cols[a]) += jac.values[a] * e.residuals[static_cast<std::size_t>(row)];
     const bool last_group = group + 1 >= groups.size();
     if ((!last_group && ++in_group == groups[group]) || row + 1 == jac.num_rows) {
       m += score * score.transpose();
@@ -135,16 +149,56 @@ inline std::vector<double> GroupSandwichCovariance(ceres::Problem& problem, cons
     }
   }
   if (formed < 2) return {};
-  m *= static_cast<double>(formed) / (formed - 1);
-  return SandwichOnFirstBlock(problem, blocks[0], jac, m);
+  return m * (static_cast<double>(formed) / (formed - 1));
+}
+
+// The cluster-sandwich covariance of the first of the parameter blocks
+// `blocks` (the others are nuisances it is marginalised over) of a solved
+// problem whose residuals are unit-weighted: B^-1 M B^-1 on the blocks'
+// tangent spaces, B = J^T J, M the GroupMeat of the groups of consecutive
+// residuals (in the order they were added) whose sizes `groups` lists,
+// mapped to the first block's ambient coordinates through its manifold's
+// PlusJacobian. Residuals correlated within a group (a smooth misfit along
+// a run or a loop branch) and of unequal variance count as they are, where
+// J^T J s^2 assumes them independent and equal. Row-major n x n (n the
+// first block's size); empty when it cannot be formed (fewer than two
+// groups).
+inline std::vector<double> GroupSandwichCovariance(ceres::Problem& problem, const std::vector<double*>& blocks,
+                                                   const std::vector<int>& groups) {
+  const std::optional<Evaluation> e = EvaluateOver(problem, blocks);
+  if (!e) return {};
+  const Eigen::MatrixXd m = GroupMeat(*e, groups);
+  if (m.size() == 0) return {};
+  return SandwichOnFirstBlock(problem, blocks[0], e->jacobian, m);
+}
+
+// Groups of `chunk` consecutive residuals over all of a problem's.
+inline std::vector<int> Chunks(ceres::Problem& problem, int chunk) {
+  return std::vector<int>(static_cast<std::size_t>(problem.NumResiduals() / chunk + 1), chunk);
+}
+
+// Whether the normal matrix h = J^T J has a reciprocal condition number of
+// at least min_rcond over the columns that carry anything (a block held in
+// the evaluation leaves zero columns): the test Ceres's DENSE_SVD
+// covariance makes on J, its singular values against sqrt(min_rcond), in
+// the same coordinates (the tangent spaces'). The eigenvalues of h resolve
+// a ratio of 1e-14 to a few percent.
+inline bool WellConditioned(const Eigen::MatrixXd& h, double min_rcond) {
+  std::vector<Eigen::Index> live;
+  for (Eigen::Index i = 0; i < h.rows(); ++i)
+    if (h(i, i) > 0) live.push_back(i);
+  if (live.empty()) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(h(live, live)), Eigen::EigenvaluesOnly);
+  if (eig.info() != Eigen::Success) return false;
+  const Eigen::VectorXd& ev = eig.eigenvalues();  // ascending
+  return ev(0) > 0 && ev(0) >= min_rcond * ev(ev.size() - 1);
 }
 
 // GroupSandwichCovariance over groups of `chunk` consecutive residuals.
 inline std::vector<double> BlockSandwichCovariance(ceres::Problem& problem, const std::vector<double*>& blocks,
                                                    int chunk) {
   if (chunk < 1) return {};
-  const int n = problem.NumResiduals();
-  return GroupSandwichCovariance(problem, blocks, std::vector<int>(static_cast<std::size_t>(n / chunk + 1), chunk));
+  return GroupSandwichCovariance(problem, blocks, Chunks(problem, chunk));
 }
 
 // The covariance of the first of the parameter blocks `blocks` of a solved

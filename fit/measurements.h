@@ -147,26 +147,38 @@ struct Measurements {
   std::vector<double> position_values;  // the recorded value of each index
 };
 
+// The rig camber of sample s and the terms its response takes from it
+// (model::MakeCamberTerms): one per run in a batch of samples, whose
+// camber and load case are one.
+template <class T>
+model::CamberTerms<T> SampleCamberTerms(const model::TireParams<T>& p, const model::Switches& sw,
+                                        const StaticSample& s) {
+  return model::MakeCamberTerms(p, sw, s.load_case, model::RigCamber(p, sw, s.load_case, s.camber));
+}
+
 // The static response predicted for a sample: the one code path shared by the
 // residual functor (any scalar) and the scoring of a finished fit (double).
+// terms: SampleCamberTerms(p, sw, s) when the caller has it, else null.
 template <class T>
-model::StaticResponse<T> Predict(model::TireParams<T> p, const model::Switches& sw,
-                                 const StaticSample& s, const T& position_factor) {
+model::StaticResponse<T> Predict(model::TireParams<T> p, const model::Switches& sw, const StaticSample& s,
+                                 const T& position_factor, const model::CamberTerms<T>* terms = nullptr) {
+  // The position factor scales the carcass's stiffnesses, which the camber
+  // terms do not hold.
   p.c_z0 *= position_factor;
   p.c_z1 *= position_factor;
   p.c_y *= position_factor;
-  const T camber = model::RigCamber(p, sw, s.load_case, s.camber);
   const T h(s.hub_height), v(s.axle_height_or_deflection);
-  const auto respond = [&](const model::TireParams<T>& q) {
-    const T delta = s.from_axle_height ? model::DeflectionFromAxleHeight(q, sw, s.load_case, camber, h, v) : v;
-    return model::StaticLoad(q, sw, s.load_case, camber, h, delta);
+  const auto respond = [&](const model::TireParams<T>& q, const model::CamberTerms<T>& g) {
+    const T delta = s.from_axle_height ? model::DeflectionFromAxleHeight(s.load_case, g, h, v) : v;
+    return model::StaticLoad(q, sw, s.load_case, g, h, delta);
   };
-  model::StaticResponse<T> y = respond(p);
-  // A law beyond the catalogue: the parameter at the tyre's own load.
+  model::StaticResponse<T> y = respond(p, terms != nullptr ? *terms : SampleCamberTerms(p, sw, s));
+  // A law beyond the catalogue: the parameter at the tyre's own load (the
+  // varied parameter may be the contour's: its terms are the varied ones).
   for (int pass = 0; sw.parameter_variation && pass < model::kVariationPasses; ++pass) {
     model::TireParams<T> q = p;
     model::ApplyVariation(sw, y.fz, s.camber, q);
-    y = respond(q);
+    y = respond(q, SampleCamberTerms(q, sw, s));
   }
   const T loop = model::RigHysteresis(p, sw, s.branch, s.branch_position);
   y.fz *= loop;

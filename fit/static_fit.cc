@@ -7,7 +7,6 @@
 #include "model/tandem.h"
 
 #include <ceres/ceres.h>
-#include <ceres/covariance.h>
 
 #include <algorithm>
 #include <cmath>
@@ -50,26 +49,35 @@ constexpr std::size_t kStaticBatch = 64;
 
 // Adds every fitted sample to the problem; returns the number of residuals
 // that carry a measurement (mx residuals count only when mx was measured).
+// lanes: the derivatives the batched blocks compute (the free ones).
+// thin_to > 0 keeps at most that many static samples of each experiment,
+// evenly spaced over its record (the probe of what the data can see).
 int AddResiduals(ceres::Problem& problem, double* x, double* e_pos, const Measurements& m,
-                 const model::Switches& sw, const ChannelScales& w, Loss loss) {
+                 const model::Switches& sw, const ChannelScales& w, Loss loss, const StaticLanes& lanes,
+                 std::size_t thin_to = 0) {
   int n = 0;
   for (const ExperimentData& e : m.experiments) {
     if (!Fitted(e)) continue;
+    const std::size_t stride =
+        thin_to > 0 && e.static_samples.size() > thin_to ? (e.static_samples.size() + thin_to - 1) / thin_to : 1;
+    std::vector<StaticSample> thinned;
+    for (std::size_t i = 0; stride > 1 && i < e.static_samples.size(); i += stride)
+      thinned.push_back(e.static_samples[i]);
+    const std::vector<StaticSample>& kept = stride > 1 ? thinned : e.static_samples;
     if (loss == Loss::none) {
       // Batches of consecutive samples (StaticBatchResidual): the same
       // residuals in the same order, so the sandwich's groups of
       // consecutive residuals are unchanged.
-      for (std::size_t at = 0; at < e.static_samples.size(); at += kStaticBatch) {
-        const auto first = e.static_samples.begin() + static_cast<std::ptrdiff_t>(at);
-        const auto last = e.static_samples.begin() +
-                          static_cast<std::ptrdiff_t>(std::min(e.static_samples.size(), at + kStaticBatch));
-        problem.AddResidualBlock(new StaticBatchResidual({first, last}, sw, w, m.num_positions), nullptr, x, e_pos);
+      for (std::size_t at = 0; at < kept.size(); at += kStaticBatch) {
+        const auto first = kept.begin() + static_cast<std::ptrdiff_t>(at);
+        const auto last = kept.begin() + static_cast<std::ptrdiff_t>(std::min(kept.size(), at + kStaticBatch));
+        problem.AddResidualBlock(MakeStaticBatch({first, last}, sw, w, m.num_positions, lanes), nullptr, x, e_pos);
       }
     } else {
-      for (const StaticSample& s : e.static_samples)
+      for (const StaticSample& s : kept)
         problem.AddResidualBlock(StaticLoadResidual::Create(s, sw, w, m.num_positions), MakeLoss(loss), x, e_pos);
     }
-    for (const StaticSample& s : e.static_samples) n += s.has_mx ? 3 : 2;
+    for (const StaticSample& s : kept) n += s.has_mx ? 3 : 2;
     for (const RollingSample& s : e.rolling_samples) {
       problem.AddResidualBlock(RollingRadiusResidual::Create(s, sw, w, m.nominal_load),
                                MakeLoss(loss), x);
@@ -106,7 +114,9 @@ Solved SolveOnce(const Measurements& m, const StaticOptions& o, const model::Swi
                  const ChannelScales& w, const std::array<bool, kNumParams>& free, double* x,
                  double* e_pos, ceres::Problem* problem) {
   Solved out;
-  out.n = AddResiduals(*problem, x, e_pos, m, sw, w, o.loss);
+  const StaticLanes lanes =
+      StaticLanes::Of([&](P p) { return free[Idx(p)]; }, std::max(0, m.num_positions - 1));
+  out.n = AddResiduals(*problem, x, e_pos, m, sw, w, o.loss, lanes);
   if (problem->HasParameterBlock(e_pos)) {
     // Offsets beyond the campaign's positions do not exist: hold them.
     if (m.num_positions <= 1) {
@@ -133,7 +143,12 @@ Solved SolveOnce(const Measurements& m, const StaticOptions& o, const model::Swi
     }
   }
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  // The normal equations of a tall Jacobian of a few columns (tens of
+  // thousands of rows, 5-21 columns): forming J^T J is half the flops of
+  // Householder QR on J, and Ceres scales J's columns first, so
+  // their squared conditioning stays far from double's limit (fitted values
+  // within 1e-11 of their std of DENSE_QR's on 83 136 rows).
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   so.max_num_iterations = o.max_iterations;
   so.num_threads = std::max(1, o.threads);
   // Every free parameter has bounds, so Ceres would run its projected line
@@ -287,7 +302,12 @@ std::optional<std::array<bool, kNumParams>> Visible(const Measurements& m, const
   ceres::Problem probe;
   StaticBlock xp = GatherStatic(x);
   std::array<double, kPositionBlock> ep{};
-  if (AddResiduals(probe, xp.data(), ep.data(), m, sw, ChannelScales{}, Loss::none) == 0) return std::nullopt;
+  // Whether a parameter acts at all: a few hundred samples of each
+  // experiment, over its whole record, say it as well as all of them.
+  constexpr std::size_t kProbeSamples = 256;
+  if (AddResiduals(probe, xp.data(), ep.data(), m, sw, ChannelScales{}, Loss::none, StaticLanes::All(),
+                   kProbeSamples) == 0)
+    return std::nullopt;
   return Influential(probe);
 }
 
@@ -356,29 +376,44 @@ constexpr int kStaticSandwichGroup = 72;
 
 // Fills s's std, identified and correlation from the covariance scaled by
 // sigma_scale^2, or says in message why not. Each std is the larger of
-// that and the block sandwich's (BlockSandwichCovariance over groups of
-// kStaticSandwichGroup residuals, the position factors e_pos marginalised),
-// the correlations the sandwich's when it has them.
+// that and the block sandwich's (over groups of kStaticSandwichGroup
+// residuals, the position factors e_pos marginalised), the correlations the
+// sandwich's when it has them. Both come from one evaluation of the
+// residuals and the Jacobian at the solution: the model's covariance is
+// (J^T J)^-1 over the free parameters and offsets, refused as
+// rank-deficient below a reciprocal condition number of 1e-14 of J^T J
+// (WellConditioned: the test of Ceres's DENSE_SVD covariance, which took a
+// dense SVD of the whole tall Jacobian for it).
 void StaticCovariance(ceres::Problem& problem, StaticBlock& block, double* e_pos, double sigma_scale,
                       ParameterState& s, std::string& message) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = 0;
-  co.min_reciprocal_condition_number = 1e-14;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks{{block.data(), block.data()}};
-  // Covariance is evaluated at the final point held in the block.
-  if (!cov.Compute(blocks, &problem)) {
+  constexpr double kMinReciprocalCondition = 1e-14;
+  const std::optional<Evaluation> ev = EvaluateOver(problem, {block.data(), e_pos});
+  if (!ev) {
+    message += "; covariance could not be evaluated at the solution";
+    return;
+  }
+  const Eigen::MatrixXd h = NormalMatrix(ev->jacobian);
+  if (!WellConditioned(h, kMinReciprocalCondition)) {
     message += "; covariance rank-deficient: the free parameters are not separately "
                "identifiable from these experiments";
     return;
   }
-  Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
-  cov.GetCovarianceBlock(block.data(), block.data(), c.data());
-  c *= sigma_scale * sigma_scale;
+  // Every direction kept (the columns of held blocks, all zero, aside).
+  const Eigen::MatrixXd bi = ScaledPseudoInverse(h, 0.5 * kMinReciprocalCondition);
+  const int t = problem.ParameterBlockTangentSize(block.data());
+  std::vector<double> model_based =
+      bi.size() ? TangentToAmbient(problem, block.data(), bi.topLeftCorner(t, t)) : std::vector<double>{};
+  if (model_based.size() != kNumStaticParams * kNumStaticParams) {
+    message += "; covariance could not be formed";
+    return;
+  }
+  for (double& v : model_based) v *= sigma_scale * sigma_scale;
+  const Eigen::MatrixXd meat = GroupMeat(*ev, Chunks(problem, kStaticSandwichGroup));
   const std::vector<double> merged =
-      LargerOfTheTwo(std::vector<double>(c.data(), c.data() + c.size()),
-                     BlockSandwichCovariance(problem, {block.data(), e_pos}, kStaticSandwichGroup), kNumStaticParams);
+      LargerOfTheTwo(model_based,
+                     meat.size() ? SandwichOnFirstBlock(problem, block.data(), bi, meat) : std::vector<double>{},
+                     kNumStaticParams);
+  Eigen::Matrix<double, kNumStaticParams, kNumStaticParams, Eigen::RowMajor> c;
   std::copy(merged.begin(), merged.end(), c.data());
   const auto at = [](std::size_t k) { return Idx(model::kStaticParams[k]); };
   for (std::size_t k = 0; k < kNumStaticParams; ++k) {

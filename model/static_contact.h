@@ -228,20 +228,37 @@ T RigCrosstalk(const TireParams<T>& p, const Switches& sw, const T& fz) {
   return p.crosstalk_fz_fy * fz;
 }
 
+// What a static sample's response takes from its camber alone: cos g,
+// sin g and the free contour the load case starts from (at g for Z and R,
+// at 0 for C, which is cambered after loading). A run's samples, whose
+// camber is one, can share them.
+template <class T>
+struct CamberTerms {
+  T cg, sg;
+  FreeContour<T> contour;
+};
+
+template <class T>
+CamberTerms<T> MakeCamberTerms(const TireParams<T>& p, const Switches& sw, LoadCase load_case, const T& camber) {
+  using std::cos;
+  using std::sin;
+  return {cos(camber), sin(camber), Contour(p, sw, load_case == LoadCase::C ? T(0) : camber)};
+}
+
 // Static Flatplank loading (MODEL.md section 3). `delta` is the loading
 // coordinate of the case:
 //   Z: vertical axle travel after first touch at camber g;
 //   R: axle travel along the wheel's radial line at camber g;
 //   C: vertical axle travel at camber 0, after which the hub is cambered by g
 //      about the rig's hub rotation point at height hub_height above the road.
-// hub_height is used by case C only.
+// hub_height is used by case C only; g is MakeCamberTerms of the load case
+// at the camber.
 template <class T>
 StaticResponse<T> StaticLoad(const TireParams<T>& p, const Switches& sw, LoadCase load_case,
-                             const T& camber, const T& hub_height, const T& delta) {
-  using std::cos;
-  using std::sin;
+                             const CamberTerms<T>& g, const T& hub_height, const T& delta) {
   StaticResponse<T> out{};
-  const T cg = cos(camber), sg = sin(camber);
+  const T& cg = g.cg;
+  const T& sg = g.sg;
   T d_y, d_z;  // axle relative to the stuck point, from first touch
   T r_y, r_z;  // contact point relative to the axle
   if (load_case == LoadCase::C) {
@@ -249,7 +266,7 @@ StaticResponse<T> StaticLoad(const TireParams<T>& p, const Switches& sw, LoadCas
     // delta, then the rigid rotation about H = (0, hub_height) carries the
     // first-touch material point to Q = H + Rot(g)((0, -delta) - H) while the
     // contact point stays at the origin: d = Q.
-    const FreeContour<T> c0 = Contour(p, sw, T(0));
+    const FreeContour<T>& c0 = g.contour;
     const T arm = delta + hub_height;
     d_y = arm * sg;
     d_z = hub_height - arm * cg;
@@ -258,7 +275,7 @@ StaticResponse<T> StaticLoad(const TireParams<T>& p, const Switches& sw, LoadCas
     r_y = up * sg;  // contact (origin) minus axle
     r_z = -(hub_height + up * cg);
   } else {
-    const FreeContour<T> c = Contour(p, sw, camber);
+    const FreeContour<T>& c = g.contour;
     if (load_case == LoadCase::Z) {
       d_y = T(0);
       d_z = -delta;
@@ -277,22 +294,33 @@ StaticResponse<T> StaticLoad(const TireParams<T>& p, const Switches& sw, LoadCas
   return out;
 }
 
+// The same at camber `camber`.
+template <class T>
+StaticResponse<T> StaticLoad(const TireParams<T>& p, const Switches& sw, LoadCase load_case, const T& camber,
+                             const T& hub_height, const T& delta) {
+  return StaticLoad(p, sw, load_case, MakeCamberTerms(p, sw, load_case, camber), hub_height, delta);
+}
+
 // Inverse of the axle-height relation of StaticLoad: the loading coordinate
 // delta that puts the axle at `axle_height` (MODEL.md section 3).
 template <class T>
-T DeflectionFromAxleHeight(const TireParams<T>& p, const Switches& sw, LoadCase load_case,
-                           const T& camber, const T& hub_height, const T& axle_height) {
-  using std::cos;
-  const T cg = cos(camber);
+T DeflectionFromAxleHeight(LoadCase load_case, const CamberTerms<T>& g, const T& hub_height, const T& axle_height) {
   switch (load_case) {
     case LoadCase::Z:
-      return Contour(p, sw, camber).h0 - axle_height;
+      return g.contour.h0 - axle_height;
     case LoadCase::R:
-      return (Contour(p, sw, camber).h0 - axle_height) / cg;
+      return (g.contour.h0 - axle_height) / g.cg;
     case LoadCase::C:
     default:
-      return Contour(p, sw, T(0)).h0 - hub_height - (axle_height - hub_height) / cg;
+      return g.contour.h0 - hub_height - (axle_height - hub_height) / g.cg;
   }
+}
+
+// The same at camber `camber`.
+template <class T>
+T DeflectionFromAxleHeight(const TireParams<T>& p, const Switches& sw, LoadCase load_case,
+                           const T& camber, const T& hub_height, const T& axle_height) {
+  return DeflectionFromAxleHeight(load_case, MakeCamberTerms(p, sw, load_case, camber), hub_height, axle_height);
 }
 
 // Vertical deflection of the free-rolling tyre under a vertical load fz at

@@ -126,44 +126,73 @@ TEST(Residuals, NonFiniteIsRejected) {
   EXPECT_FALSE(f(GatherStatic(x).data(), e.data(), r));
 }
 
-// Issue 19: StaticBatchResidual gives, bit for bit, the residuals and
-// Jacobian of one StaticLoadResidual per sample, in the same order (the
-// sandwich's groups count consecutive residuals), over a synthetic
-// campaign's static samples at several positions, with a batch that is not
-// a whole run. Fails if a batch row or column is misplaced (the sample or
-// position offset of another row), or if held blocks are mishandled.
+// Issue 19: the batched static blocks (MakeStaticBatch) give, bit for bit,
+// the residuals and the Jacobian of one StaticLoadResidual per sample, in
+// the same order (the sandwich's groups count consecutive residuals), over
+// a synthetic campaign's static samples at several positions, with a batch
+// that is not a whole run, every lane width MakeStaticBatch picks, and the
+// held parameters and offsets dropped by the same manifold in both
+// problems. Fails if a batch row or column is misplaced (the sample,
+// parameter or position offset of another row or lane), or if a held
+// column leaks into the tangent Jacobian.
 TEST(Residuals, StaticBatchEqualsOneBlockPerSample) {
   synth::Options o;
   o.effects = model::ExtensionSet::All();
   o.seed = 17;
   o.experiments = {"static_load"};
   const Measurements m = Load(testing::WriteSynth(o, "batch"));
-  ASSERT_GT(m.num_positions, 1);
+  ASSERT_GT(m.num_positions, 2);
   std::vector<StaticSample> samples;
   for (const ExperimentData& e : m.experiments)
     samples.insert(samples.end(), e.static_samples.begin(), e.static_samples.end());
   ASSERT_GT(samples.size(), 200u);
   const model::Switches sw = model::Switches::From(model::ExtensionSet::All());
   const ChannelScales w{4.0, 3.0, 0.5, 5e-4};
-  for (bool positions_held : {false, true}) {
+  struct Case {
+    std::vector<P> free;  // empty: every static parameter
+    int free_positions;
+  };
+  const std::vector<Case> cases{{{}, kPositionBlock},
+                                {{}, 0},
+                                {{P::c_z0, P::c_y}, 1},  // 3 lanes
+                                {{P::c_z0, P::c_z1, P::c_y, P::b_s, P::c_s}, 2},
+                                {{P::c_z1, P::b_s, P::c_s, P::hysteresis, P::hysteresis_flat, P::camber_offset_R,
+                                  P::crosstalk_fz_fy, P::var_k1},
+                                 3},
+                                {{P::c_z0, P::c_z1, P::c_y, P::b_s, P::c_s, P::hysteresis, P::hysteresis_flat,
+                                  P::camber_offset_ZC, P::camber_offset_R, P::crosstalk_fz_fy, P::var_k1, P::var_k2},
+                                 m.num_positions - 1}};
+  for (const Case& c : cases) {
+    const auto is_free = [&](P p) { return c.free.empty() || std::find(c.free.begin(), c.free.end(), p) != c.free.end(); };
+    const StaticLanes lanes = StaticLanes::Of(is_free, c.free_positions);
     StaticBlock x = GatherStatic(Perturbed(5, 0.1));
     std::array<double, kPositionBlock> e{0.012, -0.007, 0.003, 0, 0};
     const auto evaluate = [&](bool batched) {
       ceres::Problem::Options po;
       po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+      po.manifold_ownership = ceres::TAKE_OWNERSHIP;
       ceres::Problem problem(po);
       if (batched) {
         for (std::size_t at = 0; at < samples.size(); at += 37)
           problem.AddResidualBlock(
-              new StaticBatchResidual({samples.begin() + static_cast<std::ptrdiff_t>(at),
-                                       samples.begin() + static_cast<std::ptrdiff_t>(std::min(samples.size(), at + 37))},
-                                      sw, w, m.num_positions),
+              MakeStaticBatch({samples.begin() + static_cast<std::ptrdiff_t>(at),
+                               samples.begin() + static_cast<std::ptrdiff_t>(std::min(samples.size(), at + 37))},
+                              sw, w, m.num_positions, lanes),
               nullptr, x.data(), e.data());
       } else {
         for (const StaticSample& s : samples)
           problem.AddResidualBlock(StaticLoadResidual::Create(s, sw, w, m.num_positions), nullptr, x.data(), e.data());
       }
-      if (positions_held) problem.SetParameterBlockConstant(e.data());
+      std::vector<int> held_x, held_e;
+      for (std::size_t k = 0; k < lanes.x.size(); ++k)
+        if (lanes.x[k] < 0) held_x.push_back(static_cast<int>(k));
+      for (std::size_t k = 0; k < lanes.e.size(); ++k)
+        if (lanes.e[k] < 0) held_e.push_back(static_cast<int>(k));
+      if (!held_x.empty()) problem.SetManifold(x.data(), new ceres::SubsetManifold(StaticLanes::kX, held_x));
+      if (held_e.size() == lanes.e.size())
+        problem.SetParameterBlockConstant(e.data());
+      else if (!held_e.empty())
+        problem.SetManifold(e.data(), new ceres::SubsetManifold(kPositionBlock, held_e));
       double cost = 0;
       std::vector<double> r;
       ceres::CRSMatrix j;
@@ -171,11 +200,12 @@ TEST(Residuals, StaticBatchEqualsOneBlockPerSample) {
       return std::make_tuple(r, j.rows, j.cols, j.values);
     };
     const auto one = evaluate(false), batch = evaluate(true);
+    const std::string what = std::to_string(lanes.count) + " lanes";
     ASSERT_EQ(std::get<0>(one).size(), 3 * samples.size());
-    EXPECT_EQ(std::get<0>(batch), std::get<0>(one));
-    EXPECT_EQ(std::get<1>(batch), std::get<1>(one));
-    EXPECT_EQ(std::get<2>(batch), std::get<2>(one));
-    EXPECT_EQ(std::get<3>(batch), std::get<3>(one)) << (positions_held ? "positions held" : "positions free");
+    EXPECT_EQ(std::get<0>(batch), std::get<0>(one)) << what;
+    EXPECT_EQ(std::get<1>(batch), std::get<1>(one)) << what;
+    EXPECT_EQ(std::get<2>(batch), std::get<2>(one)) << what;
+    EXPECT_EQ(std::get<3>(batch), std::get<3>(one)) << what;
   }
 }
 

@@ -5,6 +5,7 @@
 // through the simulation for the ring, central differences for the contact
 // law) column by column against Ridders' extrapolation; and a non-finite
 // input rejected by every functor.
+#include <ceres/covariance.h>
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -522,6 +524,74 @@ TEST(Covariance, GroupSandwichCoversAMisfitSharedWithinGroups) {
   one.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 2>(new LineResidual{0, 1}), nullptr, q);
   one.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 2>(new LineResidual{1, 2}), nullptr, q);
   EXPECT_TRUE(GroupSandwichCovariance(one, {q}, {2}).empty());
+}
+
+// Issue 19: the static fit's model-based covariance, (J^T J)^-1 from one
+// evaluation (NormalMatrix, ScaledPseudoInverse, TangentToAmbient), is
+// Ceres's DENSE_SVD covariance of the same solved problem: a quadratic
+// y = a + 1e4 b x + c x^2 + d (x^2 + eps x^3) + e x^4 + f x^5, a held by
+// a SubsetManifold, f a nuisance block beside them.
+// WellConditioned refuses where Ceres's test (singular values of J against
+// sqrt(1e-14)) refuses: with eps 1e-9 the columns of c and d are one, with
+// 1 they are not. Fails with the ambient mapping left out (the held
+// coefficient's row is then another's) or with the conditioning test
+// skipped (checked, both).
+struct CubicResidual {
+  double x, y, eps;
+  template <class T>
+  bool operator()(const T* q, const T* nuisance, T* r) const {
+    const T u(x);
+    r[0] = q[0] + 1e4 * q[1] * u + q[2] * u * u + q[3] * (u * u + eps * u * u * u) + q[4] * u * u * u * u +
+           nuisance[0] * u * u * u * u * u - T(y);
+    return true;
+  }
+};
+
+TEST(Covariance, NormalMatrixInverseIsCeresDenseSvdCovariance) {
+  for (double eps : {1.0, 1e-9}) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> unit(0, 1);
+    std::uniform_real_distribution<double> along(-1, 1);
+    double q[5] = {0, 0, 0, 0, 0}, nuisance[1] = {0};
+    ceres::Problem problem;
+    for (int i = 0; i < 400; ++i) {
+      const double x = along(rng);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CubicResidual, 1, 5, 1>(new CubicResidual{
+                                   x, 1 + 0.3 * x - 0.2 * x * x + 0.1 * x * x * x * x * x + 0.01 * unit(rng), eps}),
+                               nullptr, q, nuisance);
+    }
+    problem.SetManifold(q, new ceres::SubsetManifold(5, {0}));
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::DENSE_SVD;
+    co.null_space_rank = 0;
+    co.min_reciprocal_condition_number = 1e-14;
+    ceres::Covariance cov(co);
+    const std::vector<std::pair<const double*, const double*>> pairs{{q, q}};
+    const bool ceres_ok = cov.Compute(pairs, &problem);
+    const std::optional<Evaluation> ev = EvaluateOver(problem, {q, nuisance});
+    ASSERT_TRUE(ev.has_value());
+    const Eigen::MatrixXd h = NormalMatrix(ev->jacobian);
+    EXPECT_EQ(WellConditioned(h, 1e-14), ceres_ok) << "eps " << eps;
+    EXPECT_EQ(ceres_ok, eps > 1e-6) << "eps " << eps;
+    if (!ceres_ok) continue;
+    double expected[25];
+    cov.GetCovarianceBlock(q, q, expected);
+    const Eigen::MatrixXd bi = ScaledPseudoInverse(h, 0.5e-14);
+    const std::vector<double> got = TangentToAmbient(problem, q, bi.topLeftCorner(4, 4));
+    ASSERT_EQ(got.size(), 25u);
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j) {
+        const double scale = std::sqrt(std::abs(expected[6 * i]) * std::abs(expected[6 * j]));
+        EXPECT_NEAR(got[5 * i + j], expected[5 * i + j], 1e-8 * scale) << i << "," << j;
+      }
+    EXPECT_EQ(got[0], 0.0);  // the held coefficient
+    EXPECT_GT(got[3 * 5 + 3], 0.0);
+  }
 }
 
 // The rms of a quadratic form of Gaussian estimates, over 4000 seeded
