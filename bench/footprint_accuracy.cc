@@ -43,6 +43,34 @@ int main() {
       }
   std::printf("worst over %d scans: |dL| %.3f mm, |dW| %.3f mm, |gross area| %.3f %%\n\n", n, worst_l, worst_w, worst_a);
 
+  // Faded rims (paint thinning to rim_ink of the full ink within rim_m of
+  // the edge) and paint drops 1.5-3 mm beside the print.
+  for (int drops : {0, 4}) {
+    double wl = 0, ww = 0;
+    int m = 0;
+    for (double rim_ink : {0.2, 0.3, 0.5})
+      for (double rim_mm : {1.0, 2.5, 4.0}) {
+        PrintStyle s;
+        s.length_m = 0.09 + 0.008 * m;
+        s.width_m = 0.4 * s.length_m;
+        s.heading_deg = -12 + 3 * m;
+        s.rim_m = rim_mm * 1e-3;
+        s.rim_ink = rim_ink;
+        s.drops = drops;
+        s.colour = m % 3 == 1;
+        s.inverted = m % 3 == 2;
+        s.seed = 2000 + m++;
+        AnalysisOptions o;
+        o.scale_m_per_px = s.scale_m_per_px;
+        const Footprint f = AnalysePrint(RenderPrint(s).image, o);
+        wl = std::max(wl, std::abs(f.length_m - s.length_m) * 1e3);
+        ww = std::max(ww, std::abs(f.width_m - s.width_m) * 1e3);
+      }
+    std::printf("faded rims (ink 0.2-0.5 over 1-4 mm), %d drops: worst over %d scans: |dL| %.3f mm, |dW| %.3f mm\n",
+                drops, m, wl, ww);
+  }
+  std::printf("\n");
+
   std::printf("photographed prints, 9x6 checkerboard of 10 mm squares\n");
   for (double tilt : {0.05, 0.15, 0.25}) {
     PrintStyle s;

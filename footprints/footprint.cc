@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -46,6 +47,38 @@ float Median(std::vector<float> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
+}
+
+// Paint thinner than this fraction of the way from the paper to the print's
+// full ink is not looked for as print (AnalysePrint).
+constexpr double kLowFraction = 0.1;
+// How far beyond Otsu's outline a faded rim is followed.
+constexpr double kRimReach_m = 10e-3;
+
+cv::Mat Disc(int d) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(d, d)); }
+
+// Median of a float image under a mask (0 for an empty mask).
+double MedianUnder(const cv::Mat& img, const cv::Mat& mask) {
+  std::vector<float> v;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x)
+      if (mask.at<uchar>(y, x)) v.push_back(img.at<float>(y, x));
+  return Median(std::move(v));
+}
+
+// The components of `mask` that meet `seed` (both 8-bit, 0/255).
+cv::Mat ComponentsMeeting(const cv::Mat& mask, const cv::Mat& seed) {
+  cv::Mat labels;
+  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x)
+      if (seed.at<uchar>(y, x)) keep[static_cast<std::size_t>(labels.at<int>(y, x))] = 255;
+  keep[0] = 0;
+  cv::Mat out(mask.size(), CV_8U);
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) out.at<uchar>(y, x) = keep[static_cast<std::size_t>(labels.at<int>(y, x))];
+  return out;
 }
 
 // Median of the image's outer strip: the sheet.
@@ -157,6 +190,61 @@ double EdgeOffset(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double level
   return 0.5;
 }
 
+// How an edge is located on a profile across it.
+struct EdgeRule {
+  double level = 0;  // the crossing sought (a fixed level), or the level that finds the step
+  // > 0: the edge is where the profile falls to half its height `inner_px`
+  // inside the crossing of `level`: the middle of the last step down to the
+  // paper, whatever the ink's strength there (a faded rim ends in a lower
+  // step than the full ink of the tread's core).
+  double inner_px = 0;
+  double reach_px = 3;  // how far beyond the outline's extreme the low level is sought
+  double lateral_px = 5;  // spacing of the profiles whose median is the edge
+};
+
+double StepEdge(const cv::Mat& img, cv::Point2d p, cv::Point2d d, const EdgeRule& rule) {
+  // The first fall below the low level going outward from the outline's
+  // extreme, up to `reach_px` beyond it: the end of a faded rim that Otsu's
+  // class left out, or just past a sharp edge.
+  double t0 = std::numeric_limits<double>::quiet_NaN();
+  double prev = Profile(img, p, d, -1.0);
+  for (double t = -0.9; t <= rule.reach_px; t += 0.1) {
+    const double v = Profile(img, p, d, t);
+    if (v < 0 || prev < 0) break;
+    if (prev >= rule.level && v < rule.level) {
+      t0 = t - 0.1 + 0.1 * (prev - rule.level) / (prev - v);
+      break;
+    }
+    prev = v;
+  }
+  if (!std::isfinite(t0)) return EdgeOffset(img, p, d, rule.level);
+  const double height = Profile(img, p, d, t0 - rule.inner_px);
+  if (!(height > rule.level)) return t0;
+  const double half = 0.5 * height;
+  prev = height;
+  for (double t = t0 - rule.inner_px + 0.05; t <= t0 + 1.0; t += 0.05) {
+    const double v = Profile(img, p, d, t);
+    if (v < 0) return t0;
+    if (prev >= half && v < half) return t - 0.05 + 0.05 * (prev - half) / (prev - v);
+    prev = v;
+  }
+  return t0;
+}
+
+// The step edge (StepEdge) at five places along the edge, `lateral_px`
+// apart, and the second outermost of them: a paint dot on the edge moves
+// one outward; a groove opening onto the edge, or a hole in the paint,
+// moves up to three inward. On a tip of radius R the profiles beside the
+// apex lie s^2 / 2R inside it (0.01 mm at s = 0.5 mm and R = 10 mm).
+double EdgeOffset(const cv::Mat& img, cv::Point2d p, cv::Point2d d, const EdgeRule& rule) {
+  if (!(rule.inner_px > 0)) return EdgeOffset(img, p, d, rule.level);
+  const cv::Point2d q(-d.y, d.x);
+  double e[5];
+  for (int k = -2; k <= 2; ++k) e[k + 2] = StepEdge(img, p + q * (k * rule.lateral_px), d, rule);
+  std::sort(e, e + 5);
+  return e[3];
+}
+
 std::string ImplausibleSize(double two_a_m, double scale) {
   return "2a = " + Mm(two_a_m) + " mm is implausible (20-400 mm): check the scale (" +
          Mm(scale, 4) + " mm/px)";
@@ -164,7 +252,7 @@ std::string ImplausibleSize(double two_a_m, double scale) {
 
 // Dimensions of the gross outline `hull` (px) measured on `img` (the ink
 // measure or the pressure) at threshold `level`.
-void Measure(const std::vector<cv::Point>& hull, const cv::Mat& img, double level,
+void Measure(const std::vector<cv::Point>& hull, const cv::Mat& img, const EdgeRule& rule,
              const std::optional<double>& heading_deg, double scale, Footprint* out) {
   const cv::Moments m = cv::moments(hull);
   if (m.m00 <= 0) throw FootprintError("no print found (degenerate outline)");
@@ -189,16 +277,20 @@ void Measure(const std::vector<cv::Point>& hull, const cv::Mat& img, double leve
     if (v < vmin) vmin = v, pvmin = p;
     if (v > vmax) vmax = v, pvmax = p;
   }
-  const double L = umax - umin + EdgeOffset(img, pumax, eu, level) + EdgeOffset(img, pumin, -eu, level);
-  const double W = vmax - vmin + EdgeOffset(img, pvmax, ev, level) + EdgeOffset(img, pvmin, -ev, level);
+  const double e[4] = {EdgeOffset(img, pumax, eu, rule), EdgeOffset(img, pumin, -eu, rule),
+                       EdgeOffset(img, pvmax, ev, rule), EdgeOffset(img, pvmin, -ev, rule)};
+  const double L = umax - umin + e[0] + e[1];
+  const double W = vmax - vmin + e[2] + e[3];
   out->length_m = L * scale;
   out->width_m = W * scale;
   out->a_m = 0.5 * out->length_m * kRootQuarterPi;
   out->b_m = 0.5 * out->width_m * kRootQuarterPi;
   out->heading_deg = theta * 180 / kPi;
   out->scale_m_per_px = scale;
-  // Hull through pixel centres, grown by half a pixel: A + P/2 + pi/4.
-  out->gross_area_m2 = (cv::contourArea(hull) + 0.5 * cv::arcLength(hull, true) + kPi / 4) * scale * scale;
+  // Hull through pixel centres, grown by the mean edge offset g of the four
+  // extremes (half a pixel for a clean threshold): A + P g + pi g^2.
+  const double g = 0.25 * (e[0] + e[1] + e[2] + e[3]);
+  out->gross_area_m2 = (cv::contourArea(hull) + g * cv::arcLength(hull, true) + (g > 0 ? kPi * g * g : 0.0)) * scale * scale;
   if (2 * out->a_m < 20e-3 || 2 * out->a_m > 400e-3) throw FootprintError(ImplausibleSize(2 * out->a_m, scale));
 }
 
@@ -403,51 +495,111 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
       throw FootprintError("no print found (no contrast)");
   }
   const int k = std::max(3, static_cast<int>(std::lround(groove_px / r)) | 1);
-  cv::morphologyEx(coarse, coarse, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+  const cv::Mat otsu_reduced = coarse.clone();
+  cv::morphologyEx(coarse, coarse, cv::MORPH_CLOSE, Disc(k));
   const double min_area_px = std::pow(10e-3 / (scale * r), 2);  // a patch under 10 x 10 mm is no print
-  cv::Mat patch = LargestComponent(coarse, scale * r, scale, min_area_px, k, Mm(o.groove_m, 0) + " mm");
-  cv::dilate(patch, patch, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+  const cv::Mat patch = LargestComponent(coarse, scale * r, scale, min_area_px, k, Mm(o.groove_m, 0) + " mm");
 
-  // Full resolution from here, in the patch's box only.
-  cv::Rect box_r = cv::boundingRect(patch);
-  box_r = cv::Rect(box_r.x - 2, box_r.y - 2, box_r.width + 4, box_r.height + 4) & cv::Rect(cv::Point(), patch.size());
+  // The print's full ink (the median of the patch's Otsu class) and the
+  // paper's level beside it. The outline is sought down to a tenth of the
+  // way from the paper to the full ink, so that a faded rim, where the paint
+  // thins out as the contact pressure falls towards the edge, stays part of
+  // the print; the edge itself is then placed on the last step down to the
+  // paper (EdgeRule), not at a level set by the tread's core.
+  cv::Mat core_mask, far_r;
+  cv::bitwise_and(otsu_reduced, patch, core_mask);
+  cv::dilate(patch, far_r, Disc(2 * k + 1));
+  const double core = MedianUnder(n_reduced, core_mask);
+  const double paper_r = MedianUnder(n_reduced, 255 - far_r);
+  const double low_r = paper_r + kLowFraction * (core - paper_r);
+  // The patch at that level: the closed low mask's components that meet
+  // the Otsu patch. Paint drops the closing joined to it stand out as
+  // bumps narrower than the print; an opening wider than the closing takes
+  // them off, and only ink that lies mostly in the opened patch counts.
+  cv::Mat low_coarse;
+  cv::compare(n_reduced, low_r, low_coarse, cv::CMP_GT);
+  cv::morphologyEx(low_coarse, low_coarse, cv::MORPH_CLOSE, Disc(k));
+  cv::bitwise_or(low_coarse, patch, low_coarse);
+  const cv::Mat patch_low = ComponentsMeeting(low_coarse, patch);
+  cv::Mat selected;
+  {
+    const cv::Rect pb = cv::boundingRect(patch_low);
+    const int d = std::max(3, std::min(static_cast<int>(1.5 * k) | 1, (std::min(pb.width, pb.height) / 3) | 1));
+    cv::morphologyEx(patch_low, selected, cv::MORPH_OPEN, Disc(d));
+    if (cv::countNonZero(selected) < cv::countNonZero(patch_low) / 2) selected = patch_low.clone();
+  }
+  cv::Mat grown_r;
+  cv::dilate(patch_low, grown_r, Disc(3));
+
+  // Full resolution from here, in the patch's box (with paper around it) only.
+  cv::Rect box_r = cv::boundingRect(patch_low);
+  const int margin_r = k + 2;
+  box_r = cv::Rect(box_r.x - margin_r, box_r.y - margin_r, box_r.width + 2 * margin_r, box_r.height + 2 * margin_r) &
+          cv::Rect(cv::Point(), patch.size());
   const cv::Rect box = cv::Rect(box_r.x * r, box_r.y * r, box_r.width * r, box_r.height * r) &
                        cv::Rect(cv::Point(), grey.size());
-  cv::Mat region;
-  cv::resize(patch(box_r), region, cv::Size(box_r.width * r, box_r.height * r), 0, 0, cv::INTER_NEAREST);
-  region = region(cv::Rect(0, 0, box.width, box.height));
+  const auto full = [&](const cv::Mat& reduced_mask) {
+    cv::Mat m;
+    cv::resize(reduced_mask(box_r), m, cv::Size(box_r.width * r, box_r.height * r), 0, 0, cv::INTER_NEAREST);
+    return m(cv::Rect(0, 0, box.width, box.height)).clone();
+  };
+  const cv::Mat region = full(grown_r), region_selected = full(selected), far = full(far_r);
   cv::Mat g = grey(box).clone();
   if (inverted) g = 255.0 - g;
   const cv::Mat ink_measure = InkMeasure(g, bg, box.tl(), 1);
   cv::Mat ink;
-  const double level = OtsuLevel(ink_measure, &ink);
+  OtsuLevel(ink_measure, &ink);
+  const double smooth_px = std::max(1.0, 0.15e-3 / scale);
+  cv::Mat smooth;
+  cv::GaussianBlur(ink_measure, smooth, cv::Size(), smooth_px);
+  // The low level at full resolution: above the smoothed paper's noise too.
+  double low = low_r;
+  {
+    std::vector<float> paper;
+    for (int y = 0; y < smooth.rows; y += 2)
+      for (int x = 0; x < smooth.cols; x += 2)
+        if (!far.at<uchar>(y, x)) paper.push_back(smooth.at<float>(y, x));
+    if (paper.size() >= 200) {
+      const double med = Median(paper);
+      for (float& v : paper) v = std::abs(v - static_cast<float>(med));
+      const double spread = 1.4826 * Median(paper);
+      low = std::max(med + kLowFraction * (core - med), med + 6 * spread);
+    }
+  }
+  // The print's ink: Otsu's class in pieces larger than a square millimetre
+  // that lie mostly in the opened patch (speckle and paint drops beside the
+  // print are not print; tread blocks are far larger).
   cv::Mat patch_ink;
   cv::bitwise_and(ink, region, patch_ink);
-  // Paint speckle next to the print is not print: keep the pieces of ink
-  // larger than a square millimetre (tread blocks are far larger).
   {
     cv::Mat labels, stats, centroids;
     const int n = cv::connectedComponentsWithStats(patch_ink, labels, stats, centroids, 8, CV_32S);
+    std::vector<int> in_selected(static_cast<std::size_t>(n), 0);
+    for (int y = 0; y < labels.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      const uchar* m = region_selected.ptr<uchar>(y);
+      for (int x = 0; x < labels.cols; ++x)
+        if (m[x]) ++in_selected[static_cast<std::size_t>(l[x])];
+    }
     const double min_piece = 1e-6 / (scale * scale);
     std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
-    for (int i = 1; i < n; ++i) keep[i] = stats.at<int>(i, cv::CC_STAT_AREA) >= min_piece ? 255 : 0;
+    for (int i = 1; i < n; ++i) {
+      const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+      keep[static_cast<std::size_t>(i)] = area >= min_piece && 2 * in_selected[static_cast<std::size_t>(i)] >= area ? 255 : 0;
+    }
     for (int y = 0; y < labels.rows; ++y) {
       const int* l = labels.ptr<int>(y);
       uchar* m = patch_ink.ptr<uchar>(y);
       for (int x = 0; x < labels.cols; ++x) m[x] = keep[static_cast<std::size_t>(l[x])];
     }
   }
-  // The outline from the ink opened by about half a millimetre: paint
+  // The outline from that ink opened by about half a millimetre: paint
   // spatter touching the edge is not contact (tread blocks are far wider).
   cv::Mat outline_ink;
   const int open = std::max(3, static_cast<int>(std::lround(0.6e-3 / scale)) | 1);
-  cv::morphologyEx(patch_ink, outline_ink, cv::MORPH_OPEN,
-                   cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(open, open)));
+  cv::morphologyEx(patch_ink, outline_ink, cv::MORPH_OPEN, Disc(open));
   const std::vector<cv::Point> hull = HullOf(outline_ink);
-
-  cv::Mat smooth;
-  cv::GaussianBlur(ink_measure, smooth, cv::Size(), 1.0);
-  Measure(hull, smooth, level, o.heading_deg, scale, &out);
+  Measure(hull, smooth, EdgeRule{low, 2 * smooth_px + 2, kRimReach_m / scale, 0.5e-3 / scale}, o.heading_deg, scale, &out);
   cv::Mat inside = cv::Mat::zeros(patch_ink.size(), CV_8U);
   cv::fillConvexPoly(inside, hull, cv::Scalar(255));
   cv::bitwise_and(patch_ink, inside, inside);
@@ -489,7 +641,7 @@ Footprint AnalysePressure(const cv::Mat& pressure, double pitch_m, const Analysi
   cv::bitwise_and(fine > level, region, fine_mask);
   Footprint out;
   const std::vector<cv::Point> hull = HullOf(fine_mask);
-  Measure(hull, fine, level, o.heading_deg, pitch_m / up, &out);
+  Measure(hull, fine, EdgeRule{level, 0}, o.heading_deg, pitch_m / up, &out);
   cv::Mat around;
   cv::dilate(patch, around, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
   cv::Mat around01;

@@ -70,7 +70,18 @@ long PaintPatch(const PrintStyle& s, const Frame& f, std::mt19937& rng, cv::Mat&
         const double m = c - period * std::floor(c / period);
         if (m < s.groove_width_m) continue;
       }
-      row[x] = static_cast<float>(0.9 + 0.1 * tex[x]);
+      double fade = 1;
+      if (s.rim_m > 0) {
+        // Distance inside the edge: (1 - rho) over the gradient of rho.
+        const double h = 0.25 * s.scale_m_per_px;
+        const double gu = Rho(u + h, v, s.length_m, s.width_m, s.exponent) - Rho(u - h, v, s.length_m, s.width_m, s.exponent);
+        const double gv = Rho(u, v + h, s.length_m, s.width_m, s.exponent) - Rho(u, v - h, s.length_m, s.width_m, s.exponent);
+        const double grad = std::hypot(gu, gv) / (2 * h);
+        const double d = grad > 0 ? (1 - Rho(u, v, s.length_m, s.width_m, s.exponent)) / grad : s.rim_m;
+        const double t = std::clamp(d / s.rim_m, 0.0, 1.0);
+        fade = s.rim_ink + (1 - s.rim_ink) * t * t * (3 - 2 * t);
+      }
+      row[x] = static_cast<float>((0.9 + 0.1 * tex[x]) * fade);
       ++inked;
     }
   }
@@ -88,6 +99,34 @@ void AddSpeckleAndSmudges(const PrintStyle& s, const Frame& f, std::mt19937& rng
     // Ink dots on the paper, paper holes in the ink.
     const bool inside = Rho(u, v, s.length_m, s.width_m, s.exponent) <= 1;
     cv::circle(k, c, 1 + static_cast<int>(2 * u01(rng)), inside ? 0.0 : 0.9, cv::FILLED);
+  }
+  std::uniform_real_distribution<double> angle(0, 2 * kPi);
+  for (int i = 0; i < s.drops; ++i) {
+    // A disc whose whole circle, grown by the gap, lies outside the patch,
+    // and whose circle grown by twice the gap does not.
+    for (int tries = 0; tries < 200; ++tries) {
+      const double radius = (0.5 + u01(rng)) * 1e-3, phi = angle(rng);
+      const double gap = s.drop_gap_m * (1 + u01(rng));
+      const double cu = std::cos(phi) * 0.5 * s.length_m, cv_ = std::sin(phi) * 0.5 * s.width_m;
+      const double rb = Rho(cu, cv_, s.length_m, s.width_m, s.exponent);
+      const double cn = std::hypot(cu, cv_) / rb;  // the edge's distance from the centre along phi
+      const double reach = cn + radius + gap;
+      const double pu = cu / std::hypot(cu, cv_) * reach, pv = cv_ / std::hypot(cu, cv_) * reach;
+      const auto clear = [&](double grow) {
+        for (int j = 0; j < 32; ++j) {
+          const double a = 2 * kPi * j / 32;
+          if (Rho(pu + (radius + grow) * std::cos(a), pv + (radius + grow) * std::sin(a), s.length_m, s.width_m,
+                  s.exponent) <= 1)
+            return false;
+        }
+        return true;
+      };
+      if (!clear(gap) || clear(2 * gap)) continue;
+      const cv::Point2d c(f.cx + (pu * f.cu - pv * f.su) / f.scale, f.cy + (pu * f.su + pv * f.cu) / f.scale);
+      cv::circle(k, cv::Point(cvRound(c.x * 16), cvRound(c.y * 16)), cvRound(radius / f.scale * 16), 0.95, cv::FILLED,
+                 cv::LINE_8, 4);
+      break;
+    }
   }
   for (int i = 0; i < s.smudges; ++i) {
     // Faint blobs in the margin, clear of the patch.

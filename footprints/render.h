@@ -29,6 +29,15 @@ struct PrintStyle {
   double lighting = 0.25;   // relative brightness drop across the sheet
   double speckle = 3e-4;    // ink dots per paper pixel
   int smudges = 2;          // faint grey blobs beside the print
+  // A faded rim: within rim_m of the edge the paint thins out, as the
+  // contact pressure does, to rim_ink of the full ink at the edge itself
+  // (a smoothstep in the distance from the edge); 0: a sharp edge.
+  double rim_m = 0;
+  double rim_ink = 1;
+  // Paint drops beside the print: discs of 1-3 mm diameter whose edge is
+  // drop_gap_m to 2 drop_gap_m from the patch's edge (the truth excludes them).
+  int drops = 0;
+  double drop_gap_m = 1.5e-3;
   std::uint32_t seed = 1;
 };
 

@@ -60,8 +60,8 @@ TEST(Footprint, ScansRecoverLengthWidthAndArea) {
     o.scale_m_per_px = s.scale_m_per_px;
     const Footprint f = AnalysePrint(r.image, o);
     SCOPED_TRACE(::testing::Message() << "L " << c.length_mm << " heading " << c.heading_deg);
-    EXPECT_NEAR(f.length_m, s.length_m, 0.5e-3);
-    EXPECT_NEAR(f.width_m, s.width_m, 0.5e-3);
+    EXPECT_NEAR(f.length_m, s.length_m, 0.25e-3);
+    EXPECT_NEAR(f.width_m, s.width_m, 0.25e-3);
     EXPECT_NEAR(f.gross_area_m2 / r.gross_area_m2, 1.0, 0.01);
     EXPECT_NEAR(f.net_area_m2 / r.net_area_m2, 1.0, 0.02);
     EXPECT_NEAR(f.void_ratio, 1 - r.net_area_m2 / r.gross_area_m2, 0.02);
@@ -310,6 +310,33 @@ TEST(Footprint, TruncatedAndOversizedImagesAreRefused) {
   }
   ASSERT_TRUE(cv::imwrite((dir / "whole.pgm").string(), img));
   EXPECT_EQ(LoadError((dir / "whole.pgm").string()), not_ours);
+}
+
+// A faded rim: paint thinning to 30 % of the full ink within 2.5 mm of the
+// edge, as the contact pressure does. The edge is the rim's end, not Otsu's
+// level between the paper and the tread's core, which left 1.6-2.0 mm of
+// every length and width out (the code before EdgeRule, checked). Planted in
+// renderer scans at 0.1 mm/px; the rim moves the step the edge is found on
+// to a third of the contrast, so the budget is 0.35 mm, above the sharp
+// scans' (the worst of these six is 0.28 mm).
+TEST(Footprint, FadedRimIsFollowedToItsEnd) {
+  for (int i = 0; i < 6; ++i) {
+    PrintStyle s;
+    s.length_m = 0.09 + 0.015 * i;
+    s.width_m = 0.4 * s.length_m;
+    s.heading_deg = -12 + 5 * i;
+    s.rim_m = 2.5e-3;
+    s.rim_ink = 0.3;
+    s.colour = i % 3 == 1;
+    s.inverted = i % 3 == 2;
+    s.seed = 300 + i;
+    const RenderedPrint r = RenderPrint(s);
+    AnalysisOptions o;
+    o.scale_m_per_px = s.scale_m_per_px;
+    const Footprint f = AnalysePrint(r.image, o);
+    EXPECT_NEAR(f.length_m, s.length_m, 0.35e-3) << "scan " << i;
+    EXPECT_NEAR(f.width_m, s.width_m, 0.35e-3) << "scan " << i;
+  }
 }
 
 }  // namespace
