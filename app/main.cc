@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -489,7 +490,7 @@ struct FootprintArgs {
 
 // `mcswift footprint`: every image analysed, one line each on stdout, the
 // JSON (when asked) listing failures with their reason; exit 1 if any failed.
-int CmdFootprint(const FootprintArgs& a) {
+int CmdFootprint(const FootprintArgs& a, int threads) {
   footprints::AnalysisOptions o;
   const auto quantity = [](const std::string& text, data::Dimension d, const char* name) {
     try {
@@ -513,23 +514,44 @@ int CmdFootprint(const FootprintArgs& a) {
   o.debug_image = !a.debug.empty();
   const double pitch = a.pitch.empty() ? 0 : quantity(a.pitch, data::Dimension::length, "--pitch");
   const double pscale = quantity(a.pressure_scale, data::Dimension::pressure, "--pressure-scale");
-  std::vector<reports::FootprintReport> reports;
+  // The images are independent: `threads` workers take them in turn; the
+  // lines, messages and files come out in the order of the command line.
+  const std::size_t n = a.images.size();
+  std::vector<reports::FootprintReport> reports(n);
+  std::vector<std::string> debug_png(n);
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      reports::FootprintReport& r = reports[i];
+      r.image = a.images[i];
+      try {
+        footprints::Footprint print = footprints::AnalyseFile(r.image, o, pitch, pscale);
+        if (o.debug_image) debug_png[i] = footprints::EncodePng(print.debug);
+        print.debug.release();
+        r.print = std::move(print);
+      } catch (const footprints::FootprintError& e) {
+        r.error = e.what();
+      }
+    }
+  };
+  {
+    std::vector<std::thread> pool;
+    const std::size_t workers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, threads)));
+    for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+  }
   std::map<std::string, std::string> debug_files;
   bool failed = false;
-  for (const std::string& image : a.images) {
-    reports::FootprintReport r;
-    r.image = image;
-    try {
-      const footprints::Footprint print = footprints::AnalyseFile(image, o, pitch, pscale);
-      r.print = print;
-      if (o.debug_image) debug_files[fs::path(image).stem().string() + "_outline.png"] = footprints::EncodePng(print.debug);
-    } catch (const footprints::FootprintError& e) {
-      r.error = e.what();
+  for (std::size_t i = 0; i < n; ++i) {
+    const reports::FootprintReport& r = reports[i];
+    if (!r.error.empty()) {
       failed = true;
-      std::cerr << "mcswift: error: " << data::Where(image, 0, "", "", e.what()) << "\n";
+      std::cerr << "mcswift: error: " << data::Where(r.image, 0, "", "", r.error) << "\n";
+    } else if (o.debug_image) {
+      debug_files[fs::path(r.image).stem().string() + "_outline.png"] = std::move(debug_png[i]);
     }
     std::cout << reports::FootprintLine(r) << "\n";
-    reports.push_back(std::move(r));
   }
   if (!a.json.empty()) {
     const fs::path dst(a.json);
@@ -673,7 +695,8 @@ int Run(const CLI::App& app, const Args& a) {
   data::Limits().max_file_bytes = static_cast<std::uintmax_t>(a.common.max_input_mb * (1 << 20));
   data::Limits().max_image_pixels = static_cast<std::uintmax_t>(a.common.max_image_mpixels * 1e6);
   try {
-    // The diagnosis refits its candidates in parallel: every core unless --threads says otherwise.
+    // The diagnosis refits its candidates in parallel, and `footprint` analyses
+    // its images in parallel: every core unless --threads says otherwise.
     const int diag_threads = app.count("--threads") ? a.common.threads
                                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (*a.demo) return CmdDemo(a.out, a.common, diag_threads);
@@ -685,7 +708,7 @@ int Run(const CLI::App& app, const Args& a) {
     if (*a.synth)
       return CmdSynth(a.syn, a.out);
     if (*a.simulate) return CmdSimulate(a.campaign, a.sim_tir, a.model_text, a.out, a.common);
-    if (*a.footprint) return CmdFootprint(a.fp);
+    if (*a.footprint) return CmdFootprint(a.fp, diag_threads);
   } catch (const data::InputError& e) {
     std::cerr << "mcswift: error: " << e.what() << "\n";
     return 1;

@@ -95,12 +95,13 @@ std::vector<unsigned char> Encode(const char* extension, const cv::Mat& image, c
 
 const std::string& CodecModulePath() { return Loaded().path; }
 
-cv::Mat DecodeWithOpenCv(const std::vector<unsigned char>& bytes) {
+cv::Mat DecodeWithOpenCv(const std::vector<unsigned char>& bytes, bool grey) {
   if (bytes.size() > static_cast<std::size_t>(INT_MAX))
     throw FootprintError("an image file of 2 GiB or more (OpenCV decodes less)");
   cv::Mat out;
   std::string error;
-  if (!Loaded().decode(bytes.data(), bytes.size(), cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR, &out, &error))
+  const int flags = cv::IMREAD_ANYDEPTH | (grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_ANYCOLOR);
+  if (!Loaded().decode(bytes.data(), bytes.size(), flags, &out, &error))
     throw FootprintError("cannot decode the image: " + error);
   return out;
 }

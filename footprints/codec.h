@@ -17,11 +17,14 @@
 
 namespace mcswift::footprints {
 
-// cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR): an empty
+// cv::imdecode(bytes, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR), or with
+// `grey` cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE (the decoder's own grey:
+// libjpeg's luma, without upsampling the chroma; libpng's 0.299/0.587/0.114
+// weights, those of cv::COLOR_BGR2GRAY): an empty
 // matrix when OpenCV cannot decode the bytes; FootprintError when OpenCV
 // throws or the module cannot be loaded. The structure checks and
 // limits are DecodeImage's (footprint.h); this is the decoder alone.
-cv::Mat DecodeWithOpenCv(const std::vector<unsigned char>& bytes);
+cv::Mat DecodeWithOpenCv(const std::vector<unsigned char>& bytes, bool grey = false);
 
 // The bytes of a PNG file, and of a baseline JPEG file at a quality of
 // 1-100. Throw FootprintError when OpenCV cannot encode the image.

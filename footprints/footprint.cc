@@ -32,14 +32,22 @@ std::string Mm(double m, int digits = 1) {
   return o.str();
 }
 
-// Single-channel float image, 0..255 for 8-bit input (16-bit scaled down).
-cv::Mat Grey(const cv::Mat& image) {
+// Single channel at the image's own depth, and in *to_255 the factor that
+// takes it to 0..255 (1 for 8 bit, 1/257 for 16 bit). The whole image is
+// not converted to float: the reduced copy and the patch's box are (a
+// float copy of an A4 scan is 25 MB written for nothing).
+cv::Mat OneChannel(const cv::Mat& image, double* to_255) {
   cv::Mat g = image;
   if (image.channels() == 3) cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
   else if (image.channels() == 4) cv::cvtColor(image, g, cv::COLOR_BGRA2GRAY);
   else if (image.channels() != 1) throw FootprintError("unsupported number of image channels");
+  *to_255 = g.depth() == CV_16U ? 1.0 / 257 : 1.0;
+  return g;
+}
+
+cv::Mat ToFloat(const cv::Mat& g, double to_255) {
   cv::Mat f;
-  g.convertTo(f, CV_32F, g.depth() == CV_16U ? 1.0 / 257 : 1.0);
+  g.convertTo(f, CV_32F, to_255);
   return f;
 }
 
@@ -156,7 +164,8 @@ double OtsuLevel(const cv::Mat& n, cv::Mat* mask) {
 }
 
 // Mean of img along a short segment across the edge, at offset t (px) from
-// p along d: the average of five parallel profiles one pixel apart.
+// p along d: the average of five parallel profiles one pixel apart; NaN
+// off the image (an ink measure is negative on paper brighter than the fit).
 double Profile(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double t) {
   const cv::Point2d q(-d.y, d.x);
   double acc = 0;
@@ -170,7 +179,7 @@ double Profile(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double t) {
            fy * ((1 - fx) * img.at<float>(y0 + 1, x0) + fx * img.at<float>(y0 + 1, x0 + 1));
     ++n;
   }
-  return n ? acc / n : -1;
+  return n ? acc / n : std::numeric_limits<double>::quiet_NaN();
 }
 
 // Sub-pixel edge: the outermost crossing of `level`, going outward from the
@@ -180,7 +189,7 @@ double EdgeOffset(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double level
   double prev = Profile(img, p, d, -1.0);
   for (double t = -1.0 + 0.05; t <= 3.0; t += 0.05) {
     const double v = Profile(img, p, d, t);
-    if (v < 0 || prev < 0) return 0.5;
+    if (std::isnan(v) || std::isnan(prev)) return 0.5;
     if (prev >= level && v < level) {
       const double frac = (prev - level) / (prev - v);
       return t - 0.05 + 0.05 * frac;
@@ -210,7 +219,7 @@ double StepEdge(const cv::Mat& img, cv::Point2d p, cv::Point2d d, const EdgeRule
   double prev = Profile(img, p, d, -1.0);
   for (double t = -0.9; t <= rule.reach_px; t += 0.1) {
     const double v = Profile(img, p, d, t);
-    if (v < 0 || prev < 0) break;
+    if (std::isnan(v) || std::isnan(prev)) break;
     if (prev >= rule.level && v < rule.level) {
       t0 = t - 0.1 + 0.1 * (prev - rule.level) / (prev - v);
       break;
@@ -218,31 +227,39 @@ double StepEdge(const cv::Mat& img, cv::Point2d p, cv::Point2d d, const EdgeRule
     prev = v;
   }
   if (!std::isfinite(t0)) return EdgeOffset(img, p, d, rule.level);
-  const double height = Profile(img, p, d, t0 - rule.inner_px);
+  // The step's height: the profile inner_px inside the fall, less half
+  // of its rise over the next inner_px inward (a fade still rising there
+  // would put the half-height crossing inside the step; on a flat inside
+  // nothing changes), by at most a third: paint texture or a groove deeper
+  // in is not a fade.
+  const double inner = Profile(img, p, d, t0 - rule.inner_px), deeper = Profile(img, p, d, t0 - 2 * rule.inner_px);
+  const double height =
+      std::isnan(deeper) || !(deeper > inner) ? inner : std::max(inner - 0.5 * (deeper - inner), inner * 2 / 3);
   if (!(height > rule.level)) return t0;
   const double half = 0.5 * height;
   prev = height;
   for (double t = t0 - rule.inner_px + 0.05; t <= t0 + 1.0; t += 0.05) {
     const double v = Profile(img, p, d, t);
-    if (v < 0) return t0;
+    if (std::isnan(v)) return t0;
     if (prev >= half && v < half) return t - 0.05 + 0.05 * (prev - half) / (prev - v);
     prev = v;
   }
   return t0;
 }
 
-// The step edge (StepEdge) at five places along the edge, `lateral_px`
-// apart, and the second outermost of them: a paint dot on the edge moves
-// one outward; a groove opening onto the edge, or a hole in the paint,
-// moves up to three inward. On a tip of radius R the profiles beside the
-// apex lie s^2 / 2R inside it (0.01 mm at s = 0.5 mm and R = 10 mm).
+// The step edge (StepEdge) at seven places along the edge, `lateral_px`
+// apart, and the third outermost of them: a paint dot on the paper just
+// beyond the edge moves one or two neighbours outward; a groove opening
+// onto the edge, or a hole in the paint, moves up to four inward. On a tip
+// of radius R the profiles beside the apex lie s^2 / 2R inside it (0.01 mm
+// at s = 0.5 mm and R = 10 mm).
 double EdgeOffset(const cv::Mat& img, cv::Point2d p, cv::Point2d d, const EdgeRule& rule) {
   if (!(rule.inner_px > 0)) return EdgeOffset(img, p, d, rule.level);
   const cv::Point2d q(-d.y, d.x);
-  double e[5];
-  for (int k = -2; k <= 2; ++k) e[k + 2] = StepEdge(img, p + q * (k * rule.lateral_px), d, rule);
-  std::sort(e, e + 5);
-  return e[3];
+  double e[7];
+  for (int k = -3; k <= 3; ++k) e[k + 3] = StepEdge(img, p + q * (k * rule.lateral_px), d, rule);
+  std::sort(e, e + 7);
+  return e[4];
 }
 
 std::string ImplausibleSize(double two_a_m, double scale) {
@@ -463,12 +480,14 @@ Rectified Rectify(const cv::Mat& grey, const Checkerboard& b, const AnalysisOpti
 
 Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   if (image.empty()) throw FootprintError("empty image");
-  cv::Mat grey = Grey(image);
+  double to_255 = 1;
+  cv::Mat grey = OneChannel(image, &to_255);
   Footprint out;
   double scale = o.scale_m_per_px;
   if (o.board) {
-    const Rectified rect = Rectify(grey, *o.board, o);
+    const Rectified rect = Rectify(ToFloat(grey, to_255), *o.board, o);
     grey = rect.grey;
+    to_255 = 1;
     scale = rect.scale;
     out.reprojection_error_m = rect.reprojection_m;
   }
@@ -480,6 +499,7 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   const int r = std::max(1, std::min(static_cast<int>(groove_px / 8), std::min(grey.rows, grey.cols) / 60));
   cv::Mat reduced;
   cv::resize(grey, reduced, cv::Size((grey.cols + r - 1) / r, (grey.rows + r - 1) / r), 0, 0, cv::INTER_AREA);
+  reduced = ToFloat(reduced, to_255);
   // Polarity: the sheet is the border; a dark sheet means a light print.
   const bool inverted = BorderMedian(reduced) < 128;
   if (inverted) reduced = 255.0 - reduced;
@@ -518,22 +538,29 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   // them off, and only ink that lies mostly in the opened patch counts.
   cv::Mat low_coarse;
   cv::compare(n_reduced, low_r, low_coarse, cv::CMP_GT);
+  // Specks of paint on the paper reach the low level in a reduced pixel or
+  // two; a 3 x 3 opening takes them off and keeps a rim along the print.
+  cv::morphologyEx(low_coarse, low_coarse, cv::MORPH_OPEN, cv::Mat::ones(3, 3, CV_8U));
   cv::morphologyEx(low_coarse, low_coarse, cv::MORPH_CLOSE, Disc(k));
   cv::bitwise_or(low_coarse, patch, low_coarse);
   const cv::Mat patch_low = ComponentsMeeting(low_coarse, patch);
+  // The opened patch: Otsu's, where a speck of paint on the paper does not
+  // reach the level; a drop the closing joined to it is a bump narrower
+  // than the opening and is taken off.
   cv::Mat selected;
   {
-    const cv::Rect pb = cv::boundingRect(patch_low);
+    const cv::Rect pb = cv::boundingRect(patch);
     const int d = std::max(3, std::min(static_cast<int>(1.5 * k) | 1, (std::min(pb.width, pb.height) / 3) | 1));
-    cv::morphologyEx(patch_low, selected, cv::MORPH_OPEN, Disc(d));
-    if (cv::countNonZero(selected) < cv::countNonZero(patch_low) / 2) selected = patch_low.clone();
+    cv::morphologyEx(patch, selected, cv::MORPH_OPEN, Disc(d));
+    if (cv::countNonZero(selected) < cv::countNonZero(patch) / 2) selected = patch.clone();
   }
-  cv::Mat grown_r;
+  cv::Mat grown_r, near_r;
   cv::dilate(patch_low, grown_r, Disc(3));
+  cv::dilate(patch_low, near_r, Disc(5));
 
   // Full resolution from here, in the patch's box (with paper around it) only.
   cv::Rect box_r = cv::boundingRect(patch_low);
-  const int margin_r = k + 2;
+  const int margin_r = 4;
   box_r = cv::Rect(box_r.x - margin_r, box_r.y - margin_r, box_r.width + 2 * margin_r, box_r.height + 2 * margin_r) &
           cv::Rect(cv::Point(), patch.size());
   const cv::Rect box = cv::Rect(box_r.x * r, box_r.y * r, box_r.width * r, box_r.height * r) &
@@ -543,8 +570,8 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
     cv::resize(reduced_mask(box_r), m, cv::Size(box_r.width * r, box_r.height * r), 0, 0, cv::INTER_NEAREST);
     return m(cv::Rect(0, 0, box.width, box.height)).clone();
   };
-  const cv::Mat region = full(grown_r), region_selected = full(selected), far = full(far_r);
-  cv::Mat g = grey(box).clone();
+  const cv::Mat region = full(grown_r), region_selected = full(selected), far = full(near_r);
+  cv::Mat g = ToFloat(grey(box), to_255);
   if (inverted) g = 255.0 - g;
   const cv::Mat ink_measure = InkMeasure(g, bg, box.tl(), 1);
   cv::Mat ink;
@@ -552,7 +579,8 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   const double smooth_px = std::max(1.0, 0.15e-3 / scale);
   cv::Mat smooth;
   cv::GaussianBlur(ink_measure, smooth, cv::Size(), smooth_px);
-  // The low level at full resolution: above the smoothed paper's noise too.
+  // The low level at full resolution: above the smoothed paper's noise too,
+  // measured on the paper around the patch (the box's edge beyond 2 mm).
   double low = low_r;
   {
     std::vector<float> paper;
@@ -609,7 +637,8 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   if (o.debug_image) {
     std::vector<cv::Point> shifted;
     for (const cv::Point& p : hull) shifted.push_back(p + box.tl());
-    out.debug = DebugImage(inverted ? 255.0 - grey : grey, shifted, out);
+    const cv::Mat full_grey = ToFloat(grey, to_255);
+    out.debug = DebugImage(inverted ? 255.0 - full_grey : full_grey, shifted, out);
   }
   return out;
 }
@@ -779,7 +808,7 @@ std::string Megapixels(std::uint64_t px) {
 
 }  // namespace
 
-cv::Mat DecodeImage(const std::vector<unsigned char>& bytes) {
+cv::Mat DecodeImage(const std::vector<unsigned char>& bytes, bool grey) {
   const data::InputLimits& limits = data::Limits();
   if (bytes.empty()) throw FootprintError("empty image file");
   const ImageHeader h = HeaderOf(bytes);
@@ -790,23 +819,29 @@ cv::Mat DecodeImage(const std::vector<unsigned char>& bytes) {
   if (h.width > 0 && h.height > 0 && h.width * h.height > limits.max_image_pixels)
     throw FootprintError(too_many(h.width * h.height));
   if (!h.broken.empty()) throw FootprintError(h.broken);
-  cv::Mat m = DecodeWithOpenCv(bytes);
+  cv::Mat m = DecodeWithOpenCv(bytes, grey);
   if (m.empty()) throw FootprintError("cannot decode the image (not an image, or a corrupt one)");
   if (m.total() > limits.max_image_pixels) throw FootprintError(too_many(m.total()));
   return m;
 }
 
-cv::Mat LoadImage(const std::string& path) {
+cv::Mat LoadImage(const std::string& path, bool grey) {
   if (const std::optional<std::string> why = data::NotAnInputFile(path, data::Limits().max_file_bytes))
     throw FootprintError("image: " + *why);
-  std::ifstream in(path, std::ios::binary);
-  Bytes bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) throw FootprintError("cannot read the image");
-  return DecodeImage(bytes);
+  // One read of the whole file (a byte-wise stream iterator cost 4 % of a
+  // footprint run on A4 scans).
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw FootprintError("cannot read the image");
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw FootprintError("cannot read the image");
+  Bytes bytes(static_cast<std::size_t>(size));
+  in.seekg(0);
+  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) throw FootprintError("cannot read the image");
+  return DecodeImage(bytes, grey);
 }
 
 Footprint AnalyseFile(const std::string& path, const AnalysisOptions& o, double pitch_m, double pressure_scale) {
-  if (!(pitch_m > 0)) return AnalysePrint(LoadImage(path), o);
+  if (!(pitch_m > 0)) return AnalysePrint(LoadImage(path, /*grey=*/true), o);
   std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   cv::Mat p = ext == ".csv" ? LoadPressureCsv(path) : LoadImage(path);

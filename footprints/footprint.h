@@ -77,9 +77,11 @@ Footprint AnalysePressure(const cv::Mat& pressure_pa, double pitch_m, const Anal
 // limit (read from the header before decoding where the format has one),
 // and a truncated or corrupt PNG, JPEG, BMP or TIFF (OpenCV decodes what
 // there is of a truncated JPEG and says nothing).
-cv::Mat LoadImage(const std::string& path);
+// With `grey`, a colour image is decoded straight to one channel (faster,
+// and all a print's analysis uses; DecodeWithOpenCv).
+cv::Mat LoadImage(const std::string& path, bool grey = false);
 // The same checks and decoding on an image's bytes in memory.
-cv::Mat DecodeImage(const std::vector<unsigned char>& bytes);
+cv::Mat DecodeImage(const std::vector<unsigned char>& bytes, bool grey = false);
 cv::Mat LoadPressureCsv(const std::string& path);
 
 // A footprint by its file, as campaigns and `mcswift footprint` give it:

@@ -702,6 +702,20 @@ TEST(Cli, FootprintCommandAndCampaignErrors) {
   EXPECT_EQ(j2[1]["error"], "empty image file");
   EXPECT_EQ(Mcswift("footprint " + (d / "good.png").string(), d).status, 1);  // no scale
 
+  // Images analysed in parallel come out in the command line's order, the
+  // same as one at a time (issue 19): good, blank, a second print, blank.
+  s.seed = 10;
+  s.length_m = 0.09;
+  s.width_m = 0.035;
+  ASSERT_TRUE(cv::imwrite((d / "small.png").string(), footprints::RenderPrint(s).image));
+  const std::string four = (d / "good.png").string() + " " + (d / "blank.png").string() + " " +
+                           (d / "small.png").string() + " " + (d / "blank.png").string() + " --scale 0.1mm/px";
+  const CliRun one = Mcswift("footprint " + four + " --threads 1", d), two = Mcswift("footprint " + four + " --threads 2", d);
+  EXPECT_EQ(two.status, 1);
+  EXPECT_EQ(two.out, one.out);
+  EXPECT_EQ(two.err, one.err);
+  EXPECT_LT(two.out.find("good.png: L 11"), two.out.find("small.png: L 9")) << two.out;
+
   const std::string head = "tire:\n  name: t\n  nominal_load: 1300 N\nexperiments:\n"
                            "  - id: fp\n    type: footprint\n    image: good.png\n    load: 1300 N\n"
                            "    camber: 0 deg\n";

@@ -313,13 +313,15 @@ TEST(Footprint, TruncatedAndOversizedImagesAreRefused) {
 }
 
 // A faded rim: paint thinning to 30 % of the full ink within 2.5 mm of the
-// edge, as the contact pressure does. The edge is the rim's end, not Otsu's
-// level between the paper and the tread's core, which left 1.6-2.0 mm of
-// every length and width out (the code before EdgeRule, checked). Planted in
-// renderer scans at 0.1 mm/px; the rim moves the step the edge is found on
-// to a third of the contrast, so the budget is 0.35 mm, above the sharp
-// scans' (the worst of these six is 0.28 mm).
-TEST(Footprint, FadedRimIsFollowedToItsEnd) {
+// edge, as the contact pressure does, and four paint drops 1.5-3 mm beside
+// each print. The edge is the rim's end, not Otsu's level between the paper
+// and the tread's core, which left 1.6-2.0 mm of every length and width out
+// (the code before EdgeRule, checked); a drop the groove closing joins to
+// the print is not print (without the opening of the patch every one of
+// these six fails, scan 0 by 9.6 mm, checked). Planted in renderer scans at
+// 0.1 mm/px; the budget is the sharp scans' 0.25 mm (the worst of these six
+// is under 0.1 mm).
+TEST(Footprint, FadedRimIsFollowedAndPaintDropsAreNotPrint) {
   for (int i = 0; i < 6; ++i) {
     PrintStyle s;
     s.length_m = 0.09 + 0.015 * i;
@@ -327,6 +329,7 @@ TEST(Footprint, FadedRimIsFollowedToItsEnd) {
     s.heading_deg = -12 + 5 * i;
     s.rim_m = 2.5e-3;
     s.rim_ink = 0.3;
+    s.drops = 4;
     s.colour = i % 3 == 1;
     s.inverted = i % 3 == 2;
     s.seed = 300 + i;
@@ -334,8 +337,8 @@ TEST(Footprint, FadedRimIsFollowedToItsEnd) {
     AnalysisOptions o;
     o.scale_m_per_px = s.scale_m_per_px;
     const Footprint f = AnalysePrint(r.image, o);
-    EXPECT_NEAR(f.length_m, s.length_m, 0.35e-3) << "scan " << i;
-    EXPECT_NEAR(f.width_m, s.width_m, 0.35e-3) << "scan " << i;
+    EXPECT_NEAR(f.length_m, s.length_m, 0.25e-3) << "scan " << i;
+    EXPECT_NEAR(f.width_m, s.width_m, 0.25e-3) << "scan " << i;
   }
 }
 
