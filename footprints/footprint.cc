@@ -545,12 +545,19 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   cv::bitwise_or(low_coarse, patch, low_coarse);
   const cv::Mat patch_low = ComponentsMeeting(low_coarse, patch);
   // The opened patch: Otsu's, where a speck of paint on the paper does not
-  // reach the level; a drop the closing joined to it is a bump narrower
-  // than the opening and is taken off.
+  // reach the level; a drop or blob the closing joined to it is a bump
+  // narrower than the opening and is taken off.
   cv::Mat selected;
   {
-    const cv::Rect pb = cv::boundingRect(patch);
-    const int d = std::max(3, std::min(static_cast<int>(1.5 * k) | 1, (std::min(pb.width, pb.height) / 3) | 1));
+    // The patch's width from its second moments (4 sqrt of the smaller
+    // eigenvalue: exact for an ellipse); the opening is 1.5 closings or
+    // 0.4 of that width, whichever is wider, so that a large blob beside
+    // the print goes too, and under half the width.
+    const cv::Moments pm = cv::moments(patch, true);
+    const double mu20 = pm.mu20 / pm.m00, mu02 = pm.mu02 / pm.m00, mu11 = pm.mu11 / pm.m00;
+    const double lmin = 0.5 * (mu20 + mu02) - std::sqrt(0.25 * (mu20 - mu02) * (mu20 - mu02) + mu11 * mu11);
+    const double width_r = 4 * std::sqrt(std::max(lmin, 0.0));
+    const int d = std::max(3, std::min(static_cast<int>(std::max(1.5 * k, 0.4 * width_r)), static_cast<int>(0.5 * width_r) - 1) | 1);
     cv::morphologyEx(patch, selected, cv::MORPH_OPEN, Disc(d));
     if (cv::countNonZero(selected) < cv::countNonZero(patch) / 2) selected = patch.clone();
   }

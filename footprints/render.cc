@@ -105,7 +105,7 @@ void AddSpeckleAndSmudges(const PrintStyle& s, const Frame& f, std::mt19937& rng
     // A disc whose whole circle, grown by the gap, lies outside the patch,
     // and whose circle grown by twice the gap does not.
     for (int tries = 0; tries < 200; ++tries) {
-      const double radius = (0.5 + u01(rng)) * 1e-3, phi = angle(rng);
+      const double radius = s.drop_size_m * (1 + 2 * u01(rng)) / 6, phi = angle(rng);
       const double gap = s.drop_gap_m * (1 + u01(rng));
       const double cu = std::cos(phi) * 0.5 * s.length_m, cv_ = std::sin(phi) * 0.5 * s.width_m;
       const double rb = Rho(cu, cv_, s.length_m, s.width_m, s.exponent);

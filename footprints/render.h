@@ -34,9 +34,11 @@ struct PrintStyle {
   // (a smoothstep in the distance from the edge); 0: a sharp edge.
   double rim_m = 0;
   double rim_ink = 1;
-  // Paint drops beside the print: discs of 1-3 mm diameter whose edge is
-  // drop_gap_m to 2 drop_gap_m from the patch's edge (the truth excludes them).
+  // Paint drops beside the print: discs of a third of drop_size_m to
+  // drop_size_m diameter whose edge is drop_gap_m to 2 drop_gap_m from the
+  // patch's edge (the truth excludes them).
   int drops = 0;
+  double drop_size_m = 3e-3;
   double drop_gap_m = 1.5e-3;
   std::uint32_t seed = 1;
 };

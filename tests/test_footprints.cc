@@ -313,14 +313,15 @@ TEST(Footprint, TruncatedAndOversizedImagesAreRefused) {
 }
 
 // A faded rim: paint thinning to 30 % of the full ink within 2.5 mm of the
-// edge, as the contact pressure does, and four paint drops 1.5-3 mm beside
-// each print. The edge is the rim's end, not Otsu's level between the paper
-// and the tread's core, which left 1.6-2.0 mm of every length and width out
-// (the code before EdgeRule, checked); a drop the groove closing joins to
-// the print is not print (without the opening of the patch every one of
-// these six fails, scan 0 by 9.6 mm, checked). Planted in renderer scans at
-// 0.1 mm/px; the budget is the sharp scans' 0.25 mm (the worst of these six
-// is under 0.1 mm).
+// edge, as the contact pressure does, and four paint drops of 1-3 mm (or
+// two blobs of 5-15 mm) 1.5-3 mm beside each print. The edge is the rim's
+// end, not Otsu's level between the paper and the tread's core, which left
+// 1.6-2.0 mm of every length and width out (the code before EdgeRule,
+// checked); a drop the groove closing joins to the print is not print
+// (without the opening of the patch every one of these six fails, scan 0
+// by 9.6 mm; with an opening of 1.5 closings whatever the print's width,
+// scan 3's blob is taken as print; both checked). Planted in renderer scans
+// at 0.1 mm/px; the budget is the sharp scans' 0.25 mm.
 TEST(Footprint, FadedRimIsFollowedAndPaintDropsAreNotPrint) {
   for (int i = 0; i < 6; ++i) {
     PrintStyle s;
@@ -330,6 +331,7 @@ TEST(Footprint, FadedRimIsFollowedAndPaintDropsAreNotPrint) {
     s.rim_m = 2.5e-3;
     s.rim_ink = 0.3;
     s.drops = 4;
+    if (i % 2) s.drop_size_m = 15e-3, s.drops = 2;  // blobs of 5-15 mm
     s.colour = i % 3 == 1;
     s.inverted = i % 3 == 2;
     s.seed = 300 + i;
