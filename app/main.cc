@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -519,6 +520,9 @@ int CmdFootprint(const FootprintArgs& a, int threads) {
   const std::size_t n = a.images.size();
   std::vector<reports::FootprintReport> reports(n);
   std::vector<std::string> debug_png(n);
+  // Any other exception (a failed allocation, OpenCV's) is carried out of
+  // the worker and rethrown here for main's handlers, the first image's first.
+  std::vector<std::exception_ptr> thrown(n);
   std::atomic<std::size_t> next{0};
   const auto work = [&] {
     for (std::size_t i = next++; i < n; i = next++) {
@@ -531,6 +535,8 @@ int CmdFootprint(const FootprintArgs& a, int threads) {
         r.print = std::move(print);
       } catch (const footprints::FootprintError& e) {
         r.error = e.what();
+      } catch (...) {
+        thrown[i] = std::current_exception();
       }
     }
   };
@@ -541,6 +547,8 @@ int CmdFootprint(const FootprintArgs& a, int threads) {
     work();
     for (std::thread& t : pool) t.join();
   }
+  for (const std::exception_ptr& e : thrown)
+    if (e) std::rethrow_exception(e);
   std::map<std::string, std::string> debug_files;
   bool failed = false;
   for (std::size_t i = 0; i < n; ++i) {
