@@ -577,7 +577,7 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
     cv::resize(reduced_mask(box_r), m, cv::Size(box_r.width * r, box_r.height * r), 0, 0, cv::INTER_NEAREST);
     return m(cv::Rect(0, 0, box.width, box.height)).clone();
   };
-  const cv::Mat region = full(grown_r), region_selected = full(selected), far = full(near_r);
+  const cv::Mat region = full(grown_r), region_selected = full(selected), near_patch = full(near_r);
   cv::Mat g = ToFloat(grey(box), to_255);
   if (inverted) g = 255.0 - g;
   const cv::Mat ink_measure = InkMeasure(g, bg, box.tl(), 1);
@@ -593,7 +593,7 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
     std::vector<float> paper;
     for (int y = 0; y < smooth.rows; y += 2)
       for (int x = 0; x < smooth.cols; x += 2)
-        if (!far.at<uchar>(y, x)) paper.push_back(smooth.at<float>(y, x));
+        if (!near_patch.at<uchar>(y, x)) paper.push_back(smooth.at<float>(y, x));
     if (paper.size() >= 200) {
       const double med = Median(paper);
       for (float& v : paper) v = std::abs(v - static_cast<float>(med));
