@@ -11,8 +11,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -46,6 +44,7 @@
 #include "synth/synth.h"
 #include "pipeline/campaign.h"
 #include "pipeline/fit_campaign.h"
+#include "pipeline/parallel.h"
 
 namespace fs = std::filesystem;
 using namespace mcswift;
@@ -520,35 +519,19 @@ int CmdFootprint(const FootprintArgs& a, int threads) {
   const std::size_t n = a.images.size();
   std::vector<reports::FootprintReport> reports(n);
   std::vector<std::string> debug_png(n);
-  // Any other exception (a failed allocation, OpenCV's) is carried out of
-  // the worker and rethrown here for main's handlers, the first image's first.
-  std::vector<std::exception_ptr> thrown(n);
-  std::atomic<std::size_t> next{0};
-  const auto work = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
-      reports::FootprintReport& r = reports[i];
-      r.image = a.images[i];
-      try {
-        footprints::Footprint print = footprints::AnalyseFile(r.image, o, pitch, pscale);
-        if (o.debug_image) debug_png[i] = footprints::EncodePng(print.debug);
-        print.debug.release();
-        r.print = std::move(print);
-      } catch (const footprints::FootprintError& e) {
-        r.error = e.what();
-      } catch (...) {
-        thrown[i] = std::current_exception();
-      }
+  // Any other exception (a failed allocation, OpenCV's) reaches main's
+  // handlers through pipeline::Parallel, the first image's first.
+  pipeline::Parallel(n, threads, [&](std::size_t i) {
+    reports::FootprintReport& r = reports[i];
+    r.image = a.images[i];
+    try {
+      const footprints::Footprint print = footprints::AnalyseFile(r.image, o, pitch, pscale);
+      if (o.debug_image) debug_png[i] = footprints::EncodePng(print.debug);
+      r.print = print;
+    } catch (const footprints::FootprintError& e) {
+      r.error = e.what();
     }
-  };
-  {
-    std::vector<std::thread> pool;
-    const std::size_t workers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, threads)));
-    for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
-  }
-  for (const std::exception_ptr& e : thrown)
-    if (e) std::rethrow_exception(e);
+  });
   std::map<std::string, std::string> debug_files;
   bool failed = false;
   for (std::size_t i = 0; i < n; ++i) {

@@ -1,20 +1,19 @@
 #include "diagnosis/diagnosis.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numeric>
 #include <random>
 #include <sstream>
-#include <thread>
 
 #include "data/campaign.h"
 #include "data/error.h"
 #include "data/text.h"
 #include "fit/modal.h"
 #include "fit/ring_fit.h"
+#include "pipeline/parallel.h"
 
 namespace mcswift::diagnosis {
 
@@ -173,18 +172,6 @@ double TypeMean(const fit::Measurements& m, const std::vector<double>& per_exper
   return Mean(means);
 }
 
-// Runs every job on `threads` threads (jobs are independent fits).
-void Parallel(std::size_t jobs, int threads, const std::function<void(std::size_t)>& run) {
-  std::atomic<std::size_t> next{0};
-  const auto worker = [&] {
-    for (std::size_t j; (j = next++) < jobs;) run(j);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-}
-
 class Scorer {
  public:
   Scorer(const fit::Measurements& m, const Options& o) : m_(m), o_(o) {
@@ -207,7 +194,7 @@ class Scorer {
     const int per_model = has_holdout_ ? 1 : 1 + o_.folds;
     std::vector<pipeline::CampaignFit> fits(models.size() * static_cast<std::size_t>(per_model));
     std::vector<std::string> errors(fits.size());
-    Parallel(fits.size(), o_.threads, [&](std::size_t j) {
+    pipeline::Parallel(fits.size(), o_.threads, [&](std::size_t j) {
       const std::size_t mi = j / static_cast<std::size_t>(per_model);
       const int fold = static_cast<int>(j % static_cast<std::size_t>(per_model)) - 1;
       pipeline::CampaignOptions fo = o_.fit;

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <stdexcept>
 #include <cmath>
 #include <optional>
 #include <random>
@@ -21,6 +23,7 @@
 #include "reports/html_report.h"
 #include "test_util.h"
 #include "pipeline/campaign.h"
+#include "pipeline/parallel.h"
 
 namespace mcswift::diagnosis {
 namespace {
@@ -28,6 +31,29 @@ namespace {
 using model::Extension;
 using model::Idx;
 using model::P;
+
+// The candidate refits and footprint images run through pipeline::Parallel:
+// every job once, on any number of threads, and a job's exception reaches
+// the caller after the join (the lowest-numbered job's), not std::terminate.
+TEST(Parallel, EveryJobRunsOnceAndTheFirstThrowReachesTheCaller) {
+  for (int threads : {1, 2, 5}) {
+    std::vector<std::atomic<int>> runs(40);
+    pipeline::Parallel(runs.size(), threads, [&](std::size_t j) { ++runs[j]; });
+    for (const auto& r : runs) EXPECT_EQ(r.load(), 1) << threads << " threads";
+    std::atomic<int> done{0};
+    try {
+      pipeline::Parallel(40, threads, [&](std::size_t j) {
+        if (j == 7 || j == 30) throw std::runtime_error("job " + std::to_string(j));
+        ++done;
+      });
+      ADD_FAILURE() << "no exception with " << threads << " threads";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "job 7");
+    }
+    EXPECT_EQ(done.load(), 38) << "the other jobs still run";
+  }
+  pipeline::Parallel(0, 2, [](std::size_t) { ADD_FAILURE() << "no job to run"; });
+}
 
 // A rig without its own loading loop (synth's default has a 2 % one, which
 // the diagnosis rightly names `hysteresis`): what the tests of one planted
