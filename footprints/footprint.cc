@@ -74,6 +74,17 @@ double MedianUnder(const cv::Mat& img, const cv::Mat& mask) {
   return Median(std::move(v));
 }
 
+// The 8-bit mask of the labels (CV_32S) whose `keep` is 255.
+cv::Mat Relabel(const cv::Mat& labels, const std::vector<uchar>& keep) {
+  cv::Mat out(labels.size(), CV_8U);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    uchar* m = out.ptr<uchar>(y);
+    for (int x = 0; x < labels.cols; ++x) m[x] = keep[static_cast<std::size_t>(l[x])];
+  }
+  return out;
+}
+
 // The components of `mask` that meet `seed` (both 8-bit, 0/255).
 cv::Mat ComponentsMeeting(const cv::Mat& mask, const cv::Mat& seed) {
   cv::Mat labels;
@@ -83,10 +94,74 @@ cv::Mat ComponentsMeeting(const cv::Mat& mask, const cv::Mat& seed) {
     for (int x = 0; x < labels.cols; ++x)
       if (seed.at<uchar>(y, x)) keep[static_cast<std::size_t>(labels.at<int>(y, x))] = 255;
   keep[0] = 0;
-  cv::Mat out(mask.size(), CV_8U);
-  for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x) out.at<uchar>(y, x) = keep[static_cast<std::size_t>(labels.at<int>(y, x))];
-  return out;
+  return Relabel(labels, keep);
+}
+
+// The pieces of `ink` of at least `min_piece` pixels that lie at least half
+// in `selected` (all 8-bit masks of one size).
+cv::Mat PiecesMostlyIn(const cv::Mat& ink, const cv::Mat& selected, double min_piece) {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(ink, labels, stats, centroids, 8, CV_32S);
+  std::vector<int> in_selected(static_cast<std::size_t>(n), 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uchar* m = selected.ptr<uchar>(y);
+    for (int x = 0; x < labels.cols; ++x)
+      if (m[x]) ++in_selected[static_cast<std::size_t>(l[x])];
+  }
+  std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
+  for (int i = 1; i < n; ++i) {
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    keep[static_cast<std::size_t>(i)] = area >= min_piece && 2 * in_selected[static_cast<std::size_t>(i)] >= area ? 255 : 0;
+  }
+  return Relabel(labels, keep);
+}
+
+// `patch` (8-bit, a closing of k px wide) opened by 1.5 closings or 0.4 of
+// the patch's width, whichever is wider, and under half the width: a drop
+// or blob the closing joined to the print is a bump narrower than that, and
+// goes. The width is 4 sqrt of the smaller eigenvalue of the second moments
+// (exact for an ellipse). An opening that takes more than half the patch
+// (an odd shape) is not used.
+cv::Mat OpenedPatch(const cv::Mat& patch, int k) {
+  const cv::Moments pm = cv::moments(patch, true);
+  const double mu20 = pm.mu20 / pm.m00, mu02 = pm.mu02 / pm.m00, mu11 = pm.mu11 / pm.m00;
+  const double lmin = 0.5 * (mu20 + mu02) - std::sqrt(0.25 * (mu20 - mu02) * (mu20 - mu02) + mu11 * mu11);
+  const double width = 4 * std::sqrt(std::max(lmin, 0.0));
+  const int d = std::max(3, std::min(static_cast<int>(std::max(1.5 * k, 0.4 * width)), static_cast<int>(0.5 * width) - 1) | 1);
+  cv::Mat opened;
+  cv::morphologyEx(patch, opened, cv::MORPH_OPEN, Disc(d));
+  if (cv::countNonZero(opened) < cv::countNonZero(patch) / 2) return patch.clone();
+  return opened;
+}
+
+// The patch at the low level (n_reduced above `low`): that mask with the
+// specks of paint on the paper (a reduced pixel or two) opened off by 3 x 3,
+// which keeps a rim along the print, closed by k like the Otsu patch, and
+// its components that meet the Otsu `patch`.
+cv::Mat LowPatch(const cv::Mat& n_reduced, double low, const cv::Mat& patch, int k) {
+  cv::Mat m;
+  cv::compare(n_reduced, low, m, cv::CMP_GT);
+  cv::morphologyEx(m, m, cv::MORPH_OPEN, cv::Mat::ones(3, 3, CV_8U));
+  cv::morphologyEx(m, m, cv::MORPH_CLOSE, Disc(k));
+  cv::bitwise_or(m, patch, m);
+  return ComponentsMeeting(m, patch);
+}
+
+// The low level at full resolution: a tenth of the way from the paper to
+// the print's `core` ink and six times the smoothed paper's spread above
+// the paper, measured (every second pixel) where `near_patch` is 0; the
+// reduced copy's `fallback` when the box holds too little paper.
+double LowLevel(const cv::Mat& smooth, const cv::Mat& near_patch, double core, double fallback) {
+  std::vector<float> paper;
+  for (int y = 0; y < smooth.rows; y += 2)
+    for (int x = 0; x < smooth.cols; x += 2)
+      if (!near_patch.at<uchar>(y, x)) paper.push_back(smooth.at<float>(y, x));
+  if (paper.size() < 200) return fallback;
+  const double med = Median(paper);
+  for (float& v : paper) v = std::abs(v - static_cast<float>(med));
+  const double spread = 1.4826 * Median(paper);
+  return std::max(med + kLowFraction * (core - med), med + 6 * spread);
 }
 
 // Median of the image's outer strip: the sheet.
@@ -182,51 +257,46 @@ double Profile(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double t) {
   return n ? acc / n : std::numeric_limits<double>::quiet_NaN();
 }
 
+// The first fall of the profile below `level` going outward from `from`
+// to `to` in steps of `step`, interpolated; `prev` is the value taken for
+// the start. NaN when the profile leaves the image or does not fall.
+double FirstFall(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double level, double from, double to, double step,
+                 double prev) {
+  for (double t = from + step; t <= to; t += step) {
+    const double v = Profile(img, p, d, t);
+    if (std::isnan(v) || std::isnan(prev)) break;
+    if (prev >= level && v < level) return t - step + step * (prev - level) / (prev - v);
+    prev = v;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 // Sub-pixel edge: the outermost crossing of `level`, going outward from the
 // extreme pixel centre p along d, within 3 px; 0.5 (the pixel's own edge)
 // when the profile does not cross cleanly.
 double EdgeOffset(const cv::Mat& img, cv::Point2d p, cv::Point2d d, double level) {
-  double prev = Profile(img, p, d, -1.0);
-  for (double t = -1.0 + 0.05; t <= 3.0; t += 0.05) {
-    const double v = Profile(img, p, d, t);
-    if (std::isnan(v) || std::isnan(prev)) return 0.5;
-    if (prev >= level && v < level) {
-      const double frac = (prev - level) / (prev - v);
-      return t - 0.05 + 0.05 * frac;
-    }
-    prev = v;
-  }
-  return 0.5;
+  const double t = FirstFall(img, p, d, level, -1.0, 3.0, 0.05, Profile(img, p, d, -1.0));
+  return std::isnan(t) ? 0.5 : t;
 }
 
 // How an edge is located on a profile across it.
 struct EdgeRule {
   double level = 0;  // the crossing sought (a fixed level), or the level that finds the step
-  // > 0: the edge is where the profile falls to half its height `inner_px`
-  // inside the crossing of `level`: the middle of the last step down to the
-  // paper, whatever the ink's strength there (a faded rim ends in a lower
-  // step than the full ink of the tread's core).
+  // > 0: the edge is where the profile falls to half the step's height,
+  // read `inner_px` inside the crossing of `level` (StepEdge): the middle of
+  // the last step down to the paper, whatever the ink's strength there (a
+  // faded rim ends in a lower step than the full ink of the tread's core).
   double inner_px = 0;
-  double reach_px = 3;  // how far beyond the outline's extreme the low level is sought
-  double lateral_px = 5;  // spacing of the profiles whose median is the edge
+  double reach_px = 3;    // how far beyond the outline's extreme the low level is sought
+  double lateral_px = 5;  // spacing of the seven profiles along the edge (EdgeOffset)
 };
 
 double StepEdge(const cv::Mat& img, cv::Point2d p, cv::Point2d d, const EdgeRule& rule) {
   // The first fall below the low level going outward from the outline's
   // extreme, up to `reach_px` beyond it: the end of a faded rim that Otsu's
   // class left out, or just past a sharp edge.
-  double t0 = std::numeric_limits<double>::quiet_NaN();
-  double prev = Profile(img, p, d, -1.0);
-  for (double t = -0.9; t <= rule.reach_px; t += 0.1) {
-    const double v = Profile(img, p, d, t);
-    if (std::isnan(v) || std::isnan(prev)) break;
-    if (prev >= rule.level && v < rule.level) {
-      t0 = t - 0.1 + 0.1 * (prev - rule.level) / (prev - v);
-      break;
-    }
-    prev = v;
-  }
-  if (!std::isfinite(t0)) return EdgeOffset(img, p, d, rule.level);
+  const double t0 = FirstFall(img, p, d, rule.level, -1.0, rule.reach_px, 0.1, Profile(img, p, d, -1.0));
+  if (std::isnan(t0)) return EdgeOffset(img, p, d, rule.level);
   // The step's height: the profile inner_px inside the fall, less half
   // of its rise over the next inner_px inward (a fade still rising there
   // would put the half-height crossing inside the step; on a flat inside
@@ -236,15 +306,8 @@ double StepEdge(const cv::Mat& img, cv::Point2d p, cv::Point2d d, const EdgeRule
   const double height =
       std::isnan(deeper) || !(deeper > inner) ? inner : std::max(inner - 0.5 * (deeper - inner), inner * 2 / 3);
   if (!(height > rule.level)) return t0;
-  const double half = 0.5 * height;
-  prev = height;
-  for (double t = t0 - rule.inner_px + 0.05; t <= t0 + 1.0; t += 0.05) {
-    const double v = Profile(img, p, d, t);
-    if (std::isnan(v)) return t0;
-    if (prev >= half && v < half) return t - 0.05 + 0.05 * (prev - half) / (prev - v);
-    prev = v;
-  }
-  return t0;
+  const double edge = FirstFall(img, p, d, 0.5 * height, t0 - rule.inner_px, t0 + 1.0, 0.05, height);
+  return std::isnan(edge) ? t0 : edge;
 }
 
 // The step edge (StepEdge) at seven places along the edge, `lateral_px`
@@ -532,35 +595,11 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   const double core = MedianUnder(n_reduced, core_mask);
   const double paper_r = MedianUnder(n_reduced, 255 - far_r);
   const double low_r = paper_r + kLowFraction * (core - paper_r);
-  // The patch at that level: the closed low mask's components that meet
-  // the Otsu patch. Paint drops the closing joined to it stand out as
-  // bumps narrower than the print; an opening wider than the closing takes
-  // them off, and only ink that lies mostly in the opened patch counts.
-  cv::Mat low_coarse;
-  cv::compare(n_reduced, low_r, low_coarse, cv::CMP_GT);
-  // Specks of paint on the paper reach the low level in a reduced pixel or
-  // two; a 3 x 3 opening takes them off and keeps a rim along the print.
-  cv::morphologyEx(low_coarse, low_coarse, cv::MORPH_OPEN, cv::Mat::ones(3, 3, CV_8U));
-  cv::morphologyEx(low_coarse, low_coarse, cv::MORPH_CLOSE, Disc(k));
-  cv::bitwise_or(low_coarse, patch, low_coarse);
-  const cv::Mat patch_low = ComponentsMeeting(low_coarse, patch);
-  // The opened patch: Otsu's, where a speck of paint on the paper does not
-  // reach the level; a drop or blob the closing joined to it is a bump
-  // narrower than the opening and is taken off.
-  cv::Mat selected;
-  {
-    // The patch's width from its second moments (4 sqrt of the smaller
-    // eigenvalue: exact for an ellipse); the opening is 1.5 closings or
-    // 0.4 of that width, whichever is wider, so that a large blob beside
-    // the print goes too, and under half the width.
-    const cv::Moments pm = cv::moments(patch, true);
-    const double mu20 = pm.mu20 / pm.m00, mu02 = pm.mu02 / pm.m00, mu11 = pm.mu11 / pm.m00;
-    const double lmin = 0.5 * (mu20 + mu02) - std::sqrt(0.25 * (mu20 - mu02) * (mu20 - mu02) + mu11 * mu11);
-    const double width_r = 4 * std::sqrt(std::max(lmin, 0.0));
-    const int d = std::max(3, std::min(static_cast<int>(std::max(1.5 * k, 0.4 * width_r)), static_cast<int>(0.5 * width_r) - 1) | 1);
-    cv::morphologyEx(patch, selected, cv::MORPH_OPEN, Disc(d));
-    if (cv::countNonZero(selected) < cv::countNonZero(patch) / 2) selected = patch.clone();
-  }
+  // The patch at that level sets the box; only ink that lies mostly in
+  // the opened Otsu patch (Otsu's: a speck of paint on the paper does not
+  // reach its level) counts as print.
+  const cv::Mat patch_low = LowPatch(n_reduced, low_r, patch, k);
+  const cv::Mat selected = OpenedPatch(patch, k);
   cv::Mat grown_r, near_r;
   cv::dilate(patch_low, grown_r, Disc(3));
   cv::dilate(patch_low, near_r, Disc(5));
@@ -586,48 +625,15 @@ Footprint AnalysePrint(const cv::Mat& image, const AnalysisOptions& o) {
   const double smooth_px = std::max(1.0, 0.15e-3 / scale);
   cv::Mat smooth;
   cv::GaussianBlur(ink_measure, smooth, cv::Size(), smooth_px);
-  // The low level at full resolution: above the smoothed paper's noise too,
-  // measured on the paper around the patch (the box's edge beyond 2 mm).
-  double low = low_r;
-  {
-    std::vector<float> paper;
-    for (int y = 0; y < smooth.rows; y += 2)
-      for (int x = 0; x < smooth.cols; x += 2)
-        if (!near_patch.at<uchar>(y, x)) paper.push_back(smooth.at<float>(y, x));
-    if (paper.size() >= 200) {
-      const double med = Median(paper);
-      for (float& v : paper) v = std::abs(v - static_cast<float>(med));
-      const double spread = 1.4826 * Median(paper);
-      low = std::max(med + kLowFraction * (core - med), med + 6 * spread);
-    }
-  }
+  // The low level at full resolution, above the smoothed paper's noise
+  // too, measured on the paper around the patch (beyond 2 mm of it).
+  const double low = LowLevel(smooth, near_patch, core, low_r);
   // The print's ink: Otsu's class in pieces larger than a square millimetre
   // that lie mostly in the opened patch (speckle and paint drops beside the
   // print are not print; tread blocks are far larger).
-  cv::Mat patch_ink;
-  cv::bitwise_and(ink, region, patch_ink);
-  {
-    cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(patch_ink, labels, stats, centroids, 8, CV_32S);
-    std::vector<int> in_selected(static_cast<std::size_t>(n), 0);
-    for (int y = 0; y < labels.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      const uchar* m = region_selected.ptr<uchar>(y);
-      for (int x = 0; x < labels.cols; ++x)
-        if (m[x]) ++in_selected[static_cast<std::size_t>(l[x])];
-    }
-    const double min_piece = 1e-6 / (scale * scale);
-    std::vector<uchar> keep(static_cast<std::size_t>(n), 0);
-    for (int i = 1; i < n; ++i) {
-      const int area = stats.at<int>(i, cv::CC_STAT_AREA);
-      keep[static_cast<std::size_t>(i)] = area >= min_piece && 2 * in_selected[static_cast<std::size_t>(i)] >= area ? 255 : 0;
-    }
-    for (int y = 0; y < labels.rows; ++y) {
-      const int* l = labels.ptr<int>(y);
-      uchar* m = patch_ink.ptr<uchar>(y);
-      for (int x = 0; x < labels.cols; ++x) m[x] = keep[static_cast<std::size_t>(l[x])];
-    }
-  }
+  cv::Mat in_region;
+  cv::bitwise_and(ink, region, in_region);
+  const cv::Mat patch_ink = PiecesMostlyIn(in_region, region_selected, 1e-6 / (scale * scale));
   // The outline from that ink opened by about half a millimetre: paint
   // spatter touching the edge is not contact (tread blocks are far wider).
   cv::Mat outline_ink;
